@@ -1,0 +1,34 @@
+"""Small input checks shared by the public API. Every message names the field and its value."""
+
+from __future__ import annotations
+
+import math
+import numbers
+
+__all__ = ["check_real", "check_positive", "check_nonnegative"]
+
+
+def check_real(name: str, value) -> float:
+    """Return ``value`` as a finite float or raise ``ValueError`` naming ``name``."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ValueError(f"{name}: expected a real number, got {value!r}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ValueError(f"{name}: must be finite, got {value!r}")
+    return value
+
+
+def check_positive(name: str, value) -> float:
+    """Finite and > 0."""
+    value = check_real(name, value)
+    if value <= 0.0:
+        raise ValueError(f"{name}: must be > 0, got {value!r}")
+    return value
+
+
+def check_nonnegative(name: str, value) -> float:
+    """Finite and >= 0."""
+    value = check_real(name, value)
+    if value < 0.0:
+        raise ValueError(f"{name}: must be >= 0, got {value!r}")
+    return value

@@ -1,0 +1,272 @@
+"""The moving-frame Green's function of the rail, in residue form (NumPy only).
+
+For a unit harmonic load ``exp(i w t)`` at moving-frame position ``xi`` and a
+receiver at ``x``, ``s = x - xi`` (model notes sec. 5):
+
+.. math::
+
+    G(s) = \\sum_{\\mathrm{Re}\\,\\lambda_j<0} \\frac{N(\\lambda_j)}{P'(\\lambda_j)} e^{\\lambda_j s}
+    \\quad (s \\ge 0), \\qquad
+    G(s) = -\\sum_{\\mathrm{Re}\\,\\lambda_j>0} \\frac{N(\\lambda_j)}{P'(\\lambda_j)} e^{\\lambda_j s}
+    \\quad (s < 0),
+
+where ``lambda_j`` are the roots of the characteristic polynomial
+``P(lambda) = det L(lambda; w, V)`` and ``N`` is the rail cofactor. It is the
+inverse Fourier transform ``(1/2 pi) int N(ik)/P(ik) exp(iks) dk`` evaluated
+by residues.
+
+Half-plane assignment. A damped track has no root on ``Re lambda = 0``. An
+undamped one can (free waves; the continuous sleeper layer gives such roots at
+any speed when ``V != 0``). Their side follows from *limiting absorption*:
+the frequency is given a vanishing negative imaginary part, ``w -> w - i eps``
+(causality for ``exp(i w t)``; the same as a vanishing mass-proportional
+damping), and each root goes to the side it moves to,
+``d lambda / d eps = i (dP/dw) / (dP/d lambda)``. For complex frequencies the
+sides are continued along a path from the real axis (:func:`track_roots` with
+``continue_from_real=True``), not re-decided by the sign of ``Re lambda``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .kernels import get_kernel
+from .track import Track
+
+__all__ = ["Roots", "track_roots", "green", "AXIS_TOL"]
+
+#: Roots with ``|Re lambda| <= AXIS_TOL * |lambda|`` are treated as lying on the
+#: imaginary axis; their side is decided by limiting absorption.
+AXIS_TOL = 1e-9
+
+
+@dataclass(frozen=True)
+class Roots:
+    """Roots of ``P`` and their residues for a batch of frequencies.
+
+    Attributes
+    ----------
+    omega : ndarray, shape (n,)
+        Circular frequencies [rad/s].
+    speed : float
+        ``V`` [m/s].
+    lam : complex ndarray, shape (n, d)
+        Roots ``lambda_j`` [1/m].
+    residue : complex ndarray, shape (n, d)
+        ``N(lambda_j) / P'(lambda_j)`` [m/N].
+    left : bool ndarray, shape (n, d)
+        True for the roots that build ``G`` ahead of the load, ``s >= 0``
+        (``Re lambda < 0`` when damped); the others build it behind.
+    on_axis : bool ndarray, shape (n, d)
+        Roots whose side was decided by limiting absorption.
+    """
+
+    omega: np.ndarray
+    speed: float
+    lam: np.ndarray
+    residue: np.ndarray
+    left: np.ndarray
+    on_axis: np.ndarray
+
+
+def _horner(c: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """Evaluate polynomials with descending coefficients ``c`` (n, d+1) at ``z`` (n, m)."""
+    out = np.broadcast_to(c[:, :1], z.shape).astype(complex)
+    for k in range(1, c.shape[1]):
+        out = out * z + c[:, k : k + 1]
+    return out
+
+
+def _derivative(c: np.ndarray) -> np.ndarray:
+    d = c.shape[1] - 1
+    return c[:, :-1] * np.arange(d, 0, -1)
+
+
+def coefficient_arrays(track: Track, omega: np.ndarray, speed: float):
+    """Coefficients of ``P``, ``N`` and ``dP/domega``, each (n, degree+1), descending."""
+    kernel = get_kernel(track.topology)
+    P, N, dP = kernel.coefficients(omega, speed, *track.parameter_values())
+    return P.T, N.T, dP.T
+
+
+def _strip_leading_zeros(P: np.ndarray, dP: np.ndarray):
+    lead = 0
+    while lead < P.shape[1] - 1 and not np.any(P[:, lead]):
+        lead += 1
+    return P[:, lead:], dP[:, lead:]
+
+
+def _companion_roots(P: np.ndarray) -> np.ndarray:
+    """All roots of each row of ``P`` by eigenvalues of a scaled companion matrix."""
+    n, d1 = P.shape
+    d = d1 - 1
+    beta = np.abs(P[:, -1] / P[:, 0]) ** (1.0 / d)
+    beta = np.where(np.isfinite(beta) & (beta > 0), beta, 1.0)
+    powers = beta[:, None] ** np.arange(1, d + 1)
+    a = P[:, 1:] / (P[:, :1] * powers)
+    C = np.zeros((n, d, d), dtype=complex)
+    C[:, 0, :] = -a
+    idx = np.arange(d - 1)
+    C[:, idx + 1, idx] = 1.0
+    mu = np.linalg.eigvals(C)
+    return mu * beta[:, None]
+
+
+def _polish(P: np.ndarray, lam: np.ndarray, steps: int = 2) -> np.ndarray:
+    """Newton steps on the unscaled polynomial, each kept only where it lowers |P|."""
+    dP = _derivative(P)
+    val = _horner(P, lam)
+    for _ in range(steps):
+        der = _horner(dP, lam)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            trial = lam - val / der
+        tval = _horner(P, trial)
+        better = np.isfinite(trial) & (np.abs(tval) < np.abs(val))
+        lam = np.where(better, trial, lam)
+        val = np.where(better, tval, val)
+    return lam
+
+
+def _sides(lam, P, dPw):
+    """Left/right assignment with limiting absorption for roots on the axis."""
+    on_axis = np.abs(lam.real) <= AXIS_TOL * np.abs(lam)
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        drift = 1j * _horner(dPw, lam) / _horner(_derivative(P), lam)
+    left = np.where(on_axis, drift.real < 0, lam.real < 0)
+    return left, on_axis
+
+
+#: Below this ratio of the far roots' magnitude to the near roots' (both
+#: estimated from the coefficients), all roots come from one companion matrix.
+#: Above it (``V -> 0``: the leading coefficients vanish like powers of ``V``)
+#: the near roots come from the degree-4 tail of ``P`` and the far roots, whose
+#: residues are smaller than ``|G(0)|`` by more than ``SPLIT_RATIO**-4``, from
+#: the leading part, and their residues are set to zero.
+SPLIT_RATIO = 1e5
+
+
+def _far_ratio(P: np.ndarray) -> np.ndarray:
+    """Estimated ratio of the smallest far root to the near-root scale, per row."""
+    d = P.shape[1] - 1
+    if d <= 4:
+        return np.zeros(P.shape[0])
+    a = np.abs(P)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        beta = (a[:, -1] / a[:, -5]) ** 0.25  # near-root scale from the V = 0 part
+        ref = a[:, -5] * beta**4
+        est = np.full(P.shape[0], np.inf)
+        for j in range(d - 4):
+            cj = a[:, j] * beta ** (d - j)
+            est = np.minimum(est, np.where(cj > 0, (ref / cj) ** (1.0 / (d - 4 - j)), np.inf))
+    return np.where(np.isfinite(beta) & (beta > 0), est, 0.0)
+
+
+def _roots_real(track: Track, omega: np.ndarray, speed: float):
+    P, N, dPw = coefficient_arrays(track, omega, speed)
+    P, dPw = _strip_leading_zeros(P, dPw)
+    d = P.shape[1] - 1
+    split = _far_ratio(P) > SPLIT_RATIO
+    lam = np.empty((P.shape[0], d), dtype=complex)
+    far = np.zeros(lam.shape, dtype=bool)
+    if (~split).any():
+        lam[~split] = _polish(P[~split], _companion_roots(P[~split]))
+    if split.any():
+        Ps = P[split]
+        near = _polish(Ps, _companion_roots(Ps[:, -5:]))
+        with np.errstate(over="ignore", invalid="ignore"):
+            lam[split] = np.concatenate([near, _companion_roots(Ps[:, : d - 3])], axis=1)
+        far[split, 4:] = True
+    with np.errstate(over="ignore", invalid="ignore"):
+        res = np.where(far, 0.0, _horner(N, lam) / _horner(_derivative(P), lam))
+    return P, dPw, lam, res, far
+
+
+def track_roots(track: Track, omega, speed: float, *, continue_from_real: bool = True) -> Roots:
+    """Roots, residues and half-plane sides of ``P`` for many frequencies at once.
+
+    Parameters
+    ----------
+    track : Track
+        The track.
+    omega : array_like, shape (n,)
+        Circular frequencies [rad/s]; real, or complex for poles of a coupled system.
+    speed : float
+        ``V`` [m/s] (any sign; ``V > 0`` is travel in ``+x``).
+    continue_from_real : bool
+        For complex ``omega``: carry each root's side from ``Re omega`` along
+        the vertical path (model notes sec. 5). If False, sides are decided at
+        ``omega`` itself.
+
+    Returns
+    -------
+    Roots
+    """
+    omega = np.atleast_1d(np.asarray(omega))
+    if np.iscomplexobj(omega) and np.any(omega.imag != 0) and continue_from_real:
+        return _continued(track, omega, speed)
+    P, dPw, lam, res, far = _roots_real(track, omega, speed)
+    left, on_axis = _sides(lam, P, dPw)
+    left = np.where(far, lam.real < 0, left)
+    on_axis &= ~far
+    return Roots(omega, speed, lam, res, left, on_axis)
+
+
+def _match(prev: np.ndarray, new: np.ndarray):
+    """Permutation of ``new`` nearest to ``prev`` row by row; ok flags where unambiguous."""
+    dist = np.abs(prev[:, :, None] - new[:, None, :])
+    perm = np.argmin(dist, axis=2)
+    ok = np.all(np.sort(perm, axis=1) == np.arange(prev.shape[1]), axis=1)
+    return perm, ok
+
+
+def _continued(track: Track, omega: np.ndarray, speed: float) -> Roots:
+    base = track_roots(track, omega.real.astype(float), speed)
+    lam, left = base.lam, base.left
+    n_steps = 4
+    while True:
+        cur_lam, cur_left, ok_all = lam, left, np.ones(len(omega), bool)
+        for k in range(1, n_steps + 1):
+            w = omega.real + 1j * omega.imag * (k / n_steps)
+            _, _, new, _, _ = _roots_real(track, w, speed)
+            perm, ok = _match(cur_lam, new)
+            ok_all &= ok
+            inv = np.argsort(perm, axis=1)
+            # new root new[:, q] inherits the side of cur_lam[:, p] with perm[p] == q
+            cur_left = np.take_along_axis(cur_left, inv, axis=1)
+            cur_lam = new
+        if ok_all.all() or n_steps >= 256:
+            break
+        n_steps *= 4
+    P, N, dPw = coefficient_arrays(track, omega, speed)
+    P, _ = _strip_leading_zeros(P, dPw)
+    res = _horner(N, cur_lam) / _horner(_derivative(P), cur_lam)
+    return Roots(omega, speed, cur_lam, res, cur_left, np.zeros_like(cur_left))
+
+
+def green(roots: Roots, s) -> np.ndarray:
+    """``G(s)`` [m/N] for every frequency of ``roots`` and every offset ``s`` [m].
+
+    Parameters
+    ----------
+    roots : Roots
+        From :func:`track_roots`.
+    s : array_like, shape (m,)
+        Receiver minus source position [m] (positive: receiver ahead).
+
+    Returns
+    -------
+    complex ndarray, shape (n, m)
+    """
+    s = np.atleast_1d(np.asarray(s, dtype=float))
+    ahead = s >= 0
+    out = np.empty((roots.lam.shape[0], s.size), dtype=complex)
+    for mask_s, use, sign in ((ahead, roots.left, 1.0), (~ahead, ~roots.left, -1.0)):
+        if not mask_s.any():
+            continue
+        use = use & (roots.residue != 0)
+        lam = np.where(use, roots.lam, 0.0)
+        r = np.where(use, roots.residue, 0.0)
+        out[:, mask_s] = sign * np.einsum("nd,ndm->nm", r, np.exp(lam[:, :, None] * s[None, None, mask_s]))
+    return out

@@ -1,0 +1,91 @@
+"""Public receptance of the rail in the frame moving with the load."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._validate import check_real
+from .green import green, track_roots
+from .model import Model
+from .track import Track
+
+__all__ = ["receptance", "as_frequencies", "as_positions"]
+
+
+def as_frequencies(frequency_hz, name: str = "frequency_hz") -> np.ndarray:
+    """Validate frequencies [Hz]: a finite, >= 0, real 1-D array (a scalar becomes length 1)."""
+    try:
+        f = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected real numbers [Hz], got {frequency_hz!r}") from None
+    if f.ndim != 1:
+        raise ValueError(f"{name}: expected a 1-D array, got shape {f.shape}")
+    bad = ~np.isfinite(f) | (f < 0)
+    if bad.any():
+        raise ValueError(f"{name}: frequencies must be finite and >= 0, got {f[bad][0]!r}")
+    return f
+
+
+def as_positions(x, name: str = "x") -> np.ndarray:
+    """Validate positions [m]: a finite real 1-D array (a scalar becomes length 1)."""
+    try:
+        a = np.atleast_1d(np.asarray(x, dtype=float))
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected real numbers [m], got {x!r}") from None
+    if a.ndim != 1:
+        raise ValueError(f"{name}: expected a 1-D array, got shape {a.shape}")
+    bad = ~np.isfinite(a)
+    if bad.any():
+        raise ValueError(f"{name}: positions must be finite, got {a[bad][0]!r}")
+    return a
+
+
+def _track_and_speed(model, speed):
+    if isinstance(model, Model):
+        track = model.track
+        speed = model.speed if speed is None else speed
+    elif isinstance(model, Track):
+        track = model
+        if speed is None:
+            raise ValueError("speed: required when a Track (not a Model) is given, got None")
+    else:
+        raise ValueError(f"model: expected a Model or a Track, got {model!r}")
+    return track, check_real("speed", speed)
+
+
+def receptance(model, frequency_hz, x, speed=None) -> np.ndarray:
+    """Moving-frame rail receptance ``G(x)`` [m/N] for a unit harmonic load at ``x = 0``.
+
+    The load ``exp(i w t)`` moves with the frame at speed ``V``; receivers
+    ride along at ``x`` (positive ahead of the load, travel in ``+x``). Residue
+    form of model notes sec. 5: ``G(s) = sum N(lambda_j) e^{lambda_j s} /
+    P'(lambda_j)`` over the roots of the half-plane that ``s`` selects.
+    ``V = 0`` gives the stationary receptance. An undamped track is handled by
+    limiting absorption (:mod:`symbogie.green`).
+
+    Parameters
+    ----------
+    model : Model or Track
+        The track (and, for a Model, its vehicle's speed).
+    frequency_hz : array_like
+        Frequencies ``f = w / 2 pi`` [Hz], finite, >= 0.
+    x : array_like
+        Receiver positions [m], finite.
+    speed : float, optional
+        ``V`` [m/s]; required for a Track, overrides the Model's speed.
+
+    Returns
+    -------
+    complex ndarray, shape (n_freq, n_x)
+        Receptance [m/N].
+
+    Raises
+    ------
+    ValueError
+        For a bad frequency, position, speed or model, naming it.
+    """
+    track, V = _track_and_speed(model, speed)
+    f = as_frequencies(frequency_hz)
+    xs = as_positions(x)
+    roots = track_roots(track, 2.0 * np.pi * f, V)
+    return green(roots, xs)

@@ -1,0 +1,262 @@
+"""Symbolic derivation of the moving-frame track model (SymPy).
+
+Every step of the path from the fixed-frame equations to the residue-form
+Green's function is a function here, returns SymPy objects, and can be printed
+as LaTeX (:func:`sympy.latex`). The chain of support layers is data (a
+topology string such as ``'SMS'`` or a :class:`symbogie.Track`), so one, two,
+three or any number of layers go through the same code.
+
+Steps (model notes sections 1-5; paper eqs 2, 5, 6, 9, 10):
+
+1. :func:`fixed_frame_equations` -- the PDEs in ``(x', t)``, paper eq (2).
+2. :func:`moving_frame_equations` -- the substitution ``x' = x + V t``
+   performed by SymPy's chain rule, paper eqs (5)-(6).
+3. :func:`operator_matrix` -- harmonic substitution ``exp(i w t)``: the operator
+   matrix ``L(D; w, V)``, paper eq (9) as corrected in the notes.
+4. :func:`characteristic_polynomial`, :func:`rail_cofactor` -- ``P(lambda) =
+   det L`` and the rail cofactor ``N(lambda)``.
+5. :func:`greens_function` -- the residue form
+   ``G(s) = +- sum N(lambda_j) exp(lambda_j s) / P'(lambda_j)``.
+
+Symbols: ``x`` moving-frame coordinate [m] (positive ahead), ``xp`` the fixed
+coordinate ``x'``, ``t`` time [s], ``V`` speed [m/s], ``omega`` circular
+frequency [rad/s], ``lam`` the wavenumber-like root variable ``lambda`` [1/m]
+(``d/dx -> lambda``), ``EI``, ``m1`` the rail, ``kj, cj`` spring ``j``,
+``mj`` mass layer (node) ``j``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import sympy as sp
+
+from ..track import Mass, Rail, Spring, Track, parameter_symbols
+
+__all__ = [
+    "Derivation",
+    "derive",
+    "symbols_for",
+    "fixed_frame_equations",
+    "moving_frame_equations",
+    "operator_matrix",
+    "characteristic_polynomial",
+    "rail_cofactor",
+    "greens_function",
+]
+
+x, xp, t, s, xi = sp.symbols("x x' t s xi", real=True)
+V = sp.Symbol("V", real=True)
+omega = sp.Symbol("omega", real=True)
+lam = sp.Symbol("lambda")
+D = sp.Symbol("D")  # stands for d/dx in printed operators
+F = sp.Function("F")  # amplitude of the moving point load
+
+
+def _topology(chain) -> str:
+    if isinstance(chain, Track):
+        return chain.topology
+    if isinstance(chain, str) and chain and set(chain) <= {"S", "M"}:
+        # validate the alternation with dummy values
+        Track(Rail(1.0, 1.0), tuple(Spring(1.0) if c == "S" else Mass(1.0) for c in chain))
+        return chain
+    raise ValueError(f"chain: expected a Track or a topology string like 'SMS', got {chain!r}")
+
+
+def symbols_for(chain) -> dict[str, sp.Symbol]:
+    """The physical-parameter symbols of a chain, keyed by name (``EI``, ``m1``, ``k1`` ...).
+
+    All are declared positive, except dampings which are nonnegative.
+    """
+    names = parameter_symbols(_topology(chain))
+    out = {}
+    for name in names:
+        if name.startswith("c"):
+            out[name] = sp.Symbol(name, nonnegative=True, real=True)
+        else:
+            out[name] = sp.Symbol(name, positive=True)
+    return out
+
+
+def _nodes(topology: str) -> int:
+    return 1 + topology.count("M")
+
+
+def fixed_frame_equations(chain) -> list[sp.Expr]:
+    """Step 1: the equations of motion in the fixed frame ``(x', t)``.
+
+    Node 1 is the rail, node ``j+1`` the ``j``-th mass layer; spring ``j``
+    joins node ``j`` to node ``j+1`` (the last spring to rigid ground). Each
+    returned expression equals zero; the rail's carries the moving point load
+    ``F(t) delta(x' - V t - xi)`` (a load at moving-frame position ``xi``).
+
+    Returns
+    -------
+    list of sympy.Expr
+        ``lhs - rhs`` of each equation, rail first, unknowns ``w1(x', t)``, ...
+    """
+    topo = _topology(chain)
+    p = symbols_for(topo)
+    n = _nodes(topo)
+    w = [sp.Function(f"w{j}")(xp, t) for j in range(1, n + 1)]
+    eqs = [p["EI"] * sp.diff(w[0], xp, 4) + p["m1"] * sp.diff(w[0], t, 2)]
+    eqs += [p[f"m{j}"] * sp.diff(w[j - 1], t, 2) for j in range(2, n + 1)]
+    n_springs = topo.count("S")
+    for j in range(1, n_springs + 1):
+        upper = w[j - 1]
+        lower = w[j] if j < n else sp.Integer(0)  # last spring: rigid ground
+        force = p[f"k{j}"] * (upper - lower) + p[f"c{j}"] * (sp.diff(upper, t) - sp.diff(lower, t))
+        eqs[j - 1] += force
+        if j < n:
+            eqs[j] -= force
+    eqs[0] -= F(t) * sp.DiracDelta(xp - V * t - xi)
+    return [sp.expand(e) for e in eqs]
+
+
+def unknowns(chain, frame: str = "moving") -> list[sp.Expr]:
+    """The displacement functions ``w_j(x', t)`` (fixed) or ``w_j(x, t)`` (moving)."""
+    n = _nodes(_topology(chain))
+    arg = xp if frame == "fixed" else x
+    return [sp.Function(f"w{j}")(arg, t) for j in range(1, n + 1)]
+
+
+def moving_frame_equations(chain) -> list[sp.Expr]:
+    """Step 2: the equations in the frame moving with the load, ``x = x' - V t``.
+
+    Each fixed-frame unknown ``w_j(x', t)`` is replaced by ``w_j(x' - V t, t)``
+    and the derivatives are expanded by SymPy's chain rule, then ``x' = x + V t``:
+    ``d/dx' -> d/dx``, ``d/dt -> d/dt - V d/dx`` (paper eq 5, model notes sec. 2).
+    The moving point load becomes ``F(t) delta(x - xi)`` (paper eq 6).
+    """
+    fixed = fixed_frame_equations(chain)
+    n = len(fixed)
+    u = [sp.Function(f"w{j}") for j in range(1, n + 1)]
+    out = []
+    for e in fixed:
+        for j in range(n):
+            e = e.subs(u[j](xp, t), u[j](xp - V * t, t))
+        e = e.doit().subs(xp, x + V * t).doit()
+        out.append(sp.expand(e))
+    return out
+
+
+def _harmonic_rows(chain) -> sp.Matrix:
+    """Apply ``w_j(x, t) = A_j exp(lam x + i w t)`` to the moving-frame equations."""
+    eqs = moving_frame_equations(chain)
+    n = len(eqs)
+    amps = sp.symbols(f"A1:{n + 1}")
+    ws = unknowns(chain)
+    phase = sp.exp(lam * x + sp.I * omega * t)
+    rows = []
+    for e in eqs:
+        e = e.subs(F(t), 0).subs(sp.DiracDelta(x - xi), 0)  # homogeneous part
+        for j in range(n):
+            e = e.subs(ws[j], amps[j] * phase)
+        e = sp.expand(sp.simplify(e.doit() / phase))
+        rows.append([sp.expand(e.coeff(amps[j])) for j in range(n)])
+    return sp.Matrix(rows)
+
+
+@lru_cache(maxsize=None)
+def _operator_matrix_cached(topo: str) -> sp.Matrix:
+    return _harmonic_rows(topo)
+
+
+def operator_matrix(chain, variable: sp.Symbol = lam) -> sp.Matrix:
+    """Step 3: the harmonic operator matrix ``L`` (paper eq 9, corrected).
+
+    With all fields ``~ exp(i w t)`` the moving-frame equations become
+    ``L(d/dx; w, V) W = [delta(x - xi), 0, ...]^T``. Returned as a matrix of
+    polynomials in ``variable``: pass :data:`lam` (default) for the symbol of
+    the operator (``d/dx -> lambda``, i.e. ``W ~ exp(lambda x)``) or :data:`D`
+    to print it as an operator in ``D = d/dx``.
+    """
+    L = _operator_matrix_cached(_topology(chain))
+    return L if variable is lam else L.subs(lam, variable)
+
+
+def characteristic_polynomial(chain) -> sp.Poly:
+    """Step 4: ``P(lambda) = det L(lambda)`` as a polynomial in ``lambda``.
+
+    Its coefficients are expressions in ``omega``, ``V`` and the parameters.
+    Degree ``4 + 2 * (number of mass layers)`` for ``V != 0``, 4 for ``V = 0``.
+    (The paper writes ``L11 L22``; the determinant ``L11 L22 - L12 L21`` is
+    right, model notes sec. 4.)
+    """
+    L = operator_matrix(chain)
+    return sp.Poly(sp.expand(L.det(method="berkowitz")), lam)
+
+
+def rail_cofactor(chain) -> sp.Poly:
+    """Step 4: the rail cofactor ``N(lambda)`` (Cramer's rule: ``W1 = N / P``).
+
+    The determinant of ``L`` without the rail's row and column; ``1`` for a
+    single pad on rigid ground.
+    """
+    L = operator_matrix(chain)
+    if L.shape[0] == 1:
+        return sp.Poly(sp.Integer(1), lam)
+    return sp.Poly(sp.expand(L[1:, 1:].det(method="berkowitz")), lam)
+
+
+def greens_function(chain) -> sp.Expr:
+    """Step 5: the residue form of the rail's Green's function (a SymPy template).
+
+    ``G(s) = sum_{Re lambda_j < 0} N(lambda_j) e^{lambda_j s} / P'(lambda_j)``
+    for ``s = x - xi > 0`` and ``-sum_{Re lambda_j > 0} (...)`` for ``s < 0``,
+    where ``lambda_j`` are the roots of ``P``. Returned as a
+    :class:`sympy.Piecewise` over abstract roots, for printing; numbers come
+    from :mod:`symbogie.green`.
+    """
+    j = sp.Symbol("j", integer=True)
+    lj = sp.Indexed(sp.IndexedBase(r"\lambda"), j)
+    Pn = sp.Function("P")
+    Nn = sp.Function("N")
+    term = Nn(lj) * sp.exp(lj * s) / sp.Subs(sp.Derivative(Pn(lam), lam), lam, lj)
+    left = sp.Sum(term, (j, 1, sp.Symbol(r"n_{-}", integer=True)))
+    right = -sp.Sum(term, (j, 1, sp.Symbol(r"n_{+}", integer=True)))
+    return sp.Piecewise((left, s >= 0), (right, True))
+
+
+@dataclass(frozen=True)
+class Derivation:
+    """All steps of the derivation for one chain, each printable with :meth:`latex`."""
+
+    topology: str
+    fixed_frame: tuple
+    moving_frame: tuple
+    operator: sp.Matrix
+    P: sp.Poly
+    N: sp.Poly
+
+    def degree(self, moving: bool = True) -> int:
+        """Degree of ``P`` in ``lambda`` for ``V != 0`` (``moving=True``) or ``V = 0``."""
+        if moving:
+            return self.P.degree()
+        return sp.Poly(self.P.as_expr().subs(V, 0), lam).degree()
+
+    def latex(self) -> str:
+        """A LaTeX document fragment with every step."""
+        parts = [r"\textbf{Fixed frame } (x', t):"]
+        parts += [sp.latex(sp.Eq(e, 0)) for e in self.fixed_frame]
+        parts += [r"\textbf{Moving frame } x = x' - V t:"]
+        parts += [sp.latex(sp.Eq(e, 0)) for e in self.moving_frame]
+        parts += [r"\textbf{Operator } L(D;\omega,V):", r"L = " + sp.latex(self.operator.subs(lam, D))]
+        parts += [r"\textbf{Characteristic polynomial:}", r"P(\lambda) = " + sp.latex(self.P.as_expr())]
+        parts += [r"\textbf{Rail cofactor:}", r"N(\lambda) = " + sp.latex(self.N.as_expr())]
+        parts += [r"\textbf{Green's function:}", r"G(s) = " + sp.latex(greens_function(self.topology))]
+        return "\n\n".join(parts)
+
+
+def derive(chain) -> Derivation:
+    """Run every step for ``chain`` (a :class:`symbogie.Track` or topology like ``'SMS'``)."""
+    topo = _topology(chain)
+    return Derivation(
+        topology=topo,
+        fixed_frame=tuple(fixed_frame_equations(topo)),
+        moving_frame=tuple(moving_frame_equations(topo)),
+        operator=operator_matrix(topo),
+        P=characteristic_polynomial(topo),
+        N=rail_cofactor(topo),
+    )
