@@ -13,3 +13,6 @@ from .track import Mass, Rail, Spring, Track  # noqa: F401
 __version__ = "0.1.0"
 
 __all__ = ["Mass", "Model", "Rail", "Spring", "Track", "Vehicle", "presets", "receptance"]
+from .bogie import FRF, deflection, frf  # noqa: E402,F401
+
+__all__ += ["FRF", "deflection", "frf"]

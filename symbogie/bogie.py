@@ -1,0 +1,178 @@
+"""Wheels on the track: frequency response to harmonic roughness, and dead-load deflection.
+
+Coupled system (model notes sec. 6; paper eqs 11-13 with corrected signs).
+With ``G_ij = G(x_i - x_j)`` (receiver ``i``, source ``j``), ``G_H = 1/kH`` and
+``G_w,i = -1/(w^2 M_i)``:
+
+.. math::
+
+    \\sum_j \\left[G_{ij} + \\delta_{ij}(G_H + G_{w,i})\\right] \\Delta Q_j = -r_i, \\qquad
+    r_i = e^{-i w a_i / V},
+
+rail at the contact ``w_i = sum_j G_ij dQ_j`` and wheel ``z_i = dQ_i / (w^2
+M_i) = -G_w,i dQ_i`` (the paper prints ``+G_w``: a sign slip). Everything is
+per unit roughness amplitude ``r0`` with phase zero at the leading wheel.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .green import green, track_roots
+from .model import Model
+from .receptance import as_frequencies, as_positions
+
+__all__ = ["FRF", "frf", "deflection", "system_matrix", "receptance_matrix"]
+
+
+@dataclass(frozen=True)
+class FRF:
+    """Frequency response functions of the wheels per unit roughness amplitude.
+
+    Attributes
+    ----------
+    frequency_hz : ndarray, shape (n_freq,)
+        Frequencies [Hz].
+    contact_force : complex ndarray, shape (n_freq, n_wheels)
+        ``dQ_i / r0`` [N/m], positive in compression.
+    wheel : complex ndarray, shape (n_freq, n_wheels)
+        ``z_i / r0`` [m/m], wheel displacement, positive downward.
+    rail : complex ndarray, shape (n_freq, n_wheels)
+        ``w_i / r0`` [m/m], rail displacement under wheel ``i``.
+    """
+
+    frequency_hz: np.ndarray
+    contact_force: np.ndarray
+    wheel: np.ndarray
+    rail: np.ndarray
+
+    @property
+    def n_wheels(self) -> int:
+        return self.contact_force.shape[1]
+
+
+def _offsets(model: Model):
+    """Unique ``s = x_i - x_j`` and the index map (n_wheels, n_wheels) into them."""
+    x = np.asarray(model.vehicle.positions)
+    s = x[:, None] - x[None, :]
+    uniq, inverse = np.unique(np.round(s, 12), return_inverse=True)
+    return uniq, inverse.reshape(s.shape)
+
+
+def receptance_matrix(model: Model, omega) -> np.ndarray:
+    """``G_ij(w) = G(x_i - x_j)`` [m/N] for every frequency: shape (n, n_wheels, n_wheels).
+
+    ``omega`` [rad/s] may be complex (poles); then the roots' sides are
+    continued from the real axis (:func:`symbogie.green.track_roots`).
+    """
+    omega = np.atleast_1d(np.asarray(omega))
+    uniq, index = _offsets(model)
+    g = green(track_roots(model.track, omega, model.speed), uniq)
+    return g[:, index]
+
+
+def system_matrix(model: Model, omega) -> np.ndarray:
+    """``A(w) = G + diag(G_H + G_w,i)`` [m/N], shape (n, n_wheels, n_wheels); ``A dQ = -r``.
+
+    ``omega`` must be nonzero (``G_w = -1/(w^2 M)``).
+    """
+    return _matrices(model, np.atleast_1d(np.asarray(omega)))[1]
+
+
+def _matrices(model: Model, omega: np.ndarray):
+    """``G`` and ``A = G + diag(G_H + G_w)`` for nonzero ``omega``."""
+    G = receptance_matrix(model, omega)
+    A = G.copy()
+    M = np.asarray(model.vehicle.masses())
+    idx = np.arange(len(M))
+    A[:, idx, idx] += 1.0 / model.vehicle.contact_stiffness - 1.0 / (omega[:, None] ** 2 * M[None, :])
+    return G, A
+
+
+def roughness_phase(model: Model, omega) -> np.ndarray:
+    """``r_i / r0 = exp(-i w a_i / V)``, shape (n, n_wheels): the roughness seen by each wheel."""
+    a = np.asarray(model.vehicle.offsets)
+    return np.exp(-1j * np.atleast_1d(omega)[:, None] * a[None, :] / model.speed)
+
+
+def _require_moving(model: Model) -> None:
+    if not isinstance(model, Model):
+        raise ValueError(f"model: expected a Model, got {model!r}")
+    if model.speed <= 0:
+        raise ValueError(
+            f"vehicle.speed: an FRF to moving roughness needs V > 0 (travel in +x), got {model.speed!r}"
+        )
+
+
+def frf(model: Model, frequency_hz) -> FRF:
+    """Frequency response of wheels, rail and contact forces to harmonic roughness.
+
+    Roughness ``r(x') = r0 exp(i w x'/V)`` (wavelength ``2 pi V / w``): wheel
+    ``i`` sees ``r0 exp(i w t) exp(-i w a_i / V)`` (model notes sec. 3). At
+    ``f = 0`` the limit is taken: the wheels follow the roughness, no dynamic
+    force.
+
+    Parameters
+    ----------
+    model : Model
+        Track and vehicle; ``vehicle.speed`` must be > 0.
+    frequency_hz : array_like
+        Frequencies [Hz], finite, >= 0.
+
+    Returns
+    -------
+    FRF
+        ``contact_force`` [N/m], ``wheel`` and ``rail`` [m/m], each (n_freq, n_wheels).
+
+    Raises
+    ------
+    ValueError
+        If ``V <= 0`` or a frequency is negative or not finite.
+    """
+    _require_moving(model)
+    f = as_frequencies(frequency_hz)
+    omega = 2.0 * np.pi * f
+    n_w = model.vehicle.n_wheels
+    dQ = np.zeros((f.size, n_w), dtype=complex)
+    wheel = np.zeros_like(dQ)
+    rail = np.zeros_like(dQ)
+    moving = omega > 0
+    r = roughness_phase(model, omega)
+    wheel[~moving] = r[~moving]
+    if moving.any():
+        w = omega[moving]
+        G, A = _matrices(model, w)
+        M = np.asarray(model.vehicle.masses())
+        q = np.linalg.solve(A, -r[moving][:, :, None])[:, :, 0]
+        dQ[moving] = q
+        rail[moving] = np.einsum("nij,nj->ni", G, q)
+        wheel[moving] = q / (w[:, None] ** 2 * M[None, :])
+    return FRF(f, dQ, wheel, rail)
+
+
+def deflection(model: Model, x) -> np.ndarray:
+    """Rail deflection [m] under the static wheel loads, at the model's speed.
+
+    ``w(x) = sum_j Q0_j G(x - x_j; w = 0)`` with ``x_j = -a_j`` (notes sec. 6).
+
+    Parameters
+    ----------
+    model : Model
+    x : array_like
+        Positions [m] relative to the leading wheel, positive ahead.
+
+    Returns
+    -------
+    ndarray, shape (n_x,)
+        Deflection [m], positive downward. Real up to round-off; returned real.
+    """
+    if not isinstance(model, Model):
+        raise ValueError(f"model: expected a Model, got {model!r}")
+    xs = as_positions(x)
+    xw = np.asarray(model.vehicle.positions)
+    Q = np.asarray(model.vehicle.loads())
+    roots = track_roots(model.track, np.array([0.0]), model.speed)
+    g = green(roots, (xs[:, None] - xw[None, :]).ravel())[0].reshape(xs.size, xw.size)
+    return (g @ Q).real
