@@ -220,7 +220,7 @@ def integral_green(track: Track, omega, speed, s, dps: int = 20, error: bool = F
     periods ``4 pi/|s|``, integrated by :func:`mpmath.quad`; the tail
     ``[K, inf)`` by repeated integration by parts (an asymptotic series in
     ``1/(K s)`` whose Taylor coefficients come exactly from ``N`` and ``P``),
-    or by :func:`mpmath.quad` at ``s = 0``. Poles with negligible residue (the
+    or by :func:`mpmath.quad` when ``|s| K < 1`` (``s = 0`` included). Poles with negligible residue (the
     near-cancelling pole-zero pairs of the sleeper layers at low speed) do not
     set ``K``. With ``error=True`` returns ``(value, error estimate)``.
     """
@@ -234,7 +234,8 @@ def integral_green(track: Track, omega, speed, s, dps: int = 20, error: bool = F
         active = [r for r, c in zip(roots, weight) if c > big * mp.mpf(10) ** (-dps)]
         s = mp.mpf(s)
         K = 4 * max(abs(r) for r in active) + 1
-        if s != 0:
+        oscillatory = abs(s) * K >= 1  # below, e^{iks} barely turns before the integrand has decayed
+        if oscillatory:
             K = max(K, 400 / abs(s))
         marks = {abs(r.imag) for r in active} | {abs(r.imag) + d * abs(r.real) for r in active for d in (-2, 2)}
 
@@ -246,13 +247,13 @@ def integral_green(track: Track, omega, speed, s, dps: int = 20, error: bool = F
             return f(k) + f(-k)
 
         pts = sorted({mp.mpf(0), K, *[k for k in marks if 0 < k < K]})
-        piece = 4 * mp.pi / abs(s) if s != 0 else K
+        piece = 4 * mp.pi / abs(s) if oscillatory else K
         fine = [pts[0]]
         for a, b in zip(pts[:-1], pts[1:]):
             m = int(mp.ceil((b - a) / piece))
             fine += [a + (b - a) * i / m for i in range(1, m + 1)]
         total, err = mp.quad(folded, fine, error=True)
-        if s == 0:
+        if not oscillatory:
             tail, terr = mp.quad(folded, [K, mp.inf], error=True)
         else:
             t1, e1 = _tail(N, P, K, s, +1)
