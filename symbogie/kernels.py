@@ -19,7 +19,7 @@ import importlib
 import importlib.util
 import os
 import tempfile
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 from types import ModuleType
 
@@ -62,7 +62,7 @@ def _write_atomic(path: Path, text: str) -> None:
         raise
 
 
-@lru_cache(maxsize=None)
+@cache
 def get_kernel(topology: str) -> ModuleType:
     """The kernel module for a chain topology such as ``'SMS'``.
 

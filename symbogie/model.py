@@ -121,10 +121,10 @@ class Model:
     def speed(self) -> float:
         return self.vehicle.speed
 
-    def with_speed(self, speed: float) -> "Model":
+    def with_speed(self, speed: float) -> Model:
         """A copy moving at ``speed`` [m/s]."""
         return replace(self, vehicle=replace(self.vehicle, speed=speed))
 
-    def with_damping_scaled(self, factor: float) -> "Model":
+    def with_damping_scaled(self, factor: float) -> Model:
         """A copy with every track damping multiplied by ``factor``."""
         return replace(self, track=self.track.with_damping_scaled(factor))

@@ -18,8 +18,8 @@ This module is pure Python (no SymPy, no NumPy at import).
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass, field, replace
-from typing import Iterable
 
 from ._validate import check_nonnegative, check_positive
 
@@ -200,7 +200,7 @@ class Track:
         """True if every spring layer has zero damping."""
         return all(s.damping == 0.0 for s in self.springs)
 
-    def with_damping_scaled(self, factor: float) -> "Track":
+    def with_damping_scaled(self, factor: float) -> Track:
         """A copy with every damping multiplied by ``factor`` (>= 0)."""
         factor = check_nonnegative("damping_scale", factor)
         return replace(
@@ -216,7 +216,7 @@ class Track:
         return 1.0 / math.fsum(1.0 / s.stiffness for s in self.springs)
 
     @classmethod
-    def from_layers(cls, bending_stiffness: float, rail_mass: float, layers: Iterable[Layer]) -> "Track":
+    def from_layers(cls, bending_stiffness: float, rail_mass: float, layers: Iterable[Layer]) -> Track:
         """Build a track from the rail's parameters and a list of layers."""
         return cls(Rail(bending_stiffness, rail_mass), tuple(layers))
 

@@ -28,7 +28,7 @@ frequency [rad/s], ``lam`` the wavenumber-like root variable ``lambda`` [1/m]
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 
 import sympy as sp
 
@@ -158,7 +158,7 @@ def _harmonic_rows(chain) -> sp.Matrix:
     return sp.Matrix(rows)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _operator_matrix_cached(topo: str) -> sp.Matrix:
     return _harmonic_rows(topo)
 
