@@ -1,0 +1,303 @@
+"""The plain functions behind notebook 03 (symbogie.widgets).
+
+Pole checks are independent of the tracking that produces the poles: the
+argument principle (a contour integral of d log det A around a box, which
+counts the zeros inside and gives their sum) and, for a single wheel, the
+half-power width of the FRF peak (a pole ``f_r + i g`` gives a peak of
+half-power half-width ``g``).
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from symbogie import widgets as w
+from symbogie.bogie import frf, system_matrix
+from symbogie.presets import mazilu_gheti
+
+# ----------------------------------------------------------------- slider map
+
+
+def test_slider_hits_the_ends_exactly():
+    assert w.damping_slider_to_scale(0.0) == 0.0
+    assert w.damping_slider_to_scale(1.0) == 2.0
+    assert w.damping_slider_to_scale(0) == 0.0
+    assert w.damping_slider_to_scale(1) == 2.0
+
+
+def test_slider_is_strictly_increasing_and_logarithmic_near_zero():
+    p = np.linspace(0.0, 1.0, 401)
+    s = np.array([w.damping_slider_to_scale(x) for x in p])
+    assert np.all(np.diff(s) > 0)
+    # logarithmic near 0: equal slider steps multiply the scale by nearly the same factor
+    low = np.array([w.damping_slider_to_scale(x) for x in (0.2, 0.3, 0.4)])
+    r1, r2 = low[1] / low[0], low[2] / low[1]
+    assert r1 == pytest.approx(r2, rel=0.15)
+    assert r1 > 1.5
+    # the first third of the slider covers small dampings, below 5 % of nominal
+    assert w.damping_slider_to_scale(1.0 / 3.0) < 0.05
+    # nominal damping is reachable, in the upper part of the slider
+    assert 0.7 < w.scale_to_damping_slider(1.0) < 0.95
+
+
+def test_slider_inverse_round_trips():
+    for p in np.linspace(0.0, 1.0, 23):
+        assert w.scale_to_damping_slider(w.damping_slider_to_scale(p)) == pytest.approx(p, abs=1e-12)
+    for s in (0.0, 1e-4, 0.3, 1.0, 2.0):
+        assert w.damping_slider_to_scale(w.scale_to_damping_slider(s)) == pytest.approx(s, rel=1e-12, abs=1e-15)
+
+
+@pytest.mark.parametrize("bad", [-0.01, 1.01, float("nan"), float("inf"), "0.5", None, True])
+def test_slider_rejects_bad_positions(bad):
+    with pytest.raises(ValueError, match="position"):
+        w.damping_slider_to_scale(bad)
+
+
+@pytest.mark.parametrize("bad", [-0.1, 2.5, float("nan")])
+def test_inverse_rejects_bad_scales(bad):
+    with pytest.raises(ValueError, match="damping_scale"):
+        w.scale_to_damping_slider(bad)
+
+
+# ----------------------------------------------------------------- build_model
+
+
+def test_build_model_scales_damping_only():
+    base = mazilu_gheti()
+    m = w.build_model("printed", 0.5, 60.0, 3, (2.10, 2.25))
+    tb, tm = base.track, m.track
+    assert tm.support[0].damping == pytest.approx(0.5 * tb.support[0].damping, rel=1e-15)
+    assert tm.support[2].damping == pytest.approx(0.5 * tb.support[2].damping, rel=1e-15)
+    assert tm.support[0].stiffness == tb.support[0].stiffness
+    assert tm.rail == tb.rail
+    assert m.vehicle.axle_spacing == (2.10, 2.25)
+    assert m.vehicle.masses() == base.vehicle.masses()
+
+
+def test_build_model_wheels_speed_spacings():
+    m = w.build_model("printed", 1.0, 33.0, 2, (3.0, 9.9))
+    assert m.speed == 33.0
+    assert m.vehicle.n_wheels == 2
+    assert m.vehicle.axle_spacing == (3.0,)  # extra spacing ignored (its slider is disabled)
+    m1 = w.build_model("printed", 1.0, 60.0, 1, ())
+    assert m1.vehicle.n_wheels == 1
+    m4 = w.build_model("printed", 1.0, 60.0, 4, (2.1, 2.25, 2.0))
+    assert m4.vehicle.offsets == pytest.approx((0.0, 2.1, 4.35, 6.35))
+    assert m4.vehicle.masses() == (1000.0,) * 4
+
+
+@pytest.mark.parametrize(
+    "kwargs, field",
+    [
+        (dict(damping_scale=-1.0), "damping_scale"),
+        (dict(damping_scale=2.5), "damping_scale"),
+        (dict(damping_scale=float("nan")), "damping_scale"),
+        (dict(speed=0.0), "speed"),
+        (dict(speed=-5.0), "speed"),
+        (dict(speed="fast"), "speed"),
+        (dict(n_wheels=0), "n_wheels"),
+        (dict(n_wheels=2.5), "n_wheels"),
+        (dict(n_wheels=9), "n_wheels"),
+        (dict(spacings=(2.1,)), "spacings"),
+        (dict(spacings=(2.1, -1.0)), r"spacings\[1\]"),
+        (dict(spacings=(0.0, 2.0)), r"spacings\[0\]"),
+        (dict(spacings=5.0), "spacings"),
+        (dict(parameter_set="nonsense"), "parameter_set"),
+        (dict(parameter_set=42), "parameter_set"),
+    ],
+)
+def test_build_model_rejects_bad_values_naming_the_field(kwargs, field):
+    args = dict(parameter_set="printed", damping_scale=1.0, speed=60.0, n_wheels=3, spacings=(2.1, 2.25))
+    args.update(kwargs)
+    with pytest.raises(ValueError, match=field):
+        w.build_model(**args)
+
+
+def test_update_rejects_bad_state_fields():
+    with pytest.raises(ValueError, match="quantity"):
+        w.update(w.State(quantity="velocity"))
+    with pytest.raises(ValueError, match="fmin"):
+        w.update(w.State(fmin=100.0, fmax=50.0))
+    with pytest.raises(ValueError, match="n_freq"):
+        w.update(w.State(n_freq=1))
+    with pytest.raises(ValueError, match="state"):
+        w.update({"damping_scale": 1.0})
+
+
+# ----------------------------------------------------------------- update: FRFs
+
+
+@pytest.fixture(scope="module")
+def nominal():
+    return w.update(w.State(damping_scale=1.0))
+
+
+def test_update_returns_every_wheel_at_n_freq(nominal):
+    d = nominal
+    assert d.frequency_hz.shape == (2000,)
+    assert d.magnitude.shape == (2000, 3)
+    assert d.poles_hz.shape == (3,)
+    # the data is the FRF of the model the state describes (not a cached stand-in)
+    direct = frf(w.State(damping_scale=1.0).model(), d.frequency_hz[::97])
+    np.testing.assert_allclose(d.magnitude[::97], np.abs(direct.wheel), rtol=1e-10)
+
+
+def test_changing_damping_changes_the_data_and_the_drawing(nominal):
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    lighter = w.update(w.State(damping_scale=0.2), nominal)
+    assert np.max(np.abs(lighter.magnitude - nominal.magnitude) / nominal.magnitude) > 0.1
+    # less damping: sharper, higher peaks and smaller decay rates
+    assert lighter.magnitude.max() > nominal.magnitude.max()
+    assert np.all(lighter.poles_hz.imag < nominal.poles_hz.imag)
+
+    fig, axes = w.make_axes()
+    w.draw(axes, nominal)
+    y_nominal = [line.get_ydata().copy() for line in axes[0].get_lines() if line.get_label().startswith("wheel")]
+    w.draw(axes, lighter)
+    y_lighter = [line.get_ydata().copy() for line in axes[0].get_lines() if line.get_label().startswith("wheel")]
+    assert len(y_nominal) == len(y_lighter) == 3
+    assert any(np.max(np.abs(a - b)) > 0 for a, b in zip(y_nominal, y_lighter, strict=True))
+    # labels with units, legends on both plots
+    assert "[Hz]" in axes[0].get_xlabel() and "[m/m]" in axes[0].get_ylabel()
+    assert "[Hz]" in axes[1].get_xlabel() and "[Hz]" in axes[1].get_ylabel()
+    assert axes[0].get_legend() is not None and axes[1].get_legend() is not None
+
+
+def test_switching_quantity_reuses_the_frf(nominal):
+    d = w.update(w.State(damping_scale=1.0, quantity="contact_force"), nominal)
+    assert d.frf is nominal.frf
+    np.testing.assert_array_equal(d.magnitude, np.abs(nominal.frf.contact_force))
+    assert "[N/m]" in d.ylabel
+    r = w.update(w.State(damping_scale=1.0, quantity="rail"), nominal)
+    np.testing.assert_array_equal(r.magnitude, np.abs(nominal.frf.rail))
+
+
+# ----------------------------------------------------------------- poles, checked independently
+
+
+def _argument_principle(model, re_lo, re_hi, im_lo, im_hi, n_side=600):
+    """Number and sum of the zeros of det A inside a box [Hz], from a contour integral of d log det A."""
+    t = np.linspace(0.0, 1.0, n_side, endpoint=False)
+    corners = [complex(re_lo, im_lo), complex(re_hi, im_lo), complex(re_hi, im_hi), complex(re_lo, im_hi)]
+    z = np.concatenate([a + (b - a) * t for a, b in zip(corners, corners[1:] + corners[:1], strict=True)])
+    F = np.linalg.det(system_matrix(model, 2 * np.pi * z) * model.vehicle.contact_stiffness)
+    zc = np.append(z, z[0])
+    Fc = np.append(F, F[0])
+    dlog = np.log(Fc[1:] / Fc[:-1])  # small steps: principal branch is the increment
+    mid = 0.5 * (zc[1:] + zc[:-1])
+    count = np.sum(dlog).imag / (2 * math.pi)
+    total = np.sum(mid * dlog) / (2j * math.pi)
+    return count, total
+
+
+@pytest.mark.parametrize("scale", [0.3, 1.0, 2.0])
+def test_poles_agree_with_the_argument_principle(scale):
+    state = w.State(damping_scale=scale)
+    d = w.update(state)
+    model = state.model()
+    top = 2.0 * float(d.poles_hz.imag.max()) + 1.0
+    count, total = _argument_principle(model, 60.0, 80.0, 0.05, top)
+    assert count == pytest.approx(3.0, abs=1e-6)
+    assert total == pytest.approx(np.sum(d.poles_hz), abs=1e-4)
+
+
+def test_undamped_poles_match_the_independent_resonances():
+    # model notes sec. 7: an independent computation gives 68.5, 70.1, 71.6 Hz (V = 60 m/s)
+    d = w.update(w.State(damping_scale=0.0))
+    np.testing.assert_allclose(d.poles_hz.real, [68.5, 70.1, 71.6], atol=0.06)
+    # undamped: the only loss is radiation into the track, tiny for these parameters
+    assert np.all(d.poles_hz.imag >= 0)
+    assert np.all(d.poles_hz.imag < 1e-3)
+
+
+def test_single_wheel_pole_gives_the_half_power_width_of_its_peak():
+    state = w.State(damping_scale=0.2, n_wheels=1, spacings=(), fmin=60.0, fmax=80.0, n_freq=20001)
+    d = w.update(state)
+    (pole,) = d.poles_hz
+    f, a = d.frequency_hz, np.abs(d.frf.contact_force[:, 0])
+    k = int(np.argmax(a))
+    above = f[a >= a[k] / math.sqrt(2.0)]
+    half_width = 0.5 * (above.max() - above.min())
+    assert f[k] == pytest.approx(pole.real, abs=0.05)
+    assert half_width == pytest.approx(pole.imag, rel=0.05)
+
+
+def test_tracking_is_path_independent():
+    # reach the same state along two different slider histories, and from scratch
+    target = w.State(damping_scale=1.4, speed=90.0, spacings=(2.4, 2.0))
+    a = w.update(w.State(damping_scale=0.0))
+    for s in (0.05, 0.5, 1.4):
+        a = w.update(w.State(damping_scale=s), a)
+    a = w.update(w.State(damping_scale=1.4, speed=90.0), a)
+    a = w.update(target, a)
+    b = w.update(w.State(damping_scale=2.0, speed=20.0))
+    b = w.update(target, b)
+    fresh = w.fresh_poles(target.model())
+    np.testing.assert_allclose(a.poles_hz, fresh, atol=1e-7)
+    np.testing.assert_allclose(b.poles_hz, fresh, atol=1e-7)
+
+
+def test_changing_the_number_of_wheels_restarts_the_poles():
+    three = w.update(w.State())
+    two = w.update(w.State(n_wheels=2, spacings=(2.1,)), three)
+    assert two.poles_hz.shape == (2,) and two.magnitude.shape[1] == 2
+    count, total = _argument_principle(w.State(n_wheels=2, spacings=(2.1,)).model(), 60.0, 80.0, 0.05, 6.0)
+    assert count == pytest.approx(2.0, abs=1e-6)
+    assert total == pytest.approx(np.sum(two.poles_hz), abs=1e-4)
+
+
+def test_track_poles_rejects_a_different_structure():
+    m3 = w.State().model()
+    m2 = w.State(n_wheels=2, spacings=(2.1,)).model()
+    with pytest.raises(ValueError, match="model"):
+        w.track_poles(m3, np.array([68.0, 70.0, 71.0]), m2)
+
+
+def test_poles_match_the_resonance_module_if_present():
+    resonance = pytest.importorskip("symbogie.resonance", reason="symbogie.resonance not written yet")
+    model = w.State(damping_scale=1.0).model()
+    ours = w.update(w.State(damping_scale=1.0)).poles_hz
+    theirs = np.asarray(resonance.coupled_poles(model, 40.0, 110.0))
+    for p in ours:
+        assert np.min(np.abs(theirs - p)) < 1e-3
+
+
+# ----------------------------------------------------------------- parameter sets and the app
+
+
+def test_parameter_sets_start_with_the_printed_set():
+    sets = w.parameter_sets(include_candidates=False)
+    assert list(sets.values()) == ["printed"]
+    assert w.base_model("printed") == mazilu_gheti()
+
+
+def test_audit_candidates_build_models_if_present():
+    audit = pytest.importorskip("symbogie.audit", reason="symbogie.audit not written yet")
+    sets = w.parameter_sets()
+    candidates = [v for v in sets.values() if v != "printed"]
+    assert len(candidates) == len(audit.audit()["candidates"])
+    for parameter, value in candidates[:2]:
+        m = w.build_model((parameter, value), 1.0, 60.0, 3, (2.10, 2.25))
+        assert m != w.build_model("printed", 1.0, 60.0, 3, (2.10, 2.25))
+
+
+def test_make_app_redraws_when_the_damping_slider_moves():
+    pytest.importorskip("ipywidgets")
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    app = w.make_app(include_candidates=False)
+    first = app.last
+    assert first is not None and first.state.damping_scale == pytest.approx(1.0, rel=1e-12)
+    app.controls["damping"].value = 0.3
+    assert app.last is not first
+    assert app.last.state.damping_scale == pytest.approx(w.damping_slider_to_scale(0.3))
+    assert not np.allclose(app.last.magnitude, first.magnitude)
+    app.controls["quantity"].value = "contact_force"
+    assert app.last.ylabel == w.QUANTITIES["contact_force"][1]
+    app.controls["n_wheels"].value = 2
+    assert app.last.magnitude.shape[1] == 2
+    assert app.controls["spacings"][1].disabled and not app.controls["spacings"][0].disabled
