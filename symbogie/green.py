@@ -32,6 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import roots as _rt
 from .kernels import get_kernel
 from .track import Track
 
@@ -61,6 +62,9 @@ class Roots:
         (``Re lambda < 0`` when damped); the others build it behind.
     on_axis : bool ndarray, shape (n, d)
         Roots whose side was decided by limiting absorption.
+    fallback : bool ndarray, shape (n,), optional
+        Frequencies whose roots came from the robust eigenvalue path rather
+        than the certified fast path (:mod:`symbogie.roots`). Diagnostic only.
     """
 
     omega: np.ndarray
@@ -69,19 +73,13 @@ class Roots:
     residue: np.ndarray
     left: np.ndarray
     on_axis: np.ndarray
+    fallback: np.ndarray | None = None
 
 
-def _horner(c: np.ndarray, z: np.ndarray) -> np.ndarray:
-    """Evaluate polynomials with descending coefficients ``c`` (n, d+1) at ``z`` (n, m)."""
-    out = np.broadcast_to(c[:, :1], z.shape).astype(complex)
-    for k in range(1, c.shape[1]):
-        out = out * z + c[:, k : k + 1]
-    return out
-
-
-def _derivative(c: np.ndarray) -> np.ndarray:
-    d = c.shape[1] - 1
-    return c[:, :-1] * np.arange(d, 0, -1)
+_horner = _rt.horner
+_derivative = _rt.derivative
+_companion_roots = _rt.companion_roots
+_polish = _rt.polish
 
 
 def coefficient_arrays(track: Track, omega: np.ndarray, speed: float):
@@ -98,43 +96,16 @@ def _strip_leading_zeros(P: np.ndarray, dP: np.ndarray):
     return P[:, lead:], dP[:, lead:]
 
 
-def _companion_roots(P: np.ndarray) -> np.ndarray:
-    """All roots of each row of ``P`` by eigenvalues of a scaled companion matrix."""
-    n, d1 = P.shape
-    d = d1 - 1
-    beta = np.abs(P[:, -1] / P[:, 0]) ** (1.0 / d)
-    beta = np.where(np.isfinite(beta) & (beta > 0), beta, 1.0)
-    powers = beta[:, None] ** np.arange(1, d + 1)
-    a = P[:, 1:] / (P[:, :1] * powers)
-    C = np.zeros((n, d, d), dtype=complex)
-    C[:, 0, :] = -a
-    idx = np.arange(d - 1)
-    C[:, idx + 1, idx] = 1.0
-    mu = np.linalg.eigvals(C)
-    return mu * beta[:, None]
-
-
-def _polish(P: np.ndarray, lam: np.ndarray, steps: int = 2) -> np.ndarray:
-    """Newton steps on the unscaled polynomial, each kept only where it lowers |P|."""
-    dP = _derivative(P)
-    val = _horner(P, lam)
-    for _ in range(steps):
-        der = _horner(dP, lam)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            trial = lam - val / der
-        tval = _horner(P, trial)
-        better = np.isfinite(trial) & (np.abs(tval) < np.abs(val))
-        lam = np.where(better, trial, lam)
-        val = np.where(better, tval, val)
-    return lam
-
-
 def _sides(lam, P, dPw):
     """Left/right assignment with limiting absorption for roots on the axis."""
     on_axis = np.abs(lam.real) <= AXIS_TOL * np.abs(lam)
-    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-        drift = 1j * _horner(dPw, lam) / _horner(_derivative(P), lam)
-    left = np.where(on_axis, drift.real < 0, lam.real < 0)
+    left = lam.real < 0
+    rows = np.flatnonzero(on_axis.any(axis=1))
+    if rows.size:  # d lambda / d eps only where a root is on the axis
+        z = lam[rows]
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            drift = 1j * _horner(dPw[rows], z) / _horner(_derivative(P[rows]), z)
+        left[rows] = np.where(on_axis[rows], drift.real < 0, left[rows])
     return left, on_axis
 
 
@@ -163,9 +134,8 @@ def _far_ratio(P: np.ndarray) -> np.ndarray:
     return np.where(np.isfinite(beta) & (beta > 0), est, 0.0)
 
 
-def _roots_real(track: Track, omega: np.ndarray, speed: float):
-    P, N, dPw = coefficient_arrays(track, omega, speed)
-    P, dPw = _strip_leading_zeros(P, dPw)
+def _robust(P: np.ndarray):
+    """All roots by companion eigenvalues + Newton; the V -> 0 split. Returns lam, far."""
     d = P.shape[1] - 1
     split = _far_ratio(P) > SPLIT_RATIO
     lam = np.empty((P.shape[0], d), dtype=complex)
@@ -178,9 +148,54 @@ def _roots_real(track: Track, omega: np.ndarray, speed: float):
         with np.errstate(over="ignore", invalid="ignore"):
             lam[split] = np.concatenate([near, _companion_roots(Ps[:, : d - 3])], axis=1)
         far[split, 4:] = True
+    return lam, far
+
+
+#: Frequencies are processed in chunks of this many rows (memory stays bounded for 1e6).
+CHUNK = 65536
+
+#: Set to False to force the robust path everywhere (benchmarks, diagnosis).
+FAST_PATH = True
+
+
+def _fast(P: np.ndarray, dPw: np.ndarray, omega: np.ndarray):
+    """Certified fast roots on a real grid, robust path for the rows it cannot certify.
+
+    Returns lam, far, fallback (rows computed by the robust path).
+    """
+    n, d = P.shape[0], P.shape[1] - 1
+    lam = np.empty((n, d), dtype=complex)
+    far = np.zeros((n, d), dtype=bool)
+    fallback = np.ones(n, dtype=bool)
+    # tiny leading coefficients (V -> 0: far roots) and too few frequencies: robust
+    fast = ~(_far_ratio(P) > SPLIT_RATIO)
+    if FAST_PATH and fast.sum() >= _rt.MIN_FAST:
+        rows = np.flatnonzero(fast)
+        order = rows[np.argsort(omega[rows], kind="stable")]  # unsorted input: sort, then continue
+        # a chunk is only worth it with enough rows to share the anchors
+        for start in range(0, order.size, CHUNK):
+            idx = order[start : start + CHUNK]
+            if idx.size < _rt.MIN_FAST:
+                break
+            lam_c, ok = _rt.continued_roots(P[idx], dPw[idx], omega[idx])
+            lam[idx[ok]] = lam_c[ok]
+            fallback[idx[ok]] = False
+    if fallback.any():
+        lam[fallback], far[fallback] = _robust(P[fallback])
+    return lam, far, fallback
+
+
+def _roots_real(track: Track, omega: np.ndarray, speed: float):
+    P, N, dPw = coefficient_arrays(track, omega, speed)
+    P, dPw = _strip_leading_zeros(P, dPw)
+    if np.iscomplexobj(omega) and np.any(omega.imag != 0):
+        lam, far = _robust(P)  # complex frequencies: no continuation grid
+        fallback = np.ones(P.shape[0], dtype=bool)
+    else:
+        lam, far, fallback = _fast(P, dPw, np.real(omega).astype(float))
     with np.errstate(over="ignore", invalid="ignore"):
         res = np.where(far, 0.0, _horner(N, lam) / _horner(_derivative(P), lam))
-    return P, dPw, lam, res, far
+    return P, dPw, lam, res, far, fallback
 
 
 def track_roots(track: Track, omega, speed: float, *, continue_from_real: bool = True) -> Roots:
@@ -206,11 +221,11 @@ def track_roots(track: Track, omega, speed: float, *, continue_from_real: bool =
     omega = np.atleast_1d(np.asarray(omega))
     if np.iscomplexobj(omega) and np.any(omega.imag != 0) and continue_from_real:
         return _continued(track, omega, speed)
-    P, dPw, lam, res, far = _roots_real(track, omega, speed)
+    P, dPw, lam, res, far, fallback = _roots_real(track, omega, speed)
     left, on_axis = _sides(lam, P, dPw)
     left = np.where(far, lam.real < 0, left)
     on_axis &= ~far
-    return Roots(omega, speed, lam, res, left, on_axis)
+    return Roots(omega, speed, lam, res, left, on_axis, fallback)
 
 
 def _match(prev: np.ndarray, new: np.ndarray):
@@ -229,7 +244,7 @@ def _continued(track: Track, omega: np.ndarray, speed: float) -> Roots:
         cur_lam, cur_left, ok_all = lam, left, np.ones(len(omega), bool)
         for k in range(1, n_steps + 1):
             w = omega.real + 1j * omega.imag * (k / n_steps)
-            _, _, new, _, _ = _roots_real(track, w, speed)
+            _, _, new, _, _, _ = _roots_real(track, w, speed)
             perm, ok = _match(cur_lam, new)
             ok_all &= ok
             inv = np.argsort(perm, axis=1)
@@ -242,7 +257,7 @@ def _continued(track: Track, omega: np.ndarray, speed: float) -> Roots:
     P, N, dPw = coefficient_arrays(track, omega, speed)
     P, _ = _strip_leading_zeros(P, dPw)
     res = _horner(N, cur_lam) / _horner(_derivative(P), cur_lam)
-    return Roots(omega, speed, cur_lam, res, cur_left, np.zeros_like(cur_left))
+    return Roots(omega, speed, cur_lam, res, cur_left, np.zeros_like(cur_left), np.ones(len(omega), bool))
 
 
 def green(roots: Roots, s) -> np.ndarray:
@@ -260,13 +275,44 @@ def green(roots: Roots, s) -> np.ndarray:
     complex ndarray, shape (n, m)
     """
     s = np.atleast_1d(np.asarray(s, dtype=float))
+    n = roots.lam.shape[0]
+    out = np.empty((n, s.size), dtype=complex)
     ahead = s >= 0
-    out = np.empty((roots.lam.shape[0], s.size), dtype=complex)
     for mask_s, use, sign in ((ahead, roots.left, 1.0), (~ahead, ~roots.left, -1.0)):
         if not mask_s.any():
             continue
-        use = use & (roots.residue != 0)
-        lam = np.where(use, roots.lam, 0.0)
-        r = np.where(use, roots.residue, 0.0)
-        out[:, mask_s] = sign * np.einsum("nd,ndm->nm", r, np.exp(lam[:, :, None] * s[None, None, mask_s]))
+        lam, r = _side_terms(roots, use)
+        r = sign * r
+        cols = np.flatnonzero(mask_s)
+        sc = s[cols]
+        for start in range(0, n, GREEN_CHUNK):
+            sl = slice(start, start + GREEN_CHUNK)
+            # exp(lambda_j s) once per root used on this side and per unique offset
+            e = np.exp(lam[sl, :, None] * sc)
+            g = np.matmul(r[sl, None, :], e)[:, 0]
+            if cols.size == s.size:
+                out[sl] = g
+            else:
+                out[sl, cols] = g
     return out
+
+
+#: Rows of ``green`` evaluated at once (bounds the (rows, roots, offsets) temporary).
+GREEN_CHUNK = 4096
+
+
+def _side_terms(roots: Roots, use: np.ndarray):
+    """The roots of one side packed to the left of each row: lam, residue (n, k), k = max count.
+
+    Rows with fewer roots on that side are padded with ``lambda = 0``, residue 0.
+    """
+    use = use & (roots.residue != 0)
+    count = use.sum(axis=1)
+    k = int(count.max()) if use.size else 0
+    if use.size and count.min() == k:  # the same number of roots on this side in every row
+        return roots.lam[use].reshape(-1, k), roots.residue[use].reshape(-1, k)
+    order = np.argsort(~use, axis=1, kind="stable")[:, :k]
+    used = np.take_along_axis(use, order, axis=1)
+    lam = np.where(used, np.take_along_axis(roots.lam, order, axis=1), 0.0)
+    r = np.where(used, np.take_along_axis(roots.residue, order, axis=1), 0.0)
+    return lam, r

@@ -1,0 +1,324 @@
+"""Polynomial roots for many frequencies: robust eigenvalues and a certified fast path.
+
+Two ways to find all ``d`` roots of each row of a batch of polynomials
+``P(lambda; w)`` (descending coefficients, shape ``(n, d+1)``):
+
+* :func:`companion_roots` + :func:`polish` (the *robust* path): eigenvalues of
+  a scaled companion matrix (one batched LAPACK call) and Newton polishing.
+  It costs one ``d x d`` eigenvalue problem per frequency.
+
+* :func:`continued_roots` (the *fast* path): eigenvalues only at every
+  ``stride``-th frequency of a sorted grid ("anchors"); every other frequency
+  is seeded from its nearest anchor by the first-order continuation
+  ``lambda(w) ~ lambda(w_a) - (dP/dw)/(dP/dlambda) (w - w_a)`` and refined
+  by simultaneous Aberth-Ehrlich iterations. Each row is then *certified*
+  (:func:`inclusion_radii`): with the Weierstrass corrections
+  ``W_j = P(z_j) / (a_0 prod_{k != j} (z_j - z_k))`` every root of ``P`` lies in
+  the union of the disks ``|z - z_j| <= d |W_j|`` and a connected component of
+  ``m`` disks holds exactly ``m`` roots (Braess and Hadeler 1973; Carstensen
+  1991). A row is accepted only if its ``d`` disks are pairwise disjoint and
+  each radius is at most ``CERT_TOL |z_j|``: then every disk holds exactly one
+  root, no root is missing or found twice (seeds that "swap" roots are
+  harmless, seeds that converge onto the same root are caught), and each root
+  is known to ``CERT_TOL`` relative. Rows that fail go to the robust path.
+
+NumPy only.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+
+__all__ = [
+    "horner",
+    "derivative",
+    "companion_roots",
+    "polish",
+    "aberth",
+    "newton",
+    "inclusion_radii",
+    "certified",
+    "newton_certified",
+    "continued_roots",
+    "CERT_TOL",
+    "LOOSE_TOL",
+    "CLUSTER_SEP",
+    "STRIDE",
+    "MIN_FAST",
+]
+
+#: Largest accepted inclusion radius of a root, relative to its modulus. Newton-polished
+#: roots of well-conditioned rows reach ~1e-15; 1e-12 keeps every accepted root good to
+#: ~1e-12 relative (the tests need 1e-10 of |G(0)| for G) and rejects clustered roots.
+CERT_TOL = 1e-12
+
+#: Roots whose conditioning puts the rounding floor above CERT_TOL are accepted at the floor,
+#: but never above LOOSE_TOL relative.
+LOOSE_TOL = 1e-10
+
+#: Rows with two roots closer than this (relative) are clusters: robust path.
+CLUSTER_SEP = 1e-4
+
+#: Eigenvalues are computed at every STRIDE-th frequency of the sorted grid.
+STRIDE = 32
+
+#: Fewer frequencies than this go straight to the robust path.
+MIN_FAST = 48
+
+#: Newton steps for every row from its seed, then Aberth iterations for the rows not yet
+#: certified (Aberth's repulsion separates seeds that Newton sent to the same root).
+NEWTON_STEPS = 3
+EXTRA_ITERATIONS = 5
+
+
+def horner(c: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """Evaluate polynomials with descending coefficients ``c`` (n, d+1) at ``z`` (n, m)."""
+    out = np.empty(z.shape, dtype=complex)
+    out[...] = c[:, :1]
+    for k in range(1, c.shape[1]):
+        out *= z
+        out += c[:, k : k + 1]
+    return out
+
+
+def _horner_real(c: np.ndarray, z: np.ndarray) -> np.ndarray:
+    out = np.empty(z.shape)
+    out[...] = c[:, :1]
+    for k in range(1, c.shape[1]):
+        out *= z
+        out += c[:, k : k + 1]
+    return out
+
+
+def derivative(c: np.ndarray) -> np.ndarray:
+    """Coefficients of the derivative of each row of ``c`` (descending)."""
+    d = c.shape[1] - 1
+    return c[:, :-1] * np.arange(d, 0, -1)
+
+
+def companion_roots(P: np.ndarray) -> np.ndarray:
+    """All roots of each row of ``P`` by eigenvalues of a scaled companion matrix."""
+    n, d1 = P.shape
+    d = d1 - 1
+    beta = np.abs(P[:, -1] / P[:, 0]) ** (1.0 / d)
+    beta = np.where(np.isfinite(beta) & (beta > 0), beta, 1.0)
+    powers = beta[:, None] ** np.arange(1, d + 1)
+    a = P[:, 1:] / (P[:, :1] * powers)
+    C = np.zeros((n, d, d), dtype=complex)
+    C[:, 0, :] = -a
+    idx = np.arange(d - 1)
+    C[:, idx + 1, idx] = 1.0
+    mu = np.linalg.eigvals(C)
+    return mu * beta[:, None]
+
+
+def polish(P: np.ndarray, lam: np.ndarray, steps: int = 2) -> np.ndarray:
+    """Newton steps on the unscaled polynomial, each kept only where it lowers ``|P|``."""
+    dP = derivative(P)
+    val = horner(P, lam)
+    for _ in range(steps):
+        der = horner(dP, lam)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            trial = lam - val / der
+        tval = horner(P, trial)
+        better = np.isfinite(trial) & (np.abs(tval) < np.abs(val))
+        lam = np.where(better, trial, lam)
+        val = np.where(better, tval, val)
+    return lam
+
+
+def _inverse_differences(z: np.ndarray) -> np.ndarray:
+    """``1 / (z_j - z_k)`` (n, d, d) with zeros on the diagonal (inf where two seeds coincide)."""
+    diff = z[:, :, None] - z[:, None, :]
+    d = z.shape[1]
+    idx = np.arange(d)
+    diff[:, idx, idx] = np.inf
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return 1.0 / diff
+
+
+def aberth(P: np.ndarray, z: np.ndarray, iterations: int) -> np.ndarray:
+    """Simultaneous Aberth-Ehrlich iterations for all roots of each row of ``P``.
+
+    ``z <- z - N / (1 - N sum_{k != j} 1/(z_j - z_k))`` with ``N = P(z_j)/P'(z_j)``:
+    cubically convergent for simple roots, and the repulsion term keeps two seeds
+    from converging onto the same root.
+    """
+    dP = derivative(P)
+    z = z.copy()
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for _ in range(iterations):
+            ratio = horner(P, z) / horner(dP, z)
+            rep = _inverse_differences(z).sum(axis=2)
+            step = ratio / (1.0 - ratio * rep)
+            z -= np.where(np.isfinite(step), step, 0.0)
+    return z
+
+
+@lru_cache(maxsize=None)
+def _pairs(d: int):
+    """Index arrays of the ``d(d-1)/2`` pairs ``i < j`` and, per root, the pairs it belongs to."""
+    I, J = np.triu_indices(d, 1)
+    member = np.array([[p for p in range(len(I)) if j in (I[p], J[p])] for j in range(d)])
+    return I, J, member
+
+
+def _weierstrass(P: np.ndarray, z: np.ndarray, pz: np.ndarray | None = None):
+    """``|W_j| d`` (n, d), the divisor ``|a_0| prod_k |z_j - z_k| / d`` and the pair distances."""
+    d = z.shape[1]
+    I, J, member = _pairs(d)
+    dist = np.abs(np.take(z, I, axis=1) - np.take(z, J, axis=1))  # (n, pairs)
+    if pz is None:
+        pz = horner(P, z)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        denom = np.abs(P[:, :1]) * np.prod(np.take(dist, member, axis=1), axis=2) / d
+        r = np.abs(pz) / denom
+    return np.where(np.isfinite(r), r, np.inf), denom, dist
+
+
+def inclusion_radii(P: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """``d |W_j|``: radii of disks around ``z`` (n, d) that together hold all roots of ``P``.
+
+    ``W_j = P(z_j) / (a_0 prod_{k != j}(z_j - z_k))`` (Weierstrass correction).
+    A component of ``m`` overlapping disks holds exactly ``m`` roots.
+    """
+    return _weierstrass(P, z)[0]
+
+
+def rounding_floor(P: np.ndarray, z: np.ndarray, denom: np.ndarray) -> np.ndarray:
+    """The inclusion radius that rounding alone gives: ``|P(z)|`` is not computable below
+    ``~ 2 d eps sum |a_k| |z|^k`` (Horner's error bound)."""
+    d = z.shape[1]
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        return (4 * d * np.finfo(float).eps) * _horner_real(np.abs(P), np.abs(z)) / denom
+
+
+def certified(P: np.ndarray, z: np.ndarray, tol: float = CERT_TOL) -> np.ndarray:
+    """Rows where ``z`` holds every root of ``P`` once, each to working accuracy (module doc).
+
+    Uses the Weierstrass radii (:func:`inclusion_radii`); the fast path itself
+    uses the cheaper Newton radii (:func:`newton_certified`). Accepted: the
+    disks are pairwise disjoint, no two roots are closer than ``CLUSTER_SEP``
+    relative, and every radius is below ``tol |z_j|`` or, for roots whose
+    conditioning does not allow that in double precision, below twice the
+    rounding floor and ``LOOSE_TOL |z_j|``.
+    """
+    r, denom, dist = _weierstrass(P, z)
+    return _accept(P, z, r, denom, dist, tol)
+
+
+def _accept(P, z, r, denom, dist, tol, widen=None):
+    d = z.shape[1]
+    I, J, _ = _pairs(d)
+    az = np.abs(z)
+    bound = r if widen is None else r + widen
+    good = bound <= tol * az
+    if not good.all():
+        rows = np.flatnonzero(~good.all(axis=1))
+        fl = rounding_floor(P[rows], z[rows], denom[rows])
+        good[rows] |= (r[rows] <= 2 * fl) & (bound[rows] <= LOOSE_TOL * az[rows])
+    disjoint = np.all(dist > np.take(r, I, axis=1) + np.take(r, J, axis=1), axis=1)
+    separated = np.all(dist > CLUSTER_SEP * np.maximum(np.take(az, I, axis=1), np.take(az, J, axis=1)), axis=1)
+    return np.all(good, axis=1) & disjoint & separated & np.all(np.isfinite(z), axis=1)
+
+
+def newton_certified(P: np.ndarray, z: np.ndarray, dP: np.ndarray | None = None):
+    """One Newton step from ``z`` and the certificate of the stepped roots.
+
+    Since ``P'/P (z) = sum_k 1/(z - zeta_k)``, some root ``zeta_k`` lies within
+    ``d |P(z)/P'(z)|`` of ``z``: the disks ``|zeta - z_j| <= d |step_j|`` each hold a
+    root, and if they are pairwise disjoint each holds exactly one, so ``z``
+    has found all ``d`` roots once. The stepped value ``z - step`` is then
+    within ``(d + 1) |step|`` of its root; that bound is what is tested
+    against ``CERT_TOL |z|`` (or the rounding floor, see :func:`certified`).
+
+    Returns
+    -------
+    z_new : complex ndarray (n, d)
+    ok : bool ndarray (n,)
+    """
+    if dP is None:
+        dP = derivative(P)
+    d = z.shape[1]
+    I, J, _ = _pairs(d)
+    pz = horner(P, z)
+    dpz = horner(dP, z)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        step = pz / dpz
+        finite = np.isfinite(step)
+        step = np.where(finite, step, 0.0)
+        r = np.where(finite, d * np.abs(step), np.inf)
+        denom = np.abs(dpz) / d  # floor radius = d * (rounding bound of |P|) / |P'|
+    dist = np.abs(np.take(z, I, axis=1) - np.take(z, J, axis=1))
+    ok = _accept(P, z, r, denom, dist, CERT_TOL, widen=np.abs(step))
+    return z - step, ok
+
+
+def newton(P: np.ndarray, z: np.ndarray, steps: int) -> np.ndarray:
+    """Plain Newton steps on every root of each row (no safeguard: the certificate judges)."""
+    dP = derivative(P)
+    z = z.copy()
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for _ in range(steps):
+            step = horner(P, z) / horner(dP, z)
+            z -= np.where(np.isfinite(step), step, 0.0)
+    return z
+
+
+def _seeds(P, dPw, omega, anchor_index, anchor_lam):
+    """Seeds for every row: first-order continuation from the nearest anchor (in index)."""
+    n = P.shape[0]
+    pos = np.arange(n)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        slope = -horner(dPw[anchor_index], anchor_lam) / horner(derivative(P[anchor_index]), anchor_lam)
+    slope = np.where(np.isfinite(slope), slope, 0.0)
+    if len(anchor_index) > 1:
+        k = np.clip(np.searchsorted(anchor_index, pos), 1, len(anchor_index) - 1)
+        left_closer = (pos - anchor_index[k - 1]) <= (anchor_index[k] - pos)
+        k = np.where(left_closer, k - 1, k)
+    else:
+        k = np.zeros(n, int)
+    seed = anchor_lam[k] + slope[k] * (omega - omega[anchor_index[k]])[:, None]
+    return seed
+
+
+def continued_roots(P: np.ndarray, dPw: np.ndarray, omega: np.ndarray, stride: int = STRIDE, seeds=None):
+    """Fast roots of every row of ``P`` for a sorted real frequency grid, with a certificate.
+
+    Parameters
+    ----------
+    P, dPw : complex ndarray, shape (n, d+1)
+        Coefficients of ``P`` and ``dP/domega`` (descending in ``lambda``).
+    omega : float ndarray, shape (n,)
+        Frequencies [rad/s], ascending.
+    stride : int
+        Eigenvalues at every ``stride``-th row (and the last).
+    seeds : complex ndarray, shape (n, d), optional
+        Starting values instead of the continuation from anchors (for tests).
+
+    Returns
+    -------
+    lam : complex ndarray, shape (n, d)
+    ok : bool ndarray, shape (n,)
+        Rows that passed :func:`certified`; the others must be recomputed robustly.
+    """
+    n = P.shape[0]
+    if seeds is None:
+        anchor_index = np.unique(np.r_[np.arange(0, n, stride), n - 1])
+        anchor_lam = polish(P[anchor_index], companion_roots(P[anchor_index]))
+        seeds = _seeds(P, dPw, omega, anchor_index, anchor_lam)
+    else:
+        anchor_index = np.zeros(0, int)
+    dP = derivative(P)
+    lam = newton(P, seeds, NEWTON_STEPS - 1)
+    if len(anchor_index):
+        lam[anchor_index] = anchor_lam
+    lam, ok = newton_certified(P, lam, dP)
+    if not ok.all():
+        bad = np.flatnonzero(~ok)
+        lam_bad, ok_bad = newton_certified(P[bad], aberth(P[bad], lam[bad], EXTRA_ITERATIONS), dP[bad])
+        lam[bad] = lam_bad
+        ok[bad] = ok_bad
+    return lam, ok
