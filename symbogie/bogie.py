@@ -141,15 +141,51 @@ def frf(model: Model, frequency_hz) -> FRF:
     moving = omega > 0
     r = roughness_phase(model, omega)
     wheel[~moving] = r[~moving]
-    if moving.any():
-        w = omega[moving]
+    M = np.asarray(model.vehicle.masses())
+    rows = np.flatnonzero(moving)
+    for start in range(0, rows.size, FRF_CHUNK):  # memory stays bounded for long grids
+        idx = rows[start : start + FRF_CHUNK]
+        w = omega[idx]
         G, A = _matrices(model, w)
-        M = np.asarray(model.vehicle.masses())
-        q = np.linalg.solve(A, -r[moving][:, :, None])[:, :, 0]
-        dQ[moving] = q
-        rail[moving] = np.einsum("nij,nj->ni", G, q)
-        wheel[moving] = q / (w[:, None] ** 2 * M[None, :])
+        q = _solve(A, -r[idx])
+        dQ[idx] = q
+        rail[idx] = np.einsum("nij,nj->ni", G, q)
+        wheel[idx] = q / (w[:, None] ** 2 * M[None, :])
     return FRF(f, dQ, wheel, rail)
+
+
+#: Frequencies per block in :func:`frf` (bounds the (n, n_wheels, n_wheels) temporaries).
+FRF_CHUNK = 65536
+
+
+def _solve(A: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``x`` with ``A x = b`` for a batch (n, m, m), (n, m).
+
+    Gaussian elimination with partial pivoting (as LAPACK ``zgesv``), written
+    out over the batch for ``m <= 4``, where a per-matrix LAPACK call costs more
+    than the arithmetic; :func:`numpy.linalg.solve` otherwise.
+    """
+    n, m = b.shape
+    if m > 4:
+        return np.linalg.solve(A, b[:, :, None])[:, :, 0]
+    U = np.concatenate([A, b[:, :, None]], axis=2)  # augmented, (n, m, m+1)
+    rows = np.arange(n)
+    for k in range(m):
+        mag = np.abs(U[:, k:, k].real) + np.abs(U[:, k:, k].imag)
+        p = k + np.argmax(mag, axis=1)
+        if np.any(p != k):
+            top = U[rows, k].copy()
+            U[rows, k] = U[rows, p]
+            U[rows, p] = top
+        piv = U[:, k, k]
+        if k + 1 < m:
+            factor = U[:, k + 1 :, k] / piv[:, None]
+            U[:, k + 1 :, k:] -= factor[:, :, None] * U[:, None, k, k:]
+    x = np.empty((n, m), dtype=U.dtype)
+    for k in range(m - 1, -1, -1):
+        acc = U[:, k, m] - np.einsum("nj,nj->n", U[:, k, k + 1 : m], x[:, k + 1 :]) if k + 1 < m else U[:, k, m]
+        x[:, k] = acc / U[:, k, k]
+    return x
 
 
 def deflection(model: Model, x) -> np.ndarray:

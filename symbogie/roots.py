@@ -59,10 +59,15 @@ CERT_TOL = 1e-12
 LOOSE_TOL = 1e-10
 
 #: Rows with two roots closer than this (relative) are clusters: robust path.
-CLUSTER_SEP = 1e-4
+CLUSTER_SEP = 1e-3
 
 #: Eigenvalues are computed at every STRIDE-th frequency of the sorted grid.
 STRIDE = 32
+
+#: Stride of the coarser levels: anchors are found by continuation from anchors
+#: of anchors, so that eigenvalues are needed at about ``n / (STRIDE * COARSE_STRIDE**k)``
+#: frequencies only (plus the rows a level cannot certify).
+COARSE_STRIDE = 8
 
 #: Fewer frequencies than this go straight to the robust path.
 MIN_FAST = 48
@@ -307,7 +312,14 @@ def continued_roots(P: np.ndarray, dPw: np.ndarray, omega: np.ndarray, stride: i
     n = P.shape[0]
     if seeds is None:
         anchor_index = np.unique(np.r_[np.arange(0, n, stride), n - 1])
-        anchor_lam = polish(P[anchor_index], companion_roots(P[anchor_index]))
+        A = anchor_index
+        if A.size >= MIN_FAST:  # the anchors themselves by continuation from coarser anchors
+            anchor_lam, a_ok = continued_roots(P[A], dPw[A], omega[A], stride=COARSE_STRIDE)
+            if not a_ok.all():
+                bad = A[~a_ok]
+                anchor_lam[~a_ok] = polish(P[bad], companion_roots(P[bad]))
+        else:
+            anchor_lam = polish(P[A], companion_roots(P[A]))
         seeds = _seeds(P, dPw, omega, anchor_index, anchor_lam)
     else:
         anchor_index = np.zeros(0, int)
