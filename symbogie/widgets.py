@@ -55,6 +55,8 @@ __all__ = [
     "track_poles",
     "fresh_poles",
     "update",
+    "frf_peaks",
+    "make_axes",
     "draw",
     "make_app",
 ]
@@ -570,11 +572,43 @@ def update(state: State, previous: PlotData | None = None) -> PlotData:
 
 
 def make_axes(figsize=(10.0, 4.0)):
-    """A figure with the FRF axes and the pole-plane axes side by side (matplotlib's current backend)."""
-    import matplotlib.pyplot as plt
+    """A figure with the FRF axes and the pole-plane axes side by side.
 
-    fig, (ax_frf, ax_poles) = plt.subplots(1, 2, figsize=figsize, gridspec_kw={"width_ratios": [1.6, 1.0]})
+    A bare :class:`matplotlib.figure.Figure` (not registered with pyplot), so
+    a notebook shows it only where :func:`make_app` displays it (inside its
+    Output), never a second time at the end of the cell.
+    """
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=figsize)
+    ax_frf, ax_poles = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.6, 1.0]})
+    fig.subplots_adjust(left=0.08, right=0.98, bottom=0.13, top=0.92, wspace=0.28)  # fixed: no layout pass per redraw
     return fig, (ax_frf, ax_poles)
+
+
+def frf_peaks(frequency_hz, magnitude) -> list:
+    """Local maxima of ``magnitude`` (n_freq, n_wheels) per wheel, refined by a parabola in frequency.
+
+    Returns a list over wheels of ndarrays of peak frequencies [Hz] (uses
+    :func:`symbogie.resonance.frf_peaks` when that module is available).
+    """
+    try:
+        from .resonance import frf_peaks as peaks
+    except ImportError:
+        peaks = None
+    if peaks is not None:
+        return [np.asarray(p, dtype=float) for p in peaks(frequency_hz, magnitude)]
+    f = np.asarray(frequency_hz, dtype=float)
+    a = np.abs(np.asarray(magnitude))
+    out = []
+    for i in range(a.shape[1]):
+        y = a[:, i]
+        k = np.nonzero((y[1:-1] > y[:-2]) & (y[1:-1] >= y[2:]))[0] + 1
+        y0, y1, y2 = y[k - 1], y[k], y[k + 1]
+        denom = y0 - 2.0 * y1 + y2
+        shift = np.where(denom != 0, 0.5 * (y0 - y2) / np.where(denom != 0, denom, 1.0), 0.0)
+        out.append(f[k] + shift * (f[1] - f[0]))
+    return out
 
 
 def draw(axes, data: PlotData) -> None:
@@ -594,12 +628,15 @@ def draw(axes, data: PlotData) -> None:
         ax_frf.semilogy(data.frequency_hz, data.magnitude[:, i], color=colors[i], label=f"wheel {i + 1}")
     for p in data.poles_hz:
         ax_frf.axvline(p.real, color="0.6", lw=0.7, ls=":")
+    for i, fp in enumerate(frf_peaks(data.frequency_hz, data.magnitude)):
+        yp = np.interp(fp, data.frequency_hz, data.magnitude[:, i])
+        ax_frf.plot(fp, yp, "v", color=colors[i], ms=6, label=f"wheel {i + 1}: {len(fp)} peak(s)")
     ax_frf.set_xlabel("frequency $f$ [Hz]")
     ax_frf.set_ylabel(data.ylabel)
     ax_frf.set_xlim(s.fmin, s.fmax)
     ax_frf.set_title(f"damping x{s.damping_scale:.3g}, V = {s.speed:.0f} m/s")
     ax_frf.legend(loc="upper right", fontsize="small")
-    ax_frf.grid(True, which="both", alpha=0.3)
+    ax_frf.grid(True, alpha=0.3)
     for k, p in enumerate(data.poles_hz):
         zeta = p.imag / abs(p)
         ax_poles.plot(p.real, p.imag, "x", ms=9, mew=2, color=f"C{k}", label=f"pole {k + 1}: zeta = {zeta:.3f}")
@@ -634,9 +671,10 @@ def make_app(initial: State | None = None, include_candidates: bool = True):
         ``output`` (the Output holding the figure) and ``refresh()`` (redraw
         from the widgets' values); ``last`` holds the last :class:`PlotData`.
     """
+    import io
+
     import ipywidgets as W
-    import matplotlib.pyplot as plt
-    from IPython.display import display
+    from IPython.display import Image, display
 
     state = initial or State()
     sets = parameter_sets(include_candidates)
@@ -707,8 +745,7 @@ def make_app(initial: State | None = None, include_candidates: bool = True):
     status = W.HTML()
     output = W.Output()
 
-    with plt.ioff():
-        fig, axes = make_axes()
+    fig, axes = make_axes()
 
     app = W.VBox()
 
@@ -741,12 +778,18 @@ def make_app(initial: State | None = None, include_candidates: bool = True):
             return
         t1 = time.perf_counter()
         draw(axes, data)
-        fig.tight_layout()
+        peaks = frf_peaks(data.frequency_hz, data.magnitude)
+        png = io.BytesIO()
+        fig.savefig(png, format="png", dpi=90)  # a PNG for any front end (shown as <img src="data:...">)
         output.clear_output(wait=True)
         with output:
-            display(fig)
+            display(Image(data=png.getvalue(), format="png"))
         app.last = data
-        status.value = f"update {1e3 * (t1 - t0):.0f} ms, draw {1e3 * (time.perf_counter() - t1):.0f} ms"
+        counts = ", ".join(f"wheel {i + 1}: {len(p)}" for i, p in enumerate(peaks))
+        status.value = (
+            f"peaks per wheel: {counts} &nbsp;|&nbsp; update {1e3 * (t1 - t0):.0f} ms, "
+            f"draw {1e3 * (time.perf_counter() - t1):.0f} ms"
+        )
 
     for w in [damping, speed, wheels, quantity, pset, *spacing]:
         w.observe(refresh, names="value")

@@ -301,3 +301,16 @@ def test_make_app_redraws_when_the_damping_slider_moves():
     app.controls["n_wheels"].value = 2
     assert app.last.magnitude.shape[1] == 2
     assert app.controls["spacings"][1].disabled and not app.controls["spacings"][0].disabled
+
+
+def test_frf_peaks_finds_analytic_maxima():
+    # |1 / (f0^2 - f^2 + i g f)| peaks at f = sqrt(f0^2 - g^2 / 2) (set d|.|^2/df = 0)
+    f = np.linspace(40.0, 110.0, 2000)
+    out = []
+    for f0, g in ((60.0, 2.0), (85.0, 5.0)):
+        out.append(np.abs(1.0 / (f0**2 - f**2 + 1j * g * f)))
+    mag = np.stack(out, axis=1)
+    peaks = w.frf_peaks(f, mag)
+    assert len(peaks) == 2 and all(len(p) == 1 for p in peaks)
+    assert peaks[0][0] == pytest.approx(math.sqrt(60.0**2 - 2.0**2 / 2), abs=2e-3)
+    assert peaks[1][0] == pytest.approx(math.sqrt(85.0**2 - 5.0**2 / 2), abs=2e-3)

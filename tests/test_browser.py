@@ -1,0 +1,156 @@
+"""End to end in a real browser: notebook 03 served by Voila, driven by headless Chromium.
+
+Voila runs the notebook in a kernel and serves its widgets on 127.0.0.1 (a
+free port); Playwright for Python drives Debian's Chromium
+(``/usr/bin/chromium``, not a Playwright download). The test waits for the
+widgets and the figure, drags the damping slider, and asserts that the
+figure's image changed and that the page shows no error output. It is skipped,
+with the reason, when Chromium, Playwright or Voila is missing.
+"""
+
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+CHROMIUM = "/usr/bin/chromium"
+NOTEBOOK = Path(__file__).resolve().parent.parent / "notebooks" / "03_resonances_merge.ipynb"
+CHROMIUM_ARGS = [
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+]
+SERVER_TIMEOUT = 90.0  # [s] until Voila answers
+PAGE_TIMEOUT_MS = 120_000  # the page waits for the kernel to run the whole notebook
+STEP_TIMEOUT_MS = 30_000
+
+
+def _requirements():
+    if not (os.path.exists(CHROMIUM) or shutil.which("chromium")):
+        pytest.skip(f"no Chromium at {CHROMIUM} (Debian: apt-get install chromium); browser test not run")
+    try:
+        import playwright.sync_api  # noqa: F401
+    except ImportError:
+        pytest.skip("Playwright for Python is not installed (pip install playwright); browser test not run")
+    try:
+        import voila  # noqa: F401
+    except ImportError:
+        pytest.skip("Voila is not installed (pip install voila); browser test not run")
+
+
+def _free_port() -> int:
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _wait_for_server(port: int, proc: subprocess.Popen, timeout: float) -> None:
+    """Until the port accepts connections (a page request would already run the notebook)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if proc.poll() is not None:
+            raise RuntimeError(f"voila exited early with status {proc.returncode}")
+        try:
+            with socket.create_connection(("127.0.0.1", port), timeout=1.0):
+                return
+        except OSError:
+            time.sleep(0.3)
+    raise TimeoutError(f"voila did not listen on 127.0.0.1:{port} within {timeout} s")
+
+
+@pytest.fixture
+def voila_server(tmp_path, _private_cache):
+    _requirements()
+    port = _free_port()
+    log = open(tmp_path / "voila.log", "wb")
+    env = {**os.environ, "SYMBOGIE_CACHE_DIR": str(_private_cache)}
+    env.pop("MPLBACKEND", None)
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "voila",
+            str(NOTEBOOK),
+            "--no-browser",
+            f"--port={port}",
+            "--Voila.ip=127.0.0.1",
+        ],
+        stdout=log,
+        stderr=subprocess.STDOUT,
+        cwd=str(NOTEBOOK.parent),
+        env=env,
+    )
+    url = f"http://127.0.0.1:{port}/"
+    try:
+        _wait_for_server(port, proc, SERVER_TIMEOUT)
+        yield url
+    finally:
+        if proc.poll() is None:
+            proc.send_signal(signal.SIGTERM)  # by its pid; voila shuts down the kernels it started
+            try:
+                proc.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait(timeout=5)
+        log.close()
+
+
+def _figure_src(page) -> str:
+    return page.locator(".widget-output img").first.get_attribute("src") or ""
+
+
+def test_dragging_the_damping_slider_redraws_the_figure(voila_server, tmp_path):
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS, timeout=STEP_TIMEOUT_MS)
+        try:
+            page = browser.new_page(viewport={"width": 1400, "height": 1200})
+            console_errors = []
+            page.on("pageerror", lambda exc: console_errors.append(str(exc)))
+            page.goto(voila_server, timeout=PAGE_TIMEOUT_MS)
+
+            handle = page.locator(".widget-slider .noUi-handle").first
+            handle.wait_for(state="visible", timeout=PAGE_TIMEOUT_MS)
+            page.locator(".widget-output img").first.wait_for(state="visible", timeout=PAGE_TIMEOUT_MS)
+            before = _figure_src(page)
+            assert before.startswith("data:image/png"), before[:80]
+            label_before = page.locator("text=damping scale =").first.inner_text(timeout=STEP_TIMEOUT_MS)
+
+            # drag the damping handle (the first slider) well to the left: less damping
+            box = handle.bounding_box()
+            assert box is not None
+            x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+            page.mouse.move(x, y)
+            page.mouse.down()
+            page.mouse.move(x - 150, y, steps=10)
+            page.mouse.up()
+
+            page.wait_for_function(
+                "(old) => { const i = document.querySelector('.widget-output img');"
+                " return i !== null && i.getAttribute('src') !== old; }",
+                arg=before,
+                timeout=STEP_TIMEOUT_MS,
+            )
+            after = _figure_src(page)
+            assert after.startswith("data:image/png") and after != before
+            label_after = page.locator("text=damping scale =").first.inner_text(timeout=STEP_TIMEOUT_MS)
+            assert label_after != label_before
+
+            text = page.inner_text("body", timeout=STEP_TIMEOUT_MS)
+            page.screenshot(path=str(tmp_path / "voila.png"))
+            assert "Traceback" not in text and "cannot update" not in text, text[:2000]
+            assert page.locator("[data-mime-type='application/vnd.jupyter.stderr']").count() == 0
+            assert page.locator(".jp-OutputArea-output .ansi-red-fg").count() == 0
+            assert not console_errors, console_errors
+        finally:
+            browser.close()
