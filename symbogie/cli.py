@@ -33,6 +33,7 @@ import sys
 import tempfile
 import threading
 import time
+import warnings
 from pathlib import Path
 
 __all__ = ["main", "Progress", "AtomicFiles", "CLIError", "parse_floats"]
@@ -709,9 +710,18 @@ def main(argv=None) -> int:
     except SystemExit as exc:  # --help
         return int(exc.code or 0)
     try:
-        text = args.func(args)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            text = args.func(args)
         output = getattr(args, "output", None)
         _emit(text, output)
+        # numerical notes of the computation, one line each (after the output, never a traceback)
+        seen = set()
+        for w in caught:
+            line = f"{PROG}: warning: {_one_line(w.message)}"
+            if line not in seen:
+                seen.add(line)
+                sys.stderr.write(line + "\n")
     except (ValueError, CLIError) as exc:
         sys.stderr.write(f"{PROG}: error: {_one_line(exc)}\n")
         return 2

@@ -65,8 +65,9 @@ def plot_deflection(ax, x, curves, wheel_positions=None):
         Wheel positions ``x_i = -a_i`` [m], marked on the axis.
     """
     x = np.asarray(x, dtype=float)
-    for label, w in curves.items():
-        ax.plot(x, 1e3 * np.asarray(w, dtype=float), label=label)
+    styles = ("-", "--", "-.", ":")
+    for k, (label, w) in enumerate(curves.items()):
+        ax.plot(x, 1e3 * np.asarray(w, dtype=float), ls=styles[k % len(styles)], label=label)
     if wheel_positions is not None:
         for i, xi in enumerate(wheel_positions):
             ax.axvline(xi, color="0.6", lw=0.8, ls=":", label="wheel positions" if i == 0 else None)
@@ -167,12 +168,14 @@ def plot_poles(ax, study, colorbar: bool = True):
     return ax
 
 
-def plot_peak_tracks(ax, study):
+def plot_peak_tracks(ax, study, band_hz=None):
     """Damped FRF peak frequencies of each wheel against the damping scale.
 
     Shows where separate resonance peaks merge into one as damping grows.
     ``study.peak_frequency_hz[k][i]`` are the peaks [Hz] of wheel ``i`` at
-    ``study.scales[k]``.
+    ``study.scales[k]``. ``band_hz = (lo, hi)`` [Hz] keeps only peaks inside
+    it (e.g. the band of the coupled resonances; small ripples elsewhere are
+    left out).
     """
     scales = np.asarray(study.scales, dtype=float)
     n_wheels = max((len(per) for per in study.peak_frequency_hz), default=0)
@@ -182,6 +185,8 @@ def plot_peak_tracks(ax, study):
         for k, per in enumerate(study.peak_frequency_hz):
             if i < len(per):
                 peaks = np.atleast_1d(np.asarray(per[i], dtype=float))
+                if band_hz is not None:
+                    peaks = peaks[(peaks >= band_hz[0]) & (peaks <= band_hz[1])]
                 xs += [scales[k]] * peaks.size
                 ys += list(peaks)
         ax.plot(xs, ys, markers[i % len(markers)], ms=4, mfc="none", label=f"wheel {i + 1}")
@@ -264,8 +269,12 @@ def root_locus_figure(study, title: str | None = None):
     ax1, ax2 = fig.subplots(2, 1)
     plot_poles(ax1, study)
     ax1.set_title(title or "Coupled poles as all track dampings are scaled 0 -> 2x nominal")
-    plot_peak_tracks(ax2, study)
-    ax2.set_title("Damped wheel FRF peaks: separate resonances merging")
+    poles = np.asarray(study.poles_hz, dtype=complex).ravel()
+    poles = poles[np.isfinite(poles)]
+    band = (poles.real.min() - 10.0, poles.real.max() + 10.0) if poles.size else None
+    plot_peak_tracks(ax2, study, band)
+    where = f" within {band[0]:.0f}-{band[1]:.0f} Hz" if band else ""
+    ax2.set_title(f"Damped wheel FRF peaks{where}: separate resonances merging")
     return fig
 
 
@@ -292,7 +301,7 @@ def audit_figure(audit: Mapping, frfs: Mapping | None = None):
         ax.plot(res, [k] * len(res), "o", color="k" if k == 0 else f"C{k % 10}")
     _mark(ax, printed["paper_resonances_hz"], "C3", "--", "printed in the paper")
     ax.set_yticks(range(len(rows)), [name for name, _ in rows])
-    ax.invert_yaxis()
+    ax.set_ylim(len(rows) - 0.5, -0.5)
     ax.set_xlabel("undamped resonance frequency [Hz]")
     ax.set_title("Which single parameter change gives the paper's printed resonances?")
     ax.grid(True, axis="x", alpha=0.3)

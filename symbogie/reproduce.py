@@ -218,7 +218,7 @@ def format_audit(result: dict) -> str:
         header = ("parameter", "value [SI]", "resonances [Hz]", "merged damped peak")
         widths = [max(len(str(r[i])) for r in [header, *rows]) for i in range(4)]
         for r in [header, *rows]:
-            lines.append("  " + "  ".join(str(c).ljust(w) for c, w in zip(r, widths)))
+            lines.append(("  " + "  ".join(str(c).ljust(w) for c, w in zip(r, widths))).rstrip())
     return "\n".join(lines) + "\n"
 
 
