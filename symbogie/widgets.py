@@ -625,12 +625,14 @@ def draw(axes, data: PlotData) -> None:
     s = data.state
     colors = [f"C{i}" for i in range(data.magnitude.shape[1])]
     for i in range(data.magnitude.shape[1]):
-        ax_frf.semilogy(data.frequency_hz, data.magnitude[:, i], color=colors[i], label=f"wheel {i + 1}")
+        ax_frf.semilogy(
+            data.frequency_hz, data.magnitude[:, i], color=colors[i], label=f"wheel {i + 1}", gid=f"frf-{i}"
+        )
     for p in data.poles_hz:
         ax_frf.axvline(p.real, color="0.6", lw=0.7, ls=":")
     for i, fp in enumerate(frf_peaks(data.frequency_hz, data.magnitude)):
         yp = np.interp(fp, data.frequency_hz, data.magnitude[:, i])
-        ax_frf.plot(fp, yp, "v", color=colors[i], ms=6, label=f"wheel {i + 1}: {len(fp)} peak(s)")
+        ax_frf.plot(fp, yp, "v", color=colors[i], ms=6, label=f"{len(fp)} peak(s) of wheel {i + 1}")
     ax_frf.set_xlabel("frequency $f$ [Hz]")
     ax_frf.set_ylabel(data.ylabel)
     ax_frf.set_xlim(s.fmin, s.fmax)

@@ -155,9 +155,9 @@ def test_changing_damping_changes_the_data_and_the_drawing(nominal):
 
     fig, axes = w.make_axes()
     w.draw(axes, nominal)
-    y_nominal = [line.get_ydata().copy() for line in axes[0].get_lines() if line.get_label().startswith("wheel")]
+    y_nominal = [line.get_ydata().copy() for line in axes[0].get_lines() if (line.get_gid() or "").startswith("frf-")]
     w.draw(axes, lighter)
-    y_lighter = [line.get_ydata().copy() for line in axes[0].get_lines() if line.get_label().startswith("wheel")]
+    y_lighter = [line.get_ydata().copy() for line in axes[0].get_lines() if (line.get_gid() or "").startswith("frf-")]
     assert len(y_nominal) == len(y_lighter) == 3
     assert any(np.max(np.abs(a - b)) > 0 for a, b in zip(y_nominal, y_lighter, strict=True))
     # labels with units, legends on both plots
@@ -274,14 +274,33 @@ def test_parameter_sets_start_with_the_printed_set():
     assert w.base_model("printed") == mazilu_gheti()
 
 
-def test_audit_candidates_build_models_if_present():
-    audit = pytest.importorskip("symbogie.audit", reason="symbogie.audit not written yet")
+def test_parameter_sets_list_the_audit_candidates(monkeypatch):
+    fake = {
+        "candidates": [
+            {"parameter": "vehicle.wheel_mass", "value": 2600.0, "resonances_hz": [43.0], "merged_damped_peak": False},
+            {"parameter": "support[2].stiffness", "value": 7e7, "resonances_hz": [43.0], "merged_damped_peak": True},
+        ]
+    }
+    monkeypatch.setattr(w, "_audit_result", lambda: fake)
     sets = w.parameter_sets()
-    candidates = [v for v in sets.values() if v != "printed"]
-    assert len(candidates) == len(audit.audit()["candidates"])
-    for parameter, value in candidates[:2]:
-        m = w.build_model((parameter, value), 1.0, 60.0, 3, (2.10, 2.25))
-        assert m != w.build_model("printed", 1.0, 60.0, 3, (2.10, 2.25))
+    assert list(sets.values()) == ["printed", ("vehicle.wheel_mass", 2600.0), ("support[2].stiffness", 7e7)]
+    labels = list(sets)
+    assert "does not merge" in labels[1] and "(merges)" in labels[2]
+
+
+def test_candidate_sets_build_models_and_poles_track_to_them():
+    audit = pytest.importorskip("symbogie.audit", reason="symbogie.audit not written yet")
+    candidate = ("vehicle.wheel_mass", 2600.0)  # an input, not a result: a heavier wheel
+    m = w.build_model(candidate, 1.0, 60.0, 3, (2.10, 2.25))
+    assert m.vehicle.masses() == (2600.0,) * 3
+    assert m.track == audit.candidate_model(*candidate).track
+    # from the printed set's poles to the candidate's by continuation == from scratch
+    printed = w.update(w.State())
+    moved = w.update(w.State(parameter_set=candidate), printed)
+    np.testing.assert_allclose(moved.poles_hz, w.fresh_poles(m), atol=1e-7)
+    # heavier wheels: lower resonances, roughly as 1/sqrt(M) for a stiff contact on a soft track
+    ratio = moved.poles_hz.real / printed.poles_hz.real
+    assert np.all(ratio < 0.8) and np.all(ratio > math.sqrt(1000.0 / 2600.0) * 0.95)
 
 
 def test_make_app_redraws_when_the_damping_slider_moves():
