@@ -297,7 +297,8 @@ def test_audit_json_is_exactly_the_api_dict(capsys, stub_audit):
 def test_audit_table_lists_the_candidates(capsys, stub_audit):
     out = ok(capsys, "audit")
     assert "printed parameters give 68.50, 70.10, 71.60 Hz" in out
-    assert "vehicle.wheel_mass  2628.06" in out and "43.09, 44.06, 45.04" in out
+    line = next(ln for ln in out.splitlines() if "vehicle.wheel_mass" in ln)
+    assert line.split() == ["vehicle.wheel_mass", "2628.06", "43.09,", "44.06,", "45.04", "no"]
     line = next(ln for ln in out.splitlines() if "support[2].stiffness" in ln)
     assert line.split()[1:] == ["7.02e+07", "43.18,", "44.12,", "44.96", "yes"]
 
@@ -360,19 +361,22 @@ def test_reproduce_summary_numbers_are_the_api_numbers(reproduced):
 
 
 def test_reproduce_audit_is_consistent_with_the_api(reproduced):
+    import symbogie.audit
     from symbogie.audit import candidate_model
     from symbogie.resonance import resonances
+
+    fmax = getattr(symbogie.audit, "VERIFY_FMAX_HZ", 200.0)  # the band the audit verifies in
 
     out, _, _ = reproduced
     a = json.loads((out / "audit.json").read_text())
     assert set(a) == {"printed", "candidates"}
     assert set(a["printed"]) == {"parameters", "resonances_hz", "paper_resonances_hz", "merged_damped_peak"}
     assert a["printed"]["paper_resonances_hz"] == [43.1, 44.2, 44.9]
-    res = resonances(PAPER, undamped=True, fmax=200.0, fmin=5.0).frequency_hz
+    res = resonances(PAPER, undamped=True, fmax=fmax, fmin=5.0).frequency_hz
     assert a["printed"]["resonances_hz"] == pytest.approx(res.tolist(), rel=0, abs=1e-6)
     for c in a["candidates"]:
         assert set(c) == {"parameter", "value", "resonances_hz", "merged_damped_peak"}
-        got = resonances(candidate_model(c["parameter"], c["value"]), undamped=True, fmax=200.0, fmin=5.0)
+        got = resonances(candidate_model(c["parameter"], c["value"]), undamped=True, fmax=fmax, fmin=5.0)
         assert c["resonances_hz"] == pytest.approx(got.frequency_hz.tolist(), rel=0, abs=1e-6)
     s = json.loads((out / "summary.json").read_text())
     assert s["audit"] == a
@@ -492,7 +496,11 @@ BAD_FILES = {
         "wheel_mass = [1000.0, 1000.0] ",
         r"vehicle\.wheel_mass: 2 values given but vehicle\.axle_spacing \[2\.1, 2\.25\] describes 3 wheel",
     ),
-    "malformed": ("[vehicle]", "[vehicle", r".*bad\.toml: malformed TOML: "),
+    "malformed": (
+        "[vehicle]",
+        "[vehicle",
+        r".*bad\.toml: malformed TOML: Expected '\]' at the end of a table declaration \(at line 21, column 9\)",
+    ),
 }
 
 MODEL_COMMANDS = ["frf", "deflection", "resonances", "receptance", "derive"]
