@@ -237,8 +237,65 @@ def _match(prev: np.ndarray, new: np.ndarray):
 
 
 def _continued(track: Track, omega: np.ndarray, speed: float) -> Roots:
+    """Roots at complex ``omega`` with sides carried up the vertical path from ``Re omega``.
+
+    Fast path: each root is followed by predictor (``d lambda / d omega``) and
+    Newton steps in four steps of ``Im omega``, certified at every step and
+    required to stay nearer its own predecessor than half the distance to any
+    other, so that no two roots can trade places (and sides). Rows that fail
+    this take the robust path: eigenvalues at every step and nearest-neighbour
+    matching, with the steps refined until the matching is unambiguous.
+    """
     base = track_roots(track, omega.real.astype(float), speed)
-    lam, left = base.lam, base.left
+    lam, left = base.lam.copy(), base.left.copy()
+    ok = _track_vertically(track, omega, speed, lam) if FAST_PATH else np.zeros(len(omega), bool)
+    bad = np.flatnonzero(~ok)
+    if bad.size:
+        lam[bad], left[bad] = _continued_robust(track, omega[bad], speed, base.lam[bad], base.left[bad])
+    P, N, dPw = coefficient_arrays(track, omega, speed)
+    P, _ = _strip_leading_zeros(P, dPw)
+    res = _horner(N, lam) / _horner(_derivative(P), lam)
+    return Roots(omega, speed, lam, res, left, np.zeros_like(left), ~ok)
+
+
+VERTICAL_STEPS = 4
+
+
+def _nearest_other(z: np.ndarray) -> np.ndarray:
+    """Distance from each root to the nearest other root of its row, (n, d)."""
+    d = z.shape[1]
+    D = np.abs(z[:, :, None] - z[:, None, :])
+    D[:, np.arange(d), np.arange(d)] = np.inf
+    return D.min(axis=2)
+
+
+def _track_vertically(track: Track, omega: np.ndarray, speed: float, lam: np.ndarray) -> np.ndarray:
+    """Follow ``lam`` (updated in place) from ``Re omega`` to ``omega``; rows followed safely."""
+    n = len(omega)
+    ok = np.ones(n, bool)
+    w_prev = omega.real.astype(complex)
+    P, _, dPw = coefficient_arrays(track, w_prev, speed)
+    P, dPw = _strip_leading_zeros(P, dPw)
+    if P.shape[1] - 1 != lam.shape[1]:
+        return np.zeros(n, bool)
+    ok &= ~(_far_ratio(P) > SPLIT_RATIO)
+    cur = lam.copy()
+    for k in range(1, VERTICAL_STEPS + 1):
+        w = omega.real + 1j * omega.imag * (k / VERTICAL_STEPS)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            slope = -_horner(dPw, cur) / _horner(_derivative(P), cur)
+        seed = cur + np.where(np.isfinite(slope), slope, 0.0) * (w - w_prev)[:, None]
+        P, _, dPw = coefficient_arrays(track, w, speed)
+        P, dPw = _strip_leading_zeros(P, dPw)
+        z, cert = _rt.newton_certified(P, _rt.newton(P, seed, _rt.NEWTON_STEPS))
+        same = np.all(np.abs(z - cur) < 0.5 * _nearest_other(cur), axis=1)
+        ok &= cert & same
+        cur, w_prev = z, w
+    lam[:] = cur
+    return ok
+
+
+def _continued_robust(track: Track, omega: np.ndarray, speed: float, lam: np.ndarray, left: np.ndarray):
     n_steps = 4
     while True:
         cur_lam, cur_left, ok_all = lam, left, np.ones(len(omega), bool)
@@ -254,10 +311,7 @@ def _continued(track: Track, omega: np.ndarray, speed: float) -> Roots:
         if ok_all.all() or n_steps >= 256:
             break
         n_steps *= 4
-    P, N, dPw = coefficient_arrays(track, omega, speed)
-    P, _ = _strip_leading_zeros(P, dPw)
-    res = _horner(N, cur_lam) / _horner(_derivative(P), cur_lam)
-    return Roots(omega, speed, cur_lam, res, cur_left, np.zeros_like(cur_left), np.ones(len(omega), bool))
+    return cur_lam, cur_left
 
 
 def green(roots: Roots, s) -> np.ndarray:

@@ -78,16 +78,36 @@ def test_tiny_leading_coefficients_as_speed_goes_to_zero():
     assert R.fallback.all()
 
 
-def test_complex_frequencies_use_the_robust_continuation():
-    """Damped track, complex omega: no root crosses the axis on the way up, so sides by Re lambda."""
-    w = 2 * np.pi * np.linspace(50, 150, 100) + 3.0j
-    R = track_roots(PAPER, w, 60.0)
-    assert R.fallback.all()
-    g = green(R, [0.0, 1.5])
-    for i in (0, 99):
-        for j, x in enumerate((0.0, 1.5)):
-            exact = complex(ref.residue_green(PAPER, w[i], 60.0, x))
+def _check_complex(w, V=60.0):
+    R = track_roots(PAPER, w, V)
+    g = green(R, [0.0, 1.5, -2.0])
+    for i in (0, len(w) // 2, len(w) - 1):
+        for j, x in enumerate((0.0, 1.5, -2.0)):
+            exact = complex(ref.residue_green(PAPER, w[i], V, x))
             assert abs(g[i, j] - exact) <= TOL * abs(g[i, 0])
+    return R
+
+
+def test_complex_frequencies_are_tracked_up_from_the_real_axis():
+    """Damped track, complex omega: no root crosses the axis on the way up, so mpmath's sides
+    (by the sign of Re lambda) are an independent check of the tracked ones."""
+    w = 2 * np.pi * np.linspace(50, 150, 100) + 3.0j
+    R = _check_complex(w)
+    assert R.fallback.mean() < 0.1
+
+
+def test_complex_frequencies_fall_back_when_roots_could_trade_places(monkeypatch):
+    """If a tracked root cannot be shown to stay nearest its predecessor, eigenvalues + matching."""
+    import symbogie.green as gm
+
+    monkeypatch.setattr(gm, "_nearest_other", lambda z: np.zeros(z.shape))
+    R = _check_complex(2 * np.pi * np.linspace(50, 150, 20) + 3.0j)
+    assert R.fallback.all()
+
+
+def test_one_complex_frequency():
+    R = _check_complex(np.array([2 * np.pi * 70.0 + 20.0j]))
+    assert R.lam.shape == (1, 6)
 
 
 def _garbage_seeds(kind):
