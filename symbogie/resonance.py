@@ -118,6 +118,7 @@ def _newton(model: Model, p0: np.ndarray, branch: np.ndarray, maxit: int = 60, t
     done = np.zeros(n, dtype=bool)
     alive = np.ones(n, dtype=bool)
     k = np.asarray(branch, dtype=int).copy()
+    masses = np.asarray(model.vehicle.masses(), dtype=float)
     first = True
     for _ in range(maxit):
         idx = np.where(alive & ~done)[0]
@@ -140,7 +141,11 @@ def _newton(model: Model, p0: np.ndarray, branch: np.ndarray, maxit: int = 60, t
         big = np.abs(step) > 5.0
         step = np.where(big, step / np.abs(np.where(big, step, 1.0)) * 5.0, step)
         p[idx] -= step
-        small = np.abs(mu[rows, kk]) <= 1e-6 * np.max(np.abs(mu), axis=1)  # a true zero, not a flat spot
+        # a true zero, not a flat spot: |mu| small against the size of the terms that make up A
+        w = 2 * np.pi * p[idx]
+        scale = 1.0 / model.vehicle.contact_stiffness + np.max(1.0 / np.abs(w[:, None] ** 2 * masses[None, :]), axis=1)
+        scale = np.maximum(scale, np.max(np.abs(mu), axis=1))
+        small = np.abs(mu[rows, kk]) <= 1e-6 * scale
         done[idx] |= (np.abs(step) < tol * np.maximum(1.0, np.abs(p[idx]))) & ~bad & small
         first = False
     return p, x, done & alive
