@@ -338,7 +338,9 @@ def cmd_frf(args) -> str:
 
     model = _model(args)
     f = _frequencies(args)
-    r = frf(model, f)
+    with Progress(1, args.progress) as bar:
+        bar.step(f"FRF at {f.size} frequencies, {model.vehicle.n_wheels} wheels")
+        r = frf(model, f)
     n = model.vehicle.n_wheels
     names = ("wheel", "rail", "contact_force")
     if args.json:
@@ -383,7 +385,9 @@ def cmd_deflection(args) -> str:
 
     model = _model(args)
     x = _positions(args, model)
-    w = deflection(model, x)
+    with Progress(1, args.progress) as bar:
+        bar.step("deflection")
+        w = deflection(model, x)
     if args.json:
         return json.dumps(
             {"speed_m_per_s": model.speed, "x_m": x.tolist(), "deflection_m": w.tolist()},
@@ -401,7 +405,9 @@ def cmd_receptance(args) -> str:
     model = _model(args)
     f = as_frequencies(_nonnegative("--freq", parse_floats("--freq", args.freq, "Hz"), "Hz"), name="--freq")
     x = as_positions(parse_floats("--x", args.x, "m"), name="--x")
-    G = receptance(model, f, x)
+    with Progress(1, args.progress) as bar:
+        bar.step("receptance")
+        G = receptance(model, f, x)
     if args.json:
         return json.dumps(
             {

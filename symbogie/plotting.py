@@ -324,5 +324,5 @@ def audit_figure(audit: Mapping, frfs: Mapping | None = None):
         ax.set_ylabel(QUANTITIES["wheel"][0])
         ax.set_title("Damped wheel FRFs (nominal damping)")
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize="x-small", ncol=2)
+        ax.legend(fontsize="x-small", ncol=2, loc="lower left")
     return fig
