@@ -70,6 +70,8 @@ class Progress:
         Default ``sys.stderr``.
     delay : float
         Seconds before the first draw [s].
+    width : int
+        Width of the bar in characters.
     """
 
     def __init__(self, total: int, enabled: bool | None = None, stream=None, delay: float = 0.5, width: int = 24):
@@ -100,13 +102,20 @@ class Progress:
         return False
 
     def step(self, label: str) -> None:
-        """Start the next step, called ``label`` (the previous one is done)."""
+        """Start the next step (the previous one counts as done).
+
+        Parameters
+        ----------
+        label : str
+            Shown after the step count.
+        """
         with self._lock:
             if self.label:
                 self.done = min(self.done + 1, self.total)
             self.label = label
 
     def render(self) -> str:
+        """The current bar as one line of text, without the carriage return."""
         frac = self.done / self.total
         n = int(round(frac * self.width))
         elapsed = time.monotonic() - self._t0
@@ -127,6 +136,7 @@ class Progress:
             self._stop.wait(0.1)
 
     def close(self) -> None:
+        """Stop drawing and erase the bar's line (idempotent)."""
         self._stop.set()
         if self._thread is not None:
             self._thread.join()
@@ -151,6 +161,16 @@ class AtomicFiles:
     directory); :meth:`commit` renames every temporary to its final name;
     leaving the ``with`` block by an exception removes the temporaries (and the
     directory, if this object created it and it is empty).
+
+    Parameters
+    ----------
+    directory : str or os.PathLike
+        Target directory.
+    field : str
+        Name of the option that gave it, used in error messages.
+    create : bool
+        Create the directory (and parents) if it does not exist; otherwise a
+        missing directory is an error.
     """
 
     def __init__(self, directory, field: str = "--out", create: bool = True):
@@ -177,7 +197,18 @@ class AtomicFiles:
         return self
 
     def path(self, name: str) -> Path:
-        """A temporary path that :meth:`commit` renames to ``directory / name``."""
+        """A temporary path that :meth:`commit` renames to ``directory / name``.
+
+        Parameters
+        ----------
+        name : str
+            Final file name inside the directory.
+
+        Returns
+        -------
+        pathlib.Path
+            A hidden, empty file in the directory, to be written by the caller.
+        """
         fd, tmp = tempfile.mkstemp(prefix=f".{name}.", suffix=".partial", dir=self.directory)
         os.close(fd)
         os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the file ordinary permissions
@@ -185,9 +216,19 @@ class AtomicFiles:
         return Path(tmp)
 
     def write_text(self, name: str, text: str) -> None:
+        """Write ``text`` (UTF-8) to a temporary that :meth:`commit` renames to ``name``.
+
+        Parameters
+        ----------
+        name : str
+            Final file name inside the directory.
+        text : str
+            Content.
+        """
         self.path(name).write_text(text, encoding="utf-8")
 
     def commit(self) -> list[Path]:
+        """Rename every temporary to its final name; returns the final paths."""
         done = []
         for tmp, final in self.pending:
             os.replace(tmp, final)
@@ -196,6 +237,7 @@ class AtomicFiles:
         return done
 
     def discard(self) -> None:
+        """Remove every temporary (and the directory, if created here and left empty)."""
         for tmp, _ in self.pending:
             try:
                 tmp.unlink()
@@ -230,7 +272,27 @@ def _emit(text: str, output) -> None:
 
 # -- argument parsing helpers ----------------------------------------------------------------------
 def parse_floats(field: str, text: str, unit: str) -> list[float]:
-    """``'1,2.5,3e2'`` -> ``[1.0, 2.5, 300.0]``; ValueError naming ``field`` otherwise."""
+    """Parse a comma-separated list of finite numbers: ``'1,2.5,3e2'`` -> ``[1.0, 2.5, 300.0]``.
+
+    Parameters
+    ----------
+    field : str
+        Option name for error messages (``--freq``).
+    text : str
+        The option's value.
+    unit : str
+        Unit named in error messages (``Hz``).
+
+    Returns
+    -------
+    list of float
+
+    Raises
+    ------
+    ValueError
+        ``"<field>: expected comma-separated numbers [<unit>], got ..."`` or
+        ``"<field>: values must be finite, ..."``.
+    """
     parts = [p.strip() for p in str(text).split(",")]
     if not parts or any(p == "" for p in parts):
         raise ValueError(f"{field}: expected comma-separated numbers [{unit}], got {text!r}")
@@ -705,7 +767,19 @@ def _join_negative_values(argv: list[str]) -> list[str]:
 
 
 def main(argv=None) -> int:
-    """Run the command line; returns the exit status (0 ok, 2 bad input)."""
+    """Run the ``symbogie`` command line.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        Arguments without the program name; default ``sys.argv[1:]``.
+
+    Returns
+    -------
+    int
+        Exit status: 0 success, 2 bad input (one line ``symbogie: error: ...``
+        on stderr, no output files), 130 interrupted.
+    """
     parser = build_parser()
     argv = _join_negative_values(list(sys.argv[1:] if argv is None else argv))
     try:

@@ -233,7 +233,20 @@ def model_from_dict(data) -> Model:
 
 
 def model_to_dict(model: Model) -> dict:
-    """The TOML structure of ``model`` (inverse of :func:`model_from_dict`)."""
+    """The TOML structure of ``model`` (inverse of :func:`model_from_dict`).
+
+    Parameters
+    ----------
+    model : Model
+        Track and vehicle.
+
+    Returns
+    -------
+    dict
+        ``{"rail": {...}, "support": [...], "vehicle": {...}}`` with the keys of
+        the module docstring, SI units; per-wheel values stay lists, common
+        values stay numbers.
+    """
     if not isinstance(model, Model):
         raise ValueError(f"model: expected a Model, got {model!r}")
     support = []
@@ -287,7 +300,19 @@ def _fmt(value) -> str:
 
 
 def dumps(model: Model) -> str:
-    """The TOML text of ``model`` (SI units, commented)."""
+    """The TOML text of ``model`` (SI units, each value commented with its unit).
+
+    Parameters
+    ----------
+    model : Model
+        Track and vehicle.
+
+    Returns
+    -------
+    str
+        TOML; :func:`loads` gives back an equal model (floats are written with
+        their shortest round-trip representation).
+    """
     d = model_to_dict(model)
     lines = ["# symbogie model file (SI units)", "[rail]"]
     lines.append(f"bending_stiffness = {_fmt(d['rail']['bending_stiffness'])}  # {_UNITS['bending_stiffness']}")
@@ -304,7 +329,25 @@ def dumps(model: Model) -> str:
 
 
 def loads(text: str, source: str = "<string>") -> Model:
-    """Parse TOML text into a Model; errors name ``source``."""
+    """Parse TOML text into a Model.
+
+    Parameters
+    ----------
+    text : str
+        TOML with the keys of the module docstring.
+    source : str
+        Where the text came from (a path), named in error messages.
+
+    Returns
+    -------
+    Model
+
+    Raises
+    ------
+    ValueError
+        ``"<source>: malformed TOML: ..."``, or the error of
+        :func:`model_from_dict` followed by ``(in <source>)``.
+    """
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -355,6 +398,13 @@ def write_text_atomic(path, text: str) -> None:
     """Write ``text`` to ``path`` via a temporary file in the same directory and :func:`os.replace`.
 
     Either the complete file appears under ``path`` or nothing changes.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Target file; its directory must exist.
+    text : str
+        Content, written as UTF-8 with ``\\n`` line ends.
     """
     p = Path(os.fspath(path))
     directory = p.parent if str(p.parent) else Path(".")
@@ -376,7 +426,19 @@ def write_text_atomic(path, text: str) -> None:
 def save_model(model: Model, path) -> None:
     """Write ``model`` to a TOML file, atomically (temporary file, then :func:`os.replace`).
 
-    ``load_model(path)`` gives back an equal model.
+    Parameters
+    ----------
+    model : Model
+        Track and vehicle.
+    path : str or os.PathLike
+        Target file; its directory must exist. An existing file is replaced.
+        ``load_model(path)`` gives back an equal model.
+
+    Raises
+    ------
+    ValueError
+        If the directory does not exist or the file cannot be written (nothing
+        is written then).
     """
     text = dumps(model)
     try:
@@ -388,8 +450,22 @@ def save_model(model: Model, path) -> None:
 def resolve_model(name_or_path) -> Model:
     """A model from a file path or a preset name (see :data:`PRESETS`).
 
-    An existing file wins over a preset of the same name. Raises ``ValueError``
-    naming ``MODEL`` if neither exists.
+    Parameters
+    ----------
+    name_or_path : str or os.PathLike
+        A TOML model file, or one of ``mazilu-gheti``, ``mazilu-gheti-one-layer``,
+        ``mazilu-gheti-three-layer``, ``two-bogies``. An existing file wins over
+        a preset of the same name.
+
+    Returns
+    -------
+    Model
+
+    Raises
+    ------
+    ValueError
+        Naming ``MODEL`` (with the nearest preset suggested) if neither a file
+        nor a preset of that name exists, or the error of :func:`load_model`.
     """
     text = os.fspath(name_or_path)
     p = Path(text)

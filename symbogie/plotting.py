@@ -114,16 +114,18 @@ def plot_frf(ax, frf_result, quantity: str = "wheel", wheels=None, label: str | 
 def plot_poles(ax, study, colorbar: bool = True):
     """Poles of the coupled system in the complex frequency plane as damping is scaled.
 
+    Each pole is drawn as its track from the undamped system (scale 0, open
+    circle) through the nominal damping (scale 1, filled square) to the
+    largest scale; points are coloured by the damping scale.
+
     Parameters
     ----------
     ax : matplotlib.axes.Axes
     study : symbogie.resonance.DampingStudy
         ``scales`` (n_scales,) and ``poles_hz`` (n_scales, n_poles), complex
         frequencies ``w / 2 pi`` [Hz] with ``Im > 0`` decaying (``exp(i w t)``).
-
-    Each pole is drawn as its track from the undamped system (scale 0, open
-    circle) through the nominal damping (scale 1, filled square) to the
-    largest scale; points are coloured by the damping scale.
+    colorbar : bool
+        Add a colour bar of the damping scale.
     """
     scales = np.asarray(study.scales, dtype=float)
     poles = np.asarray(study.poles_hz, dtype=complex)
@@ -172,10 +174,16 @@ def plot_peak_tracks(ax, study, band_hz=None):
     """Damped FRF peak frequencies of each wheel against the damping scale.
 
     Shows where separate resonance peaks merge into one as damping grows.
-    ``study.peak_frequency_hz[k][i]`` are the peaks [Hz] of wheel ``i`` at
-    ``study.scales[k]``. ``band_hz = (lo, hi)`` [Hz] keeps only peaks inside
-    it (e.g. the band of the coupled resonances; small ripples elsewhere are
-    left out).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    study : symbogie.resonance.DampingStudy
+        ``study.peak_frequency_hz[k][i]`` are the peaks [Hz] of wheel ``i`` at
+        ``study.scales[k]``.
+    band_hz : tuple of float, optional
+        ``(lo, hi)`` [Hz]: keep only peaks inside (e.g. the band of the coupled
+        resonances; small ripples elsewhere are left out).
     """
     scales = np.asarray(study.scales, dtype=float)
     n_wheels = max((len(per) for per in study.peak_frequency_hz), default=0)
@@ -200,7 +208,23 @@ def plot_peak_tracks(ax, study, band_hz=None):
 
 # -- figure-level -------------------------------------------------------------------------------
 def deflection_figure(x, curves: Mapping, wheel_positions=None, title: str | None = None):
-    """Paper Fig. 2 equivalent: rail deflection curves [mm] against x [m]."""
+    """Paper Fig. 2 equivalent: rail deflection curves [mm] against x [m].
+
+    Parameters
+    ----------
+    x : array_like
+        Positions [m] relative to the leading wheel, positive ahead.
+    curves : mapping of str to array_like
+        Label -> deflection [m], positive downward.
+    wheel_positions : sequence of float, optional
+        Wheel positions [m], marked.
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig = _figure(figsize=(8, 4.5), layout="constrained")
     ax = fig.add_subplot()
     plot_deflection(ax, x, curves, wheel_positions)
@@ -226,6 +250,12 @@ def undamped_frf_figure(
         Computed resonances [Hz] (solid lines).
     paper_hz : sequence of float
         Resonances printed in the paper [Hz] (dashed lines), for comparison.
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
     fig = _figure(figsize=(8, 4.5), layout="constrained")
     ax = fig.add_subplot()
@@ -245,6 +275,12 @@ def damped_frf_figure(frf_result, peaks_hz=None, title: str | None = None):
     frf_result : symbogie.bogie.FRF
     peaks_hz : list over wheels of array_like, optional
         Peak frequencies [Hz] of ``|z_i / r0|`` to mark in the wheel panel.
+    title : str, optional
+        Title of the top panel.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
     fig = _figure(figsize=(8, 10), layout="constrained")
     axes = fig.subplots(3, 1, sharex=True)
@@ -264,7 +300,19 @@ def damped_frf_figure(frf_result, peaks_hz=None, title: str | None = None):
 
 
 def root_locus_figure(study, title: str | None = None):
-    """Damping root locus: poles in the complex frequency plane, and FRF peaks against damping scale."""
+    """Damping root locus: poles in the complex frequency plane, and FRF peaks against damping scale.
+
+    Parameters
+    ----------
+    study : symbogie.resonance.DampingStudy
+        From :func:`symbogie.resonance.damping_study`; poles [Hz].
+    title : str, optional
+        Title of the top panel.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig = _figure(figsize=(8, 9), layout="constrained")
     ax1, ax2 = fig.subplots(2, 1)
     plot_poles(ax1, study)
@@ -288,6 +336,10 @@ def audit_figure(audit: Mapping, frfs: Mapping | None = None):
     frfs : mapping of str to FRF, optional
         Damped FRFs of the printed set and of the candidates (label -> FRF),
         drawn as ``|z_i / r0|`` in a second panel.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
     printed = audit["printed"]
     rows = [("printed parameters", printed["resonances_hz"])]

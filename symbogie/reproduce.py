@@ -61,7 +61,18 @@ def _frf_columns(r, quantities=("wheel", "rail", "contact_force")):
 
 
 def single_wheel(model):
-    """The model's leading wheel alone (same mass, load, contact stiffness and speed)."""
+    """The model's leading wheel alone (same mass, load, contact stiffness and speed).
+
+    Parameters
+    ----------
+    model : Model
+        Track and vehicle.
+
+    Returns
+    -------
+    Model
+        One wheel, ``axle_spacing = ()``.
+    """
     from dataclasses import replace
 
     v = model.vehicle
@@ -193,7 +204,17 @@ def run(out_dir="symbogie-output", progress=True) -> dict:
 
 
 def format_audit(result: dict) -> str:
-    """The audit dict as a short table."""
+    """The audit as a short text table.
+
+    Parameters
+    ----------
+    result : dict
+        The dict of :func:`symbogie.audit.audit`; frequencies [Hz].
+
+    Returns
+    -------
+    str
+    """
     p = result["printed"]
     lines = [
         "Paper audit: printed resonances " + ", ".join(f"{v:g}" for v in p["paper_resonances_hz"]) + " Hz; "
@@ -223,7 +244,19 @@ def format_audit(result: dict) -> str:
 
 
 def format_summary(summary: dict) -> str:
-    """The summary table printed by ``symbogie reproduce``."""
+    """The summary table printed by ``symbogie reproduce``.
+
+    Parameters
+    ----------
+    summary : dict
+        The dict returned by :func:`run`; frequencies [Hz].
+
+    Returns
+    -------
+    str
+        Computed vs printed undamped resonances, damped peaks per wheel, the
+        audit candidates and the files written.
+    """
     lines = [f"symbogie reproduce: {summary['model']}, V = {summary['speed_m_per_s']:g} m/s", ""]
     comp, paper = summary["undamped_resonances_hz"], summary["paper_resonances_hz"]
     lines.append("Undamped wheel resonances [Hz]   computed    printed in the paper")
