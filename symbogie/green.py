@@ -161,41 +161,51 @@ FAST_PATH = True
 def _fast(P: np.ndarray, dPw: np.ndarray, omega: np.ndarray):
     """Certified fast roots on a real grid, robust path for the rows it cannot certify.
 
-    Returns lam, far, fallback (rows computed by the robust path).
+    Returns lam, far (both root-major, (d, n)) and fallback (n,): the rows
+    computed by the robust path.
     """
     n, d = P.shape[0], P.shape[1] - 1
-    lam = np.empty((n, d), dtype=complex)
-    far = np.zeros((n, d), dtype=bool)
+    lam = np.empty((d, n), dtype=complex)
+    far = np.zeros((d, n), dtype=bool)
     fallback = np.ones(n, dtype=bool)
     # tiny leading coefficients (V -> 0: far roots) and too few frequencies: robust
     fast = ~(_far_ratio(P) > SPLIT_RATIO)
     if FAST_PATH and fast.sum() >= _rt.MIN_FAST:
         rows = np.flatnonzero(fast)
         order = rows[np.argsort(omega[rows], kind="stable")]  # unsorted input: sort, then continue
-        # a chunk is only worth it with enough rows to share the anchors
         for start in range(0, order.size, CHUNK):
             idx = order[start : start + CHUNK]
-            if idx.size < _rt.MIN_FAST:
+            if idx.size < _rt.MIN_FAST:  # too short a tail to share anchors
                 break
-            lam_c, ok = _rt.continued_roots(P[idx], dPw[idx], omega[idx])
-            lam[idx[ok]] = lam_c[ok]
+            lam_c, ok = _rt._continued_t(P[idx], dPw[idx], omega[idx], _rt.STRIDE)
+            if ok.all():
+                lam[:, idx] = lam_c
+            else:
+                lam[:, idx[ok]] = lam_c[:, ok]
             fallback[idx[ok]] = False
     if fallback.any():
-        lam[fallback], far[fallback] = _robust(P[fallback])
+        lam_r, far_r = _robust(P[fallback])
+        lam[:, fallback], far[:, fallback] = lam_r.T, far_r.T
     return lam, far, fallback
 
 
 def _roots_real(track: Track, omega: np.ndarray, speed: float):
+    """P, dP/dw (n, D+1), roots, residues, far flags (n, d) and the fallback rows (n,)."""
     P, N, dPw = coefficient_arrays(track, omega, speed)
     P, dPw = _strip_leading_zeros(P, dPw)
     if np.iscomplexobj(omega) and np.any(omega.imag != 0):
         lam, far = _robust(P)  # complex frequencies: no continuation grid
+        lam, far = lam.T.copy(), far.T.copy()
         fallback = np.ones(P.shape[0], dtype=bool)
     else:
         lam, far, fallback = _fast(P, dPw, np.real(omega).astype(float))
+    # residues N / P' root-major: NumPy's loops then run over the frequencies
+    Pt, Nt = np.ascontiguousarray(P.T), np.ascontiguousarray(N.T)
     with np.errstate(over="ignore", invalid="ignore"):
-        res = np.where(far, 0.0, _horner(N, lam) / _horner(_derivative(P), lam))
-    return P, dPw, lam, res, far, fallback
+        res = _rt._horner_t(Nt, lam) / _rt._horner_t(_rt._derivative_t(Pt), lam)
+    if far.any():
+        res[far] = 0.0
+    return P, dPw, lam.T, res.T, far.T, fallback
 
 
 def track_roots(track: Track, omega, speed: float, *, continue_from_real: bool = True) -> Roots:
@@ -335,15 +345,16 @@ def green(roots: Roots, s) -> np.ndarray:
     for mask_s, use, sign in ((ahead, roots.left, 1.0), (~ahead, ~roots.left, -1.0)):
         if not mask_s.any():
             continue
-        lam, r = _side_terms(roots, use)
+        lam, r = _side_terms(roots, use)  # (k, n)
         r = sign * r
         cols = np.flatnonzero(mask_s)
-        sc = s[cols]
+        sc = s[cols][None, :, None]
         for start in range(0, n, GREEN_CHUNK):
             sl = slice(start, start + GREEN_CHUNK)
-            # exp(lambda_j s) once per root used on this side and per unique offset
-            e = np.exp(lam[sl, :, None] * sc)
-            g = np.matmul(r[sl, None, :], e)[:, 0]
+            # exp(lambda_j s) once per root used on this side and per unique offset: (k, m, rows)
+            e = np.exp(lam[:, None, sl] * sc)
+            e *= r[:, None, sl]
+            g = e.sum(axis=0).T
             if cols.size == s.size:
                 out[sl] = g
             else:
@@ -351,12 +362,12 @@ def green(roots: Roots, s) -> np.ndarray:
     return out
 
 
-#: Rows of ``green`` evaluated at once (bounds the (rows, roots, offsets) temporary).
-GREEN_CHUNK = 4096
+#: Frequencies of ``green`` evaluated at once (bounds the (roots, offsets, rows) temporary).
+GREEN_CHUNK = 8192
 
 
 def _side_terms(roots: Roots, use: np.ndarray):
-    """The roots of one side packed to the left of each row: lam, residue (n, k), k = max count.
+    """The roots of one side and their residues, root-major (k, n), k = the largest count.
 
     Rows with fewer roots on that side are padded with ``lambda = 0``, residue 0.
     """
@@ -364,9 +375,11 @@ def _side_terms(roots: Roots, use: np.ndarray):
     count = use.sum(axis=1)
     k = int(count.max()) if use.size else 0
     if use.size and count.min() == k:  # the same number of roots on this side in every row
-        return roots.lam[use].reshape(-1, k), roots.residue[use].reshape(-1, k)
-    order = np.argsort(~use, axis=1, kind="stable")[:, :k]
-    used = np.take_along_axis(use, order, axis=1)
-    lam = np.where(used, np.take_along_axis(roots.lam, order, axis=1), 0.0)
-    r = np.where(used, np.take_along_axis(roots.residue, order, axis=1), 0.0)
-    return lam, r
+        lam = roots.lam[use].reshape(-1, k)
+        r = roots.residue[use].reshape(-1, k)
+    else:
+        order = np.argsort(~use, axis=1, kind="stable")[:, :k]
+        used = np.take_along_axis(use, order, axis=1)
+        lam = np.where(used, np.take_along_axis(roots.lam, order, axis=1), 0.0)
+        r = np.where(used, np.take_along_axis(roots.residue, order, axis=1), 0.0)
+    return np.ascontiguousarray(lam.T), np.ascontiguousarray(r.T)

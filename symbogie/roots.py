@@ -229,51 +229,120 @@ def _accept(P, z, r, denom, dist, tol, widen=None):
     return np.all(good, axis=1) & disjoint & separated & np.all(np.isfinite(z), axis=1)
 
 
+def _horner_t(c: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """Horner in root-major layout: coefficients ``c`` (D+1, n), points ``z`` (d, n).
+
+    The fast path keeps roots as (d, n) arrays: every NumPy loop then runs
+    over the n frequencies instead of the handful of roots.
+    """
+    out = np.empty(z.shape, dtype=complex)
+    out[...] = c[0]
+    for k in range(1, c.shape[0]):
+        out *= z
+        out += c[k]
+    return out
+
+
+def _derivative_t(c: np.ndarray) -> np.ndarray:
+    D = c.shape[0] - 1
+    return c[:-1] * np.arange(D, 0, -1)[:, None]
+
+
+def _nearest_t(z: np.ndarray) -> np.ndarray:
+    """Distance from each root to the nearest other root of its frequency, (d, n)."""
+    d = z.shape[0]
+    out = np.full(z.shape, np.inf)
+    for i in range(d):
+        for j in range(i + 1, d):
+            dij = np.abs(z[i] - z[j])
+            np.minimum(out[i], dij, out=out[i])
+            np.minimum(out[j], dij, out=out[j])
+    return out
+
+
+def _newton_certified_t(P: np.ndarray, dP: np.ndarray, z: np.ndarray):
+    """Root-major core of :func:`newton_certified`: P, dP (D+1, n), (D, n); z (d, n)."""
+    d = z.shape[0]
+    pz = _horner_t(P, z)
+    dpz = _horner_t(dP, z)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        step = pz / dpz
+    a = np.abs(step)  # nan or inf where P' vanished: those rows fail below
+    az = np.abs(z)
+    near = _nearest_t(z)
+    # disks of radius d|step| each hold a root; radius < half the distance to the nearest
+    # other centre makes them pairwise disjoint; clusters closer than CLUSTER_SEP go robust
+    apart = (d * a < 0.5 * near) & (near > CLUSTER_SEP * az)
+    good = (d + 1) * a <= CERT_TOL * az
+    if not good.all():
+        cols = np.flatnonzero(~good.all(axis=0) & apart.all(axis=0))
+        if cols.size:
+            zc = z[:, cols]
+            with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+                floor = (4 * d * np.finfo(float).eps) * d * _horner_real_t(np.abs(P[:, cols]), np.abs(zc)) / np.abs(dpz[:, cols])
+            ac = a[:, cols]
+            good[:, cols] |= (d * ac <= 2 * floor) & ((d + 1) * ac <= LOOSE_TOL * az[:, cols])
+    ok = np.all(good & apart, axis=0)
+    return z - step, ok
+
+
+def _horner_real_t(c: np.ndarray, z: np.ndarray) -> np.ndarray:
+    out = np.empty(z.shape)
+    out[...] = c[0]
+    for k in range(1, c.shape[0]):
+        out *= z
+        out += c[k]
+    return out
+
+
 def newton_certified(P: np.ndarray, z: np.ndarray, dP: np.ndarray | None = None):
     """One Newton step from ``z`` and the certificate of the stepped roots.
 
     Since ``P'/P (z) = sum_k 1/(z - zeta_k)``, some root ``zeta_k`` lies within
     ``d |P(z)/P'(z)|`` of ``z``: the disks ``|zeta - z_j| <= d |step_j|`` each hold a
-    root, and if they are pairwise disjoint each holds exactly one, so ``z``
-    has found all ``d`` roots once. The stepped value ``z - step`` is then
-    within ``(d + 1) |step|`` of its root; that bound is what is tested
-    against ``CERT_TOL |z|`` (or the rounding floor, see :func:`certified`).
+    root. If every radius is below half the distance from ``z_j`` to the nearest
+    other ``z_k`` the disks are pairwise disjoint, each holds exactly one root,
+    and ``z`` has found all ``d`` roots once. The stepped value ``z - step`` is
+    then within ``(d + 1) |step|`` of its root; that bound is what is tested
+    against ``CERT_TOL |z|`` (or, for roots whose conditioning does not allow
+    it, twice the rounding floor and ``LOOSE_TOL |z|``). Rows with two roots
+    closer than ``CLUSTER_SEP`` (relative) are rejected as clusters.
+
+    Parameters
+    ----------
+    P : complex ndarray, shape (n, d+1)
+    z : complex ndarray, shape (n, d)
+    dP : complex ndarray, shape (n, d), optional
 
     Returns
     -------
     z_new : complex ndarray (n, d)
     ok : bool ndarray (n,)
     """
-    if dP is None:
-        dP = derivative(P)
-    d = z.shape[1]
-    I, J, _ = _pairs(d)
-    pz = horner(P, z)
-    dpz = horner(dP, z)
+    dPt = _derivative_t(P.T) if dP is None else dP.T
+    znew, ok = _newton_certified_t(np.ascontiguousarray(P.T), np.ascontiguousarray(dPt), np.ascontiguousarray(z.T))
+    return znew.T.copy(), ok
+
+
+def _newton_t(P: np.ndarray, dP: np.ndarray, z: np.ndarray, steps: int) -> np.ndarray:
+    z = z.copy()
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        step = pz / dpz
-        finite = np.isfinite(step)
-        step = np.where(finite, step, 0.0)
-        r = np.where(finite, d * np.abs(step), np.inf)
-        denom = np.abs(dpz) / d  # floor radius = d * (rounding bound of |P|) / |P'|
-    dist = np.abs(np.take(z, I, axis=1) - np.take(z, J, axis=1))
-    ok = _accept(P, z, r, denom, dist, CERT_TOL, widen=np.abs(step))
-    return z - step, ok
+        for _ in range(steps):
+            z -= _horner_t(P, z) / _horner_t(dP, z)
+    return z
 
 
 def newton(P: np.ndarray, z: np.ndarray, steps: int) -> np.ndarray:
     """Plain Newton steps on every root of each row (no safeguard: the certificate judges)."""
-    dP = derivative(P)
-    z = z.copy()
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        for _ in range(steps):
-            step = horner(P, z) / horner(dP, z)
-            z -= np.where(np.isfinite(step), step, 0.0)
-    return z
+    Pt = np.ascontiguousarray(P.T)
+    return _newton_t(Pt, _derivative_t(Pt), np.ascontiguousarray(z.T), steps).T.copy()
 
 
 def _seeds(P, dPw, omega, anchor_index, anchor_lam):
-    """Seeds for every row: first-order continuation from the nearest anchor (in index)."""
+    """Seeds (n, d) for every row: first-order continuation from the nearest anchor (in index).
+
+    ``P``, ``dPw`` (n, D+1); ``anchor_lam`` (n_anchors, d).
+    """
     n = P.shape[0]
     pos = np.arange(n)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
@@ -285,8 +354,7 @@ def _seeds(P, dPw, omega, anchor_index, anchor_lam):
         k = np.where(left_closer, k - 1, k)
     else:
         k = np.zeros(n, int)
-    seed = anchor_lam[k] + slope[k] * (omega - omega[anchor_index[k]])[:, None]
-    return seed
+    return anchor_lam[k] + slope[k] * (omega - omega[anchor_index[k]])[:, None]
 
 
 def continued_roots(P: np.ndarray, dPw: np.ndarray, omega: np.ndarray, stride: int = STRIDE, seeds=None):
@@ -299,7 +367,9 @@ def continued_roots(P: np.ndarray, dPw: np.ndarray, omega: np.ndarray, stride: i
     omega : float ndarray, shape (n,)
         Frequencies [rad/s], ascending.
     stride : int
-        Eigenvalues at every ``stride``-th row (and the last).
+        Eigenvalues at every ``stride``-th row (and the last); the anchors
+        themselves come from coarser anchors (``COARSE_STRIDE``) when there are
+        at least ``MIN_FAST`` of them.
     seeds : complex ndarray, shape (n, d), optional
         Starting values instead of the continuation from anchors (for tests).
 
@@ -307,30 +377,38 @@ def continued_roots(P: np.ndarray, dPw: np.ndarray, omega: np.ndarray, stride: i
     -------
     lam : complex ndarray, shape (n, d)
     ok : bool ndarray, shape (n,)
-        Rows that passed :func:`certified`; the others must be recomputed robustly.
+        Rows that passed :func:`newton_certified`; the others must be recomputed robustly.
     """
+    lam_t, ok = _continued_t(P, dPw, omega, stride, seeds)
+    return lam_t.T, ok
+
+
+def _continued_t(P, dPw, omega, stride, seeds=None):
+    """:func:`continued_roots` returning the roots root-major, (d, n)."""
     n = P.shape[0]
     if seeds is None:
-        anchor_index = np.unique(np.r_[np.arange(0, n, stride), n - 1])
-        A = anchor_index
+        A = np.unique(np.r_[np.arange(0, n, stride), n - 1])
         if A.size >= MIN_FAST:  # the anchors themselves by continuation from coarser anchors
             anchor_lam, a_ok = continued_roots(P[A], dPw[A], omega[A], stride=COARSE_STRIDE)
+            anchor_lam = anchor_lam.copy()
             if not a_ok.all():
                 bad = A[~a_ok]
                 anchor_lam[~a_ok] = polish(P[bad], companion_roots(P[bad]))
         else:
             anchor_lam = polish(P[A], companion_roots(P[A]))
-        seeds = _seeds(P, dPw, omega, anchor_index, anchor_lam)
+        seeds = _seeds(P, dPw, omega, A, anchor_lam)
     else:
-        anchor_index = np.zeros(0, int)
-    dP = derivative(P)
-    lam = newton(P, seeds, NEWTON_STEPS - 1)
-    if len(anchor_index):
-        lam[anchor_index] = anchor_lam
-    lam, ok = newton_certified(P, lam, dP)
+        A = np.zeros(0, int)
+    Pt = np.ascontiguousarray(P.T)
+    dPt = _derivative_t(Pt)
+    z = _newton_t(Pt, dPt, np.ascontiguousarray(seeds.T), NEWTON_STEPS - 1)
+    if A.size:
+        z[:, A] = anchor_lam.T
+    z, ok = _newton_certified_t(Pt, dPt, z)
     if not ok.all():
         bad = np.flatnonzero(~ok)
-        lam_bad, ok_bad = newton_certified(P[bad], aberth(P[bad], lam[bad], EXTRA_ITERATIONS), dP[bad])
-        lam[bad] = lam_bad
+        rescued = aberth(P[bad], z[:, bad].T, EXTRA_ITERATIONS)
+        z_bad, ok_bad = _newton_certified_t(Pt[:, bad], dPt[:, bad], np.ascontiguousarray(rescued.T))
+        z[:, bad] = z_bad
         ok[bad] = ok_bad
-    return lam, ok
+    return z, ok
