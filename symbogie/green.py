@@ -173,11 +173,13 @@ def _fast(P: np.ndarray, dPw: np.ndarray, omega: np.ndarray):
     if FAST_PATH and fast.sum() >= _rt.MIN_FAST:
         rows = np.flatnonzero(fast)
         order = rows[np.argsort(omega[rows], kind="stable")]  # unsorted input: sort, then continue
+        in_order = order.size == n and np.all(order[1:] > order[:-1])
         for start in range(0, order.size, CHUNK):
             idx = order[start : start + CHUNK]
             if idx.size < _rt.MIN_FAST:  # too short a tail to share anchors
                 break
-            lam_c, ok = _rt._continued_t(P[idx], dPw[idx], omega[idx], _rt.STRIDE)
+            sel = slice(start, start + idx.size) if in_order else idx  # views when already sorted
+            lam_c, ok = _rt._continued_t(P[sel], dPw[sel], omega[sel], _rt.STRIDE)
             if ok.all():
                 lam[:, idx] = lam_c
             else:

@@ -341,20 +341,26 @@ def newton(P: np.ndarray, z: np.ndarray, steps: int) -> np.ndarray:
 def _seeds(P, dPw, omega, anchor_index, anchor_lam):
     """Seeds (n, d) for every row: first-order continuation from the nearest anchor (in index).
 
-    ``P``, ``dPw`` (n, D+1); ``anchor_lam`` (n_anchors, d).
+    ``P``, ``dPw`` (n, D+1); ``anchor_lam`` (n_anchors, d). Returned as a
+    transposed view of a root-major (d, n) array.
     """
     n = P.shape[0]
-    pos = np.arange(n)
+    A = anchor_index
+    lam_a = np.ascontiguousarray(anchor_lam.T)  # (d, na)
+    Pa, Wa = np.ascontiguousarray(P[A].T), np.ascontiguousarray(dPw[A].T)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        slope = -horner(dPw[anchor_index], anchor_lam) / horner(derivative(P[anchor_index]), anchor_lam)
-    slope = np.where(np.isfinite(slope), slope, 0.0)
-    if len(anchor_index) > 1:
-        k = np.clip(np.searchsorted(anchor_index, pos), 1, len(anchor_index) - 1)
-        left_closer = (pos - anchor_index[k - 1]) <= (anchor_index[k] - pos)
-        k = np.where(left_closer, k - 1, k)
+        slope = -_horner_t(Wa, lam_a) / _horner_t(_derivative_t(Pa), lam_a)
+    slope[~np.isfinite(slope)] = 0.0
+    if len(A) > 1:
+        pos = np.arange(n)
+        k = np.clip(np.searchsorted(A, pos), 1, len(A) - 1)
+        k -= (pos - A[k - 1]) <= (A[k] - pos)
     else:
         k = np.zeros(n, int)
-    return anchor_lam[k] + slope[k] * (omega - omega[anchor_index[k]])[:, None]
+    seed = np.take(slope, k, axis=1)
+    seed *= omega - omega[A][k]
+    seed += np.take(lam_a, k, axis=1)
+    return seed.T
 
 
 def continued_roots(P: np.ndarray, dPw: np.ndarray, omega: np.ndarray, stride: int = STRIDE, seeds=None):
