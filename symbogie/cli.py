@@ -625,6 +625,9 @@ def build_parser() -> argparse.ArgumentParser:
         "SI units throughout: frequencies [Hz], positions [m], speeds [m/s].",
         epilog="Run 'symbogie reproduce' to reproduce the paper; 'symbogie SUBCOMMAND --help' for details.",
     )
+    from . import __version__
+
+    parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="SUBCOMMAND", parser_class=_Parser)
     sub.required = True
 

@@ -190,7 +190,7 @@ def run(out_dir="symbogie-output", progress=True) -> dict:
                 "speed_m_per_s": model.speed,
                 "undamped_resonances_hz": [float(v) for v in res.frequency_hz],
                 "paper_resonances_hz": list(paper),
-                "suppressed": _jsonable(res.suppressed),
+                "suppressed": res.to_dict()["suppressed"],
                 "damped_peaks_hz": [[float(v) for v in np.atleast_1d(p)] for p in peaks],
                 "audit": result,
                 "files": sorted([final.name for _, final in files.pending] + ["summary.json"]),
@@ -265,7 +265,8 @@ def format_summary(summary: dict) -> str:
         p = f"{paper[k]:g}" if k < len(paper) else "-"
         lines.append(f"  {k + 1:<30d} {c:>9}    {p:>6}")
     for s in summary["suppressed"]:
-        lines.append(f"  (suppressed by radiation: {s})")
+        re_, im_ = s["pole_hz"]
+        lines.append(f"  not a resonance: pole {re_:.4f}{im_:+.4f}i Hz ({s['reason']})")
     lines.append("")
     lines.append("Damped FRF peaks |z_i/r0| [Hz] (nominal damping)")
     for i, peaks in enumerate(summary["damped_peaks_hz"]):

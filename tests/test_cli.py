@@ -618,3 +618,33 @@ def test_console_script_bad_input_end_to_end(tmp_path, args, pattern):
     assert p.stdout == ""
     assert re.fullmatch(pattern + "\n", p.stderr), p.stderr
     assert os.listdir(tmp_path) == ["bad.toml"]
+
+
+def test_version(capsys):
+    import symbogie
+
+    rc, out, err = run_main(capsys, "--version")
+    assert rc == 0 and out == f"symbogie {symbogie.__version__}\n"
+
+
+def test_format_summary_shows_every_number_it_is_given():
+    from symbogie.reproduce import format_summary
+
+    summary = {
+        "model": "m",
+        "speed_m_per_s": 60.0,
+        "undamped_resonances_hz": [68.51844, 70.06519],
+        "paper_resonances_hz": [43.1, 44.2, 44.9],
+        "suppressed": [{"pole_hz": [80.25, 12.5], "reason": "radiation"}],
+        "damped_peaks_hz": [[68.4016], [], [69.7748, 73.8671]],
+        "audit": STUB_AUDIT,
+        "files": ["a.png", "b.csv"],
+        "out_dir": "out",
+    }
+    text = format_summary(summary)
+    assert "  1                                68.5184      43.1" in text
+    assert "  3                                      -      44.9" in text
+    assert "not a resonance: pole 80.2500+12.5000i Hz (radiation)" in text
+    assert "wheel 1: 68.40" in text and "wheel 2: none" in text and "wheel 3: 69.77, 73.87" in text
+    assert "support[2].stiffness" in text
+    assert text.rstrip().endswith("Wrote 2 files to out/: a.png, b.csv")
