@@ -271,8 +271,36 @@ def _optional_toctree_class():
     return OptionalTocTree
 
 
+_LITERAL = re.compile(r"(``.+?``|:\w+:`[^`]*`|`[^`]*`_?)")
+
+
+def _escape_plain_pipes(app, what, name, obj, options, lines):
+    """Escape ``|`` outside literals, roles and math blocks in docstrings.
+
+    The package's docstrings write absolute values in plain text (``|G(0)|``),
+    which reStructuredText would read as substitution references (an error).
+    numpydoc docstrings use no substitutions, tables or line blocks, so every
+    such pipe is literal text.
+    """
+    math_indent = None
+    for i, line in enumerate(lines):
+        indent = len(line) - len(line.lstrip())
+        if math_indent is not None:
+            if not line.strip() or indent > math_indent:
+                continue
+            math_indent = None
+        if re.match(r"\s*\.\. math::", line):
+            math_indent = indent
+            continue
+        if "|" not in line:
+            continue
+        parts = _LITERAL.split(line)
+        lines[i] = "".join(p if k % 2 else re.sub(r"(?<!\\)\|", r"\\|", p) for k, p in enumerate(parts))
+
+
 def setup(app):
     app.add_role("optdoc", optdoc_role)
+    app.connect("autodoc-process-docstring", _escape_plain_pipes)
     app.add_directive("symbogie-cli-help", CliHelpDirective)
     app.add_directive("symbogie-absent-modules", ModuleListDirective)
     app.add_directive("symbogie-public-names", PublicNamesDirective)
