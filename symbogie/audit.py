@@ -45,7 +45,16 @@ from .presets import mazilu_gheti
 from .resonance import _branches, _newton, frf_peaks, resonances
 from .track import Mass, Spring
 
-__all__ = ["PAPER_RESONANCES_HZ", "TOLERANCE_HZ", "PARAMETERS", "RANGES", "audit", "candidate_model", "scan", "damped_peaks"]
+__all__ = [
+    "PAPER_RESONANCES_HZ",
+    "TOLERANCE_HZ",
+    "PARAMETERS",
+    "RANGES",
+    "audit",
+    "candidate_model",
+    "scan",
+    "damped_peaks",
+]
 
 #: The paper's printed undamped resonances [Hz].
 PAPER_RESONANCES_HZ = (43.1, 44.2, 44.9)
@@ -149,8 +158,13 @@ def candidate_model(parameter: str, value: float, base: Model | None = None) -> 
 
 
 # ------------------------------------------------------------------ pole following
-def _follow(models, start: np.ndarray, modes: np.ndarray, tol: float = 1e-8):
-    """Poles (n_models, 3) and modes followed through ``models`` from ``start``; NaN once Newton fails."""
+def _follow(models, start: np.ndarray, modes: np.ndarray, tol: float = 1e-9):
+    """Resonance frequencies ``Re p`` (n_models, 3) and modes followed through ``models`` from ``start``.
+
+    Real-axis Newton first (:func:`symbogie.resonance._newton` with ``real_only``:
+    the undamped poles usually lie within ~1e-6 Hz of the real axis), complex
+    Newton where that fails; only ``Re p`` is used, and the final values are
+    recomputed by a full complex search. NaN once Newton fails."""
     out = np.full((len(models), start.size), np.nan + 0j)
     out_x = np.full((len(models),) + modes.shape, np.nan + 0j)
     p, x = start.copy(), modes.copy()
@@ -160,7 +174,9 @@ def _follow(models, start: np.ndarray, modes: np.ndarray, tol: float = 1e-8):
         _, _, X = _branches(m, guess)
         Xn = X / np.linalg.norm(X, axis=1, keepdims=True)
         k = np.argmax(np.abs(np.einsum("ni,nik->nk", x.conj(), Xn)), axis=1)
-        new, xn, ok = _newton(m, guess, k, maxit=30, tol=tol)
+        new, xn, ok = _newton(m, guess, k, maxit=30, tol=tol, real_only=True)
+        if not ok.all():  # a pole too far from the real axis for the real-axis shortcut: go complex
+            new, xn, ok = _newton(m, guess, k, maxit=30, tol=tol)
         jump = np.abs(new - guess) > 1.0 + 0.1 * np.abs(p)  # Newton wandered off to another pole
         if not ok.all() or jump.any() or len(set(np.round(new, 6))) < new.size:
             break
@@ -212,6 +228,22 @@ def _dev_poles(p: np.ndarray) -> float:
     return float(np.max(np.abs(np.sort(p.real) - np.array(PAPER_RESONANCES_HZ))))
 
 
+def _edge(at, inside: float, outside: float) -> float:
+    """Bisection on ``log q`` for the edge where the deviation crosses TOLERANCE_HZ (``inside`` is below it).
+
+    If the deviation at ``outside`` is still within tolerance the edge lies beyond it and
+    ``outside`` is returned (a lower bound on the interval)."""
+    if at(outside) <= TOLERANCE_HZ:
+        return outside
+    for _ in range(30):
+        c = 0.5 * (inside + outside)
+        if at(c) <= TOLERANCE_HZ:
+            inside = c
+        else:
+            outside = c
+    return 0.5 * (inside + outside)
+
+
 def scan(parameter: str, base: Model | None = None) -> dict:
     """Values of one parameter that bring the three undamped resonances nearest the printed ones.
 
@@ -226,19 +258,22 @@ def scan(parameter: str, base: Model | None = None) -> dict:
     dict
         ``{"parameter", "symbol", "printed_value", "range": [lo, hi] (scanned),
         "followed": [lo, hi] (values the poles could be followed to),
-        "minima": [{"value", "deviation_hz", "resonances_hz", "matches",
-        "merged_damped_peak"}]}`` (``merged_damped_peak`` only for matches).
+        "minima": [{"value", "deviation_hz", "interval", "resonances_hz", "matches",
+        "merged_damped_peak"}], "middle_hz": [min, max] of the middle resonance along the path}``
+        (``merged_damped_peak`` only for matches; ``interval`` [lo, hi] the values with all three
+        within tolerance, from the followed poles, None if none).
     """
     model = mazilu_gheti() if base is None else base
     q0 = _value(model, parameter)
     lo, hi = RANGES.get(parameter, DEFAULT_RANGE)
     r0, x0 = _start(model)
+    r0_poles = r0.poles_hz.real.astype(complex)
     und = model.with_damping_scaled(0.0)
     mults, poles, modes = [], [], []
     for end in (lo, hi):
         n = max(2, int(math.ceil(abs(math.log10(end)) * POINTS_PER_DECADE)) + 1)
         mult = np.logspace(0.0, math.log10(end), n)
-        path, px = _follow([candidate_model(parameter, q0 * s, und) for s in mult], r0.poles_hz, x0)
+        path, px = _follow([candidate_model(parameter, q0 * s, und) for s in mult], r0_poles, x0)
         good = np.all(np.isfinite(path), axis=1)
         last = int(np.where(good)[0].max())
         sl = slice(last, 0, -1) if end == lo else slice(0, last + 1)
@@ -247,6 +282,7 @@ def scan(parameter: str, base: Model | None = None) -> dict:
         modes += list(px[sl])
     mults = np.array(mults)
     dev = np.array([_dev_poles(p) for p in poles])
+    mid = np.array([np.sort(p.real)[1] for p in poles])
     minima = []
     inv = (math.sqrt(5.0) - 1.0) / 2.0
     for i in range(1, len(mults) - 1):
@@ -269,7 +305,14 @@ def scan(parameter: str, base: Model | None = None) -> dict:
                 a, c, fc = c, d, fd
                 d = a + inv * (b - a)
                 fd = at(d)
-        value = float(q0 * math.exp(0.5 * (a + b)))
+        best = 0.5 * (a + b)
+        value = float(q0 * math.exp(best))
+        interval = None
+        if at(best) <= TOLERANCE_HZ:
+            interval = [
+                float(q0 * math.exp(_edge(at, best, math.log(m_out)))) for m_out in (mults[i - 1], mults[i + 1])
+            ]
+            interval.sort()
         cand = candidate_model(parameter, value, model)
         # independent search from scratch (below VERIFY_FMAX_HZ; the printed band is 43..45 Hz)
         res_hz = [float(v) for v in resonances(cand, fmax=VERIFY_FMAX_HZ, check=False).frequency_hz]
@@ -279,6 +322,7 @@ def scan(parameter: str, base: Model | None = None) -> dict:
             {
                 "value": value,
                 "deviation_hz": deviation,
+                "interval": interval,
                 "resonances_hz": res_hz,
                 "matches": bool(ok),
                 "merged_damped_peak": bool(_merged(cand, _band(res_hz))) if ok else None,
@@ -291,6 +335,7 @@ def scan(parameter: str, base: Model | None = None) -> dict:
         "range": [float(q0 * lo), float(q0 * hi)],
         "followed": [float(q0 * mults.min()), float(q0 * mults.max())],
         "minima": minima,
+        "middle_hz": [float(np.nanmin(mid)), float(np.nanmax(mid))],
     }
 
 

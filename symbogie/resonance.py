@@ -106,12 +106,22 @@ def _branches(model: Model, p: np.ndarray):
     return mu, dmu, X
 
 
-def _newton(model: Model, p0: np.ndarray, branch: np.ndarray, maxit: int = 60, tol: float = STEP_TOL_HZ):
+def _newton(
+    model: Model, p0: np.ndarray, branch: np.ndarray, maxit: int = 60, tol: float = STEP_TOL_HZ, real_only: bool = False
+):
     """Newton on the eigenvalue branches ``branch`` starting at ``p0`` (both (n,)).
+
+    With ``real_only`` the iterate stays on the real axis (only the real part of
+    each step is taken): it converges to ``f`` with ``Re(mu / mu') = 0``, which
+    is ``Re p`` up to ``O(|mu''/mu'| (Im p)^2)``; for nearly undamped poles
+    (``Im p`` ~ 1e-7 Hz) that is exact to round-off, and it avoids the costlier
+    continuation of the receptance to complex frequencies.
 
     Returns poles (n,) [Hz], eigenvectors (n, nw) and a convergence flag (n,).
     """
     p = np.asarray(p0, dtype=complex).copy()
+    if real_only:
+        p = p.real.astype(complex)
     n = p.size
     nw = model.vehicle.n_wheels
     x = np.zeros((n, nw), dtype=complex)
@@ -137,6 +147,8 @@ def _newton(model: Model, p0: np.ndarray, branch: np.ndarray, maxit: int = 60, t
         bad = ~np.isfinite(step)
         alive[idx[bad]] = False
         step = np.where(bad, 0.0, step)
+        if real_only:
+            step = step.real.astype(complex)
         # damp wild steps (keep the iterate within a few Hz of where it was)
         big = np.abs(step) > 5.0
         step = np.where(big, step / np.abs(np.where(big, step, 1.0)) * 5.0, step)
@@ -475,8 +487,7 @@ def _shows_as_peak(model: Model, poles: np.ndarray, n_local: int = 201):
             )
         if zeta > 0.05:
             why += "; the pole lies far from the real axis" + (
-                ": radiation of free waves into the track (undamped with V != 0: the continuous "
-                "sleeper layer radiates)"
+                ": radiation of free waves into the track (undamped with V != 0: the continuous sleeper layer radiates)"
                 if getattr(model.track, "undamped", False) and model.speed != 0
                 else ""
             )
@@ -640,7 +651,9 @@ def _track_poles(model: Model, scales: np.ndarray, start: np.ndarray, modes: lis
     return out
 
 
-def damping_study(model: Model, scales=None, fmax: float = 200.0, n_freq: int = 2000, fmin: float = 5.0) -> DampingStudy:
+def damping_study(
+    model: Model, scales=None, fmax: float = 200.0, n_freq: int = 2000, fmin: float = 5.0
+) -> DampingStudy:
     """Poles and damped FRF peaks as every track damping is scaled from 0 to 2x nominal.
 
     Parameters

@@ -11,8 +11,7 @@ import numpy as np
 import pytest
 
 from symbogie import Model, Vehicle, presets
-from symbogie.bogie import frf, receptance_matrix, roughness_phase, system_matrix
-from symbogie.bogie import deflection
+from symbogie.bogie import deflection, frf, receptance_matrix, roughness_phase, system_matrix
 from symbogie.reference import integral_green, reference_roots, residue_green
 
 RTOL = 1e-9  # the brief's bound; the fast kernel agrees with mpmath to ~1e-12 here
@@ -207,7 +206,13 @@ def test_travel_reversal_mirrors_the_frfs():
     v = model.vehicle
     mirror = Model(
         model.track,
-        Vehicle(-v.speed, tuple(reversed(v.masses())), tuple(reversed(v.axle_spacing)), tuple(reversed(v.loads())), v.contact_stiffness),
+        Vehicle(
+            -v.speed,
+            tuple(reversed(v.masses())),
+            tuple(reversed(v.axle_spacing)),
+            tuple(reversed(v.loads())),
+            v.contact_stiffness,
+        ),
     )
     f = np.array([12.0, 68.0, 140.0, 900.0])
     w = 2 * np.pi * f
@@ -224,10 +229,12 @@ def test_travel_reversal_mirrors_the_frfs():
     rail_m = np.einsum("nij,nj->ni", Gm, dQm)
     assert np.allclose(np.abs(rail_m), np.abs(r.rail[:, ::-1]), rtol=1e-9, atol=0)
     # reversing the vehicle without negating V is a different physical system
-    reversed_only = Model(model.track, Vehicle(v.speed, mirror.vehicle.wheel_mass, mirror.vehicle.axle_spacing, 1e5, v.contact_stiffness))
-    assert np.max(np.abs(np.abs(frf(reversed_only, f).contact_force) - np.abs(r.contact_force[:, ::-1]))) > 1e-3 * np.max(
-        np.abs(r.contact_force)
+    reversed_only = Model(
+        model.track, Vehicle(v.speed, mirror.vehicle.wheel_mass, mirror.vehicle.axle_spacing, 1e5, v.contact_stiffness)
     )
+    assert np.max(
+        np.abs(np.abs(frf(reversed_only, f).contact_force) - np.abs(r.contact_force[:, ::-1]))
+    ) > 1e-3 * np.max(np.abs(r.contact_force))
 
 
 # ---------------------------------------------------------------- finiteness, power, bad input
