@@ -155,7 +155,7 @@ def frf(model: Model, frequency_hz) -> FRF:
 
 
 #: Frequencies per block in :func:`frf` (bounds the (n, n_wheels, n_wheels) temporaries).
-FRF_CHUNK = 65536
+FRF_CHUNK = 16384
 
 
 def _solve(A: np.ndarray, b: np.ndarray) -> np.ndarray:

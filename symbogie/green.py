@@ -152,7 +152,7 @@ def _robust(P: np.ndarray):
 
 
 #: Frequencies are processed in chunks of this many rows (memory stays bounded for 1e6).
-CHUNK = 65536
+CHUNK = 16384
 
 #: Set to False to force the robust path everywhere (benchmarks, diagnosis).
 FAST_PATH = True
