@@ -34,11 +34,22 @@ Method (all frequencies in Hz, ``p = w / 2 pi``):
    ``det A`` around the search rectangle.
 4. *Peaks.* A pole is reported as a resonance if it shows as a peak of the
    gain ``1 / sigma_min(A(2 pi f))`` [N/m] on the real axis (the largest
-   contact-force response to any roughness pattern): a local maximum of the
-   gain whose nearest pole is this one (or one within its half-width), within
-   ``2 |Im p| + 2 df`` of ``Re p``. Others are listed in ``suppressed`` with
-   the reason (undamped ``V > 0``: the continuous sleeper layer radiates free
-   waves, which gives poles far from the real axis and no peak).
+   contact-force response to any roughness pattern): the gain is sampled on
+   ``Re p +- (2 |Im p| + MERGE_HZ)`` and one of its local maxima there must
+   have this pole as its nearest, or a pole coincident with it within
+   ``MERGE_HZ + SHARE |Im p|`` (a double resonance, e.g. two decoupled
+   bogies). Other poles are listed in ``suppressed`` with the reason. For an
+   undamped track with ``V != 0`` the continuous sleeper layer radiates free
+   waves; in the continued receptance these grow along the wheelbase like
+   ``exp(2 pi Im p L / V)``, which gives rows of poles far from the real axis
+   (about ``Im p ~ 50 Hz`` for the printed set) and no peak. The default
+   search rectangle stops below them (:func:`_default_im_max`); pass
+   ``im_max`` to include them.
+
+   With damping, the gain (an envelope over all roughness patterns) still
+   shows each mode of the printed set, while the FRF to one travelling
+   roughness can merge them into one peak: that is what
+   :func:`damping_study` reports (``peak_frequency_hz``).
 """
 
 from __future__ import annotations
@@ -622,6 +633,7 @@ class DampingStudy:
     frequency_hz: np.ndarray
 
     def to_dict(self) -> dict:
+        """JSON-ready: complex poles as ``[re, im]`` [Hz]; the FRF grid as ``[fmin, fmax, n]``."""
         return {
             "scales": [float(s) for s in self.scales],
             "poles_hz": [[[float(p.real), float(p.imag)] for p in row] for row in self.poles_hz],

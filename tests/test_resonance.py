@@ -201,6 +201,17 @@ def test_damping_study(preset, undamped_res):
     assert st.to_dict()["poles_hz"][0][0][0] == pytest.approx(undamped_res.poles_hz[0].real)
 
 
+def test_travel_reversal_leaves_the_poles_unchanged(preset, undamped_res):
+    """Mirror the vehicle and negate V: the system matrix is the original one with rows and
+    columns reversed (G(s; V) = G(-s; -V)), so det A and its zeros are the same."""
+    v = preset.vehicle
+    mirror = Model(preset.track, Vehicle(-v.speed, v.wheel_mass, tuple(reversed(v.axle_spacing)), 1e5, 1.5e9))
+    r = resonances(mirror)
+    assert np.max(np.abs(r.poles_hz - undamped_res.poles_hz)) <= 1e-8
+    d = resonances(mirror, undamped=False).poles_hz
+    assert np.max(np.abs(d - resonances(preset, undamped=False).poles_hz)) <= 1e-8
+
+
 def test_resolution_does_not_change_the_poles(preset, undamped_res):
     """Newton converges to the same poles from a coarser real-axis scan (1e-4 Hz asked; ~1e-9 obtained)."""
     coarse = resonances(preset, df=0.2)
