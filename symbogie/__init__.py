@@ -5,14 +5,32 @@ The numeric package. It never imports SymPy (the derivation lives in
 support chain.
 """
 
-from . import presets  # noqa: F401
-from .model import Model, Vehicle  # noqa: F401
-from .receptance import receptance  # noqa: F401
-from .track import Mass, Rail, Spring, Track  # noqa: F401
+from . import presets
+from .bogie import FRF, deflection, frf
+from .io import load_model, save_model
+from .model import Model, Vehicle
+from .receptance import receptance
+from .resonance import DampingStudy, Resonances, damping_study, resonances
+from .track import Mass, Rail, Spring, Track
 
 __version__ = "0.1.0"
 
-__all__ = ["Mass", "Model", "Rail", "Spring", "Track", "Vehicle", "presets", "receptance"]
-from .bogie import FRF, deflection, frf  # noqa: E402,F401
-
-__all__ += ["FRF", "deflection", "frf"]
+__all__ = [
+    "FRF",
+    "DampingStudy",
+    "Mass",
+    "Model",
+    "Rail",
+    "Resonances",
+    "Spring",
+    "Track",
+    "Vehicle",
+    "damping_study",
+    "deflection",
+    "frf",
+    "load_model",
+    "presets",
+    "receptance",
+    "resonances",
+    "save_model",
+]
