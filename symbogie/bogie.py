@@ -146,10 +146,15 @@ def frf(model: Model, frequency_hz) -> FRF:
     for start in range(0, rows.size, FRF_CHUNK):  # memory stays bounded for long grids
         idx = rows[start : start + FRF_CHUNK]
         w = omega[idx]
-        G, A = _matrices(model, w)
+        # A = G + diag(G_H + G_w) built in place (no copy of G): only the diagonal differs
+        A = receptance_matrix(model, w)
+        k = np.arange(n_w)
+        G_diag = A[:, k, k].copy()
+        A[:, k, k] += 1.0 / model.vehicle.contact_stiffness - 1.0 / (w[:, None] ** 2 * M[None, :])
         q = _solve(A, -r[idx])
+        A[:, k, k] = G_diag  # back to G
         dQ[idx] = q
-        rail[idx] = np.einsum("nij,nj->ni", G, q)
+        rail[idx] = np.matmul(A, q[:, :, None])[:, :, 0]
         wheel[idx] = q / (w[:, None] ** 2 * M[None, :])
     return FRF(f, dQ, wheel, rail)
 
