@@ -218,20 +218,31 @@ def pole_count(model: Model, fmin: float, fmax: float, im_max: float, im_min: fl
     """
     _check_model(model)
     corners = [complex(fmin, im_min), complex(fmax, im_min), complex(fmax, im_max), complex(fmin, im_max)]
+    n_init = 201 * max(1, model.vehicle.n_wheels // 3)
+
+    def phase(z):
+        sign, _ = np.linalg.slogdet(_A(model, z))
+        if not np.all(np.isfinite(sign)) or np.any(sign == 0):
+            raise ArithmeticError(f"pole_count: det A is singular or not finite on the boundary near {z[0]}")
+        return sign
+
     total = 0.0
     for a, b in zip(corners, corners[1:] + corners[:1]):
-        t = np.linspace(0.0, 1.0, 201)
-        for _ in range(12):
-            z = a + (b - a) * t
-            sign, _ = np.linalg.slogdet(_A(model, z))
-            if not np.all(np.isfinite(sign)) or np.any(sign == 0):
-                raise ArithmeticError(f"pole_count: det A is singular or not finite on the boundary near {a}->{b}")
-            dphi = np.angle(sign[1:] / sign[:-1])
-            coarse = np.abs(dphi) > np.pi / 4
-            if not coarse.any():
+        t = np.linspace(0.0, 1.0, n_init)
+        sg = phase(a + (b - a) * t)
+        for _ in range(14):
+            dphi = np.angle(sg[1:] / sg[:-1])
+            # refine where the phase step is large, or where the midpoint disagrees with it (aliasing)
+            tm = 0.5 * (t[:-1] + t[1:])
+            sm = phase(a + (b - a) * tm)
+            split = np.angle(sm / sg[:-1]) + np.angle(sg[1:] / sm)
+            bad = (np.abs(dphi) > np.pi / 4) | (np.abs(split - dphi) > 1e-3)
+            if not bad.any():
                 break
-            mids = 0.5 * (t[:-1] + t[1:])[coarse]
-            t = np.sort(np.concatenate([t, mids]))
+            t = np.concatenate([t, tm[bad]])
+            sg = np.concatenate([sg, sm[bad]])
+            order = np.argsort(t)
+            t, sg = t[order], sg[order]
         else:
             raise ArithmeticError("pole_count: boundary sampling did not resolve the phase of det A")
         total += dphi.sum()
