@@ -160,6 +160,7 @@ def main(argv=None) -> int:
     ap.add_argument("--quick", action="store_true", help="fewer repeats; growth up to 1e5 frequencies")
     ap.add_argument("--plots", metavar="DIR", help="write perf_frequencies.png and perf_wheels.png here")
     ap.add_argument("--json", metavar="FILE", help="write all results as JSON")
+    ap.add_argument("--markdown", metavar="FILE", help="write the results table as Markdown (for docs/performance.md)")
     args = ap.parse_args(argv)
     repeat = 3 if args.quick else 7
 
@@ -271,7 +272,45 @@ def main(argv=None) -> int:
         Path(args.json).write_text(json.dumps(results, indent=1, default=float))
     if args.plots:
         plot(results, Path(args.plots))
+    if args.markdown:
+        Path(args.markdown).write_text(markdown(results))
     return 0
+
+
+def markdown(results: dict) -> str:
+    """The figures, growth and environment as Markdown tables."""
+    env = results["environment"]
+    out = [
+        f"Run on {env['machine']}, {env['cpus']} CPUs (shared), Python {env['python']}, NumPy {env['numpy']}, "
+        f"OPENBLAS_CORETYPE {env['OPENBLAS_CORETYPE']}, load average at start "
+        f"{', '.join(f'{x:.1f}' for x in env['load_average'])}.",
+        "",
+        "| figure | symbogie | baseline | ratio | target |",
+        "|---|---:|---:|---:|---|",
+    ]
+    for r in results["figures"]:
+        t = r["target"]
+        tgt = "" if t is None else (f">= {t[1]:g}x" if t[0] == "ratio" else f"<= {t[1]:g} s")
+        if r["met"] is not None:
+            tgt += " (met)" if r["met"] else " (**missed**)"
+        base = "" if r["baseline_s"] is None else f"{r['baseline_s'] * 1e3:.1f} ms"
+        ratio = "" if r["ratio"] is None else f"{r['ratio']:.1f}x"
+        note = f" ({r['note']})" if r["note"] else ""
+        out.append(f"| {r['name']}{note} | {r['symbogie_s'] * 1e3:.1f} ms | {base} | {ratio} | {tgt} |")
+    out += ["", "| frequencies | symbogie | baseline | ratio |", "|---:|---:|---:|---:|"]
+    for r in results["growth_frequencies"]:
+        b, t = r["baseline_s"], r["symbogie_s"]
+        base = "" if b is None else f"{b * 1e3:.1f} ms"
+        ratio = "" if b is None else f"{b / t:.1f}x"
+        out.append(f"| {r['n']:,} | {t * 1e3:.1f} ms | {base} | {ratio} |")
+    mem = results["memory"]
+    out += ["", f"{mem['n_freq']:,} frequencies in a fresh process: {mem['seconds']:.2f} s, "
+                f"peak resident memory {mem['peak_rss_mib']:.0f} MiB.", ""]
+    out += ["| wheels (2,000 frequencies) | symbogie | baseline | ratio |", "|---:|---:|---:|---:|"]
+    for r in results["growth_wheels"]:
+        out.append(f"| {r['n_wheels']} | {r['symbogie_s'] * 1e3:.1f} ms | {r['baseline_s'] * 1e3:.1f} ms | "
+                   f"{r['baseline_s'] / r['symbogie_s']:.1f}x |")
+    return "\n".join(out) + "\n"
 
 
 def plot(results: dict, out: Path) -> None:
