@@ -212,6 +212,21 @@ def test_travel_reversal_leaves_the_poles_unchanged(preset, undamped_res):
     assert np.max(np.abs(d - resonances(preset, undamped=False).poles_hz)) <= 1e-8
 
 
+def test_ten_wheels_count_matches_and_every_pole_shows_in_the_frf():
+    """Ten wheels 2.5 m apart, undamped: ten poles in 68..72 Hz, as many as the winding number
+    counts (no warning), each one a peak of the finely sampled FRF of some wheel."""
+    model = Model(presets.mazilu_gheti_track(), Vehicle(60.0, 1000.0, (2.5,) * 9, 1e5, 1.5e9))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        r = resonances(model)
+    assert r.frequency_hz.size == 10 and r.count == 10
+    und = model.with_damping_scaled(0.0)
+    for fr in r.frequency_hz:
+        fl = np.linspace(fr - 1e-4, fr + 1e-4, 201)
+        peaks = np.concatenate(frf_peaks(fl, frf(und, fl).wheel))
+        assert peaks.size >= 1 and np.min(np.abs(peaks - fr)) <= 2e-6
+
+
 def test_resolution_does_not_change_the_poles(preset, undamped_res):
     """Newton converges to the same poles from a coarser real-axis scan (1e-4 Hz asked; ~1e-9 obtained)."""
     coarse = resonances(preset, df=0.2)
