@@ -207,6 +207,12 @@ def _local_min_2d(g: np.ndarray):
 def pole_count(model: Model, fmin: float, fmax: float, im_max: float, im_min: float = -IM_BELOW) -> int:
     """Number of zeros of ``det A`` (poles, with multiplicity) in a rectangle, by the argument principle.
 
+    Strictly the winding number is zeros minus singularities of ``det A``. The
+    receptance continued to complex frequencies is singular where a root of the
+    left half-plane set meets one of the right set (a pinch; for an undamped
+    moving track near its cut-on frequencies). Damped tracks and the
+    neighbourhood of the wheel resonances are free of these.
+
     The winding number of ``det A(p)`` along the boundary of
     ``[fmin, fmax] x [im_min, im_max]`` [Hz], sampled adaptively until the phase
     changes by less than ``pi / 4`` between neighbouring samples.
@@ -318,11 +324,53 @@ def _refine_seeds(model, seeds, branches, found, modes, fmin, fmax, im_max, step
         br_arr = np.array(b2, dtype=int)
 
 
+#: Half-width [Hz] of the strips around cut-on frequencies left out of the argument-principle count.
+CUT_GAP_HZ = 0.05
+
+
+def _cut_on_frequencies(model: Model, f: np.ndarray) -> list:
+    """Frequencies [Hz] on the grid ``f`` where the number of track roots on the imaginary axis changes.
+
+    Undamped with ``V != 0``, two free-wave roots meet on the axis there (a cut-on):
+    a branch point of the receptance continued to complex frequencies, with a cut
+    running up the vertical continuation path. ``det A`` is not analytic across it,
+    so the argument principle is applied between these frequencies only.
+    """
+    if not model.track.undamped:
+        return []
+    from .green import track_roots
+
+    n_ax = track_roots(model.track, 2.0 * np.pi * f, model.speed).on_axis.sum(axis=1)
+    i = np.where(np.diff(n_ax) != 0)[0]
+    return [float(0.5 * (f[k] + f[k + 1])) for k in i]
+
+
+def _pieces(fmin, fmax, cuts):
+    edges = [fmin] + [c for c in cuts if fmin < c < fmax] + [fmax]
+    out = []
+    for k, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
+        a2 = a + (CUT_GAP_HZ if k > 0 else 0.0)
+        b2 = b - (CUT_GAP_HZ if k < len(edges) - 2 else 0.0)
+        if b2 > a2:
+            out.append((a2, b2))
+    return out
+
+
+def _piecewise_count(model, f, fmin, fmax, im_max, cuts) -> int:
+    return sum(pole_count(model, a, b, im_max) for a, b in _pieces(fmin, fmax, cuts))
+
+
+def _n_checked(poles, cuts) -> int:
+    """Poles outside the strips around the cut-on frequencies (the ones the count covers)."""
+    return int(sum(all(abs(p.real - c) > CUT_GAP_HZ for c in cuts) for p in poles))
+
+
 def _find_poles(model: Model, fmin: float, fmax: float, im_max: float, df: float | None = None, check: bool = True):
     """All poles in the search rectangle, with multiplicity; returns (poles, modes, grid, gain, count)."""
     f = _scan_grid(fmin, fmax, df)
     step = f[1] - f[0]
     g_real = _smin(_A(model, f))
+    cuts = _cut_on_frequencies(model, f) if check else []
     seeds, branches = [], []
     # near-axis candidates: every branch with a short Newton step at a local minimum
     i_min = _local_min_1d(g_real)
@@ -347,17 +395,25 @@ def _find_poles(model: Model, fmin: float, fmax: float, im_max: float, df: float
             break
         if count is None:
             try:
-                count = pole_count(model, fmin, fmax, im_max)
+                count = _piecewise_count(model, f, fmin, fmax, im_max, cuts)
             except ArithmeticError as exc:  # boundary through a pole: report, do not fail
                 warnings.warn(str(exc), RuntimeWarning, stacklevel=3)
                 break
-        if len(_clusters(model, found, modes)[0]) == count:
+        if _n_checked(_clusters(model, found, modes)[0], cuts) == count:
             break
     poles, pmodes = _clusters(model, found, modes)
-    if count is not None and count != len(poles):
+    if count is not None and count != _n_checked(poles, cuts):
         warnings.warn(
-            f"resonances: found {len(poles)} poles but the argument principle counts {count} "
-            f"in {fmin}..{fmax} Hz x {-IM_BELOW}..{im_max} Hz",
+            f"resonances: found {_n_checked(poles, cuts)} poles but the argument principle counts {count} "
+            f"in {fmin}..{fmax} Hz x {-IM_BELOW}..{im_max} Hz"
+            + (
+                f" (excluding +-{CUT_GAP_HZ} Hz around the cut-on frequencies {[round(c, 3) for c in cuts]})"
+                if cuts
+                else ""
+            )
+            + "; the winding number counts zeros minus singularities of det A, and the continued receptance"
+            " is singular where a free wave ahead of the load and one behind it pinch (near cut-ons of an"
+            " undamped moving track), so the poles found may still be complete",
             RuntimeWarning,
             stacklevel=3,
         )
