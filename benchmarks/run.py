@@ -247,9 +247,11 @@ def main(argv=None) -> int:
     growth_f = []
     for n in sizes:
         f = np.linspace(10, 2000, n)
-        r = max(1, min(repeat, int(3e5 // n)))
-        t_fast = _min_time(lambda: frf(model, f), r)
-        t_base = _min_time(lambda: baseline.frf(model, f), r) if n <= (30_000 if args.quick else 100_000) else None
+        r = max(2, min(repeat, int(3e5 // n)))
+        if n <= (30_000 if args.quick else 100_000):
+            t_fast, t_base = compare(lambda: frf(model, f), lambda: baseline.frf(model, f), r)
+        else:
+            t_fast, t_base = _min_time(lambda: frf(model, f), r), None
         growth_f.append(dict(n=n, symbogie_s=t_fast, baseline_s=t_base))
         print(f"  growth n_freq={n:>8d}: symbogie {t_fast:.4f} s" + ("" if t_base is None else f", baseline {t_base:.4f} s"))
     n_mem = 100_000 if args.quick else 1_000_000
@@ -261,8 +263,7 @@ def main(argv=None) -> int:
     growth_w = []
     for nw in [1, 2, 3, 6, 12, 24, 48]:
         m = train(nw) if nw != 3 else model
-        t_fast = _min_time(lambda: frf(m, f2k), max(1, repeat // 2))
-        t_base = _min_time(lambda: baseline.frf(m, f2k), max(1, repeat // 2))
+        t_fast, t_base = compare(lambda: frf(m, f2k), lambda: baseline.frf(m, f2k), max(2, repeat // 2))
         growth_w.append(dict(n_wheels=nw, symbogie_s=t_fast, baseline_s=t_base))
         print(f"  growth n_wheels={nw:>3d}: symbogie {t_fast:.4f} s, baseline {t_base:.4f} s")
 

@@ -24,6 +24,18 @@ damping), and each root goes to the side it moves to,
 ``d lambda / d eps = i (dP/dw) / (dP/d lambda)``. For complex frequencies the
 sides are continued along a path from the real axis (:func:`track_roots` with
 ``continue_from_real=True``), not re-decided by the sign of ``Re lambda``.
+
+Numerics. On a real frequency grid the roots come from certified
+continuation along frequency (:mod:`symbogie.roots`): eigenvalues of the
+companion matrix at a few anchors, Newton from there, and a root-inclusion
+certificate for every frequency; frequencies the certificate cannot vouch for
+(clustered roots, tiny leading coefficients as ``V -> 0``, sparse grids, too
+few frequencies) are computed by the robust path, companion eigenvalues plus
+Newton polishing at that frequency. Unsorted grids are sorted internally.
+``Roots.fallback`` marks the frequencies that took the robust path. Complex
+frequencies follow each root up from the real axis the same way, with
+eigenvalue matching as the fallback. Set ``FAST_PATH = False`` to use the
+robust path everywhere. See ``docs/performance.md``.
 """
 
 from __future__ import annotations

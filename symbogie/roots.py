@@ -8,19 +8,26 @@ Two ways to find all ``d`` roots of each row of a batch of polynomials
   It costs one ``d x d`` eigenvalue problem per frequency.
 
 * :func:`continued_roots` (the *fast* path): eigenvalues only at every
-  ``stride``-th frequency of a sorted grid ("anchors"); every other frequency
-  is seeded from its nearest anchor by the first-order continuation
-  ``lambda(w) ~ lambda(w_a) - (dP/dw)/(dP/dlambda) (w - w_a)`` and refined
-  by simultaneous Aberth-Ehrlich iterations. Each row is then *certified*
-  (:func:`inclusion_radii`): with the Weierstrass corrections
-  ``W_j = P(z_j) / (a_0 prod_{k != j} (z_j - z_k))`` every root of ``P`` lies in
-  the union of the disks ``|z - z_j| <= d |W_j|`` and a connected component of
-  ``m`` disks holds exactly ``m`` roots (Braess and Hadeler 1973; Carstensen
-  1991). A row is accepted only if its ``d`` disks are pairwise disjoint and
-  each radius is at most ``CERT_TOL |z_j|``: then every disk holds exactly one
-  root, no root is missing or found twice (seeds that "swap" roots are
-  harmless, seeds that converge onto the same root are caught), and each root
-  is known to ``CERT_TOL`` relative. Rows that fail go to the robust path.
+  ``STRIDE``-th frequency of a sorted grid ("anchors"; the anchors themselves
+  are continued from anchors of anchors, every ``COARSE_STRIDE``-th, so about
+  1 in 256 frequencies needs eigenvalues). Every other frequency is seeded
+  from its nearest anchor by the first-order continuation
+  ``lambda(w) ~ lambda(w_a) - (dP/dw)/(dP/dlambda) (w - w_a)`` and refined by
+  Newton steps. Each row is then *certified* (:func:`newton_certified`): some
+  root lies within ``d |P(z)/P'(z)|`` of any ``z`` (since ``P'/P = sum 1/(z -
+  zeta_k)``); if these ``d`` disks around the ``d`` iterates are pairwise
+  disjoint, each holds exactly one root, so no root is missing or found twice
+  (seeds that "swap" roots are harmless, seeds that converge onto the same root
+  are caught), and each root is known to ``CERT_TOL`` relative (or to its
+  rounding floor, at most ``LOOSE_TOL``). Clusters (two roots closer than
+  ``CLUSTER_SEP``) are rejected. Rows that fail get a few Aberth-Ehrlich
+  iterations (whose repulsion separates seeds stuck on one root) and a second
+  certificate; rows that still fail go to the robust path.
+
+:func:`certified` is the same test with the Weierstrass radii
+``d |P(z_j) / (a_0 prod_{k != j} (z_j - z_k))|`` (Braess and Hadeler 1973;
+Carstensen 1991), for checking a given set of roots. The fast path works
+root-major, on ``(d, n)`` arrays, so that NumPy's loops run over frequencies.
 
 NumPy only.
 """
