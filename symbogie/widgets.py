@@ -611,13 +611,15 @@ def frf_peaks(frequency_hz, magnitude) -> list:
     return out
 
 
-def draw(axes, data: PlotData) -> None:
+def draw(axes, data: PlotData, trail=()) -> None:
     """Draw ``data`` on ``axes = (ax_frf, ax_poles)``, clearing them first.
 
     Left: ``|quantity|`` of every wheel against frequency [Hz] (log scale),
     with the real parts of the poles marked. Right: the poles in the complex
     frequency plane, ``Re f`` [Hz] against ``Im f`` [Hz] (``Im f > 0``
     decaying), with the damping ratio ``Im f / |f|`` in the legend.
+    ``trail`` is a sequence of earlier pole arrays [Hz] drawn as faint dots
+    (the path the poles took while a slider moved).
     """
     ax_frf, ax_poles = axes
     ax_frf.clear()
@@ -639,11 +641,18 @@ def draw(axes, data: PlotData) -> None:
     ax_frf.set_title(f"damping x{s.damping_scale:.3g}, V = {s.speed:.0f} m/s")
     ax_frf.legend(loc="upper right", fontsize="small")
     ax_frf.grid(True, alpha=0.3)
+    earlier = [np.asarray(t) for t in trail if np.shape(t) == data.poles_hz.shape]
+    if earlier:
+        pts = np.concatenate(earlier)
+        ax_poles.plot(pts.real, pts.imag, ".", color="0.7", ms=4, label="earlier positions")
     for k, p in enumerate(data.poles_hz):
         zeta = p.imag / abs(p)
         ax_poles.plot(p.real, p.imag, "x", ms=9, mew=2, color=f"C{k}", label=f"pole {k + 1}: zeta = {zeta:.3f}")
-    ax_poles.set_xlim(s.fmin, s.fmax)
-    top = max(1.0, 1.3 * float(np.max(data.poles_hz.imag)))
+    # limits that stay put while the damping slider moves (the real parts hardly change)
+    lo = max(s.fmin, 5.0 * math.floor((float(np.min(data.poles_hz.real)) - 4.0) / 5.0))
+    hi = min(s.fmax, 5.0 * math.ceil((float(np.max(data.poles_hz.real)) + 4.0) / 5.0))
+    ax_poles.set_xlim(lo, hi if hi > lo else s.fmax)
+    top = max(6.0, 2.0 * math.ceil(0.6 * float(np.max(data.poles_hz.imag))))
     ax_poles.set_ylim(-0.05 * top, top)
     ax_poles.axhline(0.0, color="0.3", lw=0.8)
     ax_poles.set_xlabel(r"Re $f$ [Hz]")
@@ -779,7 +788,14 @@ def make_app(initial: State | None = None, include_candidates: bool = True):
             status.value = f"<span style='color:#a00'>cannot update: {exc}</span>"
             return
         t1 = time.perf_counter()
-        draw(axes, data)
+        if (
+            app.last is None
+            or not _compatible(app.last.model, data.model)
+            or (app.last.state.parameter_set != data.state.parameter_set)
+        ):
+            app.trail = []
+        draw(axes, data, app.trail)
+        app.trail = (app.trail + [data.poles_hz])[-60:]
         peaks = frf_peaks(data.frequency_hz, data.magnitude)
         png = io.BytesIO()
         fig.savefig(png, format="png", dpi=90)  # a PNG for any front end (shown as <img src="data:...">)
@@ -817,6 +833,7 @@ def make_app(initial: State | None = None, include_candidates: bool = True):
     app.output = output
     app.figure = fig
     app.last = None
+    app.trail = []
     app.refresh = refresh
     refresh()
     return app

@@ -315,10 +315,12 @@ def test_make_app_redraws_when_the_damping_slider_moves():
     assert app.last is not first
     assert app.last.state.damping_scale == pytest.approx(w.damping_slider_to_scale(0.3))
     assert not np.allclose(app.last.magnitude, first.magnitude)
+    assert len(app.trail) == 2  # the initial poles and the new ones
     app.controls["quantity"].value = "contact_force"
     assert app.last.ylabel == w.QUANTITIES["contact_force"][1]
     app.controls["n_wheels"].value = 2
     assert app.last.magnitude.shape[1] == 2
+    assert len(app.trail) == 1  # a different system: the trail starts again
     assert app.controls["spacings"][1].disabled and not app.controls["spacings"][0].disabled
 
 
@@ -333,3 +335,13 @@ def test_frf_peaks_finds_analytic_maxima():
     assert len(peaks) == 2 and all(len(p) == 1 for p in peaks)
     assert peaks[0][0] == pytest.approx(math.sqrt(60.0**2 - 2.0**2 / 2), abs=2e-3)
     assert peaks[1][0] == pytest.approx(math.sqrt(85.0**2 - 5.0**2 / 2), abs=2e-3)
+
+
+def test_draw_shows_the_pole_trail_only_for_matching_shapes(nominal):
+    fig, axes = w.make_axes()
+    earlier = [nominal.poles_hz - 1j, np.array([50.0 + 1j])]  # the second has the wrong shape: ignored
+    w.draw(axes, nominal, earlier)
+    trail = [line for line in axes[1].get_lines() if line.get_label() == "earlier positions"]
+    assert len(trail) == 1
+    np.testing.assert_allclose(trail[0].get_xdata(), nominal.poles_hz.real)
+    np.testing.assert_allclose(trail[0].get_ydata(), nominal.poles_hz.imag - 1)
