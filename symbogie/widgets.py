@@ -533,8 +533,11 @@ def update(state: State, previous: PlotData | None = None) -> PlotData:
     state : State
         The widget values.
     previous : PlotData, optional
-        The last update. Its poles are the starting point of the tracking;
-        when only the quantity changed its FRFs are reused.
+        The last update. Its poles are the starting point of the tracking
+        (same parameter set and structure; if the continuation needs more
+        than ``2**3`` sub-steps, or the set changed, the poles are found
+        afresh with :func:`fresh_poles`); when only the quantity changed its
+        FRFs are reused.
 
     Returns
     -------
@@ -553,9 +556,17 @@ def update(state: State, previous: PlotData | None = None) -> PlotData:
     else:
         f = np.linspace(state.fmin, state.fmax, int(state.n_freq))
         result = frf(model, f)
-        if previous is not None and _compatible(previous.model, model):
-            poles = track_poles(previous.model, previous.poles_hz, model)
-        else:
+        poles = None
+        if (
+            previous is not None
+            and _compatible(previous.model, model)
+            and previous.state.parameter_set == state.parameter_set
+        ):
+            try:  # a few continuation sub-steps at most; a long way round is slower than a fresh start
+                poles = track_poles(previous.model, previous.poles_hz, model, max_depth=3)
+            except RuntimeError:
+                poles = None
+        if poles is None:
             poles = fresh_poles(model)
     return PlotData(
         state=state,
