@@ -298,6 +298,9 @@ def test_candidate_sets_build_models_and_poles_track_to_them():
     printed = w.update(w.State())
     moved = w.update(w.State(parameter_set=candidate), printed)
     np.testing.assert_allclose(moved.poles_hz, w.fresh_poles(m), atol=1e-7)
+    # a long continuation (every parameter interpolated) ends at the same poles
+    continued = w.track_poles(printed.model, printed.poles_hz, m)
+    np.testing.assert_allclose(continued, moved.poles_hz, atol=1e-7)
     # heavier wheels: lower resonances, roughly as 1/sqrt(M) for a stiff contact on a soft track
     ratio = moved.poles_hz.real / printed.poles_hz.real
     assert np.all(ratio < 0.8) and np.all(ratio > math.sqrt(1000.0 / 2600.0) * 0.95)
