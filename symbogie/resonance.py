@@ -438,17 +438,23 @@ def _clusters(model: Model, found, modes):
     centres = np.array([np.mean([found[j] for j in g]) for g in groups])
     steps = np.abs(_steps_at(model, centres))
     out, out_modes = [], []
-    for g, c, row in zip(groups, centres, steps):
+    for gi, (g, c, row) in enumerate(zip(groups, centres, steps)):
         near_branches = int(np.sum(row < 1e-3))
         mult = len(g)
         if len(g) > 1 or near_branches > 1:
             # multiplicity of the cluster by the argument principle on a small square around it
             spread = max(abs(found[j] - c) for j in g)
             r = max(10 * MERGE_HZ, 3 * spread)
+            # other clusters inside the same square are distinct poles already found: the count is shared
+            others = sum(
+                1
+                for k, c2 in enumerate(centres)
+                if k != gi and abs(c2.real - c.real) <= r and abs(c2.imag - c.imag) <= r
+            )
             try:
-                mult = max(1, pole_count(model, c.real - r, c.real + r, c.imag + r, c.imag - r))
+                mult = max(1, pole_count(model, c.real - r, c.real + r, c.imag + r, c.imag - r) - others)
             except ArithmeticError:
-                mult = max(len(g), int(np.sum(row < MERGE_HZ)))
+                mult = max(len(g), int(np.sum(row < MERGE_HZ)) - others)
         for j in g[:mult]:
             out.append(found[j])
             out_modes.append(modes[j])

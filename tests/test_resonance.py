@@ -269,3 +269,17 @@ def test_bad_input(preset):
         damping_study(preset, scales=[0.0, -1.0])
     with pytest.raises(ValueError, match="n_freq"):
         damping_study(preset, n_freq=2)
+
+
+def test_bogies_whose_pair_split_is_below_the_merge_radius_are_not_duplicated():
+    """10 m apart (the example file): pairs split by ~1.5e-6 Hz, closer than the cluster square.
+
+    Each pole is found once; the winding number on the square around one pole
+    also counts its partner, which must not be added as a third copy.
+    """
+    model = _bogies(10.0)
+    r = resonances(model)
+    assert r.poles_hz.size == 6
+    pairs = np.sort_complex(r.poles_hz).reshape(3, 2)
+    assert np.all(np.abs(pairs[:, 0] - pairs[:, 1]) > 0)  # two distinct poles, not one repeated
+    assert pole_count(model.with_damping_scaled(0.0), 67.0, 73.0, 0.5) == 6
