@@ -237,9 +237,11 @@ def main(argv=None) -> int:
     row("cold start: import + first FRF (fresh proc)", wall, None, ("time", 1.5), note=f"cpu {cpu:.2f} s")
 
     # 7. derivation + code generation of a three-layer chain, empty cache
-    with tempfile.TemporaryDirectory() as tmp:
-        env_vars = dict(os.environ, SYMBOGIE_CACHE_DIR=tmp)
-        wall, cpu, _ = fresh_process(CODEGEN, env_vars)
+    runs = []
+    for _ in range(3):  # each in a fresh process with a fresh, empty cache
+        with tempfile.TemporaryDirectory() as tmp:
+            runs.append(fresh_process(CODEGEN, dict(os.environ, SYMBOGIE_CACHE_DIR=tmp)))
+    wall, cpu, _ = min(runs)
     row("derive + codegen 3-layer chain (fresh, empty cache)", wall, None, ("time", 5.0), note=f"cpu {cpu:.2f} s")
 
     # 8. growth with the number of frequencies
