@@ -127,6 +127,12 @@ html_theme_options = {
     "home_page_in_toc": True,
 }
 html_static_path: list[str] = []
+# MathJax comes from its CDN. For reading a local build offline, point this at a local copy,
+# e.g. SYMBOGIE_MATHJAX_PATH="file:///usr/share/javascript/mathjax/MathJax.js?config=TeX-AMS-MML_HTMLorMML"
+# (Debian's libjs-mathjax).
+if os.environ.get("SYMBOGIE_MATHJAX_PATH"):
+    mathjax_path = os.environ["SYMBOGIE_MATHJAX_PATH"]
+    myst_update_mathjax = False  # MathJax 2 does not understand MyST's MathJax 3 options
 pygments_style = "sphinx"
 smartquotes = False  # "--help" stays two hyphens
 
