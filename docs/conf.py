@@ -104,7 +104,7 @@ myst_heading_anchors = 3
 myst_dmath_double_inline = True
 
 nb_execution_mode = os.environ.get("SYMBOGIE_DOCS_EXECUTE", "force")
-nb_execution_timeout = 240  # per cell [s]; a hung kernel fails the build instead of the suite
+nb_execution_timeout = 120  # per cell [s] (the slowest cell takes ~15 s); a hung kernel fails the build
 nb_execution_raise_on_error = True  # a failing notebook fails the build
 nb_execution_in_temp = True  # notebooks write their files in a temporary directory
 nb_merge_streams = True
