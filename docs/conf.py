@@ -150,8 +150,9 @@ def optdoc_role(name, rawtext, text, lineno, inliner, options=None, content=None
     if _doc_exists(Path(env.srcdir), target):
         from sphinx.addnodes import pending_xref
 
-        ref = pending_xref(rawtext, refdomain="std", reftype="doc", reftarget=target, refexplicit=True,
-                           refdoc=env.docname)
+        ref = pending_xref(
+            rawtext, refdomain="std", reftype="doc", reftarget=target, refexplicit=True, refdoc=env.docname
+        )
         ref += nodes.inline(rawtext, title, classes=["xref", "std", "std-doc"])
         return [ref], []
     return [nodes.emphasis(rawtext, title)], []
@@ -269,8 +270,11 @@ def _optional_toctree_class():
             srcdir = Path(self.env.srcdir)
             self.content = type(self.content)(
                 [line for line in self.content if not line.strip() or _doc_exists(srcdir, line.strip())],
-                items=[item for line, item in zip(self.content, self.content.items)
-                       if not line.strip() or _doc_exists(srcdir, line.strip())],
+                items=[
+                    item
+                    for line, item in zip(self.content, self.content.items)
+                    if not line.strip() or _doc_exists(srcdir, line.strip())
+                ],
             )
             return super().run()
 
@@ -312,6 +316,7 @@ def setup(app):
     app.add_directive("symbogie-public-names", PublicNamesDirective)
     app.add_directive("optional-toctree", _optional_toctree_class())
     if ABSENT_MODULES:
-        logger.info("symbogie docs: modules not written yet, their API pages are left out: %s",
-                    ", ".join(ABSENT_MODULES))
+        logger.info(
+            "symbogie docs: modules not written yet, their API pages are left out: %s", ", ".join(ABSENT_MODULES)
+        )
     return {"parallel_read_safe": True, "parallel_write_safe": True}

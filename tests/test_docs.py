@@ -54,8 +54,15 @@ def _references():
     return refs
 
 
-OPTIONAL_MODULES = {"symbogie.resonance", "symbogie.audit", "symbogie.io", "symbogie.cli", "symbogie.widgets",
-                    "symbogie.plotting", "symbogie.reproduce"}
+OPTIONAL_MODULES = {
+    "symbogie.resonance",
+    "symbogie.audit",
+    "symbogie.io",
+    "symbogie.cli",
+    "symbogie.widgets",
+    "symbogie.plotting",
+    "symbogie.reproduce",
+}
 
 
 @pytest.mark.parametrize("target", _references())
@@ -85,15 +92,43 @@ def test_sphinx_build(tmp_path):
     pytest.importorskip("myst_nb")
     pytest.importorskip("numpydoc")
     out = tmp_path / "html"
-    env = dict(os.environ, SYMBOGIE_CACHE_DIR=str(tmp_path / "kernel-cache"), SYMBOGIE_DOCS_EXECUTE="force",
-               MPLBACKEND="Agg", PYTHONHASHSEED="0")
-    cmd = [sys.executable, "-m", "sphinx", "-W", "--keep-going", "-q", "-b", "html",
-           "-d", str(tmp_path / "doctrees"), str(DOCS), str(out)]
+    env = dict(
+        os.environ,
+        SYMBOGIE_CACHE_DIR=str(tmp_path / "kernel-cache"),
+        SYMBOGIE_DOCS_EXECUTE="force",
+        MPLBACKEND="Agg",
+        PYTHONHASHSEED="0",
+    )
+    cmd = [
+        sys.executable,
+        "-m",
+        "sphinx",
+        "-W",
+        "--keep-going",
+        "-q",
+        "-b",
+        "html",
+        "-d",
+        str(tmp_path / "doctrees"),
+        str(DOCS),
+        str(out),
+    ]
     proc = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, f"sphinx-build failed:\n{proc.stderr[-6000:]}\n{proc.stdout[-2000:]}"
 
-    for page in ("index", "theory", "conventions", "slips", "glossary", "model-file", "cli", "validation",
-                 "api/index", "api/symbogie", "tutorials/index"):
+    for page in (
+        "index",
+        "theory",
+        "conventions",
+        "slips",
+        "glossary",
+        "model-file",
+        "cli",
+        "validation",
+        "api/index",
+        "api/symbogie",
+        "tutorials/index",
+    ):
         assert (out / f"{page}.html").is_file(), page
     for optional in ("audit", "performance"):
         assert (out / f"{optional}.html").is_file() == (DOCS / f"{optional}.md").is_file(), optional

@@ -140,8 +140,11 @@ def _collect():
     params = []
     for modname in MODULES:
         if not _exists(modname):
-            params.append(pytest.param(modname, None, None, id=modname,
-                                       marks=pytest.mark.skip(reason=f"{modname} not written yet")))
+            params.append(
+                pytest.param(
+                    modname, None, None, id=modname, marks=pytest.mark.skip(reason=f"{modname} not written yet")
+                )
+            )
             continue
         for qual, obj, kind in _public_items(modname):
             marks = []
