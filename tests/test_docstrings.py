@@ -88,7 +88,7 @@ IMPLEMENTS_EQUATION = [
     "symbogie.reference.integral_green",
     "symbogie.reference.residue_green",
 ]
-CITATION = re.compile(r"\beqs?\b\.?\s*\(?\d|notes sec|\bsec\.\s*\d|\.\. math::|:math:|\\\\sum|\\sum")
+CITATION = re.compile(r"\beqs?\b\.?\s*\(?\d|notes sec|\bsec\.\s*\d|\.\. math::|:math:")
 
 #: Items known to be incomplete while their owners are still writing them, with
 #: the reason. Each is an expected failure (strict: once fixed, the entry must go).
@@ -253,6 +253,12 @@ def test_checker_catches_an_undocumented_parameter():
 
     with pytest.raises(AssertionError, match=r"\['speed'\] have no unit"):
         test_public_item_has_numpydoc_docstring("symbogie.fake.unitless", unitless, "function")
+
+
+def test_citation_pattern_needs_a_reference():
+    assert CITATION.search("The rail cofactor (paper eq 10).")
+    assert CITATION.search("Residue form, model notes sec. 5.")
+    assert not CITATION.search("Compute the rail cofactor of the equations.")
 
 
 def test_every_module_of_symbogie_all_is_covered():
