@@ -144,7 +144,7 @@ def _doc_exists(srcdir: Path, target: str) -> bool:
 
 def optdoc_role(name, rawtext, text, lineno, inliner, options=None, content=None):
     """``{optdoc}`title <page>``` links to ``page`` if it exists, else prints ``title``."""
-    m = re.fullmatch(r"\s*(.*?)\s*<([^<>]+)>\s*", text)
+    m = re.fullmatch(r"\s*(.*?)\s*<([^<>]+)>\s*", text, flags=re.DOTALL)
     title, target = (m.group(1), m.group(2)) if m else (text, text)
     env = inliner.document.settings.env
     if _doc_exists(Path(env.srcdir), target):
