@@ -24,8 +24,14 @@ band of the wheel resonances. :func:`update` does not search the plane each
 time: it *tracks* the poles from the previous update by Aberth-Newton steps on
 ``det A`` (a few evaluations of ``A`` at complex frequencies), continuing from
 the previous model to the new one in sub-steps when the change is large. A
-fresh start (no previous poles, or a different number of wheels) begins at
-the peaks of the undamped FRF and continues in damping from zero.
+fresh start (no previous poles, a different number of wheels or parameter
+set, or a continuation that would need many sub-steps) begins at the peaks of
+the undamped FRF and continues in damping from zero.
+
+Timing: an update (FRFs of three wheels at 2000 frequencies plus the poles)
+takes a few tens of milliseconds on a 2-core machine; the notebook prints a
+measurement. Drawing and PNG encoding by matplotlib take longer than the
+update itself.
 """
 
 from __future__ import annotations
@@ -50,6 +56,7 @@ __all__ = [
     "damping_slider_to_scale",
     "scale_to_damping_slider",
     "parameter_sets",
+    "candidate_label",
     "base_model",
     "build_model",
     "track_poles",
@@ -89,13 +96,16 @@ def _real(name: str, value) -> float:
 
 
 def damping_slider_to_scale(position) -> float:
-    """Damping scale for a slider position: logarithmic near 0, linear-ish up to ``MAX_SCALE``.
+    """Damping scale for a slider position: logarithmic near 0, reaching 0 and ``MAX_SCALE`` exactly.
 
     ``scale(p) = MAX_SCALE * (10**(d p) - 1) / (10**d - 1)`` with ``d =
-    SLIDER_DECADES``: ``scale(0) = 0``, ``scale(1) = 2``, strictly
-    increasing, and the lower part of the slider spreads small dampings over
-    ``d`` decades (``scale(1/3) ~ 0.018``, ``scale(2/3) ~ 0.18``), so a student
-    sees the peaks split from the undamped limit.
+    SLIDER_DECADES`` = 3: ``scale(0) = 0``, ``scale(1) = 2``, strictly
+    increasing. Over most of the slider equal steps multiply the scale by the
+    same factor (the position is logarithmic in the scale), so small dampings
+    get room: ``scale(1/3) ~ 0.018``, ``scale(2/3) ~ 0.20``, nominal damping
+    (scale 1) at ``p ~ 0.90``. Only the first few percent, where the ``- 1``
+    matters, are close to linear, which lets the slider reach the undamped
+    limit 0.
 
     Parameters
     ----------
@@ -149,7 +159,14 @@ def _audit_result() -> dict:
 
 
 def candidate_label(candidate: dict) -> str:
-    """Dropdown label of an audit candidate: ``'vehicle.wheel_mass = 2500'`` and whether it merges."""
+    """Dropdown label of an audit candidate, e.g. ``'vehicle.wheel_mass = 2628 (does not merge)'``.
+
+    Parameters
+    ----------
+    candidate : dict
+        One entry of ``symbogie.audit.audit()["candidates"]`` (keys ``parameter``,
+        ``value``, ``merged_damped_peak``).
+    """
     merged = "merges" if candidate.get("merged_damped_peak") else "does not merge"
     return f"{candidate['parameter']} = {candidate['value']:.4g} ({merged})"
 
@@ -588,6 +605,17 @@ def make_axes(figsize=(10.0, 4.0)):
     A bare :class:`matplotlib.figure.Figure` (not registered with pyplot), so
     a notebook shows it only where :func:`make_app` displays it (inside its
     Output), never a second time at the end of the cell.
+
+    Parameters
+    ----------
+    figsize : (float, float)
+        Width and height [inch].
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+    axes : (Axes, Axes)
+        ``(ax_frf, ax_poles)`` for :func:`draw`.
     """
     from matplotlib.figure import Figure
 
@@ -598,10 +626,20 @@ def make_axes(figsize=(10.0, 4.0)):
 
 
 def frf_peaks(frequency_hz, magnitude) -> list:
-    """Local maxima of ``magnitude`` (n_freq, n_wheels) per wheel, refined by a parabola in frequency.
+    """Local maxima of ``magnitude`` per wheel, refined by a parabola in frequency.
 
-    Returns a list over wheels of ndarrays of peak frequencies [Hz] (uses
-    :func:`symbogie.resonance.frf_peaks` when that module is available).
+    Parameters
+    ----------
+    frequency_hz : array_like, shape (n_freq,)
+        Equally spaced frequencies [Hz].
+    magnitude : array_like, shape (n_freq, n_wheels)
+        FRF values (complex or magnitudes; ``|.|`` is taken).
+
+    Returns
+    -------
+    list of ndarray
+        Peak frequencies [Hz] of each wheel. Uses
+        :func:`symbogie.resonance.frf_peaks` when that module is available.
     """
     try:
         from .resonance import frf_peaks as peaks
