@@ -122,7 +122,16 @@ def candidate_model(parameter: str, value: float, base: Model | None = None) -> 
         A TOML-style name from :data:`PARAMETERS` or ``"vehicle.static_load"``
         (e.g. ``"vehicle.wheel_mass"``, ``"support[0].stiffness"``).
     value : float
-        The new value, in the SI unit of that field.
+        The new value, in the SI unit of that field ([kg], [m], [N m^2],
+        [kg/m], [N/m^2], [N s/m^2], [N/m], [m/s] or [N]).
+    base : Model, optional
+        The model to start from; default the printed preset
+        :func:`symbogie.presets.mazilu_gheti`.
+
+    Returns
+    -------
+    Model
+        A copy of the base model with only that field changed.
 
     Raises
     ------
@@ -204,7 +213,25 @@ def _merged(model: Model, res_hz) -> bool:
 
 
 def damped_peaks(model: Model) -> list:
-    """Peak frequencies [Hz] of the damped wheel FRFs ``|z_i / r0|`` on 5..200 Hz, per wheel."""
+    """Peak frequencies [Hz] of the damped wheel FRFs ``|z_i / r0|`` on 5..200 Hz, per wheel.
+
+    Parameters
+    ----------
+    model : Model
+        Track (with its damping) and vehicle; ``vehicle.speed`` must be > 0.
+
+    Returns
+    -------
+    list of ndarray
+        One array per wheel, leading first: the local maxima of ``|z_i / r0|``
+        [Hz] on :data:`N_FREQ` points of 5..200 Hz, refined by
+        :func:`symbogie.resonance.frf_peaks`.
+
+    Raises
+    ------
+    ValueError
+        If ``V <= 0`` (see :func:`symbogie.bogie.frf`).
+    """
     f = np.linspace(BAND_HZ[0], BAND_HZ[1], N_FREQ)
     return frf_peaks(f, frf(model, f).wheel)
 
@@ -252,6 +279,14 @@ def scan(parameter: str, base: Model | None = None) -> dict:
     golden-section search on ``log q`` (the minimax value). A minimum with
     deviation <= :data:`TOLERANCE_HZ`, confirmed by an independent
     :func:`~symbogie.resonance.resonances` search, is a match.
+
+    Parameters
+    ----------
+    parameter : str
+        A TOML-style name from :data:`PARAMETERS`, e.g. ``"support[0].stiffness"``.
+    base : Model, optional
+        The model to start from; default the printed preset
+        :func:`symbogie.presets.mazilu_gheti`.
 
     Returns
     -------
@@ -341,6 +376,12 @@ def scan(parameter: str, base: Model | None = None) -> dict:
 
 def audit(details: bool = False) -> dict:
     """The paper audit (issue 3): the printed set's resonances, and the single-parameter fixes.
+
+    Parameters
+    ----------
+    details : bool, optional
+        If True, add the ``"scans"`` key (one :func:`scan` result per
+        parameter). Default False.
 
     Returns
     -------

@@ -50,6 +50,7 @@ class FRF:
 
     @property
     def n_wheels(self) -> int:
+        """Number of wheels (columns of each response array)."""
         return self.contact_force.shape[1]
 
 
@@ -64,8 +65,23 @@ def _offsets(model: Model):
 def receptance_matrix(model: Model, omega) -> np.ndarray:
     """``G_ij(w) = G(x_i - x_j)`` [m/N] for every frequency: shape (n, n_wheels, n_wheels).
 
-    ``omega`` [rad/s] may be complex (poles); then the roots' sides are
-    continued from the real axis (:func:`symbogie.green.track_roots`).
+    Receiver ``i``, source ``j``, wheel positions ``x_i = -a_i`` (model notes
+    sec. 6); ``G`` is the moving-frame rail receptance of model notes sec. 5.
+    ``omega`` may be complex (poles); then the roots' sides are continued from
+    the real axis (:func:`symbogie.green.track_roots`).
+
+    Parameters
+    ----------
+    model : Model
+        Track, wheel positions and speed ``V``.
+    omega : complex or array_like of complex
+        Angular frequencies ``w`` [rad/s], real or complex (``Im w > 0`` is a
+        decaying ``exp(i w t)``).
+
+    Returns
+    -------
+    complex ndarray, shape (n_omega, n_wheels, n_wheels)
+        ``G(x_i - x_j)`` [m/N] for each frequency.
     """
     omega = np.atleast_1d(np.asarray(omega))
     uniq, index = _offsets(model)
@@ -76,7 +92,28 @@ def receptance_matrix(model: Model, omega) -> np.ndarray:
 def system_matrix(model: Model, omega) -> np.ndarray:
     """``A(w) = G + diag(G_H + G_w,i)`` [m/N], shape (n, n_wheels, n_wheels); ``A dQ = -r``.
 
-    ``omega`` must be nonzero (``G_w = -1/(w^2 M)``).
+    The coupled wheel-rail system of model notes sec. 6 (paper eqs 11-13 with
+    corrected signs):
+
+    .. math::
+
+        A_{ij}(\\omega) = G(x_i - x_j) + \\delta_{ij}\\left(\\frac{1}{k_H} - \\frac{1}{\\omega^2 M_i}\\right),
+        \\qquad \\sum_j A_{ij}\\,\\Delta Q_j = -r_i .
+
+    The zeros of ``det A`` in complex ``omega`` are the poles of the coupled system.
+
+    Parameters
+    ----------
+    model : Model
+        Track, wheel masses ``M_i``, contact stiffness ``kH`` and speed ``V``.
+    omega : complex or array_like of complex
+        Angular frequencies ``w`` [rad/s], nonzero (``G_w = -1/(w^2 M)``);
+        may be complex, with root sides continued from the real axis.
+
+    Returns
+    -------
+    complex ndarray, shape (n_omega, n_wheels, n_wheels)
+        ``A(w)`` [m/N].
     """
     return _matrices(model, np.atleast_1d(np.asarray(omega)))[1]
 
@@ -201,6 +238,7 @@ def deflection(model: Model, x) -> np.ndarray:
     Parameters
     ----------
     model : Model
+        Track, static wheel loads ``Q0_j`` and speed ``V`` (``V = 0``: static).
     x : array_like
         Positions [m] relative to the leading wheel, positive ahead.
 

@@ -38,7 +38,20 @@ def cache_dir() -> Path:
 
 
 def cache_key(topology: str) -> str:
-    """Hash of the chain topology and the generator version (16 hex digits)."""
+    """Hash of the chain topology and the generator version (16 hex digits).
+
+    Parameters
+    ----------
+    topology : str
+        Chain code such as ``'SMS'`` (:attr:`symbogie.Track.topology`).
+
+    Returns
+    -------
+    str
+        The first 16 hex digits of the SHA-256 of ``'<topology>|<GENERATOR_VERSION>'``;
+        part of the cached kernel's file name, so a new generator version
+        never loads a stale kernel.
+    """
     return hashlib.sha256(f"{topology}|{GENERATOR_VERSION}".encode()).hexdigest()[:16]
 
 

@@ -72,6 +72,7 @@ class Vehicle:
 
     @property
     def n_wheels(self) -> int:
+        """Number of wheels, ``len(axle_spacing) + 1``."""
         return len(self.axle_spacing) + 1
 
     @property
@@ -105,7 +106,15 @@ class Model:
     Parameters
     ----------
     track : Track
+        The rail and its chain of support layers.
     vehicle : Vehicle
+        The loaded wheels and their speed.
+
+    Raises
+    ------
+    ValueError
+        If ``track`` is not a :class:`~symbogie.track.Track` or ``vehicle``
+        not a :class:`Vehicle`.
     """
 
     track: Track
@@ -119,12 +128,46 @@ class Model:
 
     @property
     def speed(self) -> float:
+        """The vehicle's speed ``V`` [m/s] (``vehicle.speed``)."""
         return self.vehicle.speed
 
     def with_speed(self, speed: float) -> Model:
-        """A copy moving at ``speed`` [m/s]."""
+        """A copy moving at another speed.
+
+        Parameters
+        ----------
+        speed : float
+            New vehicle speed ``V`` [m/s], finite.
+
+        Returns
+        -------
+        Model
+            The same track and wheels, moving at ``speed``.
+
+        Raises
+        ------
+        ValueError
+            If ``speed`` is not a finite real number.
+        """
         return replace(self, vehicle=replace(self.vehicle, speed=speed))
 
     def with_damping_scaled(self, factor: float) -> Model:
-        """A copy with every track damping multiplied by ``factor``."""
+        """A copy with every track damping multiplied by ``factor``.
+
+        Parameters
+        ----------
+        factor : float
+            Scale applied to every spring damping ``cj`` of the track [-],
+            finite and >= 0 (see :meth:`Track.with_damping_scaled`).
+
+        Returns
+        -------
+        Model
+            The model with the scaled track; the vehicle is unchanged.
+
+        Raises
+        ------
+        ValueError
+            If ``factor`` is negative or not finite.
+        """
         return replace(self, track=self.track.with_damping_scaled(factor))

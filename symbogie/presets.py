@@ -29,7 +29,23 @@ def mazilu_gheti(speed: float = 60.0) -> Model:
     """The paper's three-axle bogie on its track, as printed.
 
     M = 1000 kg, a12 = 2.10 m, a23 = 2.25 m, Q0 = 100 kN, kH = 1.5 GN/m,
-    V = 60 m/s (default).
+    V = 60 m/s (default); track as :func:`mazilu_gheti_track` (model notes
+    sec. 8).
+
+    Parameters
+    ----------
+    speed : float, optional
+        Vehicle speed ``V`` [m/s], finite. Default 60 (the paper's value).
+
+    Returns
+    -------
+    Model
+        The bogie (three wheels, leading first) on the paper's track.
+
+    Raises
+    ------
+    ValueError
+        If ``speed`` is not a finite real number.
     """
     return Model(
         mazilu_gheti_track(),

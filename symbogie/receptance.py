@@ -13,7 +13,26 @@ __all__ = ["receptance", "as_frequencies", "as_positions"]
 
 
 def as_frequencies(frequency_hz, name: str = "frequency_hz") -> np.ndarray:
-    """Validate frequencies [Hz]: a finite, >= 0, real 1-D array (a scalar becomes length 1)."""
+    """Validate frequencies [Hz]: a finite, >= 0, real 1-D array (a scalar becomes length 1).
+
+    Parameters
+    ----------
+    frequency_hz : array_like
+        Frequencies ``f = w / 2 pi`` [Hz], scalar or 1-D, finite and >= 0.
+    name : str, optional
+        Field name used in error messages. Default ``'frequency_hz'``.
+
+    Returns
+    -------
+    float ndarray, shape (n_freq,)
+        The frequencies [Hz].
+
+    Raises
+    ------
+    ValueError
+        If the input is not real, not 1-D, or has a non-finite or negative
+        entry; the message names ``name`` and the offending value.
+    """
     try:
         f = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
     except (TypeError, ValueError):
@@ -27,7 +46,26 @@ def as_frequencies(frequency_hz, name: str = "frequency_hz") -> np.ndarray:
 
 
 def as_positions(x, name: str = "x") -> np.ndarray:
-    """Validate positions [m]: a finite real 1-D array (a scalar becomes length 1)."""
+    """Validate positions [m]: a finite real 1-D array (a scalar becomes length 1).
+
+    Parameters
+    ----------
+    x : array_like
+        Positions [m], scalar or 1-D, finite.
+    name : str, optional
+        Field name used in error messages. Default ``'x'``.
+
+    Returns
+    -------
+    float ndarray, shape (n_x,)
+        The positions [m].
+
+    Raises
+    ------
+    ValueError
+        If the input is not real, not 1-D, or has a non-finite entry; the
+        message names ``name`` and the offending value.
+    """
     try:
         a = np.atleast_1d(np.asarray(x, dtype=float))
     except (TypeError, ValueError):

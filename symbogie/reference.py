@@ -55,13 +55,37 @@ def _pscale(a, c):
 def polynomials(track: Track, omega, speed):
     """``P`` and ``N`` as ascending coefficient lists (mpmath numbers) at the current precision.
 
+    ``P(lambda) = det L`` and ``N(lambda)`` = the rail cofactor of ``L`` (the
+    determinant with the rail's row and column removed), with ``D -> lambda``:
+    model notes sec. 4 (paper eq 9 corrected: ``det L = L11 L22 - L12 L21``)
+    generalised to any chain. ``L`` is tridiagonal; with ``d_t = i w - V
+    lambda`` (paper eq 5),
+
+    .. math::
+
+        L_{11} = EI\\,\\lambda^4 + m_1 d_t^2 + k_1 + c_1 d_t, \\qquad
+        L_{j,j+1} = L_{j+1,j} = -(k_j + c_j d_t),
+
+    and node ``j > 1`` has ``mj d_t^2`` plus the impedances ``k + c d_t`` of
+    the springs above and below it. Both determinants use the three-term
+    recurrence ``g_j = L_jj g_{j+1} - L_{j,j+1}^2 g_{j+2}``. For a single
+    spring layer ``N = 1``.
+
     Parameters
     ----------
     track : Track
+        The rail and its support chain.
     omega : number
-        Circular frequency [rad/s] (may be complex).
+        Circular frequency ``w`` [rad/s] (may be complex).
     speed : number
         ``V`` [m/s].
+
+    Returns
+    -------
+    P, N : list of mpmath.mpc
+        Coefficients in ascending powers of ``lambda``; ``P`` has degree 6 for
+        the paper's chain at ``V != 0`` (4 at ``V = 0``; untrimmed, so leading
+        zeros may remain).
     """
     w = mp.mpc(omega)
     V = mp.mpf(speed)
@@ -107,7 +131,25 @@ def _pder(c):
 # ---------------------------------------------------------------- roots
 @dataclass
 class ReferenceRoots:
-    """Roots, residues and sides at high precision; ``error`` is polyroots' estimate."""
+    """Roots, residues and sides at high precision; ``error`` is polyroots' estimate.
+
+    Returned by :func:`reference_roots`; the lists are aligned (entry ``j``
+    of each belongs to root ``lambda_j``).
+
+    Attributes
+    ----------
+    lam : list of mpmath.mpc
+        Roots ``lambda_j`` of ``P`` [1/m] (wavenumber-like, ``exp(lambda s)``).
+    residue : list of mpmath.mpc
+        ``N(lambda_j) / P'(lambda_j)`` [m/N], the residue weights of model
+        notes sec. 5.
+    left : list of bool
+        True if root ``j`` belongs to the left half-plane (contributes for
+        ``s >= 0``); decided by ``Re lambda_j``, or, for a root on the
+        imaginary axis, by limiting absorption ``w -> w (1 - i eps)``.
+    error : mpmath.mpf
+        :func:`mpmath.polyroots`' error estimate of the roots.
+    """
 
     lam: list
     residue: list
@@ -126,6 +168,29 @@ def _roots(track, omega, speed):
 
 def reference_roots(track: Track, omega, speed, dps: int = 50) -> ReferenceRoots:
     """Roots and residues of ``P`` at ``dps`` digits, checked at ``2 dps``.
+
+    Roots of ``P`` from :func:`polynomials` by :func:`mpmath.polyroots`,
+    residues ``N / P'`` (model notes sec. 5). A root with ``|Re lambda|`` below
+    ``10^(-dps/2)`` times the largest ``|lambda|`` (on the imaginary axis)
+    gets its side by limiting absorption: the roots are recomputed at
+    ``w (1 - i eps)``, ``eps = 10^(-dps/3)`` (at ``w = 0``: ``-i eps``), and
+    the nearest one's ``Re`` decides.
+
+    Parameters
+    ----------
+    track : Track
+        The rail and its support chain.
+    omega : number
+        Circular frequency ``w`` [rad/s] (may be complex).
+    speed : number
+        ``V`` [m/s].
+    dps : int, optional
+        Working precision in decimal digits. Default 50.
+
+    Returns
+    -------
+    ReferenceRoots
+        Roots, residues, sides and polyroots' error estimate.
 
     Raises
     ------
@@ -157,7 +222,43 @@ def reference_roots(track: Track, omega, speed, dps: int = 50) -> ReferenceRoots
 
 
 def residue_green(track: Track, omega, speed, s, dps: int = 50):
-    """``G(s)`` [m/N] from high-precision roots and residues (an mpmath number)."""
+    """``G(s)`` [m/N] from high-precision roots and residues (an mpmath number).
+
+    Residue form of model notes sec. 5:
+
+    .. math::
+
+        G(s) = \\sum_{\\operatorname{Re}\\lambda_j < 0} \\frac{N(\\lambda_j)}{P'(\\lambda_j)} e^{\\lambda_j s}
+        \\quad (s \\ge 0), \\qquad
+        G(s) = -\\sum_{\\operatorname{Re}\\lambda_j > 0} \\frac{N(\\lambda_j)}{P'(\\lambda_j)} e^{\\lambda_j s}
+        \\quad (s < 0),
+
+    with the sides of :func:`reference_roots` (limiting absorption for roots
+    on the imaginary axis).
+
+    Parameters
+    ----------
+    track : Track
+        The rail and its support chain.
+    omega : number
+        Circular frequency ``w`` [rad/s] of the load (may be complex).
+    speed : number
+        ``V`` [m/s] of the load (and of the frame).
+    s : number
+        Receiver minus source position ``x - xi`` [m] in the moving frame.
+    dps : int, optional
+        Working precision in decimal digits. Default 50.
+
+    Returns
+    -------
+    mpmath.mpc
+        Receptance ``G(s)`` [m/N].
+
+    Raises
+    ------
+    ArithmeticError
+        If :func:`reference_roots` finds the roots did not converge.
+    """
     with mp.workdps(dps):
         ref = reference_roots(track, omega, speed, dps)
         s = mp.mpf(s)
@@ -223,6 +324,32 @@ def integral_green(track: Track, omega, speed, s, dps: int = 20, error: bool = F
     or by :func:`mpmath.quad` when ``|s| K < 1`` (``s = 0`` included). Poles with negligible residue (the
     near-cancelling pole-zero pairs of the sleeper layers at low speed) do not
     set ``K``. With ``error=True`` returns ``(value, error estimate)``.
+
+    This is the independent check of the residue form (model notes sec. 5):
+
+    .. math::
+
+        G(s) = \\frac{1}{2\\pi} \\int_{-\\infty}^{\\infty} \\frac{N(ik)}{P(ik)}\\, e^{iks}\\, dk .
+
+    Parameters
+    ----------
+    track : Track
+        The rail and its support chain; must be damped.
+    omega : number
+        Circular frequency ``w`` [rad/s] of the load.
+    speed : number
+        ``V`` [m/s] of the load (and of the frame).
+    s : number
+        Receiver minus source position ``x - xi`` [m] in the moving frame.
+    dps : int, optional
+        Working precision in decimal digits. Default 20.
+    error : bool, optional
+        If True, also return the quadrature error estimate. Default False.
+
+    Returns
+    -------
+    mpmath.mpc or (mpmath.mpc, mpmath.mpf)
+        ``G(s)`` [m/N], or ``(G(s), error estimate [m/N])`` with ``error=True``.
     """
     with mp.workdps(dps):
         P, N = polynomials(track, omega, speed)

@@ -215,12 +215,37 @@ def pole_count(model: Model, fmin: float, fmax: float, im_max: float, im_min: fl
 
     The winding number of ``det A(p)`` along the boundary of
     ``[fmin, fmax] x [im_min, im_max]`` [Hz], sampled adaptively until the phase
-    changes by less than ``pi / 4`` between neighbouring samples.
+    changes by less than ``pi / 4`` between neighbouring samples:
+
+    .. math::
+
+        n = \\frac{1}{2\\pi} \\oint_{\\partial R} d \\arg \\det A(2 \\pi p) .
+
+    Parameters
+    ----------
+    model : Model
+        Track and vehicle (``A`` as :func:`symbogie.bogie.system_matrix`).
+    fmin, fmax : float
+        Real-part limits of the rectangle, ``Re p`` [Hz], ``fmin < fmax``.
+    im_max : float
+        Upper imaginary limit ``Im p`` [Hz] (``Im p > 0``: decaying modes).
+    im_min : float, optional
+        Lower imaginary limit ``Im p`` [Hz]. Default ``-IM_BELOW`` (-0.5 Hz),
+        just below the real axis.
+
+    Returns
+    -------
+    int
+        The winding number of ``det A`` along the boundary (zeros minus
+        singularities inside, with multiplicity).
 
     Raises
     ------
+    ValueError
+        If ``model`` is not a :class:`~symbogie.model.Model`.
     ArithmeticError
-        If the boundary passes (numerically) through a pole.
+        If the boundary passes (numerically) through a pole, the sampling does
+        not resolve the phase, or the winding number is not close to an integer.
     """
     _check_model(model)
     corners = [complex(fmin, im_min), complex(fmax, im_min), complex(fmax, im_max), complex(fmin, im_max)]

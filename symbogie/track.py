@@ -160,10 +160,12 @@ class Track:
 
     @property
     def springs(self) -> tuple[Spring, ...]:
+        """The :class:`Spring` layers, from the rail downward (spring ``j`` has ``kj``, ``cj``)."""
         return tuple(layer for layer in self.support if isinstance(layer, Spring))
 
     @property
     def masses(self) -> tuple[Mass, ...]:
+        """The :class:`Mass` layers, from the rail downward (node ``j+1`` below spring ``j``)."""
         return tuple(layer for layer in self.support if isinstance(layer, Mass))
 
     # -- parameters in kernel order ------------------------------------
@@ -201,7 +203,25 @@ class Track:
         return all(s.damping == 0.0 for s in self.springs)
 
     def with_damping_scaled(self, factor: float) -> Track:
-        """A copy with every damping multiplied by ``factor`` (>= 0)."""
+        """A copy with every damping multiplied by ``factor``.
+
+        Parameters
+        ----------
+        factor : float
+            Scale applied to every spring's damping ``cj`` [-], finite and >= 0
+            (0 gives the undamped track, 1 the same track).
+
+        Returns
+        -------
+        Track
+            The scaled copy; stiffnesses and masses are unchanged.
+
+        Raises
+        ------
+        ValueError
+            If ``factor`` is negative or not finite (the message names
+            ``damping_scale`` and the value).
+        """
         factor = check_nonnegative("damping_scale", factor)
         return replace(
             self,
@@ -217,7 +237,28 @@ class Track:
 
     @classmethod
     def from_layers(cls, bending_stiffness: float, rail_mass: float, layers: Iterable[Layer]) -> Track:
-        """Build a track from the rail's parameters and a list of layers."""
+        """Build a track from the rail's parameters and a list of layers.
+
+        Parameters
+        ----------
+        bending_stiffness : float
+            ``EI`` of the rail [N m^2], > 0.
+        rail_mass : float
+            ``m1``, rail mass per unit length [kg/m], > 0.
+        layers : iterable of Spring or Mass
+            Support layers from the rail downward, as for ``Track.support``.
+
+        Returns
+        -------
+        Track
+            ``Track(Rail(bending_stiffness, rail_mass), tuple(layers))``.
+
+        Raises
+        ------
+        ValueError
+            As :class:`Rail` and :class:`Track`: a non-positive or non-finite
+            value, or a chain that does not alternate or end in a spring.
+        """
         return cls(Rail(bending_stiffness, rail_mass), tuple(layers))
 
 

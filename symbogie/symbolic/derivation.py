@@ -68,6 +68,25 @@ def symbols_for(chain) -> dict[str, sp.Symbol]:
     """The physical-parameter symbols of a chain, keyed by name (``EI``, ``m1``, ``k1`` ...).
 
     All are declared positive, except dampings which are nonnegative.
+
+    Parameters
+    ----------
+    chain : Track or str
+        The support chain: a :class:`symbogie.Track` or its topology string
+        (``'S'`` spring, ``'M'`` mass, from the rail down, e.g. ``'SMS'``).
+
+    Returns
+    -------
+    dict of str to sympy.Symbol
+        ``EI`` [N m^2], ``m1`` [kg/m], then per spring ``kj`` [N/m^2], ``cj``
+        [N s/m^2] and per mass layer ``mj`` [kg/m], in kernel argument order.
+
+    Raises
+    ------
+    ValueError
+        If ``chain`` is neither a Track nor a topology string of ``'S'`` and
+        ``'M'`` (the message names ``chain``), or the string does not
+        alternate or end in a spring (the message names ``support[i].kind``).
     """
     names = parameter_symbols(_topology(chain))
     out = {}
@@ -90,11 +109,35 @@ def fixed_frame_equations(chain) -> list[sp.Expr]:
     joins node ``j`` to node ``j+1`` (the last spring to rigid ground). Each
     returned expression equals zero; the rail's carries the moving point load
     ``F(t) delta(x' - V t - xi)`` (a load at moving-frame position ``xi``).
+    These are the track equations of model notes sec. 1 (paper eq 2),
+    generalised to any chain; for the paper's ``'SMS'`` chain
+
+    .. math::
+
+        EI\\,\\partial_{x'}^4 w_1 + m_1 \\ddot w_1 + c_1(\\dot w_1 - \\dot w_2) + k_1(w_1 - w_2)
+        = F(t)\\,\\delta(x' - Vt - \\xi),
+
+        m_2 \\ddot w_2 + c_1(\\dot w_2 - \\dot w_1) + c_2 \\dot w_2 + k_1(w_2 - w_1) + k_2 w_2 = 0,
+
+    displacements positive downward.
+
+    Parameters
+    ----------
+    chain : Track or str
+        The support chain: a :class:`symbogie.Track` or its topology string
+        (``'S'`` spring, ``'M'`` mass, from the rail down, e.g. ``'SMS'``).
 
     Returns
     -------
     list of sympy.Expr
         ``lhs - rhs`` of each equation, rail first, unknowns ``w1(x', t)``, ...
+
+    Raises
+    ------
+    ValueError
+        If ``chain`` is neither a Track nor a topology string of ``'S'`` and
+        ``'M'`` (the message names ``chain``), or the string does not
+        alternate or end in a spring (the message names ``support[i].kind``).
     """
     topo = _topology(chain)
     p = symbols_for(topo)
@@ -128,6 +171,24 @@ def moving_frame_equations(chain) -> list[sp.Expr]:
     and the derivatives are expanded by SymPy's chain rule, then ``x' = x + V t``:
     ``d/dx' -> d/dx``, ``d/dt -> d/dt - V d/dx`` (paper eq 5, model notes sec. 2).
     The moving point load becomes ``F(t) delta(x - xi)`` (paper eq 6).
+
+    Parameters
+    ----------
+    chain : Track or str
+        The support chain: a :class:`symbogie.Track` or its topology string
+        (``'S'`` spring, ``'M'`` mass, from the rail down, e.g. ``'SMS'``).
+
+    Returns
+    -------
+    list of sympy.Expr
+        ``lhs - rhs`` of each equation, rail first, unknowns ``w1(x, t)``, ...
+
+    Raises
+    ------
+    ValueError
+        If ``chain`` is neither a Track nor a topology string of ``'S'`` and
+        ``'M'`` (the message names ``chain``), or the string does not
+        alternate or end in a spring (the message names ``support[i].kind``).
     """
     fixed = fixed_frame_equations(chain)
     n = len(fixed)
@@ -170,7 +231,38 @@ def operator_matrix(chain, variable: sp.Symbol = lam) -> sp.Matrix:
     ``L(d/dx; w, V) W = [delta(x - xi), 0, ...]^T``. Returned as a matrix of
     polynomials in ``variable``: pass :data:`lam` (default) for the symbol of
     the operator (``d/dx -> lambda``, i.e. ``W ~ exp(lambda x)``) or :data:`D`
-    to print it as an operator in ``D = d/dx``.
+    to print it as an operator in ``D = d/dx``. For the paper's chain
+    (model notes sec. 4):
+
+    .. math::
+
+        L_{11} = EI D^4 + m_1 V^2 D^2 - V(c_1 + 2 i \\omega m_1) D + k_1 - \\omega^2 m_1 + i \\omega c_1,
+
+        L_{12} = L_{21} = c_1 V D - k_1 - i \\omega c_1,
+
+        L_{22} = m_2 V^2 D^2 - V(c_1 + c_2 + 2 i \\omega m_2) D + k_1 + k_2 - \\omega^2 m_2 + i \\omega (c_1 + c_2).
+
+    Parameters
+    ----------
+    chain : Track or str
+        The support chain: a :class:`symbogie.Track` or its topology string
+        (``'S'`` spring, ``'M'`` mass, from the rail down, e.g. ``'SMS'``).
+    variable : sympy.Symbol, optional
+        The symbol that stands for ``d/dx`` in the result: :data:`lam`
+        (default) or :data:`D`.
+
+    Returns
+    -------
+    sympy.Matrix
+        ``L``, square of size ``1 + (number of mass layers)``, rail first;
+        tridiagonal.
+
+    Raises
+    ------
+    ValueError
+        If ``chain`` is neither a Track nor a topology string of ``'S'`` and
+        ``'M'`` (the message names ``chain``), or the string does not
+        alternate or end in a spring (the message names ``support[i].kind``).
     """
     L = _operator_matrix_cached(_topology(chain))
     return L if variable is lam else L.subs(lam, variable)
@@ -183,6 +275,24 @@ def characteristic_polynomial(chain) -> sp.Poly:
     Degree ``4 + 2 * (number of mass layers)`` for ``V != 0``, 4 for ``V = 0``.
     (The paper writes ``L11 L22``; the determinant ``L11 L22 - L12 L21`` is
     right, model notes sec. 4.)
+
+    Parameters
+    ----------
+    chain : Track or str
+        The support chain: a :class:`symbogie.Track` or its topology string
+        (``'S'`` spring, ``'M'`` mass, from the rail down, e.g. ``'SMS'``).
+
+    Returns
+    -------
+    sympy.Poly
+        ``P`` in the generator ``lambda``.
+
+    Raises
+    ------
+    ValueError
+        If ``chain`` is neither a Track nor a topology string of ``'S'`` and
+        ``'M'`` (the message names ``chain``), or the string does not
+        alternate or end in a spring (the message names ``support[i].kind``).
     """
     L = operator_matrix(chain)
     return sp.Poly(sp.expand(L.det(method="berkowitz")), lam)
@@ -192,7 +302,31 @@ def rail_cofactor(chain) -> sp.Poly:
     """Step 4: the rail cofactor ``N(lambda)`` (Cramer's rule: ``W1 = N / P``).
 
     The determinant of ``L`` without the rail's row and column; ``1`` for a
-    single pad on rigid ground.
+    single pad on rigid ground. By Cramer's rule the rail responds through it
+    (model notes sec. 4); for the paper's chain ``N = L22``:
+
+    .. math::
+
+        N(\\lambda) = m_2 V^2 \\lambda^2 - V(c_1 + c_2 + 2 i \\omega m_2)\\lambda
+        + k_1 + k_2 - \\omega^2 m_2 + i \\omega (c_1 + c_2).
+
+    Parameters
+    ----------
+    chain : Track or str
+        The support chain: a :class:`symbogie.Track` or its topology string
+        (``'S'`` spring, ``'M'`` mass, from the rail down, e.g. ``'SMS'``).
+
+    Returns
+    -------
+    sympy.Poly
+        ``N`` in the generator ``lambda``.
+
+    Raises
+    ------
+    ValueError
+        If ``chain`` is neither a Track nor a topology string of ``'S'`` and
+        ``'M'`` (the message names ``chain``), or the string does not
+        alternate or end in a spring (the message names ``support[i].kind``).
     """
     L = operator_matrix(chain)
     if L.shape[0] == 1:
@@ -207,7 +341,29 @@ def greens_function(chain) -> sp.Expr:
     for ``s = x - xi > 0`` and ``-sum_{Re lambda_j > 0} (...)`` for ``s < 0``,
     where ``lambda_j`` are the roots of ``P``. Returned as a
     :class:`sympy.Piecewise` over abstract roots, for printing; numbers come
-    from :mod:`symbogie.green`.
+    from :mod:`symbogie.green`. Model notes sec. 5:
+
+    .. math::
+
+        G(s) = \\begin{cases}
+        \\sum_{\\operatorname{Re}\\lambda_j < 0} N(\\lambda_j) e^{\\lambda_j s} / P'(\\lambda_j), & s \\ge 0, \\\\
+        -\\sum_{\\operatorname{Re}\\lambda_j > 0} N(\\lambda_j) e^{\\lambda_j s} / P'(\\lambda_j), & s < 0.
+        \\end{cases}
+
+    Undamped roots on ``Re lambda = 0`` get their side by limiting absorption
+    in the numerics (:mod:`symbogie.green`), not here.
+
+    Parameters
+    ----------
+    chain : Track or str
+        The support chain. Accepted for a uniform API; the template is the
+        same for every chain (it is not validated here).
+
+    Returns
+    -------
+    sympy.Piecewise
+        ``G(s)`` over abstract roots ``lambda_j``: ``n_-`` left ones for
+        ``s >= 0``, ``n_+`` right ones otherwise.
     """
     j = sp.Symbol("j", integer=True)
     lj = sp.Indexed(sp.IndexedBase(r"\lambda"), j)
@@ -221,7 +377,25 @@ def greens_function(chain) -> sp.Expr:
 
 @dataclass(frozen=True)
 class Derivation:
-    """All steps of the derivation for one chain, each printable with :meth:`latex`."""
+    """All steps of the derivation for one chain, each printable with :meth:`latex`.
+
+    Built by :func:`derive`.
+
+    Attributes
+    ----------
+    topology : str
+        The chain's topology, e.g. ``'SMS'``.
+    fixed_frame : tuple of sympy.Expr
+        Step 1, :func:`fixed_frame_equations` (model notes sec. 1).
+    moving_frame : tuple of sympy.Expr
+        Step 2, :func:`moving_frame_equations` (paper eqs 5-6).
+    operator : sympy.Matrix
+        Step 3, :func:`operator_matrix` in ``lambda`` (model notes sec. 4).
+    P : sympy.Poly
+        Step 4, :func:`characteristic_polynomial`, ``det L``.
+    N : sympy.Poly
+        Step 4, :func:`rail_cofactor`.
+    """
 
     topology: str
     fixed_frame: tuple
@@ -231,7 +405,18 @@ class Derivation:
     N: sp.Poly
 
     def degree(self, moving: bool = True) -> int:
-        """Degree of ``P`` in ``lambda`` for ``V != 0`` (``moving=True``) or ``V = 0``."""
+        """Degree of ``P`` in ``lambda`` for ``V != 0`` (``moving=True``) or ``V = 0``.
+
+        Parameters
+        ----------
+        moving : bool, optional
+            True (default) for a moving load, ``V != 0``; False for ``V = 0``.
+
+        Returns
+        -------
+        int
+            ``4 + 2 * (number of mass layers)`` if moving, else 4.
+        """
         if moving:
             return self.P.degree()
         return sp.Poly(self.P.as_expr().subs(V, 0), lam).degree()
@@ -250,7 +435,26 @@ class Derivation:
 
 
 def derive(chain) -> Derivation:
-    """Run every step for ``chain`` (a :class:`symbogie.Track` or topology like ``'SMS'``)."""
+    """Run every step for ``chain`` (a :class:`symbogie.Track` or topology like ``'SMS'``).
+
+    Parameters
+    ----------
+    chain : Track or str
+        The support chain: a :class:`symbogie.Track` or its topology string
+        (``'S'`` spring, ``'M'`` mass, from the rail down, e.g. ``'SMS'``).
+
+    Returns
+    -------
+    Derivation
+        Fixed- and moving-frame equations, operator matrix, ``P`` and ``N``.
+
+    Raises
+    ------
+    ValueError
+        If ``chain`` is neither a Track nor a topology string of ``'S'`` and
+        ``'M'`` (the message names ``chain``), or the string does not
+        alternate or end in a spring (the message names ``support[i].kind``).
+    """
     topo = _topology(chain)
     return Derivation(
         topology=topo,
