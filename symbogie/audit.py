@@ -33,6 +33,7 @@ dampings ``c1``, ``c2`` do not enter the *undamped* resonances either.
 
 from __future__ import annotations
 
+import difflib
 import math
 import re
 from dataclasses import replace
@@ -113,6 +114,14 @@ def _value(model: Model, parameter: str) -> float:
     return getattr(layer, m.group(3))
 
 
+def _check_parameter(parameter, known) -> None:
+    """ValueError naming ``parameter`` (with the nearest valid name) unless it is in ``known``."""
+    if not isinstance(parameter, str) or parameter not in known:
+        near = difflib.get_close_matches(str(parameter), known, n=1)
+        hint = f"; did you mean {near[0]!r}?" if near else ""
+        raise ValueError(f"parameter: unknown parameter {parameter!r}{hint}")
+
+
 def candidate_model(parameter: str, value: float, base: Model | None = None) -> Model:
     """The printed preset (or ``base``) with the single ``parameter`` set to ``value``.
 
@@ -139,13 +148,7 @@ def candidate_model(parameter: str, value: float, base: Model | None = None) -> 
         For an unknown parameter (the nearest valid name is suggested) or a bad value.
     """
     model = mazilu_gheti() if base is None else base
-    known = list(PARAMETERS) + ["vehicle.static_load"]
-    if not isinstance(parameter, str) or parameter not in known:
-        import difflib
-
-        near = difflib.get_close_matches(str(parameter), known, n=1)
-        hint = f"; did you mean {near[0]!r}?" if near else ""
-        raise ValueError(f"parameter: unknown parameter {parameter!r}{hint}")
+    _check_parameter(parameter, list(PARAMETERS) + ["vehicle.static_load"])
     t, v = model.track, model.vehicle
     if parameter == "rail.bending_stiffness":
         return replace(model, track=replace(t, rail=replace(t.rail, bending_stiffness=value)))
@@ -297,7 +300,13 @@ def scan(parameter: str, base: Model | None = None) -> dict:
         "merged_damped_peak"}], "middle_hz": [min, max] of the middle resonance along the path}``
         (``merged_damped_peak`` only for matches; ``interval`` [lo, hi] the values with all three
         within tolerance, from the followed poles, None if none).
+
+    Raises
+    ------
+    ValueError
+        For a name not in :data:`PARAMETERS` (the nearest valid name is suggested).
     """
+    _check_parameter(parameter, list(PARAMETERS))
     model = mazilu_gheti() if base is None else base
     q0 = _value(model, parameter)
     lo, hi = RANGES.get(parameter, DEFAULT_RANGE)

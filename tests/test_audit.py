@@ -123,6 +123,8 @@ def test_unknown_parameter_suggests_the_nearest():
         candidate_model("vehicle.wheel_mas", 1.0)
     with pytest.raises(ValueError, match="vehicle.wheel_mass"):
         candidate_model("vehicle.wheel_mass", -1.0)
+    with pytest.raises(ValueError, match=r"^parameter: .*did you mean 'support\[0\]\.stiffness'"):
+        scan("support[0].stifness")
 
 
 def test_scan_is_reproducible():
