@@ -176,11 +176,14 @@ def main(argv=None) -> int:
             met = ratio >= target[1]
         else:
             met = t_fast <= target[1]
-        rows.append(dict(name=name, symbogie_s=t_fast, baseline_s=t_base, ratio=ratio, target=target, met=met, note=note))
+        rows.append(
+            dict(name=name, symbogie_s=t_fast, baseline_s=t_base, ratio=ratio, target=target, met=met, note=note)
+        )
         tb = "" if t_base is None else f"{t_base:9.4f}"
         rt = "" if ratio is None else f"{ratio:6.1f}x"
         tg = "" if target is None else (f">= {target[1]:g}x" if target[0] == "ratio" else f"<= {target[1]:g} s")
-        print(f"{name:44s} {t_fast:9.4f} {tb:>9s} {rt:>7s}  {tg:>9s} {'' if met is None else ('met' if met else 'MISSED')} {note}")
+        verdict = "" if met is None else ("met" if met else "MISSED")
+        print(f"{name:44s} {t_fast:9.4f} {tb:>9s} {rt:>7s}  {tg:>9s} {verdict} {note}")
         sys.stdout.flush()
 
     print(f"{'figure':44s} {'symbogie':>9s} {'baseline':>9s} {'ratio':>7s}  {'target':>9s}")
@@ -251,11 +254,12 @@ def main(argv=None) -> int:
         f = np.linspace(10, 2000, n)
         r = max(2, min(repeat, int(3e5 // n)))
         if n <= (30_000 if args.quick else 100_000):
-            t_fast, t_base = compare(lambda: frf(model, f), lambda: baseline.frf(model, f), r)
+            t_fast, t_base = compare(lambda f=f: frf(model, f), lambda f=f: baseline.frf(model, f), r)
         else:
-            t_fast, t_base = _min_time(lambda: frf(model, f), r), None
+            t_fast, t_base = _min_time(lambda f=f: frf(model, f), r), None
         growth_f.append(dict(n=n, symbogie_s=t_fast, baseline_s=t_base))
-        print(f"  growth n_freq={n:>8d}: symbogie {t_fast:.4f} s" + ("" if t_base is None else f", baseline {t_base:.4f} s"))
+        base = "" if t_base is None else f", baseline {t_base:.4f} s"
+        print(f"  growth n_freq={n:>8d}: symbogie {t_fast:.4f} s{base}")
     n_mem = 100_000 if args.quick else 1_000_000
     wall, cpu, out = fresh_process(MEMORY.format(n=n_mem))
     t_mem, rss = (float(v) for v in out.split())
@@ -265,7 +269,7 @@ def main(argv=None) -> int:
     growth_w = []
     for nw in [1, 2, 3, 6, 12, 24, 48]:
         m = train(nw) if nw != 3 else model
-        t_fast, t_base = compare(lambda: frf(m, f2k), lambda: baseline.frf(m, f2k), max(2, repeat // 2))
+        t_fast, t_base = compare(lambda m=m: frf(m, f2k), lambda m=m: baseline.frf(m, f2k), max(2, repeat // 2))
         growth_w.append(dict(n_wheels=nw, symbogie_s=t_fast, baseline_s=t_base))
         print(f"  growth n_wheels={nw:>3d}: symbogie {t_fast:.4f} s, baseline {t_base:.4f} s")
 
@@ -328,7 +332,8 @@ def plot(results: dict, out: Path) -> None:
     fig, ax = plt.subplots(figsize=(6, 4))
     ax.loglog(n, [r["symbogie_s"] for r in g], "o-", label="symbogie (certified fast path)")
     nb = [r["n"] for r in g if r["baseline_s"] is not None]
-    ax.loglog(nb, [r["baseline_s"] for r in g if r["baseline_s"] is not None], "s--", label="baseline (eigvals everywhere)")
+    tb = [r["baseline_s"] for r in g if r["baseline_s"] is not None]
+    ax.loglog(nb, tb, "s--", label="baseline (eigvals everywhere)")
     ax.loglog(n, g[-1]["symbogie_s"] * n / n[-1], ":", color="grey", label="linear")
     ax.set_xlabel("number of frequencies")
     ax.set_ylabel("3-wheel FRF time [s]")

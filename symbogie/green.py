@@ -341,6 +341,11 @@ def _continued_robust(track: Track, omega: np.ndarray, speed: float, lam: np.nda
 def green(roots: Roots, s) -> np.ndarray:
     """``G(s)`` [m/N] for every frequency of ``roots`` and every offset ``s`` [m].
 
+    Residue form of model notes sec. 5: ``G(s) = sum N(lambda_j)/P'(lambda_j)
+    exp(lambda_j s)`` over the roots of the side that the sign of ``s`` selects
+    (``Roots.left`` for ``s >= 0``, the others with a minus sign for ``s < 0``).
+    ``exp(lambda_j s)`` is evaluated once per root used and per offset.
+
     Parameters
     ----------
     roots : Roots

@@ -34,26 +34,16 @@ NumPy only.
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 
 __all__ = [
-    "horner",
-    "derivative",
     "companion_roots",
     "polish",
-    "aberth",
-    "newton",
-    "inclusion_radii",
     "certified",
     "newton_certified",
     "continued_roots",
-    "CERT_TOL",
-    "LOOSE_TOL",
-    "CLUSTER_SEP",
-    "STRIDE",
-    "MIN_FAST",
 ]
 
 #: Largest accepted inclusion radius of a root, relative to its modulus. Newton-polished
@@ -111,7 +101,21 @@ def derivative(c: np.ndarray) -> np.ndarray:
 
 
 def companion_roots(P: np.ndarray) -> np.ndarray:
-    """All roots of each row of ``P`` by eigenvalues of a scaled companion matrix."""
+    """All roots of each row of ``P`` by eigenvalues of a scaled companion matrix.
+
+    The variable is scaled by ``beta = |a_d / a_0|^(1/d)`` so that the matrix is
+    balanced; one batched :func:`numpy.linalg.eigvals` call.
+
+    Parameters
+    ----------
+    P : complex ndarray, shape (n, d+1)
+        Coefficients, descending powers, ``P[:, 0] != 0``.
+
+    Returns
+    -------
+    complex ndarray, shape (n, d)
+        The roots, in no particular order.
+    """
     n, d1 = P.shape
     d = d1 - 1
     beta = np.abs(P[:, -1] / P[:, 0]) ** (1.0 / d)
@@ -127,7 +131,22 @@ def companion_roots(P: np.ndarray) -> np.ndarray:
 
 
 def polish(P: np.ndarray, lam: np.ndarray, steps: int = 2) -> np.ndarray:
-    """Newton steps on the unscaled polynomial, each kept only where it lowers ``|P|``."""
+    """Newton steps on the unscaled polynomial, each kept only where it lowers ``|P|``.
+
+    Parameters
+    ----------
+    P : complex ndarray, shape (n, d+1)
+        Coefficients, descending powers.
+    lam : complex ndarray, shape (n, d)
+        Approximate roots.
+    steps : int
+        Number of Newton steps.
+
+    Returns
+    -------
+    complex ndarray, shape (n, d)
+        The polished roots.
+    """
     dP = derivative(P)
     val = horner(P, lam)
     for _ in range(steps):
@@ -169,7 +188,7 @@ def aberth(P: np.ndarray, z: np.ndarray, iterations: int) -> np.ndarray:
     return z
 
 
-@lru_cache(maxsize=None)
+@cache
 def _pairs(d: int):
     """Index arrays of the ``d(d-1)/2`` pairs ``i < j`` and, per root, the pairs it belongs to."""
     I, J = np.triu_indices(d, 1)
@@ -216,6 +235,19 @@ def certified(P: np.ndarray, z: np.ndarray, tol: float = CERT_TOL) -> np.ndarray
     relative, and every radius is below ``tol |z_j|`` or, for roots whose
     conditioning does not allow that in double precision, below twice the
     rounding floor and ``LOOSE_TOL |z_j|``.
+
+    Parameters
+    ----------
+    P : complex ndarray, shape (n, d+1)
+        Coefficients, descending powers.
+    z : complex ndarray, shape (n, d)
+        Candidate roots.
+    tol : float
+        Largest accepted radius relative to ``|z_j|``.
+
+    Returns
+    -------
+    bool ndarray, shape (n,)
     """
     r, denom, dist = _weierstrass(P, z)
     return _accept(P, z, r, denom, dist, tol)
@@ -286,7 +318,8 @@ def _newton_certified_t(P: np.ndarray, dP: np.ndarray, z: np.ndarray):
         if cols.size:
             zc = z[:, cols]
             with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-                floor = (4 * d * np.finfo(float).eps) * d * _horner_real_t(np.abs(P[:, cols]), np.abs(zc)) / np.abs(dpz[:, cols])
+                bound_p = _horner_real_t(np.abs(P[:, cols]), np.abs(zc))  # Horner's error bound / eps
+                floor = (4 * d * np.finfo(float).eps) * d * bound_p / np.abs(dpz[:, cols])
             ac = a[:, cols]
             good[:, cols] |= (d * ac <= 2 * floor) & ((d + 1) * ac <= LOOSE_TOL * az[:, cols])
     ok = np.all(good & apart, axis=0)
@@ -318,13 +351,18 @@ def newton_certified(P: np.ndarray, z: np.ndarray, dP: np.ndarray | None = None)
     Parameters
     ----------
     P : complex ndarray, shape (n, d+1)
+        Coefficients, descending powers.
     z : complex ndarray, shape (n, d)
+        Current approximations of all ``d`` roots of each row.
     dP : complex ndarray, shape (n, d), optional
+        Coefficients of ``P'`` if already known.
 
     Returns
     -------
-    z_new : complex ndarray (n, d)
-    ok : bool ndarray (n,)
+    z_new : complex ndarray, shape (n, d)
+        ``z`` after the step.
+    ok : bool ndarray, shape (n,)
+        Rows certified.
     """
     dPt = _derivative_t(P.T) if dP is None else dP.T
     znew, ok = _newton_certified_t(np.ascontiguousarray(P.T), np.ascontiguousarray(dPt), np.ascontiguousarray(z.T))
@@ -378,7 +416,7 @@ def continued_roots(P: np.ndarray, dPw: np.ndarray, omega: np.ndarray, stride: i
     P, dPw : complex ndarray, shape (n, d+1)
         Coefficients of ``P`` and ``dP/domega`` (descending in ``lambda``).
     omega : float ndarray, shape (n,)
-        Frequencies [rad/s], ascending.
+        Circular frequencies [rad/s], ascending.
     stride : int
         Eigenvalues at every ``stride``-th row (and the last); the anchors
         themselves come from coarser anchors (``COARSE_STRIDE``) when there are
