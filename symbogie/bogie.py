@@ -114,8 +114,17 @@ def system_matrix(model: Model, omega) -> np.ndarray:
     -------
     complex ndarray, shape (n_omega, n_wheels, n_wheels)
         ``A(w)`` [m/N].
+
+    Raises
+    ------
+    ValueError
+        If an ``omega`` is zero or not finite (the wheel receptance is infinite at ``w = 0``).
     """
-    return _matrices(model, np.atleast_1d(np.asarray(omega)))[1]
+    omega = np.atleast_1d(np.asarray(omega))
+    bad = (omega == 0) | ~np.isfinite(omega)
+    if bad.any():
+        raise ValueError(f"omega: must be finite and nonzero, got {omega[bad][0]!r}")
+    return _matrices(model, omega)[1]
 
 
 def _matrices(model: Model, omega: np.ndarray):

@@ -296,3 +296,8 @@ def test_frf_rejects_non_models():
         frf("preset", [1.0])
     with pytest.raises(ValueError, match="model"):
         deflection(None, [0.0])
+
+
+def test_system_matrix_rejects_zero_frequency():
+    with pytest.raises(ValueError, match="^omega:"):
+        system_matrix(presets.mazilu_gheti(), [0.0, 10.0])
