@@ -33,16 +33,23 @@ def as_frequencies(frequency_hz, name: str = "frequency_hz") -> np.ndarray:
         If the input is not real, not 1-D, or has a non-finite or negative
         entry; the message names ``name`` and the offending value.
     """
+    return _real_1d(frequency_hz, name, "[Hz]", "frequencies must be finite and >= 0", nonnegative=True)
+
+
+def _real_1d(value, name: str, unit: str, rule: str, nonnegative: bool) -> np.ndarray:
+    """A finite real 1-D float array from ``value``, or ValueError naming ``name`` and the bad entry."""
     try:
-        f = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
+        a = np.atleast_1d(np.asarray(value, dtype=float))
     except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected real numbers [Hz], got {frequency_hz!r}") from None
-    if f.ndim != 1:
-        raise ValueError(f"{name}: expected a 1-D array, got shape {f.shape}")
-    bad = ~np.isfinite(f) | (f < 0)
+        raise ValueError(f"{name}: expected real numbers {unit}, got {value!r}") from None
+    if a.ndim != 1:
+        raise ValueError(f"{name}: expected a 1-D array, got shape {a.shape}")
+    bad = ~np.isfinite(a)
+    if nonnegative:
+        bad |= a < 0
     if bad.any():
-        raise ValueError(f"{name}: frequencies must be finite and >= 0, got {f[bad][0]!r}")
-    return f
+        raise ValueError(f"{name}: {rule}, got {a[bad][0]!r}")
+    return a
 
 
 def as_positions(x, name: str = "x") -> np.ndarray:
@@ -66,16 +73,7 @@ def as_positions(x, name: str = "x") -> np.ndarray:
         If the input is not real, not 1-D, or has a non-finite entry; the
         message names ``name`` and the offending value.
     """
-    try:
-        a = np.atleast_1d(np.asarray(x, dtype=float))
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected real numbers [m], got {x!r}") from None
-    if a.ndim != 1:
-        raise ValueError(f"{name}: expected a 1-D array, got shape {a.shape}")
-    bad = ~np.isfinite(a)
-    if bad.any():
-        raise ValueError(f"{name}: positions must be finite, got {a[bad][0]!r}")
-    return a
+    return _real_1d(x, name, "[m]", "positions must be finite", nonnegative=False)
 
 
 def _track_and_speed(model, speed):
