@@ -34,9 +34,42 @@ PAGE_TIMEOUT_MS = 120_000  # the page waits for the kernel to run the whole note
 STEP_TIMEOUT_MS = 30_000
 
 
+#: Runs Voila with the shell channel polled in 1 s slices: the asynchronous
+#: ``get_msg`` of jupyter_client can miss a reply that has arrived when widget comm
+#: traffic is going on, and then waits for its whole timeout (jupyter/nbclient#312;
+#: Voila's executor waits without a timeout, so the page would never finish).
+VOILA_LAUNCHER = """
+import sys, time
+from queue import Empty
+from jupyter_client.channels import AsyncZMQSocketChannel
+
+_get_msg = AsyncZMQSocketChannel.get_msg
+
+async def _sliced(self, timeout=None):
+    deadline = None if timeout is None else time.monotonic() + timeout
+    while True:
+        step = 1.0 if deadline is None else max(0.0, min(1.0, deadline - time.monotonic()))
+        try:
+            return await _get_msg(self, timeout=step)
+        except Empty:
+            if deadline is not None and time.monotonic() >= deadline:
+                raise
+
+AsyncZMQSocketChannel.get_msg = _sliced
+from voila.app import main
+sys.argv = ["voila"] + sys.argv[1:]
+sys.exit(main())
+"""
+
+
+def _chromium() -> str | None:
+    """Debian's Chromium: /usr/bin/chromium, else ``chromium`` on PATH."""
+    return CHROMIUM if os.path.exists(CHROMIUM) else shutil.which("chromium")
+
+
 def _requirements():
-    if not (os.path.exists(CHROMIUM) or shutil.which("chromium")):
-        pytest.skip(f"no Chromium at {CHROMIUM} (Debian: apt-get install chromium); browser test not run")
+    if _chromium() is None:
+        pytest.skip(f"no Chromium at {CHROMIUM} or on PATH (Debian: apt-get install chromium); browser test not run")
     try:
         import playwright.sync_api  # noqa: F401
     except ImportError:
@@ -77,8 +110,8 @@ def voila_server(tmp_path, _private_cache):
     proc = subprocess.Popen(
         [
             sys.executable,
-            "-m",
-            "voila",
+            "-c",
+            VOILA_LAUNCHER,
             str(NOTEBOOK),
             "--no-browser",
             f"--port={port}",
@@ -108,11 +141,12 @@ def _figure_src(page) -> str:
     return page.locator(".widget-output img").first.get_attribute("src") or ""
 
 
+@pytest.mark.slow
 def test_dragging_the_damping_slider_redraws_the_figure(voila_server, tmp_path):
     from playwright.sync_api import sync_playwright
 
     with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS, timeout=STEP_TIMEOUT_MS)
+        browser = p.chromium.launch(executable_path=_chromium(), args=CHROMIUM_ARGS, timeout=STEP_TIMEOUT_MS)
         try:
             page = browser.new_page(viewport={"width": 1400, "height": 1200})
             console_errors = []
