@@ -75,9 +75,9 @@ SLIDER_DECADES = 3.0
 
 #: Selectable quantities: key -> (FRF attribute, axis label with unit).
 QUANTITIES = {
-    "wheel": ("wheel", r"wheel $|z_i / r_0|$ [m/m]"),
-    "rail": ("rail", r"rail under wheel $|w_i / r_0|$ [m/m]"),
-    "contact_force": ("contact_force", r"contact force $|\Delta Q_i / r_0|$ [N/m]"),
+    "wheel": ("wheel", "wheel |z_i / r0| [m/m]"),
+    "rail": ("rail", "rail under wheel |w_i / r0| [m/m]"),
+    "contact_force": ("contact_force", "contact force |ΔQ_i / r0| [N/m]"),
 }
 
 PRINTED = "printed"
@@ -666,7 +666,8 @@ def draw(axes, data: PlotData, trail=()) -> None:
     Left: ``|quantity|`` of every wheel against frequency [Hz] (log scale),
     with the real parts of the poles marked. Right: the poles in the complex
     frequency plane, ``Re f`` [Hz] against ``Im f`` [Hz] (``Im f > 0``
-    decaying), with the damping ratio ``Im f / |f|`` in the legend.
+    decaying), with the damping ratio ``Im f / |f|`` in the legend. Labels
+    are plain text (no mathtext: it would be parsed again on every redraw).
     ``trail`` is a sequence of earlier pole arrays [Hz] drawn as faint dots
     (the path the poles took while a slider moved).
     """
@@ -684,7 +685,7 @@ def draw(axes, data: PlotData, trail=()) -> None:
     for i, fp in enumerate(frf_peaks(data.frequency_hz, data.magnitude)):
         yp = np.interp(fp, data.frequency_hz, data.magnitude[:, i])
         ax_frf.plot(fp, yp, "v", color=colors[i], ms=6, label=f"{len(fp)} peak(s) of wheel {i + 1}")
-    ax_frf.set_xlabel("frequency $f$ [Hz]")
+    ax_frf.set_xlabel("frequency f [Hz]")
     ax_frf.set_ylabel(data.ylabel)
     ax_frf.set_xlim(s.fmin, s.fmax)
     ax_frf.set_title(f"damping x{s.damping_scale:.3g}, V = {s.speed:.0f} m/s")
@@ -704,8 +705,8 @@ def draw(axes, data: PlotData, trail=()) -> None:
     top = max(6.0, 2.0 * math.ceil(0.6 * float(np.max(data.poles_hz.imag))))
     ax_poles.set_ylim(-0.05 * top, top)
     ax_poles.axhline(0.0, color="0.3", lw=0.8)
-    ax_poles.set_xlabel(r"Re $f$ [Hz]")
-    ax_poles.set_ylabel(r"Im $f$ [Hz]  (decay rate / $2\pi$)")
+    ax_poles.set_xlabel("Re f [Hz]")
+    ax_poles.set_ylabel("Im f [Hz]  (decay rate / 2π)")
     ax_poles.set_title("poles of the coupled system")
     ax_poles.legend(loc="upper left", fontsize="small")
     ax_poles.grid(True, alpha=0.3)
@@ -789,7 +790,7 @@ def make_app(initial: State | None = None, include_candidates: bool = True):
         for i in range(3)
     ]
     quantity = W.Dropdown(
-        options=[(QUANTITIES[k][1].split(" $")[0], k) for k in QUANTITIES],
+        options=[(QUANTITIES[k][1].split(" |")[0], k) for k in QUANTITIES],
         value=state.quantity,
         description="quantity",
         style=style,
