@@ -132,7 +132,23 @@ def damping_slider_to_scale(position) -> float:
 
 
 def scale_to_damping_slider(scale) -> float:
-    """Inverse of :func:`damping_slider_to_scale`: slider position [-] for a damping scale [-] in [0, 2]."""
+    """Inverse of :func:`damping_slider_to_scale`: the slider position for a damping scale.
+
+    Parameters
+    ----------
+    scale : float
+        Damping scale [-] in [0, ``MAX_SCALE``].
+
+    Returns
+    -------
+    float
+        Slider position [-] in [0, 1].
+
+    Raises
+    ------
+    ValueError
+        If ``scale`` is outside [0, ``MAX_SCALE``] or not a finite number (names ``damping_scale``).
+    """
     s = _real("damping_scale", scale)
     if not 0.0 <= s <= MAX_SCALE:
         raise ValueError(f"damping_scale: must be in [0, {MAX_SCALE}], got {scale!r}")
@@ -177,6 +193,16 @@ def parameter_sets(include_candidates: bool = True) -> dict:
     The first entry is the paper's printed set (spec ``'printed'``); then one
     entry per candidate of :func:`symbogie.audit.audit` (spec ``(parameter,
     value)``) when that module is available.
+
+    Parameters
+    ----------
+    include_candidates : bool
+        Add the audit's candidates (runs the audit once per process, a few seconds).
+
+    Returns
+    -------
+    dict
+        Label [str] -> spec.
     """
     out = {"printed (paper, as printed)": PRINTED}
     if include_candidates:
@@ -381,6 +407,17 @@ def track_poles(previous_model: Model, previous_poles, model: Model, max_depth: 
     converge, or lands farther from the prediction than a quarter of the poles'
     spacing, is bisected, down to ``2**-max_depth`` of the path.
 
+    Parameters
+    ----------
+    previous_model : Model
+        The model whose poles are known.
+    previous_poles : array_like of complex
+        Its poles [Hz], one per wheel.
+    model : Model
+        The new model: same support chain and number of wheels.
+    max_depth : int
+        Largest number of bisections of the path.
+
     Returns
     -------
     complex ndarray, shape (n_wheels,)
@@ -451,6 +488,18 @@ def fresh_poles(model: Model, fmin: float = 5.0, fmax: float = 200.0) -> np.ndar
     undamped poles sit just above the real axis, radiation being the only loss)
     and continues in damping from 0 to the model's damping with
     :func:`track_poles`.
+
+    Parameters
+    ----------
+    model : Model
+        Track and vehicle (``speed`` > 0).
+    fmin, fmax : float
+        Band [Hz] searched for the undamped peaks.
+
+    Returns
+    -------
+    complex ndarray, shape (n_wheels,)
+        Poles [Hz] sorted by real part, ``Im > 0`` decaying.
     """
     undamped = replace(model, track=model.track.with_damping_scaled(0.0))
     z0, _, _ = _aberth(undamped, _undamped_peak_guesses(undamped, fmin, fmax), max_iter=20)
@@ -668,8 +717,16 @@ def draw(axes, data: PlotData, trail=()) -> None:
     frequency plane, ``Re f`` [Hz] against ``Im f`` [Hz] (``Im f > 0``
     decaying), with the damping ratio ``Im f / |f|`` in the legend. Labels
     are plain text (no mathtext: it would be parsed again on every redraw).
-    ``trail`` is a sequence of earlier pole arrays [Hz] drawn as faint dots
-    (the path the poles took while a slider moved).
+
+    Parameters
+    ----------
+    axes : (Axes, Axes)
+        ``(ax_frf, ax_poles)``, e.g. from :func:`make_axes`.
+    data : PlotData
+        From :func:`update`.
+    trail : sequence of complex ndarray
+        Earlier pole arrays [Hz], drawn as faint dots (the path the poles
+        took while a slider moved); arrays of another shape are ignored.
     """
     ax_frf, ax_poles = axes
     ax_frf.clear()
