@@ -104,6 +104,13 @@ myst_heading_anchors = 3
 myst_dmath_double_inline = True
 
 nb_execution_mode = os.environ.get("SYMBOGIE_DOCS_EXECUTE", "force")
+if nb_execution_mode != "off":  # myst-nb executes with nbclient: same #312 workaround as the notebook tests
+    import sys
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tools"))
+    import nbclient_slices
+
+    nbclient_slices.install()
 nb_execution_timeout = 120  # per cell [s] (the slowest cell takes ~15 s); a hung kernel fails the build
 nb_execution_raise_on_error = True  # a failing notebook fails the build
 nb_execution_in_temp = True  # notebooks write their files in a temporary directory

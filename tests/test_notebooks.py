@@ -7,9 +7,8 @@ that is checked too.
 """
 
 import os
-import time
+import sys
 from pathlib import Path
-from queue import Empty
 
 import pytest
 
@@ -35,32 +34,11 @@ def test_notebook_is_stripped(path):
             assert cell.execution_count is None, f"{path.name}: execution counts committed"
 
 
-class _Client(nbclient.NotebookClient):
-    """NotebookClient that waits for the shell reply in 1 s slices.
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tools"))
+import nbclient_slices  # noqa: E402  (jupyter/nbclient#312 workaround, shared with docs/conf.py)
 
-    With widget comm traffic the asynchronous ``shell_channel.get_msg(timeout=T)``
-    sometimes misses the execute reply that has already arrived and returns only
-    when ``T`` expires (jupyter/nbclient#312): an idle 300 s stall. Polling again
-    every second sees the pending reply; the overall per-cell timeout is unchanged.
-    """
-
-    async def async_start_new_kernel_client(self, **kwargs):
-        out = await super().async_start_new_kernel_client(**kwargs)
-        channel = self.kc.shell_channel
-        get_msg = channel.get_msg
-
-        async def sliced(timeout=None):
-            deadline = None if timeout is None else time.monotonic() + timeout
-            while True:
-                step = 1.0 if deadline is None else max(0.0, min(1.0, deadline - time.monotonic()))
-                try:
-                    return await get_msg(timeout=step)
-                except Empty:
-                    if deadline is not None and time.monotonic() >= deadline:
-                        raise
-
-        channel.get_msg = sliced
-        return out
+nbclient_slices.install()
+_Client = nbclient.NotebookClient
 
 
 def _errors(nb) -> list[str]:
