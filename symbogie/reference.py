@@ -31,7 +31,7 @@ import mpmath as mp
 
 from .track import Mass, Spring, Track
 
-__all__ = ["polynomials", "residue_green", "integral_green", "ReferenceRoots", "reference_roots"]
+__all__ = ["polynomials", "residue_green", "integral_green", "ReferenceRoots", "reference_roots", "compare"]
 
 
 # ---------------------------------------------------------------- polynomials
@@ -388,3 +388,57 @@ def integral_green(track: Track, omega, speed, s, dps: int = 20, error: bool = F
             tail, terr = t1 + t2, e1 + e2
         value = (total + tail) / (2 * mp.pi)
         return (value, (err + terr) / (2 * mp.pi)) if error else value
+
+
+def compare(model, frequency_hz, x, speed=None, dps: int = 50, integral: bool = True) -> dict:
+    """Fast kernel against both high-precision routes at one frequency and position.
+
+    The fast value comes from :func:`symbogie.receptance` (generated kernel,
+    double precision); the references from :func:`residue_green` (roots at
+    ``dps`` digits, checked at ``2 dps``) and, for a damped track,
+    :func:`integral_green` (the wavenumber integral). Differences are
+    reported relative to ``|G(0)|`` at the same frequency and speed, the
+    scale the tests hold to 1e-10 (issue #2).
+
+    Parameters
+    ----------
+    model : Model or Track
+        The track (and, for a Model, its speed).
+    frequency_hz : float
+        Frequency ``f`` [Hz], >= 0.
+    x : float
+        Receiver position ``s`` [m] relative to the load (positive ahead).
+    speed : float, optional
+        ``V`` [m/s]; required for a Track, overrides a Model's speed.
+    dps : int, optional
+        Digits for the residue reference. Default 50.
+    integral : bool, optional
+        Also evaluate the wavenumber integral (skipped for an undamped track,
+        whose integrand has poles on the real axis). Default True.
+
+    Returns
+    -------
+    dict
+        ``{"fast", "residue", "integral", "integral_error"}`` as complex [m/N]
+        (``integral`` entries None when skipped), ``"g0"`` ``|G(0)|`` [m/N]
+        from the residue reference, and ``"rel_residue"``, ``"rel_integral"``:
+        ``|fast - reference| / |G(0)|``.
+
+    Raises
+    ------
+    ValueError
+        For a bad model, frequency, position or speed (from :func:`symbogie.receptance`).
+    """
+    from .receptance import _track_and_speed, receptance  # the fast path, imported only here
+
+    track, V = _track_and_speed(model, speed)
+    fast = complex(receptance(track, [frequency_hz], [x], speed=V)[0, 0])
+    omega = 2 * mp.pi * mp.mpf(frequency_hz)
+    res = complex(residue_green(track, omega, V, x, dps=dps))
+    g0 = abs(complex(residue_green(track, omega, V, 0.0, dps=dps)))
+    out = {"fast": fast, "residue": res, "g0": g0, "rel_residue": abs(fast - res) / g0,
+           "integral": None, "integral_error": None, "rel_integral": None}
+    if integral and not track.undamped:
+        value, err = integral_green(track, omega, V, x, error=True)
+        out.update(integral=complex(value), integral_error=float(err), rel_integral=abs(fast - complex(value)) / g0)
+    return out

@@ -150,3 +150,13 @@ def test_complex_frequency_continues_sides_from_real_axis():
     # and G is analytic in omega: a small step gives a difference quotient close to the derivative
     g = [green(track_roots(track, [w + 2j + h], 60.0), [0.0])[0, 0] for h in (0, 1e-3, 1e-3j)]
     assert abs((g[1] - g[0]) / 1e-3 - (g[2] - g[0]) / 1e-3j) <= 1e-4 * abs((g[1] - g[0]) / 1e-3)
+
+
+def test_compare_reports_both_references():
+    out = ref.compare(presets.mazilu_gheti(), 120.0, -2.1)
+    assert out["rel_residue"] <= TOL and out["rel_integral"] <= TOL
+    assert out["integral_error"] <= 0.1 * TOL * out["g0"]
+    undamped = ref.compare(TRACKS["paper"].with_damping_scaled(0.0), 70.0, 1.0, speed=60.0)
+    assert undamped["integral"] is None and undamped["rel_residue"] <= TOL
+    with pytest.raises(ValueError, match="^frequency_hz:"):
+        ref.compare(presets.mazilu_gheti(), -1.0, 0.0)
