@@ -905,7 +905,9 @@ def make_app(initial: State | None = None, include_candidates: bool = True):
         app.trail = (app.trail + [data.poles_hz])[-60:]
         peaks = frf_peaks(data.frequency_hz, data.magnitude)
         png = io.BytesIO()
-        fig.savefig(png, format="png", dpi=90)  # a PNG for any front end (shown as <img src="data:...">)
+        # a PNG for any front end (shown as <img src="data:...">); zlib level 1 encodes in ~10 ms
+        # instead of ~60 ms at the default level, for a file ~20 % larger
+        fig.savefig(png, format="png", dpi=90, pil_kwargs={"compress_level": 1})
         output.clear_output(wait=True)
         with output:
             display(Image(data=png.getvalue(), format="png"))
