@@ -709,8 +709,20 @@ def frf_peaks(frequency_hz, magnitude) -> list:
     return out
 
 
+def _remove_artists(ax) -> None:
+    """Remove the plotted artists and the legend but keep the axes and their ticks.
+
+    ``Axes.clear`` would also rebuild every tick on the next draw, which is most
+    of a redraw's cost (~60 ms of ~130 ms for the two panels).
+    """
+    for artist in [*ax.lines, *ax.collections, *ax.patches, *ax.texts]:
+        artist.remove()
+    if ax.get_legend() is not None:
+        ax.get_legend().remove()
+
+
 def draw(axes, data: PlotData, trail=()) -> None:
-    """Draw ``data`` on ``axes = (ax_frf, ax_poles)``, clearing them first.
+    """Draw ``data`` on ``axes = (ax_frf, ax_poles)``, replacing what was drawn before.
 
     Left: ``|quantity|`` of every wheel against frequency [Hz] (log scale),
     with the real parts of the poles marked. Right: the poles in the complex
@@ -729,23 +741,25 @@ def draw(axes, data: PlotData, trail=()) -> None:
         took while a slider moved); arrays of another shape are ignored.
     """
     ax_frf, ax_poles = axes
-    ax_frf.clear()
-    ax_poles.clear()
+    _remove_artists(ax_frf)
+    _remove_artists(ax_poles)
+    if ax_frf.get_yscale() != "log":
+        ax_frf.set_yscale("log")
     s = data.state
     colors = [f"C{i}" for i in range(data.magnitude.shape[1])]
     for i in range(data.magnitude.shape[1]):
-        ax_frf.semilogy(
-            data.frequency_hz, data.magnitude[:, i], color=colors[i], label=f"wheel {i + 1}", gid=f"frf-{i}"
-        )
+        ax_frf.plot(data.frequency_hz, data.magnitude[:, i], color=colors[i], label=f"wheel {i + 1}", gid=f"frf-{i}")
     for p in data.poles_hz:
         ax_frf.axvline(p.real, color="0.6", lw=0.7, ls=":")
     for i, fp in enumerate(frf_peaks(data.frequency_hz, data.magnitude)):
         yp = np.interp(fp, data.frequency_hz, data.magnitude[:, i])
         ax_frf.plot(fp, yp, "v", color=colors[i], ms=6, label=f"{len(fp)} peak(s) of wheel {i + 1}")
+    ax_frf.relim()
+    ax_frf.autoscale_view()
     ax_frf.set_xlabel("frequency f [Hz]")
     ax_frf.set_ylabel(data.ylabel)
     ax_frf.set_xlim(s.fmin, s.fmax)
-    ax_frf.set_title(f"damping x{s.damping_scale:.3g}, V = {s.speed:.0f} m/s")
+    ax_frf.set_title(f"damping x{s.damping_scale:.3g}, V = {s.speed:.0f} m/s", y=1.0)  # fixed y: no title auto-layout
     ax_frf.legend(loc="upper right", fontsize="small")
     ax_frf.grid(True, alpha=0.3)
     earlier = [np.asarray(t) for t in trail if np.shape(t) == data.poles_hz.shape]
@@ -764,7 +778,7 @@ def draw(axes, data: PlotData, trail=()) -> None:
     ax_poles.axhline(0.0, color="0.3", lw=0.8)
     ax_poles.set_xlabel("Re f [Hz]")
     ax_poles.set_ylabel("Im f [Hz]  (decay rate / 2π)")
-    ax_poles.set_title("poles of the coupled system")
+    ax_poles.set_title("poles of the coupled system", y=1.0)
     ax_poles.legend(loc="upper left", fontsize="small")
     ax_poles.grid(True, alpha=0.3)
 
