@@ -11,7 +11,7 @@ __all__ = ["check_real", "check_positive", "check_nonnegative"]
 def check_real(name: str, value) -> float:
     """Return ``value`` as a finite float or raise ``ValueError`` naming ``name``."""
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ValueError(f"{name}: expected a real number, got {value!r}")
+        raise ValueError(f"{name}: expected a number, got {value!r}")
     value = float(value)
     if not math.isfinite(value):
         raise ValueError(f"{name}: must be finite, got {value!r}")

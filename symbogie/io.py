@@ -40,12 +40,12 @@ from __future__ import annotations
 
 import difflib
 import math
-import numbers
 import os
 import tempfile
 import tomllib
 from pathlib import Path
 
+from ._validate import check_real as _number
 from .model import Model, Vehicle
 from .track import Mass, Rail, Spring, Track
 
@@ -125,15 +125,6 @@ def _table(field: str, value, valid, required) -> dict:
     for key in required:
         if key not in value:
             raise ValueError(f"{field}.{key}: missing key (required: {', '.join(required)})")
-    return value
-
-
-def _number(field: str, value) -> float:
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ValueError(f"{field}: expected a number, got {value!r}")
-    value = float(value)
-    if not math.isfinite(value):
-        raise ValueError(f"{field}: must be finite, got {value!r}")
     return value
 
 

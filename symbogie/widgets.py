@@ -44,6 +44,7 @@ from functools import lru_cache
 import numpy as np
 
 from . import presets
+from ._validate import check_real as _real
 from .bogie import FRF, frf, system_matrix
 from .model import Model, Vehicle
 from .track import Mass, Rail, Spring, Track
@@ -81,15 +82,6 @@ QUANTITIES = {
 }
 
 PRINTED = "printed"
-
-
-def _real(name: str, value) -> float:
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ValueError(f"{name}: expected a real number, got {value!r}")
-    value = float(value)
-    if not math.isfinite(value):
-        raise ValueError(f"{name}: must be finite, got {value!r}")
-    return value
 
 
 # --------------------------------------------------------------------------- slider map
