@@ -31,7 +31,15 @@ import mpmath as mp
 
 from .track import Mass, Spring, Track
 
-__all__ = ["polynomials", "residue_green", "integral_green", "ReferenceRoots", "reference_roots", "compare"]
+__all__ = [
+    "polynomials",
+    "residue_green",
+    "integral_green",
+    "ReferenceRoots",
+    "reference_roots",
+    "green_from_roots",
+    "compare",
+]
 
 
 # ---------------------------------------------------------------- polynomials
@@ -260,13 +268,33 @@ def residue_green(track: Track, omega, speed, s, dps: int = 50):
         If :func:`reference_roots` finds the roots did not converge.
     """
     with mp.workdps(dps):
-        ref = reference_roots(track, omega, speed, dps)
-        s = mp.mpf(s)
-        total = mp.mpc(0)
-        for r, c, left in zip(ref.lam, ref.residue, ref.left):
-            if (s >= 0) == left:
-                total += c * mp.exp(r * s)
-        return total if s >= 0 else -total
+        return green_from_roots(reference_roots(track, omega, speed, dps), s)
+
+
+def green_from_roots(ref: ReferenceRoots, s):
+    """The residue sum of model notes sec. 5 over the side of ``ref``'s roots that ``s`` selects.
+
+    ``G(s) = sum_{left} r_j e^{lambda_j s}`` for ``s >= 0`` and
+    ``-sum_{right} r_j e^{lambda_j s}`` for ``s < 0``, at the current mpmath precision.
+
+    Parameters
+    ----------
+    ref : ReferenceRoots
+        From :func:`reference_roots`.
+    s : number
+        Receiver minus source position [m].
+
+    Returns
+    -------
+    mpmath.mpc
+        Receptance ``G(s)`` [m/N].
+    """
+    s = mp.mpf(s)
+    total = mp.mpc(0)
+    for r, c, left in zip(ref.lam, ref.residue, ref.left):
+        if (s >= 0) == left:
+            total += c * mp.exp(r * s)
+    return total if s >= 0 else -total
 
 
 def _taylor_at(c_asc, z0, scale, n):
@@ -434,8 +462,10 @@ def compare(model, frequency_hz, x, speed=None, dps: int = 50, integral: bool = 
     track, V = _track_and_speed(model, speed)
     fast = complex(receptance(track, [frequency_hz], [x], speed=V)[0, 0])
     omega = 2 * mp.pi * mp.mpf(frequency_hz)
-    res = complex(residue_green(track, omega, V, x, dps=dps))
-    g0 = abs(complex(residue_green(track, omega, V, 0.0, dps=dps)))
+    with mp.workdps(dps):
+        roots = reference_roots(track, omega, V, dps)  # once, for G(x) and G(0)
+        res = complex(green_from_roots(roots, x))
+        g0 = abs(complex(green_from_roots(roots, 0.0)))
     out = {"fast": fast, "residue": res, "g0": g0, "rel_residue": abs(fast - res) / g0,
            "integral": None, "integral_error": None, "rel_integral": None}
     if integral and not track.undamped:

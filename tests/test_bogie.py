@@ -12,23 +12,13 @@ import pytest
 
 from symbogie import Model, Vehicle, presets
 from symbogie.bogie import deflection, frf, receptance_matrix, roughness_phase, system_matrix
-from symbogie.reference import integral_green, reference_roots, residue_green
+from symbogie.reference import green_from_roots, integral_green, reference_roots, residue_green
 
 RTOL = 1e-9  # the brief's bound; the fast kernel agrees with mpmath to ~1e-12 here
 
 
 def _one_wheel(track, V=60.0, M=1000.0, kH=1.5e9):
     return Model(track, Vehicle(V, M, (), 100e3, kH))
-
-
-def _g_ref(ref, s):
-    """G(s) from mpmath reference roots (same residue sum as reference.residue_green)."""
-    s = mp.mpf(s)
-    total = mp.mpc(0)
-    for r, c, left in zip(ref.lam, ref.residue, ref.left):
-        if (s >= 0) == left:
-            total += c * mp.exp(r * s)
-    return total if s >= 0 else -total
 
 
 def _mp_solve(model, f, dps=30):
@@ -48,7 +38,7 @@ def _mp_solve(model, f, dps=30):
             for j in range(n):
                 key = round(float(x[i] - x[j]), 12)
                 if key not in cache:
-                    cache[key] = _g_ref(ref, x[i] - x[j])
+                    cache[key] = green_from_roots(ref, x[i] - x[j])
                 G[i, j] = cache[key]
         A = G.copy()
         for i in range(n):
