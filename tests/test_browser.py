@@ -34,28 +34,15 @@ PAGE_TIMEOUT_MS = 120_000  # the page waits for the kernel to run the whole note
 STEP_TIMEOUT_MS = 30_000
 
 
-#: Runs Voila with the shell channel polled in 1 s slices: the asynchronous
+#: Runs Voila with kernel messages polled in 1 s slices (tools/nbclient_slices.py): the asynchronous
 #: ``get_msg`` of jupyter_client can miss a reply that has arrived when widget comm
 #: traffic is going on, and then waits for its whole timeout (jupyter/nbclient#312;
 #: Voila's executor waits without a timeout, so the page would never finish).
-VOILA_LAUNCHER = """
-import sys, time
-from queue import Empty
-from jupyter_client.channels import AsyncZMQSocketChannel
-
-_get_msg = AsyncZMQSocketChannel.get_msg
-
-async def _sliced(self, timeout=None):
-    deadline = None if timeout is None else time.monotonic() + timeout
-    while True:
-        step = 1.0 if deadline is None else max(0.0, min(1.0, deadline - time.monotonic()))
-        try:
-            return await _get_msg(self, timeout=step)
-        except Empty:
-            if deadline is not None and time.monotonic() >= deadline:
-                raise
-
-AsyncZMQSocketChannel.get_msg = _sliced
+VOILA_LAUNCHER = f"""
+import sys
+sys.path.insert(0, {str(Path(__file__).resolve().parent.parent / "tools")!r})
+import nbclient_slices
+nbclient_slices.install()
 from voila.app import main
 sys.argv = ["voila"] + sys.argv[1:]
 sys.exit(main())
