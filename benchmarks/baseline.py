@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from symbogie.kernels import get_kernel
+from symbogie.numeric.kernels import get_kernel
 
 AXIS_TOL = 1e-9
 SPLIT_RATIO = 1e5

@@ -11,7 +11,7 @@ implementation of issue 5: companion matrices of ``P`` for all frequencies,
 one batched ``numpy.linalg.eigvals``, residues, ``exp`` for every root and
 offset, batched solve. For figures whose code has no frozen copy (poles,
 widget update) the baseline is the same symbogie code with the fast root path
-switched off (``symbogie.green.FAST_PATH = False``: eigenvalues at every
+switched off (``symbogie.numeric.green.FAST_PATH = False``: eigenvalues at every
 frequency, as the baseline). Times are the minimum over repeats, baseline and
 symbogie runs interleaved so that load from other processes hits both alike.
 Fresh-process figures (cold start, code generation) are wall times of a
@@ -42,8 +42,9 @@ sys.path.insert(0, str(HERE))
 import baseline  # noqa: E402
 
 import symbogie  # noqa: E402
-from symbogie import Model, Vehicle, green, presets  # noqa: E402
-from symbogie.bogie import frf  # noqa: E402
+from symbogie import Model, Vehicle, presets  # noqa: E402
+from symbogie.analysis.bogie import frf  # noqa: E402
+from symbogie.numeric import green  # noqa: E402
 
 
 def _min_time(fn, repeat):
@@ -114,7 +115,7 @@ print(time.perf_counter() - t0)
 CODEGEN = """
 import time; t0 = time.perf_counter()
 import numpy as np
-import symbogie.kernels as k
+import symbogie.numeric.kernels as k
 k.BUILTIN = {}  # treat the three-layer chain as new: derive, generate, cache, load
 k.get_kernel.cache_clear()
 from symbogie import presets, receptance
@@ -205,9 +206,9 @@ def main(argv=None) -> int:
 
     # 3. undamped resonances
     try:
-        from symbogie.resonance import resonances
+        from symbogie.analysis.resonance import resonances
     except ImportError:
-        print("resonances: symbogie.resonance.resonances not available, skipped")
+        print("resonances: symbogie.analysis.resonance.resonances not available, skipped")
     else:
         fn = lambda: resonances(model, undamped=True)  # noqa: E731
         tf, tb = compare(fn, with_robust_roots(fn), max(2, repeat // 2))
@@ -221,9 +222,9 @@ def main(argv=None) -> int:
 
     # 5. notebook-03 widget update (a damping-slider step: FRF at 2,000 points + pole tracking)
     try:
-        from symbogie import widgets
+        from symbogie.app import widgets
     except ImportError:
-        print("widget update: symbogie.widgets not available, skipped")
+        print("widget update: symbogie.app.widgets not available, skipped")
     else:
         start = widgets.update(widgets.State(damping_scale=1.0))
         scales = iter(np.linspace(0.99, 0.01, 1000))

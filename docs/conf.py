@@ -15,7 +15,7 @@ tolerant of parts that do not exist *yet* (and only of those):
 * ``audit.md`` and ``performance.md`` (written by other parts) are picked up by
   glob entries of the index toctree; the ``optdoc`` role links to a page if it
   exists and prints plain text otherwise.
-* The CLI reference is generated from ``symbogie.cli``'s argparse parser
+* The CLI reference is generated from ``symbogie.app.cli``'s argparse parser
   when that module exists (directive ``symbogie-cli-help``).
 """
 
@@ -166,10 +166,10 @@ def optdoc_role(name, rawtext, text, lineno, inliner, options=None, content=None
 
 
 def _find_parser():
-    """The argparse parser of ``symbogie.cli``, or None while the module is absent."""
-    if not _module_exists("symbogie.cli"):
+    """The argparse parser of ``symbogie.app.cli``, or None while the module is absent."""
+    if not _module_exists("symbogie.app.cli"):
         return None
-    cli = importlib.import_module("symbogie.cli")
+    cli = importlib.import_module("symbogie.app.cli")
     for attr in ("build_parser", "make_parser", "get_parser", "create_parser", "parser"):
         obj = getattr(cli, attr, None)
         if obj is None:
@@ -177,7 +177,7 @@ def _find_parser():
         parser = obj() if callable(obj) else obj
         if hasattr(parser, "format_help"):
             return parser
-    raise RuntimeError("symbogie.cli exists but exposes no argparse parser (build_parser())")
+    raise RuntimeError("symbogie.app.cli exists but exposes no argparse parser (build_parser())")
 
 
 def _subcommands(parser):
@@ -198,7 +198,7 @@ class CliHelpDirective(Directive):
         parser = _find_parser()
         if parser is None:
             para = nodes.paragraph(
-                text="(The generated --help texts appear here once symbogie.cli exists; "
+                text="(The generated --help texts appear here once symbogie.app.cli exists; "
                 "the summary above is written from issue 3.)"
             )
             return [para]

@@ -1,19 +1,31 @@
 """symbogie: vertical dynamics of a bogie moving on a railway track.
 
-The numeric package. It never imports SymPy (the derivation lives in
-:mod:`symbogie.symbolic`), except once to generate the kernel of a new
-support chain.
+The package is layered; each floor imports only the floors below it:
+
+1. :mod:`symbogie.model` -- the track and vehicle as data, model files, presets;
+2. :mod:`symbogie.symbolic` -- the SymPy derivation and the code generator;
+3. :mod:`symbogie.numeric` -- generated NumPy kernels, roots, the receptance;
+4. :mod:`symbogie.analysis` -- the coupled system, resonances, audit, references;
+5. this module -- the public face (:func:`frf`, :func:`receptance`, ...);
+6. :mod:`symbogie.app` -- command line, ``reproduce``, plotting, widgets.
+
+The numeric floors never import SymPy at module level (a new support chain's
+kernel is generated once, through a lazy import).
 """
 
-from . import presets
-from .bogie import FRF, deflection, frf
-from .io import load_model, save_model
-from .model import Model, Vehicle
-from .receptance import receptance
-from .resonance import DampingStudy, Resonances, damping_study, resonances
-from .track import Mass, Rail, Spring, Track
+from . import _compat
+from .analysis.bogie import FRF, deflection, frf
+from .analysis.resonance import DampingStudy, Resonances, damping_study, resonances
+from .model import presets
+from .model.io import load_model, save_model
+from .model.track import Mass, Rail, Spring, Track
+from .model.vehicle import Model, Vehicle
+from .numeric.receptance import receptance
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
+
+_compat.install()
+__getattr__ = _compat.module_getattr
 
 __all__ = [
     "FRF",

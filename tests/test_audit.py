@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from symbogie import presets
-from symbogie.audit import PAPER_RESONANCES_HZ, TOLERANCE_HZ, audit, candidate_model, scan
-from symbogie.bogie import frf
-from symbogie.resonance import frf_peaks
+from symbogie.analysis.audit import PAPER_RESONANCES_HZ, TOLERANCE_HZ, audit, candidate_model, scan
+from symbogie.analysis.bogie import frf
+from symbogie.analysis.resonance import frf_peaks
 
 
 @pytest.fixture(scope="module")

@@ -18,7 +18,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from symbogie import cli, deflection, frf, io, presets, receptance
+from symbogie import deflection, frf, presets, receptance
+from symbogie.app import cli
+from symbogie.model import io
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLE = ROOT / "examples" / "mazilu_gheti.toml"
@@ -240,7 +242,7 @@ def test_derive_latex_is_the_derivation_latex(capsys):
 
 # -- resonances ------------------------------------------------------------------------------------
 def test_resonances_json_is_the_api_result(capsys):
-    resonance = pytest.importorskip("symbogie.resonance")
+    resonance = pytest.importorskip("symbogie.analysis.resonance")
     d = json.loads(ok(capsys, "resonances", "mazilu-gheti", "--undamped", "--json"))
     expected = resonance.resonances(PAPER, undamped=True, fmax=200.0, fmin=5.0).to_dict()
     assert d == json.loads(json.dumps(expected))
@@ -248,7 +250,7 @@ def test_resonances_json_is_the_api_result(capsys):
 
 
 def test_resonances_table_damped(capsys):
-    resonance = pytest.importorskip("symbogie.resonance")
+    resonance = pytest.importorskip("symbogie.analysis.resonance")
     out = ok(capsys, "resonances", "mazilu-gheti", "--fmax", "120")
     r = resonance.resonances(PAPER, undamped=False, fmax=120.0, fmin=5.0)
     assert "damped coupled system, 5-120 Hz" in out
@@ -276,7 +278,7 @@ STUB_AUDIT = {
 @pytest.fixture
 def stub_audit(monkeypatch):
     """The CLI's wiring of audit() is tested on a stand-in (the real one is run once, by reproduce)."""
-    audit = pytest.importorskip("symbogie.audit")
+    audit = pytest.importorskip("symbogie.analysis.audit")
     calls = []
 
     def fake():
@@ -306,8 +308,8 @@ def test_audit_table_lists_the_candidates(capsys, stub_audit):
 # -- reproduce ---------------------------------------------------------------------------------------
 @pytest.fixture(scope="session")
 def reproduced(tmp_path_factory):
-    pytest.importorskip("symbogie.resonance")
-    pytest.importorskip("symbogie.audit")
+    pytest.importorskip("symbogie.analysis.resonance")
+    pytest.importorskip("symbogie.analysis.audit")
     out = tmp_path_factory.mktemp("repro") / "out"  # does not exist yet: reproduce creates it
     p = run_script("reproduce", "--out", str(out), timeout=300)
     return out, p
@@ -334,8 +336,8 @@ def test_reproduce_writes_every_file_and_nothing_else(reproduced):
 
 
 def test_reproduce_summary_numbers_are_the_api_numbers(reproduced):
-    from symbogie.reproduce import FREQUENCIES_HZ
-    from symbogie.resonance import damping_study, frf_peaks, resonances
+    from symbogie.analysis.resonance import damping_study, frf_peaks, resonances
+    from symbogie.app.reproduce import FREQUENCIES_HZ
 
     out, p = reproduced
     s = json.loads((out / "summary.json").read_text())
@@ -359,11 +361,11 @@ def test_reproduce_summary_numbers_are_the_api_numbers(reproduced):
 
 
 def test_reproduce_audit_is_consistent_with_the_api(reproduced):
-    import symbogie.audit
-    from symbogie.audit import candidate_model
-    from symbogie.resonance import resonances
+    import symbogie.analysis.audit
+    from symbogie.analysis.audit import candidate_model
+    from symbogie.analysis.resonance import resonances
 
-    fmax = getattr(symbogie.audit, "VERIFY_FMAX_HZ", 200.0)  # the band the audit verifies in
+    fmax = getattr(symbogie.analysis.audit, "VERIFY_FMAX_HZ", 200.0)  # the band the audit verifies in
 
     out, _ = reproduced
     a = json.loads((out / "audit.json").read_text())
@@ -381,7 +383,7 @@ def test_reproduce_audit_is_consistent_with_the_api(reproduced):
 
 
 def test_reproduce_data_files_are_the_api_curves(reproduced):
-    from symbogie.reproduce import FREQUENCIES_HZ, POSITIONS_M, single_wheel
+    from symbogie.app.reproduce import FREQUENCIES_HZ, POSITIONS_M, single_wheel
 
     out, _ = reproduced
     header, d = read_csv((out / "fig2_deflection.csv").read_text())
@@ -402,13 +404,13 @@ def test_reproduce_data_files_are_the_api_curves(reproduced):
 
 
 def test_reproduce_failure_midway_leaves_no_files(capsys, tmp_path, monkeypatch):
-    pytest.importorskip("symbogie.audit")
-    import symbogie.resonance
+    pytest.importorskip("symbogie.analysis.audit")
+    import symbogie.analysis.resonance
 
     def boom(*a, **k):
         raise ValueError("damping_study: injected failure")
 
-    monkeypatch.setattr(symbogie.resonance, "damping_study", boom)
+    monkeypatch.setattr(symbogie.analysis.resonance, "damping_study", boom)
     existing = tmp_path / "keep"
     existing.mkdir()
     (existing / "mine.txt").write_text("x")
@@ -628,7 +630,7 @@ def test_version(capsys):
 
 
 def test_format_summary_shows_every_number_it_is_given():
-    from symbogie.reproduce import format_summary
+    from symbogie.app.reproduce import format_summary
 
     summary = {
         "model": "m",

@@ -55,13 +55,13 @@ def _references():
 
 
 OPTIONAL_MODULES = {
-    "symbogie.resonance",
-    "symbogie.audit",
-    "symbogie.io",
-    "symbogie.cli",
-    "symbogie.widgets",
-    "symbogie.plotting",
-    "symbogie.reproduce",
+    "symbogie.analysis.resonance",
+    "symbogie.analysis.audit",
+    "symbogie.model.io",
+    "symbogie.app.cli",
+    "symbogie.app.widgets",
+    "symbogie.app.plotting",
+    "symbogie.app.reproduce",
 }
 
 
@@ -141,6 +141,7 @@ def test_sphinx_build(tmp_path):
             text = (out / "api" / f"{rst.stem}.html").read_text(encoding="utf-8")
             assert f'id="{rst.stem}' in text or f"module-{rst.stem}" in text, rst.stem
     theory = (out / "theory.html").read_text(encoding="utf-8")
-    assert 'href="api/symbogie.green.html#symbogie.green.green"' in theory  # equations link to their code
-    if _exists("symbogie.cli"):
+    link = 'href="api/symbogie.numeric.green.html#symbogie.numeric.green.green"'
+    assert link in theory  # equations link to their code
+    if _exists("symbogie.app.cli"):
         assert "symbogie reproduce --help" in (out / "cli.html").read_text(encoding="utf-8")

@@ -1,11 +1,11 @@
 """Every way the fast root path can be untrustworthy is detected and sent to the robust path.
 
-The fast path (:mod:`symbogie.roots`) continues roots along a sorted frequency
+The fast path (:mod:`symbogie.numeric.roots`) continues roots along a sorted frequency
 grid and accepts a row only with a certificate (disjoint Newton inclusion
 disks: every root found once, to working accuracy). These tests provoke each
 failure mode, check that the rows concerned are flagged ``Roots.fallback``,
 and check the resulting ``G`` against the independent 50-digit residues of
-:func:`symbogie.reference.residue_green` at ``1e-10 |G(0)|`` (issue 2), or,
+:func:`symbogie.analysis.reference.residue_green` at ``1e-10 |G(0)|`` (issue 2), or,
 near a critical speed, at the accuracy the conditioning of the roots allows.
 """
 
@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 
 from symbogie import presets
-from symbogie import reference as ref
-from symbogie import roots as rt
-from symbogie.green import green, track_roots
+from symbogie.analysis import reference as ref
+from symbogie.numeric import roots as rt
+from symbogie.numeric.green import green, track_roots
 
 TOL = 1e-10
 PAPER = presets.mazilu_gheti_track()
@@ -98,7 +98,7 @@ def test_complex_frequencies_are_tracked_up_from_the_real_axis():
 
 def test_complex_frequencies_fall_back_when_roots_could_trade_places(monkeypatch):
     """If a tracked root cannot be shown to stay nearest its predecessor, eigenvalues + matching."""
-    import symbogie.green as gm
+    import symbogie.numeric.green as gm
 
     monkeypatch.setattr(gm, "_nearest_other", lambda z: np.zeros(z.shape))
     R = _check_complex(2 * np.pi * np.linspace(50, 150, 20) + 3.0j)

@@ -14,8 +14,8 @@ from hypothesis import settings as hsettings
 from hypothesis import strategies as st
 
 from symbogie import presets, receptance
-from symbogie import reference as ref
-from symbogie.green import green, track_roots
+from symbogie.analysis import reference as ref
+from symbogie.numeric.green import green, track_roots
 
 TOL = 1e-10
 TRACKS = {"one": presets.one_layer(), "paper": presets.mazilu_gheti_track(), "three": presets.three_layer()}

@@ -10,7 +10,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from symbogie import Mass, Model, Rail, Spring, Track, Vehicle, io, presets
+from symbogie import Mass, Model, Rail, Spring, Track, Vehicle, presets
+from symbogie.model import io
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
@@ -97,7 +98,7 @@ def test_damping_is_optional_and_defaults_to_zero():
 
 # -- the shipped files ------------------------------------------------------------------------------
 def test_package_data_file_is_the_paper_preset():
-    text = resources.files("symbogie").joinpath("data/mazilu_gheti.toml").read_text()
+    text = resources.files("symbogie.model").joinpath("data/mazilu_gheti.toml").read_text()
     assert io.loads(text) == presets.mazilu_gheti()
 
 

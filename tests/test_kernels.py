@@ -8,8 +8,8 @@ import textwrap
 import numpy as np
 import pytest
 
-from symbogie import kernels
-from symbogie._kernels import BUILTIN
+from symbogie.numeric import kernels
+from symbogie.numeric._kernels import BUILTIN
 from symbogie.symbolic.codegen import builtin_path, kernel_source
 
 

@@ -12,7 +12,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from symbogie import deflection, frf, plotting, presets  # noqa: E402
+from symbogie import deflection, frf, presets
+from symbogie.app import plotting  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -21,7 +22,7 @@ def paper_frf():
 
 
 def test_importing_plotting_selects_no_backend_and_no_pyplot():
-    code = "import sys, symbogie.plotting; print('matplotlib.pyplot' in sys.modules, 'matplotlib' in sys.modules)"
+    code = "import sys, symbogie.app.plotting; print('matplotlib.pyplot' in sys.modules, 'matplotlib' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
     assert out == ["False", "False"]
 

@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 
 from symbogie import Model, Vehicle, presets
-from symbogie.bogie import frf
-from symbogie.reference import residue_green
-from symbogie.resonance import coupled_poles, damping_study, frf_peaks, pole_count, resonances
+from symbogie.analysis.bogie import frf
+from symbogie.analysis.reference import residue_green
+from symbogie.analysis.resonance import coupled_poles, damping_study, frf_peaks, pole_count, resonances
 
 
 @pytest.fixture(scope="module")
@@ -160,7 +160,7 @@ def test_damped_poles_are_zeros_of_det_A(preset):
     r = resonances(preset, undamped=False)
     assert r.poles_hz.size == 3
     assert np.all(r.damping_ratio > 0.01)
-    from symbogie.bogie import system_matrix
+    from symbogie.analysis.bogie import system_matrix
 
     for p in r.poles_hz:
         for d in (0.0, 1e-3):

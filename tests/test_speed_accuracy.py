@@ -2,8 +2,8 @@
 
 ``tests/test_green.py`` evaluates one frequency per call, which takes the
 robust path. Here whole grids go through the certified fast path
-(:mod:`symbogie.roots`), and rows of each grid are checked against the
-independent 50-digit residues of :func:`symbogie.reference.residue_green`:
+(:mod:`symbogie.numeric.roots`), and rows of each grid are checked against the
+independent 50-digit residues of :func:`symbogie.analysis.reference.residue_green`:
 ``|G - G_ref| <= 1e-10 |G(0)|`` for damped tracks, 0-3000 Hz, 0-400 m/s,
 ``|x| <= 10 m``. The bogie FRF built on it is checked against a solve of the
 coupled system with mpmath Green's functions.
@@ -16,9 +16,9 @@ from hypothesis import settings as hsettings
 from hypothesis import strategies as st
 
 from symbogie import frf, presets, receptance
-from symbogie import reference as ref
-from symbogie.bogie import _solve
-from symbogie.green import track_roots
+from symbogie.analysis import reference as ref
+from symbogie.analysis.bogie import _solve
+from symbogie.numeric.green import track_roots
 
 TOL = 1e-10
 TRACKS = {"one": presets.one_layer(), "paper": presets.mazilu_gheti_track(), "three": presets.three_layer()}

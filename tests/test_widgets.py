@@ -1,4 +1,4 @@
-"""The plain functions behind notebook 03 (symbogie.widgets).
+"""The plain functions behind notebook 03 (symbogie.app.widgets).
 
 Pole checks are independent of the tracking that produces the poles: the
 argument principle (a contour integral of d log det A around a box, which
@@ -12,9 +12,9 @@ import math
 import numpy as np
 import pytest
 
-from symbogie import widgets as w
-from symbogie.bogie import frf, system_matrix
-from symbogie.presets import mazilu_gheti
+from symbogie.analysis.bogie import frf, system_matrix
+from symbogie.app import widgets as w
+from symbogie.model.presets import mazilu_gheti
 
 # ----------------------------------------------------------------- slider map
 
@@ -257,7 +257,7 @@ def test_track_poles_rejects_a_different_structure():
 
 
 def test_poles_match_the_resonance_module_if_present():
-    resonance = pytest.importorskip("symbogie.resonance", reason="symbogie.resonance not written yet")
+    resonance = pytest.importorskip("symbogie.analysis.resonance", reason="symbogie.analysis.resonance not written yet")
     model = w.State(damping_scale=1.0).model()
     ours = w.update(w.State(damping_scale=1.0)).poles_hz
     theirs = np.asarray(resonance.coupled_poles(model, 40.0, 110.0))
@@ -289,7 +289,7 @@ def test_parameter_sets_list_the_audit_candidates(monkeypatch):
 
 
 def test_candidate_sets_build_models_and_poles_track_to_them():
-    audit = pytest.importorskip("symbogie.audit", reason="symbogie.audit not written yet")
+    audit = pytest.importorskip("symbogie.analysis.audit", reason="symbogie.analysis.audit not written yet")
     candidate = ("vehicle.wheel_mass", 2600.0)  # an input, not a result: a heavier wheel
     m = w.build_model(candidate, 1.0, 60.0, 3, (2.10, 2.25))
     assert m.vehicle.masses() == (2600.0,) * 3

@@ -4,11 +4,11 @@ For a chain topology the generator emits a module with one function,
 ``coefficients(omega, V, EI, m1, k1, c1, ...)``, that returns the coefficients
 of ``P(lambda)``, ``N(lambda)`` and ``dP/domega`` in descending powers of
 ``lambda``, after common-subexpression elimination. The argument order is
-fixed by :func:`symbogie.track.parameter_symbols` and listed in the
+fixed by :func:`symbogie.model.track.parameter_symbols` and listed in the
 function's docstring and in the module constant ``ARGUMENTS``.
 
 The generated module imports only NumPy. The modules of the built-in chains
-(``'S'``, ``'SMS'``, ``'SMSMS'``) are committed in :mod:`symbogie._kernels`;
+(``'S'``, ``'SMS'``, ``'SMSMS'``) are committed in :mod:`symbogie.numeric._kernels`;
 a test regenerates them and requires the same source.
 """
 
@@ -17,8 +17,8 @@ from __future__ import annotations
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
-from .._kernels import GENERATOR_VERSION
-from ..track import parameter_symbols
+from ..model.track import parameter_symbols
+from ..numeric._kernels import GENERATOR_VERSION
 from .derivation import _topology, characteristic_polynomial, omega, rail_cofactor
 
 __all__ = ["kernel_source", "GENERATOR_VERSION"]
@@ -127,14 +127,14 @@ def builtin_path(topology: str):
     """Path of the committed kernel module of a built-in chain."""
     from pathlib import Path
 
-    from .._kernels import BUILTIN
+    from ..numeric._kernels import BUILTIN
 
-    return Path(__file__).resolve().parent.parent / "_kernels" / f"{BUILTIN[topology]}.py"
+    return Path(__file__).resolve().parent.parent / "numeric" / "_kernels" / f"{BUILTIN[topology]}.py"
 
 
 def write_builtin() -> None:
     """Regenerate the committed kernels of the built-in chains."""
-    from .._kernels import BUILTIN
+    from ..numeric._kernels import BUILTIN
 
     for topology in BUILTIN:
         builtin_path(topology).write_text(kernel_source(topology), encoding="utf-8")

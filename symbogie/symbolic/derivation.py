@@ -32,7 +32,7 @@ from functools import cache
 
 import sympy as sp
 
-from ..track import Mass, Rail, Spring, Track, parameter_symbols
+from ..model.track import Mass, Rail, Spring, Track, parameter_symbols
 
 __all__ = [
     "Derivation",
@@ -341,7 +341,7 @@ def greens_function(chain) -> sp.Expr:
     for ``s = x - xi > 0`` and ``-sum_{Re lambda_j > 0} (...)`` for ``s < 0``,
     where ``lambda_j`` are the roots of ``P``. Returned as a
     :class:`sympy.Piecewise` over abstract roots, for printing; numbers come
-    from :mod:`symbogie.green`. Model notes sec. 5:
+    from :mod:`symbogie.numeric.green`. Model notes sec. 5:
 
     .. math::
 
@@ -351,7 +351,7 @@ def greens_function(chain) -> sp.Expr:
         \\end{cases}
 
     Undamped roots on ``Re lambda = 0`` get their side by limiting absorption
-    in the numerics (:mod:`symbogie.green`), not here.
+    in the numerics (:mod:`symbogie.numeric.green`), not here.
 
     Parameters
     ----------

@@ -1,0 +1,266 @@
+"""Wheels on the track: frequency response to harmonic roughness, and dead-load deflection.
+
+Coupled system (model notes sec. 6; paper eqs 11-13 with corrected signs).
+With ``G_ij = G(x_i - x_j)`` (receiver ``i``, source ``j``), ``G_H = 1/kH`` and
+``G_w,i = -1/(w^2 M_i)``:
+
+.. math::
+
+    \\sum_j \\left[G_{ij} + \\delta_{ij}(G_H + G_{w,i})\\right] \\Delta Q_j = -r_i, \\qquad
+    r_i = e^{-i w a_i / V},
+
+rail at the contact ``w_i = sum_j G_ij dQ_j`` and wheel ``z_i = dQ_i / (w^2
+M_i) = -G_w,i dQ_i`` (the paper prints ``+G_w``: a sign slip). Everything is
+per unit roughness amplitude ``r0`` with phase zero at the leading wheel.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..model.vehicle import Model
+from ..numeric.green import green, track_roots
+from ..numeric.receptance import as_frequencies, as_positions
+
+__all__ = ["FRF", "frf", "deflection", "system_matrix", "receptance_matrix"]
+
+
+@dataclass(frozen=True)
+class FRF:
+    """Frequency response functions of the wheels per unit roughness amplitude.
+
+    Attributes
+    ----------
+    frequency_hz : ndarray, shape (n_freq,)
+        Frequencies [Hz].
+    contact_force : complex ndarray, shape (n_freq, n_wheels)
+        ``dQ_i / r0`` [N/m], positive in compression.
+    wheel : complex ndarray, shape (n_freq, n_wheels)
+        ``z_i / r0`` [m/m], wheel displacement, positive downward.
+    rail : complex ndarray, shape (n_freq, n_wheels)
+        ``w_i / r0`` [m/m], rail displacement under wheel ``i``.
+    """
+
+    frequency_hz: np.ndarray
+    contact_force: np.ndarray
+    wheel: np.ndarray
+    rail: np.ndarray
+
+    @property
+    def n_wheels(self) -> int:
+        """Number of wheels (columns of each response array)."""
+        return self.contact_force.shape[1]
+
+
+def _offsets(model: Model):
+    """Unique ``s = x_i - x_j`` and the index map (n_wheels, n_wheels) into them."""
+    x = np.asarray(model.vehicle.positions)
+    s = x[:, None] - x[None, :]
+    uniq, inverse = np.unique(np.round(s, 12), return_inverse=True)
+    return uniq, inverse.reshape(s.shape)
+
+
+def receptance_matrix(model: Model, omega) -> np.ndarray:
+    """``G_ij(w) = G(x_i - x_j)`` [m/N] for every frequency: shape (n, n_wheels, n_wheels).
+
+    Receiver ``i``, source ``j``, wheel positions ``x_i = -a_i`` (model notes
+    sec. 6); ``G`` is the moving-frame rail receptance of model notes sec. 5.
+    ``omega`` may be complex (poles); then the roots' sides are continued from
+    the real axis (:func:`symbogie.numeric.green.track_roots`).
+
+    Parameters
+    ----------
+    model : Model
+        Track, wheel positions and speed ``V``.
+    omega : complex or array_like of complex
+        Angular frequencies ``w`` [rad/s], real or complex (``Im w > 0`` is a
+        decaying ``exp(i w t)``).
+
+    Returns
+    -------
+    complex ndarray, shape (n_omega, n_wheels, n_wheels)
+        ``G(x_i - x_j)`` [m/N] for each frequency.
+    """
+    omega = np.atleast_1d(np.asarray(omega))
+    uniq, index = _offsets(model)
+    g = green(track_roots(model.track, omega, model.speed), uniq)
+    return g[:, index]
+
+
+def system_matrix(model: Model, omega) -> np.ndarray:
+    """``A(w) = G + diag(G_H + G_w,i)`` [m/N], shape (n, n_wheels, n_wheels); ``A dQ = -r``.
+
+    The coupled wheel-rail system of model notes sec. 6 (paper eqs 11-13 with
+    corrected signs):
+
+    .. math::
+
+        A_{ij}(\\omega) = G(x_i - x_j) + \\delta_{ij}\\left(\\frac{1}{k_H} - \\frac{1}{\\omega^2 M_i}\\right),
+        \\qquad \\sum_j A_{ij}\\,\\Delta Q_j = -r_i .
+
+    The zeros of ``det A`` in complex ``omega`` are the poles of the coupled system.
+
+    Parameters
+    ----------
+    model : Model
+        Track, wheel masses ``M_i``, contact stiffness ``kH`` and speed ``V``.
+    omega : complex or array_like of complex
+        Angular frequencies ``w`` [rad/s], nonzero (``G_w = -1/(w^2 M)``);
+        may be complex, with root sides continued from the real axis.
+
+    Returns
+    -------
+    complex ndarray, shape (n_omega, n_wheels, n_wheels)
+        ``A(w)`` [m/N].
+
+    Raises
+    ------
+    ValueError
+        If an ``omega`` is zero or not finite (the wheel receptance is infinite at ``w = 0``).
+    """
+    omega = np.atleast_1d(np.asarray(omega))
+    bad = (omega == 0) | ~np.isfinite(omega)
+    if bad.any():
+        raise ValueError(f"omega: must be finite and nonzero, got {omega[bad][0]!r}")
+    return _matrices(model, omega)[1]
+
+
+def _matrices(model: Model, omega: np.ndarray):
+    """``G`` and ``A = G + diag(G_H + G_w)`` for nonzero ``omega``."""
+    G = receptance_matrix(model, omega)
+    A = G.copy()
+    M = np.asarray(model.vehicle.masses())
+    idx = np.arange(len(M))
+    A[:, idx, idx] += 1.0 / model.vehicle.contact_stiffness - 1.0 / (omega[:, None] ** 2 * M[None, :])
+    return G, A
+
+
+def roughness_phase(model: Model, omega) -> np.ndarray:
+    """``r_i / r0 = exp(-i w a_i / V)``, shape (n, n_wheels): the roughness seen by each wheel."""
+    a = np.asarray(model.vehicle.offsets)
+    return np.exp(-1j * np.atleast_1d(omega)[:, None] * a[None, :] / model.speed)
+
+
+def _require_moving(model: Model) -> None:
+    if not isinstance(model, Model):
+        raise ValueError(f"model: expected a Model, got {model!r}")
+    if model.speed <= 0:
+        raise ValueError(
+            f"vehicle.speed: an FRF to moving roughness needs V > 0 (travel in +x), got {model.speed!r}"
+        )
+
+
+def frf(model: Model, frequency_hz) -> FRF:
+    """Frequency response of wheels, rail and contact forces to harmonic roughness.
+
+    Roughness ``r(x') = r0 exp(i w x'/V)`` (wavelength ``2 pi V / w``): wheel
+    ``i`` sees ``r0 exp(i w t) exp(-i w a_i / V)`` (model notes sec. 3). At
+    ``f = 0`` the limit is taken: the wheels follow the roughness, no dynamic
+    force.
+
+    Parameters
+    ----------
+    model : Model
+        Track and vehicle; ``vehicle.speed`` must be > 0.
+    frequency_hz : array_like
+        Frequencies [Hz], finite, >= 0.
+
+    Returns
+    -------
+    FRF
+        ``contact_force`` [N/m], ``wheel`` and ``rail`` [m/m], each (n_freq, n_wheels).
+
+    Raises
+    ------
+    ValueError
+        If ``V <= 0`` or a frequency is negative or not finite.
+    """
+    _require_moving(model)
+    f = as_frequencies(frequency_hz)
+    omega = 2.0 * np.pi * f
+    n_w = model.vehicle.n_wheels
+    dQ = np.zeros((f.size, n_w), dtype=complex)
+    wheel = np.zeros_like(dQ)
+    rail = np.zeros_like(dQ)
+    moving = omega > 0
+    r = roughness_phase(model, omega)
+    wheel[~moving] = r[~moving]
+    M = np.asarray(model.vehicle.masses())
+    rows = np.flatnonzero(moving)
+    for start in range(0, rows.size, FRF_CHUNK):  # memory stays bounded for long grids
+        idx = rows[start : start + FRF_CHUNK]
+        w = omega[idx]
+        # A = G + diag(G_H + G_w) built in place (no copy of G): only the diagonal differs
+        A = receptance_matrix(model, w)
+        k = np.arange(n_w)
+        G_diag = A[:, k, k].copy()
+        A[:, k, k] += 1.0 / model.vehicle.contact_stiffness - 1.0 / (w[:, None] ** 2 * M[None, :])
+        q = _solve(A, -r[idx])
+        A[:, k, k] = G_diag  # back to G
+        dQ[idx] = q
+        rail[idx] = np.matmul(A, q[:, :, None])[:, :, 0]
+        wheel[idx] = q / (w[:, None] ** 2 * M[None, :])
+    return FRF(f, dQ, wheel, rail)
+
+
+#: Frequencies per block in :func:`frf` (bounds the (n, n_wheels, n_wheels) temporaries).
+FRF_CHUNK = 16384
+
+
+def _solve(A: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``x`` with ``A x = b`` for a batch (n, m, m), (n, m).
+
+    Gaussian elimination with partial pivoting (as LAPACK ``zgesv``), written
+    out over the batch for ``m <= 4``, where a per-matrix LAPACK call costs more
+    than the arithmetic; :func:`numpy.linalg.solve` otherwise.
+    """
+    n, m = b.shape
+    if m > 4:
+        return np.linalg.solve(A, b[:, :, None])[:, :, 0]
+    U = np.concatenate([A, b[:, :, None]], axis=2)  # augmented, (n, m, m+1)
+    rows = np.arange(n)
+    for k in range(m):
+        mag = np.abs(U[:, k:, k].real) + np.abs(U[:, k:, k].imag)
+        p = k + np.argmax(mag, axis=1)
+        if np.any(p != k):
+            top = U[rows, k].copy()
+            U[rows, k] = U[rows, p]
+            U[rows, p] = top
+        piv = U[:, k, k]
+        if k + 1 < m:
+            factor = U[:, k + 1 :, k] / piv[:, None]
+            U[:, k + 1 :, k:] -= factor[:, :, None] * U[:, None, k, k:]
+    x = np.empty((n, m), dtype=U.dtype)
+    for k in range(m - 1, -1, -1):
+        acc = U[:, k, m] - np.einsum("nj,nj->n", U[:, k, k + 1 : m], x[:, k + 1 :]) if k + 1 < m else U[:, k, m]
+        x[:, k] = acc / U[:, k, k]
+    return x
+
+
+def deflection(model: Model, x) -> np.ndarray:
+    """Rail deflection [m] under the static wheel loads, at the model's speed.
+
+    ``w(x) = sum_j Q0_j G(x - x_j; w = 0)`` with ``x_j = -a_j`` (notes sec. 6).
+
+    Parameters
+    ----------
+    model : Model
+        Track, static wheel loads ``Q0_j`` and speed ``V`` (``V = 0``: static).
+    x : array_like
+        Positions [m] relative to the leading wheel, positive ahead.
+
+    Returns
+    -------
+    ndarray, shape (n_x,)
+        Deflection [m], positive downward. Real up to round-off; returned real.
+    """
+    if not isinstance(model, Model):
+        raise ValueError(f"model: expected a Model, got {model!r}")
+    xs = as_positions(x)
+    xw = np.asarray(model.vehicle.positions)
+    Q = np.asarray(model.vehicle.loads())
+    roots = track_roots(model.track, np.array([0.0]), model.speed)
+    g = green(roots, (xs[:, None] - xw[None, :]).ravel())[0].reshape(xs.size, xw.size)
+    return (g @ Q).real

@@ -1,0 +1,812 @@
+"""Resonances of the bogie on the track: poles of the coupled system, and the damping study.
+
+The contact forces solve ``A(w) dQ = -r`` (model notes sec. 6) with
+
+.. math::
+
+    A_{ij}(\\omega) = G(x_i - x_j; \\omega) + \\delta_{ij}\\left(\\frac{1}{k_H} - \\frac{1}{\\omega^2 M_i}\\right).
+
+The resonances are the poles of ``A^{-1}``: the complex frequencies where
+``det A(w) = 0``. With ``exp(i w t)`` a decaying mode has ``Im w > 0``. For
+complex ``w`` the receptance ``G`` is the analytic continuation of the
+real-axis one: every root of the track's characteristic polynomial keeps the
+half-plane side it has on the real axis (limiting absorption for undamped
+roots on the imaginary axis), see :mod:`symbogie.numeric.green` and notes sec. 5.
+
+Method (all frequencies in Hz, ``p = w / 2 pi``):
+
+1. *Candidates.* The smallest singular value of ``A`` on a fine real grid
+   (local minima: the near-axis poles) and on a coarse grid of the complex
+   search rectangle ``fmin <= Re p <= fmax``, ``-IM_BELOW <= Im p <= im_max``
+   (local minima of ``sigma_min / sigma_max``: poles far from the axis).
+2. *Newton on eigenvalue branches.* A pole is a zero of one eigenvalue
+   ``mu_k(w)`` of ``A(w)``. Newton steps ``dp = mu_k / mu_k'`` with
+   ``mu_k' = (X^{-1} A' X)_kk`` (``X`` right eigenvectors, ``A'`` by central
+   differences) converge quadratically; the branch is followed by the overlap
+   of eigenvectors. Nearly coincident poles (two far-apart bogies) sit on
+   different branches with nearly orthogonal eigenvectors, so each is found
+   separately; at every converged pole the other branches whose own Newton
+   step is short are refined too, so that none of a cluster is lost.
+3. *Counting.* Poles closer than ``MERGE_HZ`` are one cluster; its
+   multiplicity is the number of branches of ``A`` at the cluster centre with
+   ``|mu_k / mu_k'| < MERGE_HZ`` (the dimension of the near null space). The
+   total is checked against the argument principle, the winding number of
+   ``det A`` around the search rectangle.
+4. *Peaks.* A pole is reported as a resonance if it shows as a peak of the
+   gain ``1 / sigma_min(A(2 pi f))`` [N/m] on the real axis (the largest
+   contact-force response to any roughness pattern): the gain is sampled on
+   ``Re p +- (2 |Im p| + MERGE_HZ)`` and one of its local maxima there must
+   have this pole as its nearest, or a pole coincident with it within
+   ``MERGE_HZ + SHARE |Im p|`` (a double resonance, e.g. two decoupled
+   bogies). Other poles are listed in ``suppressed`` with the reason. For an
+   undamped track with ``V != 0`` the continuous sleeper layer radiates free
+   waves; in the continued receptance these grow along the wheelbase like
+   ``exp(2 pi Im p L / V)``, which gives rows of poles far from the real axis
+   (about ``Im p ~ 50 Hz`` for the printed set) and no peak. The default
+   search rectangle stops below them (:func:`_default_im_max`); pass
+   ``im_max`` to include them.
+
+   With damping, the gain (an envelope over all roughness patterns) still
+   shows each mode of the printed set, while the FRF to one travelling
+   roughness can merge them into one peak: that is what
+   :func:`damping_study` reports (``peak_frequency_hz``).
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..model.validate import check_positive
+from ..model.vehicle import Model
+from .bogie import frf, system_matrix
+
+__all__ = [
+    "Resonances",
+    "DampingStudy",
+    "resonances",
+    "coupled_poles",
+    "damping_study",
+    "frf_peaks",
+    "pole_count",
+]
+
+#: Poles closer than this [Hz] are one cluster (reported with multiplicity).
+MERGE_HZ = 1e-6
+#: Newton stops when the step is below this [Hz] (the brief asks for 1e-4 Hz).
+STEP_TOL_HZ = 1e-9
+#: Poles closer than this fraction of their half-width ``Im p`` share one peak (a double resonance).
+SHARE = 0.01
+#: The search rectangle reaches this far below the real axis [Hz] (no poles there: passive system).
+IM_BELOW = 0.5
+
+
+def _check_model(model) -> Model:
+    if not isinstance(model, Model):
+        raise ValueError(f"model: expected a Model, got {model!r}")
+    return model
+
+
+def _check_band(fmin, fmax):
+    fmin = check_positive("fmin", fmin)
+    fmax = check_positive("fmax", fmax)
+    if fmax <= fmin:
+        raise ValueError(f"fmax: must be > fmin = {fmin!r}, got {fmax!r}")
+    return fmin, fmax
+
+
+# ------------------------------------------------------------------ linear algebra on A(w)
+def _A(model: Model, p) -> np.ndarray:
+    """``A`` at complex frequencies ``p`` [Hz], shape (n, nw, nw)."""
+    return system_matrix(model, 2.0 * np.pi * np.asarray(p, dtype=complex))
+
+
+def _branches(model: Model, p: np.ndarray):
+    """Eigenvalues ``mu`` (n, nw), their derivatives ``dmu/dp`` [per Hz] and right eigenvectors."""
+    p = np.asarray(p, dtype=complex)
+    h = 1e-6 * np.maximum(np.abs(p), 1.0)
+    A_all = _A(model, np.concatenate([p, p + h, p - h]))
+    n = p.size
+    A, Ap, Am = A_all[:n], A_all[n : 2 * n], A_all[2 * n :]
+    dA = (Ap - Am) / (2.0 * h[:, None, None])
+    mu, X = np.linalg.eig(A)
+    Xi = np.linalg.inv(X)
+    dmu = np.einsum("nki,nij,njk->nk", Xi, dA, X)
+    return mu, dmu, X
+
+
+def _newton(
+    model: Model, p0: np.ndarray, branch: np.ndarray, maxit: int = 60, tol: float = STEP_TOL_HZ, real_only: bool = False
+):
+    """Newton on the eigenvalue branches ``branch`` starting at ``p0`` (both (n,)).
+
+    With ``real_only`` the iterate stays on the real axis (only the real part of
+    each step is taken): it converges to ``f`` with ``Re(mu / mu') = 0``, which
+    is ``Re p`` up to ``O(|mu''/mu'| (Im p)^2)``; for nearly undamped poles
+    (``Im p`` ~ 1e-7 Hz) that is exact to round-off, and it avoids the costlier
+    continuation of the receptance to complex frequencies.
+
+    Returns poles (n,) [Hz], eigenvectors (n, nw) and a convergence flag (n,).
+    """
+    p = np.asarray(p0, dtype=complex).copy()
+    if real_only:
+        p = p.real.astype(complex)
+    n = p.size
+    nw = model.vehicle.n_wheels
+    x = np.zeros((n, nw), dtype=complex)
+    done = np.zeros(n, dtype=bool)
+    alive = np.ones(n, dtype=bool)
+    k = np.asarray(branch, dtype=int).copy()
+    masses = np.asarray(model.vehicle.masses(), dtype=float)
+    first = True
+    for _ in range(maxit):
+        idx = np.where(alive & ~done)[0]
+        if idx.size == 0:
+            break
+        mu, dmu, X = _branches(model, p[idx])
+        Xn = X / np.linalg.norm(X, axis=1, keepdims=True)
+        if first:
+            kk = k[idx]
+        else:  # follow the branch by eigenvector overlap
+            kk = np.argmax(np.abs(np.einsum("ni,nik->nk", x[idx].conj(), Xn)), axis=1)
+        rows = np.arange(idx.size)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            step = mu[rows, kk] / dmu[rows, kk]
+        x[idx] = Xn[rows, :, kk]
+        bad = ~np.isfinite(step)
+        alive[idx[bad]] = False
+        step = np.where(bad, 0.0, step)
+        if real_only:
+            step = step.real.astype(complex)
+        # damp wild steps (keep the iterate within a few Hz of where it was)
+        big = np.abs(step) > 5.0
+        step = np.where(big, step / np.abs(np.where(big, step, 1.0)) * 5.0, step)
+        p[idx] -= step
+        # a true zero, not a flat spot: |mu| small against the size of the terms that make up A
+        w = 2 * np.pi * p[idx]
+        scale = 1.0 / model.vehicle.contact_stiffness + np.max(1.0 / np.abs(w[:, None] ** 2 * masses[None, :]), axis=1)
+        scale = np.maximum(scale, np.max(np.abs(mu), axis=1))
+        small = np.abs(mu[rows, kk]) <= 1e-6 * scale
+        done[idx] |= (np.abs(step) < tol * np.maximum(1.0, np.abs(p[idx]))) & ~bad & small
+        first = False
+    return p, x, done & alive
+
+
+def _steps_at(model: Model, p: np.ndarray):
+    """Newton steps ``mu_k / mu_k'`` [Hz] of every branch at ``p``: shape (n, nw)."""
+    mu, dmu, _ = _branches(model, p)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = mu / dmu
+    return np.where(np.isfinite(s), s, np.inf)
+
+
+def _smin(A: np.ndarray, normalise: bool = False) -> np.ndarray:
+    sv = np.linalg.svd(A, compute_uv=False)
+    return sv[:, -1] / sv[:, 0] if normalise else sv[:, -1]
+
+
+def _local_min_1d(y: np.ndarray) -> np.ndarray:
+    return np.where((y[1:-1] < y[:-2]) & (y[1:-1] <= y[2:]))[0] + 1
+
+
+def _local_min_2d(g: np.ndarray):
+    c = g[1:-1, 1:-1]
+    ok = np.ones_like(c, dtype=bool)
+    for di in (-1, 0, 1):
+        for dj in (-1, 0, 1):
+            if di == 0 and dj == 0:
+                continue
+            ok &= c < g[1 + di : g.shape[0] - 1 + di, 1 + dj : g.shape[1] - 1 + dj]
+    i, j = np.where(ok)
+    return i + 1, j + 1
+
+
+# ------------------------------------------------------------------ argument principle
+def pole_count(model: Model, fmin: float, fmax: float, im_max: float, im_min: float = -IM_BELOW) -> int:
+    """Number of zeros of ``det A`` (poles, with multiplicity) in a rectangle, by the argument principle.
+
+    Strictly the winding number is zeros minus singularities of ``det A``. The
+    receptance continued to complex frequencies is singular where a root of the
+    left half-plane set meets one of the right set (a pinch; for an undamped
+    moving track near its cut-on frequencies). Damped tracks and the
+    neighbourhood of the wheel resonances are free of these.
+
+    The winding number of ``det A(p)`` along the boundary of
+    ``[fmin, fmax] x [im_min, im_max]`` [Hz], sampled adaptively until the phase
+    changes by less than ``pi / 4`` between neighbouring samples:
+
+    .. math::
+
+        n = \\frac{1}{2\\pi} \\oint_{\\partial R} d \\arg \\det A(2 \\pi p) .
+
+    Parameters
+    ----------
+    model : Model
+        Track and vehicle (``A`` as :func:`symbogie.analysis.bogie.system_matrix`).
+    fmin, fmax : float
+        Real-part limits of the rectangle, ``Re p`` [Hz], ``fmin < fmax``.
+    im_max : float
+        Upper imaginary limit ``Im p`` [Hz] (``Im p > 0``: decaying modes).
+    im_min : float, optional
+        Lower imaginary limit ``Im p`` [Hz]. Default ``-IM_BELOW`` (-0.5 Hz),
+        just below the real axis.
+
+    Returns
+    -------
+    int
+        The winding number of ``det A`` along the boundary (zeros minus
+        singularities inside, with multiplicity).
+
+    Raises
+    ------
+    ValueError
+        If ``model`` is not a :class:`~symbogie.model.Model`.
+    ArithmeticError
+        If the boundary passes (numerically) through a pole, the sampling does
+        not resolve the phase, or the winding number is not close to an integer.
+    """
+    _check_model(model)
+    corners = [complex(fmin, im_min), complex(fmax, im_min), complex(fmax, im_max), complex(fmin, im_max)]
+    n_init = 201 * max(1, model.vehicle.n_wheels // 3)
+
+    def phase(z):
+        sign, _ = np.linalg.slogdet(_A(model, z))
+        if not np.all(np.isfinite(sign)) or np.any(sign == 0):
+            raise ArithmeticError(f"pole_count: det A is singular or not finite on the boundary near {z[0]}")
+        return sign
+
+    total = 0.0
+    for a, b in zip(corners, corners[1:] + corners[:1]):
+        t = np.linspace(0.0, 1.0, n_init)
+        sg = phase(a + (b - a) * t)
+        for _ in range(14):
+            dphi = np.angle(sg[1:] / sg[:-1])
+            # refine where the phase step is large, or where the midpoint disagrees with it (aliasing)
+            tm = 0.5 * (t[:-1] + t[1:])
+            sm = phase(a + (b - a) * tm)
+            split = np.angle(sm / sg[:-1]) + np.angle(sg[1:] / sm)
+            bad = (np.abs(dphi) > np.pi / 4) | (np.abs(split - dphi) > 1e-3)
+            if not bad.any():
+                break
+            t = np.concatenate([t, tm[bad]])
+            sg = np.concatenate([sg, sm[bad]])
+            order = np.argsort(t)
+            t, sg = t[order], sg[order]
+        else:
+            raise ArithmeticError("pole_count: boundary sampling did not resolve the phase of det A")
+        total += dphi.sum()
+    n = total / (2.0 * np.pi)
+    if abs(n - round(n)) > 0.1:
+        raise ArithmeticError(f"pole_count: winding number {n} is not an integer")
+    return int(round(n))
+
+
+# ------------------------------------------------------------------ poles
+def _default_im_max(model: Model, fmax: float) -> float:
+    """``min(0.1 fmax, Im cap)`` [Hz]: for an undamped moving track the continued receptance grows like
+    ``exp(2 pi Im p L / |V|)`` over the wheelbase ``L`` (radiated free waves), and the search stops
+    where that growth reaches 1e4."""
+    im = 0.1 * fmax
+    x = np.asarray(model.vehicle.positions)
+    L = x.max() - x.min()
+    if model.track.undamped and model.speed != 0 and L > 0:
+        im = min(im, np.log(1e4) * abs(model.speed) / (2 * np.pi * L))
+    return float(im)
+
+
+def _scan_grid(fmin: float, fmax: float, df: float | None) -> np.ndarray:
+    if df is None:
+        df = min(0.05, (fmax - fmin) / 2000.0)
+    n = int(np.ceil((fmax - fmin) / df)) + 1
+    return np.linspace(fmin, fmax, n)
+
+
+def _grid_seeds(model: Model, fmin, fmax, im_max, grid):
+    """Seeds from local minima of sigma_min over a complex grid of spacing ``grid`` [Hz]."""
+    fr = np.linspace(fmin, fmax, max(int((fmax - fmin) / grid) + 1, 3))
+    fi = np.linspace(grid / 2, im_max, max(int(im_max / grid) + 1, 3))
+    F = fr[None, :] + 1j * fi[:, None]
+    G = _smin(_A(model, F.ravel())).reshape(F.shape)
+    ii, jj = _local_min_2d(G)
+    p_c = F[ii, jj]
+    if p_c.size == 0:
+        return [], []
+    st = _steps_at(model, p_c)
+    return list(p_c), [int(k) for k in np.argmin(np.abs(st), axis=1)]
+
+
+def _refine_seeds(model, seeds, branches, found, modes, fmin, fmax, im_max, step):
+    """Newton from the seeds; add new poles (and their short-step sibling branches) to ``found``."""
+    seeds_arr = np.array(seeds, dtype=complex)
+    br_arr = np.array(branches, dtype=int)
+    for _round in range(4):
+        if seeds_arr.size == 0:
+            break
+        p, x, ok = _newton(model, seeds_arr, br_arr)
+        inside = ok & (p.real >= fmin) & (p.real <= fmax) & (p.imag >= -IM_BELOW) & (p.imag <= im_max)
+        new = []
+        for pi, xi in zip(p[inside], x[inside]):
+            dup = any(abs(pi - q) < MERGE_HZ and abs(np.vdot(xq, xi)) > 0.99 for q, xq in zip(found, modes))
+            if not dup:
+                found.append(complex(pi))
+                modes.append(xi)
+                new.append(complex(pi))
+        if not new:
+            break
+        # secondary seeds: other branches with a short step at each new pole
+        new_arr = np.array(new)
+        st = _steps_at(model, new_arr)
+        s2, b2 = [], []
+        for r, row in enumerate(st):
+            k0 = int(np.argmin(np.abs(row)))
+            for k in np.where(np.abs(row) < 10 * step)[0]:
+                if k != k0:
+                    s2.append(new_arr[r])
+                    b2.append(int(k))
+        seeds_arr = np.array(s2, dtype=complex)
+        br_arr = np.array(b2, dtype=int)
+
+
+#: Half-width [Hz] of the strips around cut-on frequencies left out of the argument-principle count.
+CUT_GAP_HZ = 0.05
+
+
+def _cut_on_frequencies(model: Model, f: np.ndarray) -> list:
+    """Frequencies [Hz] on the grid ``f`` where the number of track roots on the imaginary axis changes.
+
+    Undamped with ``V != 0``, two free-wave roots meet on the axis there (a cut-on):
+    a branch point of the receptance continued to complex frequencies, with a cut
+    running up the vertical continuation path. ``det A`` is not analytic across it,
+    so the argument principle is applied between these frequencies only.
+    """
+    if not model.track.undamped:
+        return []
+    from ..numeric.green import track_roots
+
+    n_ax = track_roots(model.track, 2.0 * np.pi * f, model.speed).on_axis.sum(axis=1)
+    i = np.where(np.diff(n_ax) != 0)[0]
+    return [float(0.5 * (f[k] + f[k + 1])) for k in i]
+
+
+def _pieces(fmin, fmax, cuts):
+    edges = [fmin] + [c for c in cuts if fmin < c < fmax] + [fmax]
+    out = []
+    for k, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
+        a2 = a + (CUT_GAP_HZ if k > 0 else 0.0)
+        b2 = b - (CUT_GAP_HZ if k < len(edges) - 2 else 0.0)
+        if b2 > a2:
+            out.append((a2, b2))
+    return out
+
+
+def _piecewise_count(model, f, fmin, fmax, im_max, cuts) -> int:
+    return sum(pole_count(model, a, b, im_max) for a, b in _pieces(fmin, fmax, cuts))
+
+
+def _n_checked(poles, cuts) -> int:
+    """Poles outside the strips around the cut-on frequencies (the ones the count covers)."""
+    return int(sum(all(abs(p.real - c) > CUT_GAP_HZ for c in cuts) for p in poles))
+
+
+def _find_poles(model: Model, fmin: float, fmax: float, im_max: float, df: float | None = None, check: bool = True):
+    """All poles in the search rectangle, with multiplicity; returns (poles, modes, grid, gain, count)."""
+    f = _scan_grid(fmin, fmax, df)
+    step = f[1] - f[0]
+    g_real = _smin(_A(model, f))
+    cuts = _cut_on_frequencies(model, f) if check else []
+    seeds, branches = [], []
+    # near-axis candidates: every branch with a short Newton step at a local minimum
+    i_min = _local_min_1d(g_real)
+    if i_min.size:
+        p_c = f[i_min].astype(complex)
+        st = _steps_at(model, p_c)
+        for r, row in enumerate(st):
+            ks = np.where(np.abs(row) < 10 * step)[0]
+            if ks.size == 0:
+                ks = [int(np.argmin(np.abs(row)))]
+            for k in ks:
+                seeds.append(p_c[r])
+                branches.append(int(k))
+    found: list[complex] = []
+    modes: list[np.ndarray] = []
+    _refine_seeds(model, seeds, branches, found, modes, fmin, fmax, im_max, step)
+    count = None
+    for grid in (2.0, 1.0, 0.5):  # far candidates: complex grid, refined while the count disagrees
+        if im_max > grid:
+            _refine_seeds(model, *_grid_seeds(model, fmin, fmax, im_max, grid), found, modes, fmin, fmax, im_max, step)
+        if not check:
+            break
+        if count is None:
+            try:
+                count = _piecewise_count(model, f, fmin, fmax, im_max, cuts)
+            except ArithmeticError as exc:  # boundary through a pole: report, do not fail
+                warnings.warn(str(exc), RuntimeWarning, stacklevel=3)
+                break
+        if _n_checked(_clusters(model, found, modes)[0], cuts) == count:
+            break
+    poles, pmodes = _clusters(model, found, modes)
+    if count is not None and count != _n_checked(poles, cuts):
+        warnings.warn(
+            f"resonances: found {_n_checked(poles, cuts)} poles but the argument principle counts {count} "
+            f"in {fmin}..{fmax} Hz x {-IM_BELOW}..{im_max} Hz"
+            + (
+                f" (excluding +-{CUT_GAP_HZ} Hz around the cut-on frequencies {[round(c, 3) for c in cuts]})"
+                if cuts
+                else ""
+            )
+            + "; the winding number counts zeros minus singularities of det A, and the continued receptance"
+            " is singular where a free wave ahead of the load and one behind it pinch (near cut-ons of an"
+            " undamped moving track), so the poles found may still be complete",
+            RuntimeWarning,
+            stacklevel=3,
+        )
+    return poles, pmodes, f, g_real, count
+
+
+def _clusters(model: Model, found, modes):
+    """Merge poles closer than MERGE_HZ; repeat each cluster by its multiplicity."""
+    if not found:
+        return np.zeros(0, complex), []
+    order = np.argsort(np.real(found))
+    found = [found[i] for i in order]
+    modes = [modes[i] for i in order]
+    groups: list[list[int]] = []
+    for i, p in enumerate(found):
+        for g in groups:
+            if any(abs(p - found[j]) < MERGE_HZ for j in g):
+                g.append(i)
+                break
+        else:
+            groups.append([i])
+    centres = np.array([np.mean([found[j] for j in g]) for g in groups])
+    steps = np.abs(_steps_at(model, centres))
+    out, out_modes = [], []
+    for gi, (g, c, row) in enumerate(zip(groups, centres, steps)):
+        near_branches = int(np.sum(row < 1e-3))
+        mult = len(g)
+        if len(g) > 1 or near_branches > 1:
+            # multiplicity of the cluster by the argument principle on a small square around it
+            spread = max(abs(found[j] - c) for j in g)
+            r = max(10 * MERGE_HZ, 3 * spread)
+            # other clusters inside the same square are distinct poles already found: the count is shared
+            others = sum(
+                1
+                for k, c2 in enumerate(centres)
+                if k != gi and abs(c2.real - c.real) <= r and abs(c2.imag - c.imag) <= r
+            )
+            try:
+                mult = max(1, pole_count(model, c.real - r, c.real + r, c.imag + r, c.imag - r) - others)
+            except ArithmeticError:
+                mult = max(len(g), int(np.sum(row < MERGE_HZ)) - others)
+        for j in g[:mult]:
+            out.append(found[j])
+            out_modes.append(modes[j])
+        for _ in range(mult - len(g)):
+            out.append(c)
+            out_modes.append(modes[g[0]])
+    out = np.array(out, dtype=complex)
+    order = np.lexsort((out.imag, out.real))
+    return out[order], [out_modes[i] for i in order]
+
+
+def coupled_poles(model: Model, fmin: float = 5.0, fmax: float = 200.0, im_max: float | None = None) -> np.ndarray:
+    """Poles of the coupled bogie-track system [Hz] in the search rectangle.
+
+    Parameters
+    ----------
+    model : Model
+    fmin, fmax : float
+        Band of ``Re p`` [Hz], ``0 < fmin < fmax``.
+    im_max : float, optional
+        Upper edge of the search rectangle in ``Im p`` [Hz]; default
+        ``0.1 fmax``.
+
+    Returns
+    -------
+    complex ndarray
+        Poles ``p = w / 2 pi`` [Hz], sorted by real part, with multiplicity;
+        ``Im p > 0`` decays (``exp(i w t)``).
+    """
+    _check_model(model)
+    fmin, fmax = _check_band(fmin, fmax)
+    im_max = _default_im_max(model, fmax) if im_max is None else check_positive("im_max", im_max)
+    return _find_poles(model, fmin, fmax, im_max)[0]
+
+
+# ------------------------------------------------------------------ peaks
+def frf_peaks(frequency_hz, values) -> list:
+    """Local maxima of ``|values|`` per column, refined by parabolic interpolation.
+
+    Parameters
+    ----------
+    frequency_hz : array_like, shape (n,)
+        Uniformly spaced frequencies [Hz].
+    values : array_like, shape (n,) or (n, n_wheels)
+        FRF samples (complex or real).
+
+    Returns
+    -------
+    list of ndarray
+        For each column, the peak frequencies [Hz], ascending. The vertex of the
+        parabola through the three samples around a maximum (of ``|values|``).
+    """
+    f = np.asarray(frequency_hz, dtype=float)
+    v = np.abs(np.asarray(values))
+    if v.ndim == 1:
+        v = v[:, None]
+    if v.shape[0] != f.size:
+        raise ValueError(f"values: expected {f.size} rows to match frequency_hz, got shape {v.shape}")
+    out = []
+    for col in v.T:
+        i = np.where((col[1:-1] > col[:-2]) & (col[1:-1] >= col[2:]))[0] + 1
+        y0, y1, y2 = col[i - 1], col[i], col[i + 1]
+        den = y0 - 2 * y1 + y2
+        with np.errstate(divide="ignore", invalid="ignore"):
+            d = np.where(den != 0, 0.5 * (y0 - y2) / den, 0.0)
+        d = np.clip(d, -0.5, 0.5)
+        h0 = f[i - 1]
+        h1 = f[i]
+        h2 = f[i + 1]
+        out.append(np.where(d >= 0, h1 + d * (h2 - h1), h1 + d * (h1 - h0)))
+    return out
+
+
+def _shows_as_peak(model: Model, poles: np.ndarray, n_local: int = 201):
+    """For each pole: does it show as a peak of the gain ``1/sigma_min(A)`` on the real axis?
+
+    The gain is sampled on ``n_local`` points over ``Re p +- (2 |Im p| + MERGE_HZ)``;
+    the pole shows if one of the local maxima there has this pole as its
+    nearest (or a pole coincident with it within ``MERGE_HZ``). Returns
+    ``(shows, reasons)``.
+    """
+    if poles.size == 0:
+        return np.zeros(0, dtype=bool), []
+    half = 2.0 * np.abs(poles.imag) + MERGE_HZ
+    t = np.linspace(-1.0, 1.0, n_local)
+    F = poles.real[:, None] + half[:, None] * t[None, :]
+    F = np.where(F > 0, F, np.nan)
+    ok_f = np.isfinite(F)
+    gain = np.full(F.shape, np.nan)
+    gain[ok_f] = 1.0 / _smin(_A(model, F[ok_f]))
+    shows = np.zeros(poles.size, dtype=bool)
+    merged_with: list = [None] * poles.size
+    for k in range(poles.size):
+        g = gain[k]
+        i = np.where((g[1:-1] > g[:-2]) & (g[1:-1] >= g[2:]))[0] + 1
+        for fp in F[k, i]:
+            d = np.abs(poles - fp)
+            j = int(np.argmin(d))
+            if abs(poles[j] - poles[k]) <= MERGE_HZ + SHARE * abs(poles[j].imag):
+                shows[k] = True
+                break
+            merged_with[k] = poles[j]
+    reasons = []
+    for k, p in enumerate(poles):
+        zeta = p.imag / abs(p)
+        if shows[k]:
+            reasons.append("")
+            continue
+        why = f"no peak of the gain 1/sigma_min(A) [N/m] within Re p +- 2 Im p; damping ratio {zeta:.3g}"
+        if merged_with[k] is not None and abs(merged_with[k] - p) < 0.5 * abs(p):
+            why += (
+                f"; the nearby pole at {merged_with[k].real:.4f}{merged_with[k].imag:+.4f}j Hz "
+                "owns the only peak there (merged by damping/radiation)"
+            )
+        if zeta > 0.05:
+            why += "; the pole lies far from the real axis" + (
+                ": radiation of free waves into the track (undamped with V != 0: the continuous sleeper layer radiates)"
+                if getattr(model.track, "undamped", False) and model.speed != 0
+                else ""
+            )
+        reasons.append(why)
+    return shows, reasons
+
+
+# ------------------------------------------------------------------ results
+@dataclass(frozen=True)
+class Resonances:
+    """Resonances of the coupled system.
+
+    Attributes
+    ----------
+    frequency_hz : ndarray
+        ``Re p`` [Hz] of the poles that show as peaks, ascending (with multiplicity).
+    poles_hz : complex ndarray
+        Those poles ``p = w / 2 pi`` [Hz] (``Im p > 0`` decays).
+    damping_ratio : ndarray
+        ``Im p / |p|`` [-] of those poles.
+    suppressed : list of dict
+        ``{"pole_hz": complex, "reason": str}`` for poles found in the search
+        rectangle that give no peak.
+    count : int or None
+        Poles in the search rectangle by the argument principle (None if it
+        could not be evaluated).
+    undamped : bool
+        Whether the dampings were set to zero.
+    band_hz : tuple
+        ``(fmin, fmax, im_max)`` of the search rectangle [Hz].
+    """
+
+    frequency_hz: np.ndarray
+    poles_hz: np.ndarray
+    damping_ratio: np.ndarray
+    suppressed: list = field(default_factory=list)
+    count: int | None = None
+    undamped: bool = True
+    band_hz: tuple = ()
+
+    def to_dict(self) -> dict:
+        """JSON-ready: complex numbers as ``[re, im]`` pairs."""
+        return {
+            "frequency_hz": [float(v) for v in self.frequency_hz],
+            "poles_hz": [[float(p.real), float(p.imag)] for p in self.poles_hz],
+            "damping_ratio": [float(z) for z in self.damping_ratio],
+            "suppressed": [
+                {"pole_hz": [float(s["pole_hz"].real), float(s["pole_hz"].imag)], "reason": s["reason"]}
+                for s in self.suppressed
+            ],
+            "count": self.count,
+            "undamped": self.undamped,
+            "band_hz": [float(b) for b in self.band_hz],
+        }
+
+
+def resonances(
+    model: Model,
+    undamped: bool = True,
+    fmax: float = 200.0,
+    fmin: float = 5.0,
+    *,
+    im_max: float | None = None,
+    df: float | None = None,
+    check: bool = True,
+) -> Resonances:
+    """Resonance frequencies of the bogie on the track, by root finding on ``det A(w) = 0``.
+
+    Parameters
+    ----------
+    model : Model
+        Track and vehicle (any number of wheels; any speed ``V``, including 0).
+    undamped : bool
+        If True (default) all track dampings are set to zero first.
+    fmax, fmin : float
+        Band [Hz] of the real parts of the poles searched, ``0 < fmin < fmax``.
+    im_max : float, optional
+        Upper edge [Hz] of the complex search rectangle; default ``0.1 fmax``, and for an
+        undamped track with ``V != 0`` at most ``ln(1e4) |V| / (2 pi L)`` (``L`` the wheelbase).
+    df : float, optional
+        Spacing [Hz] of the real-axis scan; default ``min(0.05, (fmax - fmin) / 2000)``.
+    check : bool
+        Count the poles by the argument principle and warn on a mismatch.
+
+    Returns
+    -------
+    Resonances
+        ``frequency_hz`` ascending; poles to ``STEP_TOL_HZ`` (Newton), far
+        better than the 1e-4 Hz asked for.
+    """
+    _check_model(model)
+    fmin, fmax = _check_band(fmin, fmax)
+    if df is not None:
+        df = check_positive("df", df)
+    m = model.with_damping_scaled(0.0) if undamped else model
+    im_max = _default_im_max(m, fmax) if im_max is None else check_positive("im_max", im_max)
+    poles, _, f, gain, count = _find_poles(m, fmin, fmax, im_max, df, check)
+    shows, reasons = _shows_as_peak(m, poles)
+    kept = poles[shows]
+    sup = [{"pole_hz": complex(p), "reason": r} for p, s, r in zip(poles, shows, reasons) if not s]
+    return Resonances(
+        frequency_hz=kept.real.copy(),
+        poles_hz=kept,
+        damping_ratio=kept.imag / np.abs(kept) if kept.size else np.zeros(0),
+        suppressed=sup,
+        count=count,
+        undamped=bool(undamped),
+        band_hz=(fmin, fmax, im_max),
+    )
+
+
+# ------------------------------------------------------------------ damping study
+@dataclass(frozen=True)
+class DampingStudy:
+    """Poles and damped FRF peaks as all track dampings are scaled.
+
+    Attributes
+    ----------
+    scales : ndarray, shape (n_scales,)
+        Damping scale factors [-] (1 = nominal), ascending from 0.
+    poles_hz : complex ndarray, shape (n_scales, n_poles)
+        Poles [Hz] tracked continuously from the undamped resonances.
+    peak_frequency_hz : list (n_scales) of list (n_wheels) of ndarray
+        Peak frequencies [Hz] of the wheel FRF ``|z_i / r0|`` at each scale.
+    frequency_hz : ndarray
+        The FRF grid [Hz].
+    """
+
+    scales: np.ndarray
+    poles_hz: np.ndarray
+    peak_frequency_hz: list
+    frequency_hz: np.ndarray
+
+    def to_dict(self) -> dict:
+        """JSON-ready: complex poles as ``[re, im]`` [Hz]; the FRF grid as ``[fmin, fmax, n]``."""
+        return {
+            "scales": [float(s) for s in self.scales],
+            "poles_hz": [[[float(p.real), float(p.imag)] for p in row] for row in self.poles_hz],
+            "peak_frequency_hz": [[[float(v) for v in w] for w in row] for row in self.peak_frequency_hz],
+            "frequency_hz": [float(self.frequency_hz[0]), float(self.frequency_hz[-1]), int(self.frequency_hz.size)],
+        }
+
+
+def _track_poles(model: Model, scales: np.ndarray, start: np.ndarray, modes: list) -> np.ndarray:
+    """Follow each pole from ``start`` (at ``scales[0]``) through the scales by warm-started Newton."""
+    out = np.empty((scales.size, start.size), dtype=complex)
+    out[0] = start
+    p = start.copy()
+    x = np.array(modes) if modes else np.zeros((0, model.vehicle.n_wheels))
+    prev_p = p.copy()
+    for i in range(1, scales.size):
+        m = model.with_damping_scaled(float(scales[i]))
+        guess = p + (p - prev_p) if i > 1 else p  # linear extrapolation along the path
+        mu, dmu, X = _branches(m, guess)
+        Xn = X / np.linalg.norm(X, axis=1, keepdims=True)
+        k = np.argmax(np.abs(np.einsum("ni,nik->nk", x.conj(), Xn)), axis=1)
+        new, xn, ok = _newton(m, guess, k)
+        new = np.where(ok, new, np.nan)
+        prev_p, p = p, new
+        x = np.where(ok[:, None], xn, x)
+        out[i] = new
+    return out
+
+
+def damping_study(
+    model: Model, scales=None, fmax: float = 200.0, n_freq: int = 2000, fmin: float = 5.0
+) -> DampingStudy:
+    """Poles and damped FRF peaks as every track damping is scaled from 0 to 2x nominal.
+
+    Parameters
+    ----------
+    model : Model
+        Track and vehicle at nominal damping; ``V > 0`` (the FRFs need it).
+    scales : array_like, optional
+        Damping scale factors [-], ascending, starting at 0; default
+        ``linspace(0, 2, 41)``.
+    fmax, fmin : float
+        Band [Hz] for the undamped resonances and the FRFs.
+    n_freq : int
+        Number of FRF frequencies in ``[fmin, fmax]``.
+
+    Returns
+    -------
+    DampingStudy
+    """
+    _check_model(model)
+    fmin, fmax = _check_band(fmin, fmax)
+    if scales is None:
+        scales = np.linspace(0.0, 2.0, 41)
+    try:
+        scales = np.asarray(scales, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"scales: expected real numbers, got {scales!r}") from None
+    if scales.ndim != 1 or scales.size < 1 or not np.all(np.isfinite(scales)) or np.any(scales < 0):
+        raise ValueError(f"scales: expected a 1-D array of finite values >= 0, got {scales!r}")
+    if scales[0] != 0 or np.any(np.diff(scales) <= 0):
+        raise ValueError(f"scales: must start at 0 and increase, got {scales!r}")
+    if isinstance(n_freq, bool) or not isinstance(n_freq, (int, np.integer)) or n_freq < 3:
+        raise ValueError(f"n_freq: expected an integer >= 3, got {n_freq!r}")
+    if model.speed <= 0:
+        raise ValueError(f"vehicle.speed: the damping study's FRFs need V > 0, got {model.speed!r}")
+    m0 = model.with_damping_scaled(0.0)
+    poles, modes, f, gain, _ = _find_poles(m0, fmin, fmax, _default_im_max(m0, fmax), None, check=False)
+    shows, _ = _shows_as_peak(m0, poles)
+    start = poles[shows]
+    start_modes = [mo for mo, s in zip(modes, shows) if s]
+    tracked = _track_poles(model, scales, start, start_modes)
+    freq = np.linspace(fmin, fmax, int(n_freq))
+    peaks = []
+    for s in scales:
+        r = frf(model.with_damping_scaled(float(s)), freq)
+        peaks.append(frf_peaks(freq, r.wheel))
+    return DampingStudy(scales, tracked, peaks, freq)

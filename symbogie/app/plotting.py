@@ -1,0 +1,380 @@
+"""Figures: the paper's Fig. 2-4, the damping root locus and the audit.
+
+Each ``plot_*`` function draws into a given matplotlib ``Axes`` and returns it;
+each ``*_figure`` function builds a complete figure (with
+:func:`matplotlib.pyplot.figure`, so it shows inline in notebooks) from data
+computed elsewhere, and returns it. Nothing here computes physics beyond
+taking magnitudes, and nothing here selects a matplotlib backend: the command
+line selects ``Agg`` itself (:mod:`symbogie.app.cli`).
+
+Units: positions [m], deflection shown in [mm] (positive downward, axis
+inverted so the rail sags as it does), frequency [Hz], wheel and rail FRFs
+[m/m], contact force FRFs [N/m] (all per unit roughness amplitude ``r0``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+
+__all__ = [
+    "QUANTITIES",
+    "plot_deflection",
+    "plot_frf",
+    "plot_poles",
+    "plot_peak_tracks",
+    "deflection_figure",
+    "undamped_frf_figure",
+    "damped_frf_figure",
+    "root_locus_figure",
+    "audit_figure",
+]
+
+#: FRF quantities: attribute of :class:`symbogie.analysis.bogie.FRF` -> (axis label with units, symbol).
+QUANTITIES = {
+    "wheel": (r"wheel $|z_i / r_0|$ [m/m]", "z"),
+    "rail": (r"rail under wheel $|w_i / r_0|$ [m/m]", "w"),
+    "contact_force": (r"contact force $|\Delta Q_i / r_0|$ [N/m]", r"\Delta Q"),
+}
+
+
+def _figure(**kwargs):
+    import matplotlib.pyplot as plt
+
+    return plt.figure(**kwargs)
+
+
+def _check_quantity(quantity: str) -> None:
+    if quantity not in QUANTITIES:
+        raise ValueError(f"quantity: expected one of {', '.join(QUANTITIES)}, got {quantity!r}")
+
+
+# -- axes-level ---------------------------------------------------------------------------------
+def plot_deflection(ax, x, curves, wheel_positions=None):
+    """Rail deflection under the static loads (paper Fig. 2).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    x : array_like
+        Positions [m] relative to the leading wheel, positive ahead.
+    curves : mapping of str to array_like
+        Label -> deflection ``w(x)`` [m], positive downward.
+    wheel_positions : sequence of float, optional
+        Wheel positions ``x_i = -a_i`` [m], marked on the axis.
+    """
+    x = np.asarray(x, dtype=float)
+    styles = ("-", "--", "-.", ":")
+    for k, (label, w) in enumerate(curves.items()):
+        ax.plot(x, 1e3 * np.asarray(w, dtype=float), ls=styles[k % len(styles)], label=label)
+    if wheel_positions is not None:
+        for i, xi in enumerate(wheel_positions):
+            ax.axvline(xi, color="0.6", lw=0.8, ls=":", label="wheel positions" if i == 0 else None)
+    if not ax.yaxis_inverted():
+        ax.invert_yaxis()
+    ax.set_xlabel("position x relative to the leading wheel [m] (positive ahead)")
+    ax.set_ylabel("rail deflection w [mm] (positive downward)")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    return ax
+
+
+def plot_frf(ax, frf_result, quantity: str = "wheel", wheels=None, label: str | None = None, **kwargs):
+    """Magnitude of one FRF quantity for each wheel, log scale (paper Figs. 3-4).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    frf_result : symbogie.analysis.bogie.FRF
+        From :func:`symbogie.frf`.
+    quantity : {'wheel', 'rail', 'contact_force'}
+        ``z_i / r0`` [m/m], ``w_i / r0`` [m/m] or ``dQ_i / r0`` [N/m].
+    wheels : sequence of int, optional
+        Wheel indices (0 = leading); default all.
+    label : str, optional
+        Prefix of the legend entries.
+    **kwargs
+        Passed to :meth:`~matplotlib.axes.Axes.semilogy`.
+    """
+    _check_quantity(quantity)
+    values = np.abs(getattr(frf_result, quantity))
+    f = np.asarray(frf_result.frequency_hz)
+    wheels = range(values.shape[1]) if wheels is None else wheels
+    for i in wheels:
+        name = f"wheel {i + 1}" if label is None else f"{label}, wheel {i + 1}"
+        ax.semilogy(f, values[:, i], label=name, **kwargs)
+    ax.set_xlabel("frequency f [Hz]")
+    ax.set_ylabel(QUANTITIES[quantity][0])
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize="small")
+    return ax
+
+
+def plot_poles(ax, study, colorbar: bool = True):
+    """Poles of the coupled system in the complex frequency plane as damping is scaled.
+
+    Each pole is drawn as its track from the undamped system (scale 0, open
+    circle) through the nominal damping (scale 1, filled square) to the
+    largest scale; points are coloured by the damping scale.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    study : symbogie.analysis.resonance.DampingStudy
+        ``scales`` (n_scales,) and ``poles_hz`` (n_scales, n_poles), complex
+        frequencies ``w / 2 pi`` [Hz] with ``Im > 0`` decaying (``exp(i w t)``).
+    colorbar : bool
+        Add a colour bar of the damping scale.
+    """
+    scales = np.asarray(study.scales, dtype=float)
+    poles = np.asarray(study.poles_hz, dtype=complex)
+    if poles.ndim == 1:
+        poles = poles[:, None]
+    sc = None
+    nominal = int(np.argmin(np.abs(scales - 1.0)))
+    for j in range(poles.shape[1]):
+        p = poles[:, j]
+        ok = np.isfinite(p)
+        ax.plot(p[ok].real, p[ok].imag, color="0.5", lw=0.8, zorder=1)
+        sc = ax.scatter(
+            p[ok].real, p[ok].imag, c=scales[ok], cmap="viridis", s=12, zorder=2, vmin=scales.min(), vmax=scales.max()
+        )
+        if ok[0]:
+            ax.plot(
+                p[0].real,
+                p[0].imag,
+                "o",
+                mfc="none",
+                mec="k",
+                ms=8,
+                zorder=3,
+                label="undamped (scale 0)" if j == 0 else None,
+            )
+        if ok[nominal]:
+            ax.plot(
+                p[nominal].real,
+                p[nominal].imag,
+                "s",
+                color="C3",
+                ms=7,
+                zorder=3,
+                label=f"nominal damping (scale {scales[nominal]:g})" if j == 0 else None,
+            )
+    if colorbar and sc is not None:
+        ax.figure.colorbar(sc, ax=ax, label="damping scale (x nominal track damping)")
+    ax.set_xlabel("Re f_pole [Hz] (oscillation frequency)")
+    ax.set_ylabel("Im f_pole [Hz] (decay rate, > 0 decaying)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small")
+    return ax
+
+
+def plot_peak_tracks(ax, study, band_hz=None):
+    """Damped FRF peak frequencies of each wheel against the damping scale.
+
+    Shows where separate resonance peaks merge into one as damping grows.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    study : symbogie.analysis.resonance.DampingStudy
+        ``study.peak_frequency_hz[k][i]`` are the peaks [Hz] of wheel ``i`` at
+        ``study.scales[k]``.
+    band_hz : tuple of float, optional
+        ``(lo, hi)`` [Hz]: keep only peaks inside (e.g. the band of the coupled
+        resonances; small ripples elsewhere are left out).
+    """
+    scales = np.asarray(study.scales, dtype=float)
+    n_wheels = max((len(per) for per in study.peak_frequency_hz), default=0)
+    markers = "o^sDvP*X"
+    for i in range(n_wheels):
+        xs, ys = [], []
+        for k, per in enumerate(study.peak_frequency_hz):
+            if i < len(per):
+                peaks = np.atleast_1d(np.asarray(per[i], dtype=float))
+                if band_hz is not None:
+                    peaks = peaks[(peaks >= band_hz[0]) & (peaks <= band_hz[1])]
+                xs += [scales[k]] * peaks.size
+                ys += list(peaks)
+        ax.plot(xs, ys, markers[i % len(markers)], ms=4, mfc="none", label=f"wheel {i + 1}")
+    ax.axvline(1.0, color="C3", lw=0.8, ls="--", label="nominal damping")
+    ax.set_xlabel("damping scale (x nominal track damping)")
+    ax.set_ylabel("peak frequency of |z_i / r0| [Hz]")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small")
+    return ax
+
+
+# -- figure-level -------------------------------------------------------------------------------
+def deflection_figure(x, curves: Mapping, wheel_positions=None, title: str | None = None):
+    """Paper Fig. 2 equivalent: rail deflection curves [mm] against x [m].
+
+    Parameters
+    ----------
+    x : array_like
+        Positions [m] relative to the leading wheel, positive ahead.
+    curves : mapping of str to array_like
+        Label -> deflection [m], positive downward.
+    wheel_positions : sequence of float, optional
+        Wheel positions [m], marked.
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig = _figure(figsize=(8, 4.5), layout="constrained")
+    ax = fig.add_subplot()
+    plot_deflection(ax, x, curves, wheel_positions)
+    ax.set_title(title or "Rail deflection under the static wheel loads")
+    return fig
+
+
+def _mark(ax, freqs, color, ls, label):
+    for k, f in enumerate(freqs):
+        ax.axvline(f, color=color, ls=ls, lw=0.9, label=label if k == 0 else None)
+
+
+def undamped_frf_figure(
+    frf_result, resonances_hz: Sequence[float] = (), paper_hz: Sequence[float] = (), title: str | None = None
+):
+    """Paper Fig. 3 equivalent: undamped wheel FRFs ``|z_i / r0|`` (log) with resonances marked.
+
+    Parameters
+    ----------
+    frf_result : symbogie.analysis.bogie.FRF
+        FRF of the undamped model.
+    resonances_hz : sequence of float
+        Computed resonances [Hz] (solid lines).
+    paper_hz : sequence of float
+        Resonances printed in the paper [Hz] (dashed lines), for comparison.
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig = _figure(figsize=(8, 4.5), layout="constrained")
+    ax = fig.add_subplot()
+    plot_frf(ax, frf_result, "wheel")
+    _mark(ax, resonances_hz, "k", "-", "computed resonances")
+    _mark(ax, paper_hz, "C3", "--", "printed in the paper")
+    ax.legend(fontsize="small")
+    ax.set_title(title or "Undamped track: wheel response to unit roughness")
+    return fig
+
+
+def damped_frf_figure(frf_result, peaks_hz=None, title: str | None = None):
+    """Paper Fig. 4 equivalent: damped FRFs of wheels, rail and contact forces (three log panels).
+
+    Parameters
+    ----------
+    frf_result : symbogie.analysis.bogie.FRF
+    peaks_hz : list over wheels of array_like, optional
+        Peak frequencies [Hz] of ``|z_i / r0|`` to mark in the wheel panel.
+    title : str, optional
+        Title of the top panel.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig = _figure(figsize=(8, 10), layout="constrained")
+    axes = fig.subplots(3, 1, sharex=True)
+    for ax, quantity in zip(axes, ("wheel", "rail", "contact_force")):
+        plot_frf(ax, frf_result, quantity)
+        if ax is not axes[-1]:
+            ax.set_xlabel("")
+    if peaks_hz is not None:
+        z = np.abs(frf_result.wheel)
+        f = np.asarray(frf_result.frequency_hz)
+        for i, peaks in enumerate(peaks_hz):
+            peaks = np.atleast_1d(np.asarray(peaks, dtype=float))
+            axes[0].plot(peaks, np.interp(peaks, f, z[:, i]), "kx", ms=7, label="peaks" if i == 0 else None)
+        axes[0].legend(fontsize="small")
+    axes[0].set_title(title or "Damped track: response to unit roughness")
+    return fig
+
+
+def root_locus_figure(study, title: str | None = None):
+    """Damping root locus: poles in the complex frequency plane, and FRF peaks against damping scale.
+
+    Parameters
+    ----------
+    study : symbogie.analysis.resonance.DampingStudy
+        From :func:`symbogie.analysis.resonance.damping_study`; poles [Hz].
+    title : str, optional
+        Title of the top panel.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig = _figure(figsize=(8, 9), layout="constrained")
+    ax1, ax2 = fig.subplots(2, 1)
+    plot_poles(ax1, study)
+    ax1.set_title(title or "Coupled poles as all track dampings are scaled 0 -> 2x nominal")
+    poles = np.asarray(study.poles_hz, dtype=complex).ravel()
+    poles = poles[np.isfinite(poles)]
+    band = (poles.real.min() - 10.0, poles.real.max() + 10.0) if poles.size else None
+    plot_peak_tracks(ax2, study, band)
+    where = f" within {band[0]:.0f}-{band[1]:.0f} Hz" if band else ""
+    ax2.set_title(f"Damped wheel FRF peaks{where}: separate resonances merging")
+    return fig
+
+
+def audit_figure(audit: Mapping, frfs: Mapping | None = None):
+    """The paper audit: resonances of the printed set and of each candidate vs the printed 43.1/44.2/44.9 Hz.
+
+    Parameters
+    ----------
+    audit : dict
+        The dict of :func:`symbogie.analysis.audit.audit`.
+    frfs : mapping of str to FRF, optional
+        Damped FRFs of the printed set and of the candidates (label -> FRF),
+        drawn as ``|z_i / r0|`` in a second panel.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    printed = audit["printed"]
+    rows = [("printed parameters", printed["resonances_hz"])]
+    for c in audit["candidates"]:
+        rows.append((f"{c['parameter']} = {c['value']:.6g}", c["resonances_hz"]))
+    n_panels = 2 if frfs else 1
+    fig = _figure(figsize=(9, 3 + 0.5 * len(rows) + (4 if frfs else 0)), layout="constrained")
+    axes = np.atleast_1d(fig.subplots(n_panels, 1, height_ratios=[1 + 0.3 * len(rows), 3][:n_panels]))
+    ax = axes[0]
+    for k, (_name, res) in enumerate(rows):
+        ax.plot(res, [k] * len(res), "o", color="k" if k == 0 else f"C{k % 10}")
+    _mark(ax, printed["paper_resonances_hz"], "C3", "--", "printed in the paper")
+    ax.set_yticks(range(len(rows)), [name for name, _ in rows])
+    ax.set_ylim(len(rows) - 0.5, -0.5)
+    ax.set_xlabel("undamped resonance frequency [Hz]")
+    ax.set_title("Which single parameter change gives the paper's printed resonances?")
+    ax.grid(True, axis="x", alpha=0.3)
+    ax.legend(fontsize="small")
+    if frfs:
+        ax = axes[1]
+        for k, (name, r) in enumerate(frfs.items()):
+            z = np.abs(r.wheel)
+            for i in range(z.shape[1]):
+                ax.semilogy(
+                    r.frequency_hz,
+                    z[:, i],
+                    color=f"C{k % 10}",
+                    lw=1.0,
+                    ls=["-", "--", ":"][i % 3],
+                    label=f"{name}, wheel {i + 1}",
+                )
+        _mark(ax, printed["paper_resonances_hz"], "C3", "--", None)
+        ax.set_xlabel("frequency f [Hz]")
+        ax.set_ylabel(QUANTITIES["wheel"][0])
+        ax.set_title("Damped wheel FRFs (nominal damping)")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize="x-small", ncol=2, loc="lower left")
+    return fig

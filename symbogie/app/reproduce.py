@@ -1,0 +1,279 @@
+"""Reproduce the paper in one call: figures, data, corrected resonances and the audit.
+
+:func:`run` computes, with the paper's printed parameter set
+(:func:`symbogie.presets.mazilu_gheti`, V = 60 m/s):
+
+- ``fig2_deflection``: dead-load rail deflection [m] at V = 60 m/s, at V = 0, and
+  under a single wheel at V = 60 m/s (paper Fig. 2);
+- ``fig3_undamped_frf``: wheel FRFs ``|z_i / r0|`` [m/m] of the undamped track with the
+  computed resonances and the paper's printed ones marked (paper Fig. 3);
+- ``fig4_damped_frf``: damped FRFs of wheels, rail [m/m] and contact forces [N/m]
+  (paper Fig. 4), with the damped wheel peaks;
+- ``root_locus``: coupled poles as all dampings are scaled 0 -> 2, and the damped FRF
+  peaks against the scale (:func:`symbogie.analysis.resonance.damping_study`);
+- ``audit``: :func:`symbogie.analysis.audit.audit` and the FRFs of its candidates;
+
+and writes each as PNG plus CSV or JSON data into ``out_dir``, together with
+``resonances.json`` and ``summary.json``. Files are written under temporary names
+and renamed only when everything has succeeded.
+
+Nothing here is tuned to the paper's printed resonances: they are shown for
+comparison only.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from .output import AtomicFiles, Progress, jsonable
+
+__all__ = ["run", "format_summary", "format_audit", "FREQUENCIES_HZ", "POSITIONS_M"]
+
+#: Frequency grid of the FRF figures [Hz].
+FREQUENCIES_HZ = np.linspace(1.0, 150.0, 2981)
+#: Positions of the deflection figure [m], relative to the leading wheel.
+POSITIONS_M = np.linspace(-12.0, 8.0, 801)
+#: Resonance search band [Hz].
+FMIN_HZ, FMAX_HZ = 5.0, 200.0
+
+STEPS = ("deflection", "undamped FRF", "damped FRF", "damping study", "audit", "figures", "writing")
+
+
+def _csv_text(header, columns) -> str:
+    lines = [",".join(header)]
+    for row in zip(*columns):
+        lines.append(",".join(repr(float(v)) for v in row))
+    return "\n".join(lines) + "\n"
+
+
+def _frf_columns(r, quantities=("wheel", "rail", "contact_force")):
+    header, cols = ["frequency_hz"], [r.frequency_hz]
+    for q in quantities:
+        a = getattr(r, q)
+        for i in range(a.shape[1]):
+            header += [f"{q}_{i + 1}_re", f"{q}_{i + 1}_im"]
+            cols += [a[:, i].real, a[:, i].imag]
+    return header, cols
+
+
+def single_wheel(model):
+    """The model's leading wheel alone (same mass, load, contact stiffness and speed).
+
+    Parameters
+    ----------
+    model : Model
+        Track and vehicle.
+
+    Returns
+    -------
+    Model
+        One wheel, ``axle_spacing = ()``.
+    """
+    from dataclasses import replace
+
+    v = model.vehicle
+    return replace(
+        model,
+        vehicle=replace(v, wheel_mass=v.masses()[0], axle_spacing=(), static_load=v.loads()[0]),
+    )
+
+
+def run(out_dir="symbogie-output", progress=True) -> dict:
+    """Compute the paper's figures and the audit and write them into ``out_dir``.
+
+    Parameters
+    ----------
+    out_dir : str or path
+        Output directory, created if missing. Existing files of the same names
+        are replaced; others are left alone.
+    progress : bool or None
+        Progress bar on stderr (``None``: only if stderr is a terminal).
+
+    Returns
+    -------
+    dict
+        JSON-ready summary: ``undamped_resonances_hz`` (computed, V = 60 m/s),
+        ``paper_resonances_hz`` (printed), ``suppressed``, ``damped_peaks_hz``
+        (list over wheels), ``audit`` (the :func:`symbogie.analysis.audit.audit` dict),
+        ``files`` (names written) and ``out_dir``.
+
+    Raises
+    ------
+    ValueError
+        If ``out_dir`` is not a writable directory (nothing is written then).
+    """
+    import matplotlib
+
+    if "matplotlib.pyplot" not in sys.modules:
+        matplotlib.use("Agg")  # headless; an interactive session keeps its backend
+    import matplotlib.pyplot as plt
+
+    from ..analysis.audit import audit, candidate_model
+    from ..analysis.bogie import deflection, frf
+    from ..analysis.resonance import damping_study, frf_peaks, resonances
+    from ..model import presets
+    from . import plotting
+
+    model = presets.mazilu_gheti()
+    f = FREQUENCIES_HZ
+    x = POSITIONS_M
+    figures = []
+    with AtomicFiles(out_dir) as files, Progress(len(STEPS), progress) as bar:
+        try:
+            bar.step("deflection")
+            curves = {
+                f"3 wheels, V = {model.speed:g} m/s": deflection(model, x),
+                "3 wheels, V = 0": deflection(model.with_speed(0.0), x),
+                f"single wheel, V = {model.speed:g} m/s": deflection(single_wheel(model), x),
+            }
+            files.write_text(
+                "fig2_deflection.csv",
+                _csv_text(
+                    ["x_m", "deflection_V60_m", "deflection_V0_m", "deflection_single_wheel_V60_m"],
+                    [x, *curves.values()],
+                ),
+            )
+
+            bar.step("undamped FRF")
+            undamped = model.with_damping_scaled(0.0)
+            res = resonances(model, undamped=True, fmax=FMAX_HZ, fmin=FMIN_HZ)
+            r0 = frf(undamped, f)
+            files.write_text("fig3_undamped_frf.csv", _csv_text(*_frf_columns(r0, ("wheel",))))
+
+            bar.step("damped FRF")
+            r1 = frf(model, f)
+            peaks = frf_peaks(f, r1.wheel)
+            files.write_text("fig4_damped_frf.csv", _csv_text(*_frf_columns(r1)))
+
+            bar.step("damping study")
+            study = damping_study(model, fmax=FMAX_HZ)
+            files.write_text("damping_study.json", json.dumps(jsonable(study.to_dict()), indent=1) + "\n")
+
+            bar.step("audit")
+            result = audit()
+            files.write_text("audit.json", json.dumps(result, indent=1) + "\n")
+            audit_frfs = {"printed": r1}
+            for c in result["candidates"]:
+                audit_frfs[f"{c['parameter']} = {c['value']:.6g}"] = frf(candidate_model(c["parameter"], c["value"]), f)
+
+            bar.step("figures")
+            paper = result["printed"]["paper_resonances_hz"]
+            figs = {
+                "fig2_deflection.png": plotting.deflection_figure(
+                    x,
+                    curves,
+                    model.vehicle.positions,
+                    title="Rail deflection under the static loads (paper Fig. 2, printed parameters)",
+                ),
+                "fig3_undamped_frf.png": plotting.undamped_frf_figure(
+                    r0,
+                    res.frequency_hz,
+                    paper,
+                    title="Undamped track, V = 60 m/s (paper Fig. 3): computed vs printed resonances",
+                ),
+                "fig4_damped_frf.png": plotting.damped_frf_figure(
+                    r1, peaks, title="Damped track, V = 60 m/s (paper Fig. 4)"
+                ),
+                "root_locus.png": plotting.root_locus_figure(study),
+                "audit.png": plotting.audit_figure(result, audit_frfs),
+            }
+            figures = list(figs.values())
+            for name, fig in figs.items():
+                fig.savefig(files.path(name), dpi=110, format="png")
+
+            bar.step("writing")
+            summary = {
+                "model": "mazilu-gheti (the paper's printed parameter set)",
+                "speed_m_per_s": model.speed,
+                "undamped_resonances_hz": [float(v) for v in res.frequency_hz],
+                "paper_resonances_hz": list(paper),
+                "suppressed": res.to_dict()["suppressed"],
+                "damped_peaks_hz": [[float(v) for v in np.atleast_1d(p)] for p in peaks],
+                "audit": result,
+                "files": sorted([final.name for _, final in files.pending] + ["summary.json"]),
+                "out_dir": str(Path(out_dir)),
+            }
+            files.write_text("summary.json", json.dumps(summary, indent=1) + "\n")
+        finally:
+            for fig in figures:
+                plt.close(fig)
+    return summary
+
+
+def format_audit(result: dict) -> str:
+    """The audit as a short text table.
+
+    Parameters
+    ----------
+    result : dict
+        The dict of :func:`symbogie.analysis.audit.audit`; frequencies [Hz].
+
+    Returns
+    -------
+    str
+    """
+    p = result["printed"]
+    lines = [
+        "Paper audit: printed resonances " + ", ".join(f"{v:g}" for v in p["paper_resonances_hz"]) + " Hz; "
+        "the printed parameters give "
+        + ", ".join(f"{v:.2f}" for v in p["resonances_hz"])
+        + " Hz"
+        + (" (one merged damped peak)" if p["merged_damped_peak"] else " (no single merged damped peak)"),
+    ]
+    if not result["candidates"]:
+        lines.append("  no single printed parameter change gives the printed resonances within 0.2 Hz")
+    else:
+        lines.append("Single-parameter changes giving the printed resonances within 0.2 Hz:")
+        rows = [
+            (
+                c["parameter"],
+                f"{c['value']:.6g}",
+                ", ".join(f"{v:.2f}" for v in c["resonances_hz"]),
+                "yes" if c["merged_damped_peak"] else "no",
+            )
+            for c in result["candidates"]
+        ]
+        header = ("parameter", "value [SI]", "resonances [Hz]", "merged damped peak")
+        widths = [max(len(str(r[i])) for r in [header, *rows]) for i in range(4)]
+        for r in [header, *rows]:
+            lines.append(("  " + "  ".join(str(c).ljust(w) for c, w in zip(r, widths))).rstrip())
+    return "\n".join(lines) + "\n"
+
+
+def format_summary(summary: dict) -> str:
+    """The summary table printed by ``symbogie reproduce``.
+
+    Parameters
+    ----------
+    summary : dict
+        The dict returned by :func:`run`; frequencies [Hz].
+
+    Returns
+    -------
+    str
+        Computed vs printed undamped resonances, damped peaks per wheel, the
+        audit candidates and the files written.
+    """
+    lines = [f"symbogie reproduce: {summary['model']}, V = {summary['speed_m_per_s']:g} m/s", ""]
+    comp, paper = summary["undamped_resonances_hz"], summary["paper_resonances_hz"]
+    lines.append("Undamped wheel resonances [Hz]   computed    printed in the paper")
+    for k in range(max(len(comp), len(paper))):
+        c = f"{comp[k]:.4f}" if k < len(comp) else "-"
+        p = f"{paper[k]:g}" if k < len(paper) else "-"
+        lines.append(f"  {k + 1:<30d} {c:>9}    {p:>6}")
+    for s in summary["suppressed"]:
+        re_, im_ = s["pole_hz"]
+        lines.append(f"  not a resonance: pole {re_:.4f}{im_:+.4f}i Hz ({s['reason']})")
+    lines.append("")
+    lines.append("Damped FRF peaks |z_i/r0| [Hz] (nominal damping)")
+    for i, peaks in enumerate(summary["damped_peaks_hz"]):
+        lines.append(f"  wheel {i + 1}: " + (", ".join(f"{v:.2f}" for v in peaks) or "none"))
+    lines.append("")
+    lines.append(format_audit(summary["audit"]).rstrip())
+    lines.append("")
+    lines.append(f"Wrote {len(summary['files'])} files to {summary['out_dir']}/: " + ", ".join(summary["files"]))
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,12 @@
+"""Floor 1, the model: the track and the vehicle as validated data, model files and presets.
+
+Pure Python (no NumPy or SymPy at import). Everything above builds on these
+dataclasses.
+"""
+
+from . import presets
+from .io import load_model, save_model
+from .track import Mass, Rail, Spring, Track
+from .vehicle import Model, Vehicle
+
+__all__ = ["Mass", "Model", "Rail", "Spring", "Track", "Vehicle", "load_model", "presets", "save_model"]

@@ -1,0 +1,472 @@
+"""Model files: a track and a vehicle as TOML (SI units).
+
+A model file has exactly these keys (unknown keys are errors, with the
+nearest valid key suggested)::
+
+    [rail]
+    bending_stiffness = 6.42e6      # EI [N m^2]
+    mass = 60.0                     # m1 [kg/m]
+    [[support]]                     # layers from the rail downward
+    kind = "spring"                 # railpad
+    stiffness = 400e6               # k1 [N/m^2]
+    damping = 92.95e3               # c1 [N s/m^2] (optional, default 0)
+    [[support]]
+    kind = "mass"                   # sleepers
+    mass = 129.0                    # m2 [kg/m]
+    [[support]]
+    kind = "spring"                 # ballast, to rigid ground
+    stiffness = 400e6
+    damping = 92.95e3
+    [vehicle]
+    speed = 60.0                    # V [m/s]
+    wheel_mass = 1000.0             # M [kg]: one value, or one per wheel
+    axle_spacing = [2.10, 2.25]     # [m], leading wheel first; [] for one wheel
+    static_load = 100e3             # Q0 [N]: one value, or one per wheel
+    contact_stiffness = 1.5e9       # kH [N/m]
+
+Every error is a :class:`ValueError` whose message starts with the dotted
+field (``support[0].stiffness``, ``vehicle.wheel_mass[2]``) and shows the
+offending value; errors of a file also name the file.
+
+Reading uses :mod:`tomllib`; writing uses the small writer below (the schema
+only has numbers, strings and lists of numbers), atomically (a temporary file
+in the target directory, then :func:`os.replace`).
+
+Named presets (:data:`PRESETS`) can stand in for a file wherever the command
+line takes ``MODEL``: see :func:`resolve_model`.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import os
+import tempfile
+import tomllib
+from pathlib import Path
+
+from .track import Mass, Rail, Spring, Track
+from .validate import check_real as _number
+from .vehicle import Model, Vehicle
+
+__all__ = [
+    "load_model",
+    "save_model",
+    "model_to_dict",
+    "model_from_dict",
+    "dumps",
+    "loads",
+    "resolve_model",
+    "PRESETS",
+]
+
+_TOP = ("rail", "support", "vehicle")
+_RAIL = ("bending_stiffness", "mass")
+_SPRING = ("kind", "stiffness", "damping")
+_MASS = ("kind", "mass")
+_VEHICLE = ("speed", "wheel_mass", "axle_spacing", "static_load", "contact_stiffness")
+_KINDS = ("spring", "mass")
+
+
+def _presets() -> dict:
+    from . import presets
+
+    def with_track(track):
+        def make():
+            m = presets.mazilu_gheti()
+            return Model(track(), m.vehicle)
+
+        return make
+
+    def two_bogies():
+        m = presets.mazilu_gheti()
+        return Model(
+            m.track,
+            Vehicle(
+                speed=m.speed,
+                wheel_mass=1000.0,
+                axle_spacing=(2.10, 2.25, 10.0, 2.10, 2.25),
+                static_load=100e3,
+                contact_stiffness=1.5e9,
+            ),
+        )
+
+    return {
+        "mazilu-gheti": presets.mazilu_gheti,
+        "mazilu-gheti-one-layer": with_track(presets.one_layer),
+        "mazilu-gheti-three-layer": with_track(presets.three_layer),
+        "two-bogies": two_bogies,
+    }
+
+
+#: Names accepted for ``MODEL`` on the command line, and what they are.
+PRESETS = {
+    "mazilu-gheti": "the paper's printed parameter set (three-axle bogie, V = 60 m/s)",
+    "mazilu-gheti-one-layer": "the paper's bogie on its rail and railpad over rigid ground",
+    "mazilu-gheti-three-layer": "the paper's bogie on a three-layer track (ballast mass, subgrade)",
+    "two-bogies": "two of the paper's bogies, 10 m apart (6 wheels)",
+}
+
+
+# -- validation helpers ---------------------------------------------------------------------------
+def _unknown(field: str, key: str, valid) -> ValueError:
+    name = f"{field}.{key}" if field else key
+    close = difflib.get_close_matches(key, list(valid), n=1, cutoff=0.6)
+    hint = f"did you mean {close[0]!r}?" if close else "valid keys: " + ", ".join(valid)
+    return ValueError(f"{name}: unknown key; {hint}")
+
+
+def _table(field: str, value, valid, required) -> dict:
+    if not isinstance(value, dict):
+        raise ValueError(f"{field}: expected a table, got {value!r}")
+    for key in value:
+        if key not in valid:
+            raise _unknown(field, key, valid)
+    for key in required:
+        if key not in value:
+            raise ValueError(f"{field}.{key}: missing key (required: {', '.join(required)})")
+    return value
+
+
+def _number_or_list(field: str, value):
+    if isinstance(value, (list, tuple)):
+        return tuple(_number(f"{field}[{i}]", v) for i, v in enumerate(value))
+    return _number(field, value)
+
+
+def _relabel(prefix: str, make):
+    """Call ``make()``, prefixing the field of any ValueError it raises with ``prefix``."""
+    try:
+        return make()
+    except ValueError as exc:
+        raise ValueError(f"{prefix}{exc}") from None
+
+
+# -- dict <-> Model -------------------------------------------------------------------------------
+def model_from_dict(data) -> Model:
+    """Build a :class:`~symbogie.model.Model` from the parsed TOML structure.
+
+    Parameters
+    ----------
+    data : dict
+        ``{"rail": {...}, "support": [{...}, ...], "vehicle": {...}}`` with the
+        keys of the module docstring; numbers in SI units.
+
+    Returns
+    -------
+    Model
+
+    Raises
+    ------
+    ValueError
+        For an unknown key (the nearest valid key suggested), a missing key, a
+        wrong type, a non-finite or out-of-range value, or per-wheel lists that
+        do not fit ``vehicle.axle_spacing``. The message starts with the dotted
+        field name and shows the value.
+    """
+    if not isinstance(data, dict):
+        raise ValueError(f"model: expected a table with keys {', '.join(_TOP)}, got {data!r}")
+    for key in data:
+        if key not in _TOP:
+            raise _unknown("", key, _TOP)
+    for key in _TOP:
+        if key not in data:
+            raise ValueError(
+                f"{key}: missing {'array of tables [[' if key == 'support' else 'table ['}{key}"
+                f"{']]' if key == 'support' else ']'}"
+            )
+    rail = _table("rail", data["rail"], _RAIL, _RAIL)
+    rail = Rail(
+        bending_stiffness=_number("rail.bending_stiffness", rail["bending_stiffness"]),
+        mass=_number("rail.mass", rail["mass"]),
+    )
+
+    support = data["support"]
+    if not isinstance(support, list):
+        raise ValueError(f"support: expected an array of tables ([[support]]), got {support!r}")
+    if not support:
+        raise ValueError("support: at least one layer is required, got []")
+    layers = []
+    for i, layer in enumerate(support):
+        field = f"support[{i}]"
+        if not isinstance(layer, dict):
+            raise ValueError(f"{field}: expected a table, got {layer!r}")
+        if "kind" not in layer:
+            raise ValueError(f"{field}.kind: missing key (one of {', '.join(map(repr, _KINDS))})")
+        kind = layer["kind"]
+        if kind not in _KINDS:
+            close = difflib.get_close_matches(str(kind), _KINDS, n=1, cutoff=0.6)
+            hint = f"; did you mean {close[0]!r}?" if close else ""
+            raise ValueError(f"{field}.kind: expected 'spring' or 'mass', got {kind!r}{hint}")
+        if kind == "spring":
+            _table(field, layer, _SPRING, ("kind", "stiffness"))
+            k = _number(f"{field}.stiffness", layer["stiffness"])
+            c = _number(f"{field}.damping", layer.get("damping", 0.0))
+            layers.append(_relabel(f"{field}.", lambda k=k, c=c: Spring(stiffness=k, damping=c)))
+        else:
+            _table(field, layer, _MASS, _MASS)
+            m = _number(f"{field}.mass", layer["mass"])
+            layers.append(_relabel(f"{field}.", lambda m=m: Mass(mass=m)))
+    track = Track(rail, tuple(layers))
+
+    veh = _table("vehicle", data["vehicle"], _VEHICLE, _VEHICLE)
+    spacing = veh["axle_spacing"]
+    if not isinstance(spacing, list):
+        raise ValueError(f"vehicle.axle_spacing: expected a list of spacings [m] ([] for one wheel), got {spacing!r}")
+    vehicle = Vehicle(
+        speed=_number("vehicle.speed", veh["speed"]),
+        wheel_mass=_number_or_list("vehicle.wheel_mass", veh["wheel_mass"]),
+        axle_spacing=tuple(_number(f"vehicle.axle_spacing[{i}]", a) for i, a in enumerate(spacing)),
+        static_load=_number_or_list("vehicle.static_load", veh["static_load"]),
+        contact_stiffness=_number("vehicle.contact_stiffness", veh["contact_stiffness"]),
+    )
+    return Model(track, vehicle)
+
+
+def model_to_dict(model: Model) -> dict:
+    """The TOML structure of ``model`` (inverse of :func:`model_from_dict`).
+
+    Parameters
+    ----------
+    model : Model
+        Track and vehicle.
+
+    Returns
+    -------
+    dict
+        ``{"rail": {...}, "support": [...], "vehicle": {...}}`` with the keys of
+        the module docstring, SI units; per-wheel values stay lists, common
+        values stay numbers.
+    """
+    if not isinstance(model, Model):
+        raise ValueError(f"model: expected a Model, got {model!r}")
+    support = []
+    for layer in model.track.support:
+        if isinstance(layer, Spring):
+            support.append({"kind": "spring", "stiffness": layer.stiffness, "damping": layer.damping})
+        else:
+            support.append({"kind": "mass", "mass": layer.mass})
+    v = model.vehicle
+
+    def scalar_or_list(value):
+        return list(value) if isinstance(value, tuple) else value
+
+    return {
+        "rail": {"bending_stiffness": model.track.rail.bending_stiffness, "mass": model.track.rail.mass},
+        "support": support,
+        "vehicle": {
+            "speed": v.speed,
+            "wheel_mass": scalar_or_list(v.wheel_mass),
+            "axle_spacing": list(v.axle_spacing),
+            "static_load": scalar_or_list(v.static_load),
+            "contact_stiffness": v.contact_stiffness,
+        },
+    }
+
+
+# -- text <-> Model -------------------------------------------------------------------------------
+_UNITS = {
+    "bending_stiffness": "EI [N m^2]",
+    "rail.mass": "m1 [kg/m]",
+    "stiffness": "[N/m^2]",
+    "damping": "[N s/m^2]",
+    "layer.mass": "[kg/m]",
+    "speed": "V [m/s]",
+    "wheel_mass": "M [kg]",
+    "axle_spacing": "[m], leading wheel first",
+    "static_load": "Q0 [N]",
+    "contact_stiffness": "kH [N/m]",
+}
+
+
+def _fmt(value) -> str:
+    if isinstance(value, str):
+        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_fmt(v) for v in value) + "]"
+    value = float(value)
+    if not math.isfinite(value):  # pragma: no cover - models only hold finite values
+        raise ValueError(f"value: cannot write a non-finite number to a model file, got {value!r}")
+    return repr(value)  # shortest round-trip repr is valid TOML (e.g. 60.0, 400000000.0, 1e-05)
+
+
+def dumps(model: Model) -> str:
+    """The TOML text of ``model`` (SI units, each value commented with its unit).
+
+    Parameters
+    ----------
+    model : Model
+        Track and vehicle.
+
+    Returns
+    -------
+    str
+        TOML; :func:`loads` gives back an equal model (floats are written with
+        their shortest round-trip representation).
+    """
+    d = model_to_dict(model)
+    lines = ["# symbogie model file (SI units)", "[rail]"]
+    lines.append(f"bending_stiffness = {_fmt(d['rail']['bending_stiffness'])}  # {_UNITS['bending_stiffness']}")
+    lines.append(f"mass = {_fmt(d['rail']['mass'])}  # {_UNITS['rail.mass']}")
+    for layer in d["support"]:
+        lines += ["", "[[support]]"]
+        for key, value in layer.items():
+            unit = _UNITS["layer.mass"] if key == "mass" else _UNITS.get(key)
+            lines.append(f"{key} = {_fmt(value)}" + (f"  # {unit}" if unit else ""))
+    lines += ["", "[vehicle]"]
+    for key, value in d["vehicle"].items():
+        lines.append(f"{key} = {_fmt(value)}  # {_UNITS[key]}")
+    return "\n".join(lines) + "\n"
+
+
+def loads(text: str, source: str = "<string>") -> Model:
+    """Parse TOML text into a Model.
+
+    Parameters
+    ----------
+    text : str
+        TOML with the keys of the module docstring.
+    source : str
+        Where the text came from (a path), named in error messages.
+
+    Returns
+    -------
+    Model
+
+    Raises
+    ------
+    ValueError
+        ``"<source>: malformed TOML: ..."``, or the error of
+        :func:`model_from_dict` followed by ``(in <source>)``.
+    """
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ValueError(f"{source}: malformed TOML: {exc}") from None
+    try:
+        return model_from_dict(data)
+    except ValueError as exc:
+        raise ValueError(f"{exc} (in {source})") from None
+
+
+def load_model(path) -> Model:
+    """Read a model file.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        A TOML file with the keys of the module docstring.
+
+    Returns
+    -------
+    Model
+
+    Raises
+    ------
+    ValueError
+        If the file is missing, unreadable, not UTF-8 or not valid TOML (the
+        message names the path), or a key or value is wrong (the message names
+        the dotted field, the value and the path).
+    """
+    try:
+        p = Path(os.fspath(path))
+    except TypeError:
+        raise ValueError(f"path: expected a file path, got {path!r}") from None
+    try:
+        text = p.read_bytes().decode("utf-8")
+    except FileNotFoundError:
+        raise ValueError(f"{p}: no such model file") from None
+    except IsADirectoryError:
+        raise ValueError(f"{p}: is a directory, not a model file") from None
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{p}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
+    except OSError as exc:
+        raise ValueError(f"{p}: cannot read model file ({exc.strerror})") from None
+    return loads(text, source=str(p))
+
+
+def write_text_atomic(path, text: str) -> None:
+    """Write ``text`` to ``path`` via a temporary file in the same directory and :func:`os.replace`.
+
+    Either the complete file appears under ``path`` or nothing changes.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Target file; its directory must exist.
+    text : str
+        Content, written as UTF-8 with ``\\n`` line ends.
+    """
+    p = Path(os.fspath(path))
+    directory = p.parent if str(p.parent) else Path(".")
+    if not directory.is_dir():
+        raise ValueError(f"{p}: directory {str(directory)!r} does not exist")
+    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=directory)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
+            fh.write(text)
+        os.replace(tmp, p)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
+
+
+def save_model(model: Model, path) -> None:
+    """Write ``model`` to a TOML file, atomically (temporary file, then :func:`os.replace`).
+
+    Parameters
+    ----------
+    model : Model
+        Track and vehicle.
+    path : str or os.PathLike
+        Target file; its directory must exist. An existing file is replaced.
+        ``load_model(path)`` gives back an equal model.
+
+    Raises
+    ------
+    ValueError
+        If the directory does not exist or the file cannot be written (nothing
+        is written then).
+    """
+    text = dumps(model)
+    try:
+        write_text_atomic(path, text)
+    except OSError as exc:
+        raise ValueError(f"{path}: cannot write model file ({exc.strerror})") from None
+
+
+def resolve_model(name_or_path) -> Model:
+    """A model from a file path or a preset name (see :data:`PRESETS`).
+
+    Parameters
+    ----------
+    name_or_path : str or os.PathLike
+        A TOML model file, or one of ``mazilu-gheti``, ``mazilu-gheti-one-layer``,
+        ``mazilu-gheti-three-layer``, ``two-bogies``. An existing file wins over
+        a preset of the same name.
+
+    Returns
+    -------
+    Model
+
+    Raises
+    ------
+    ValueError
+        Naming ``MODEL`` (with the nearest preset suggested) if neither a file
+        nor a preset of that name exists, or the error of :func:`load_model`.
+    """
+    text = os.fspath(name_or_path)
+    p = Path(text)
+    if p.exists():
+        return load_model(p)
+    presets = _presets()
+    if text in presets:
+        return presets[text]()
+    if p.suffix.lower() == ".toml" or os.sep in text:
+        return load_model(p)  # raises "no such model file"
+    close = difflib.get_close_matches(text, list(presets), n=1, cutoff=0.6)
+    hint = f"did you mean {close[0]!r}? " if close else ""
+    raise ValueError(f"MODEL: no model file or preset named {text!r}; {hint}presets: {', '.join(presets)}")

@@ -1,0 +1,81 @@
+"""Named parameter sets.
+
+:func:`mazilu_gheti` is the parameter set printed in the paper (model notes
+sec. 8), unchanged: nothing in symbogie is tuned to the paper's printed
+resonance frequencies.
+"""
+
+from __future__ import annotations
+
+from .track import Mass, Rail, Spring, Track
+from .vehicle import Model, Vehicle
+
+__all__ = ["mazilu_gheti", "mazilu_gheti_track", "thompson_track", "one_layer", "three_layer"]
+
+
+def mazilu_gheti_track() -> Track:
+    """The paper's track: rail on railpad, sleeper layer, ballast.
+
+    EI = 6.42e6 N m^2, m1 = 60 kg/m, k1 = 400e6 N/m^2, c1 = 92.95e3 N s/m^2,
+    m2 = 129 kg/m, k2 = 400e6 N/m^2, c2 = 92.95e3 N s/m^2.
+    """
+    return Track(
+        Rail(bending_stiffness=6.42e6, mass=60.0),
+        (Spring(stiffness=400e6, damping=92.95e3), Mass(mass=129.0), Spring(stiffness=400e6, damping=92.95e3)),
+    )
+
+
+def mazilu_gheti(speed: float = 60.0) -> Model:
+    """The paper's three-axle bogie on its track, as printed.
+
+    M = 1000 kg, a12 = 2.10 m, a23 = 2.25 m, Q0 = 100 kN, kH = 1.5 GN/m,
+    V = 60 m/s (default); track as :func:`mazilu_gheti_track` (model notes
+    sec. 8).
+
+    Parameters
+    ----------
+    speed : float, optional
+        Vehicle speed ``V`` [m/s], finite. Default 60 (the paper's value).
+
+    Returns
+    -------
+    Model
+        The bogie (three wheels, leading first) on the paper's track.
+
+    Raises
+    ------
+    ValueError
+        If ``speed`` is not a finite real number.
+    """
+    return Model(
+        mazilu_gheti_track(),
+        Vehicle(speed=speed, wheel_mass=1000.0, axle_spacing=(2.10, 2.25), static_load=100e3, contact_stiffness=1.5e9),
+    )
+
+
+def thompson_track() -> Track:
+    """Ballasted track of Thompson, *Railway Noise and Vibration* (2nd ed.), sec. 3.2-3.3.
+
+    EI = 6.38043e6 N m^2, m1 = 60.2 kg/m, k1 = 300e6 N/m^2, c1 = 3e4 N s/m^2,
+    m2 = 250 kg/m, k2 = 100e6 N/m^2, c2 = 8e4 N s/m^2.
+    """
+    return Track(
+        Rail(6.38043e6, 60.2),
+        (Spring(300e6, 3e4), Mass(250.0), Spring(100e6, 8e4)),
+    )
+
+
+def one_layer() -> Track:
+    """The paper's rail on its railpad over rigid ground (one layer)."""
+    t = mazilu_gheti_track()
+    return Track(t.rail, (t.support[0],))
+
+
+def three_layer() -> Track:
+    """A three-layer track: railpad, sleepers, ballast, ballast mass, subgrade.
+
+    Paper values for the upper layers; ballast mass 400 kg/m, subgrade
+    80e6 N/m^2 with 60e3 N s/m^2 (illustrative values).
+    """
+    t = mazilu_gheti_track()
+    return Track(t.rail, t.support + (Mass(400.0), Spring(80e6, 60e3)))

@@ -1,0 +1,127 @@
+"""Public receptance of the rail in the frame moving with the load."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..model.track import Track
+from ..model.validate import check_real
+from ..model.vehicle import Model
+from .green import green, track_roots
+
+__all__ = ["receptance", "as_frequencies", "as_positions"]
+
+
+def as_frequencies(frequency_hz, name: str = "frequency_hz") -> np.ndarray:
+    """Validate frequencies [Hz]: a finite, >= 0, real 1-D array (a scalar becomes length 1).
+
+    Parameters
+    ----------
+    frequency_hz : array_like
+        Frequencies ``f = w / 2 pi`` [Hz], scalar or 1-D, finite and >= 0.
+    name : str, optional
+        Field name used in error messages. Default ``'frequency_hz'``.
+
+    Returns
+    -------
+    float ndarray, shape (n_freq,)
+        The frequencies [Hz].
+
+    Raises
+    ------
+    ValueError
+        If the input is not real, not 1-D, or has a non-finite or negative
+        entry; the message names ``name`` and the offending value.
+    """
+    return _real_1d(frequency_hz, name, "[Hz]", "frequencies must be finite and >= 0", nonnegative=True)
+
+
+def _real_1d(value, name: str, unit: str, rule: str, nonnegative: bool) -> np.ndarray:
+    """A finite real 1-D float array from ``value``, or ValueError naming ``name`` and the bad entry."""
+    try:
+        a = np.atleast_1d(np.asarray(value, dtype=float))
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected real numbers {unit}, got {value!r}") from None
+    if a.ndim != 1:
+        raise ValueError(f"{name}: expected a 1-D array, got shape {a.shape}")
+    bad = ~np.isfinite(a)
+    if nonnegative:
+        bad |= a < 0
+    if bad.any():
+        raise ValueError(f"{name}: {rule}, got {a[bad][0]!r}")
+    return a
+
+
+def as_positions(x, name: str = "x") -> np.ndarray:
+    """Validate positions [m]: a finite real 1-D array (a scalar becomes length 1).
+
+    Parameters
+    ----------
+    x : array_like
+        Positions [m], scalar or 1-D, finite.
+    name : str, optional
+        Field name used in error messages. Default ``'x'``.
+
+    Returns
+    -------
+    float ndarray, shape (n_x,)
+        The positions [m].
+
+    Raises
+    ------
+    ValueError
+        If the input is not real, not 1-D, or has a non-finite entry; the
+        message names ``name`` and the offending value.
+    """
+    return _real_1d(x, name, "[m]", "positions must be finite", nonnegative=False)
+
+
+def _track_and_speed(model, speed):
+    if isinstance(model, Model):
+        track = model.track
+        speed = model.speed if speed is None else speed
+    elif isinstance(model, Track):
+        track = model
+        if speed is None:
+            raise ValueError("speed: required when a Track (not a Model) is given, got None")
+    else:
+        raise ValueError(f"model: expected a Model or a Track, got {model!r}")
+    return track, check_real("speed", speed)
+
+
+def receptance(model, frequency_hz, x, speed=None) -> np.ndarray:
+    """Moving-frame rail receptance ``G(x)`` [m/N] for a unit harmonic load at ``x = 0``.
+
+    The load ``exp(i w t)`` moves with the frame at speed ``V``; receivers
+    ride along at ``x`` (positive ahead of the load, travel in ``+x``). Residue
+    form of model notes sec. 5: ``G(s) = sum N(lambda_j) e^{lambda_j s} /
+    P'(lambda_j)`` over the roots of the half-plane that ``s`` selects.
+    ``V = 0`` gives the stationary receptance. An undamped track is handled by
+    limiting absorption (:mod:`symbogie.numeric.green`).
+
+    Parameters
+    ----------
+    model : Model or Track
+        The track (and, for a Model, its vehicle's speed).
+    frequency_hz : array_like
+        Frequencies ``f = w / 2 pi`` [Hz], finite, >= 0.
+    x : array_like
+        Receiver positions [m], finite.
+    speed : float, optional
+        ``V`` [m/s]; required for a Track, overrides the Model's speed.
+
+    Returns
+    -------
+    complex ndarray, shape (n_freq, n_x)
+        Receptance [m/N].
+
+    Raises
+    ------
+    ValueError
+        For a bad frequency, position, speed or model, naming it.
+    """
+    track, V = _track_and_speed(model, speed)
+    f = as_frequencies(frequency_hz)
+    xs = as_positions(x)
+    roots = track_roots(track, 2.0 * np.pi * f, V)
+    return green(roots, xs)
