@@ -515,6 +515,15 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--json", action="store_true", help="exactly the JSON of symbogie.analysis.audit.audit()")
     p.set_defaults(func=cmd_audit)
+
+    from . import commands  # subcommands in their own modules (symbogie.app.commands)
+
+    parents = {"common": common, "fmt": fmt, "out": out}
+    for module in commands.modules():
+        before = set(sub.choices)
+        module.add_parser(sub, parents)
+        for name in set(sub.choices) - before:
+            sub.choices[name].set_defaults(func=module.run)
     return parser
 
 

@@ -1,34 +1,63 @@
 """The track as data: a rail on a chain of support layers.
 
-A track is an infinite Euler-Bernoulli rail (bending stiffness ``EI`` [N m^2],
-mass per length ``m1`` [kg/m]) resting on a chain of continuous support layers,
-listed from the rail downward. A layer is either a :class:`Spring` (a
-distributed spring-damper, stiffness [N/m^2] and viscous damping [N s/m^2]) or
-a :class:`Mass` (a distributed mass [kg/m], e.g. the sleepers). The chain
-alternates spring, mass, spring, ... and ends in a spring to rigid ground.
+A track is an infinite rail (bending stiffness ``EI`` [N m^2], mass per length
+``m1`` [kg/m]; Euler-Bernoulli or Timoshenko, optionally under an axial force)
+resting on a chain of continuous support layers, listed from the rail
+downward. A layer is either a :class:`Spring` (a distributed spring-damper:
+stiffness [N/m^2], viscous damping [N s/m^2], optional Pasternak shear
+stiffness [N]) or a :class:`Mass` (a distributed mass [kg/m], e.g. the
+sleepers; with a bending stiffness [N m^2] a beam layer such as a slab). The
+chain alternates spring, mass, spring, ... and ends in a spring to rigid
+ground. Equations: variants notes sec. 1-2 and the docs' theory page.
 
-Symbols used in formulas (the paper's): the rail is node 1 (``EI``, ``m1``);
-spring ``j`` (counted from the rail) has ``kj``, ``cj``; the mass layer below
-spring ``j`` is node ``j+1`` with mass ``m(j+1)``. The paper's track is
-``Spring(k1, c1), Mass(m2), Spring(k2, c2)``.
+Every variant has a :attr:`Track.signature`, the key of its generated kernel:
+a plain Euler-Bernoulli rail on Winkler springs and point-mass layers keeps the
+chain's :attr:`Track.topology` (``'SMS'``), as in symbogie 0.1; a variant is
+written with codes, ``'T'`` Timoshenko rail, ``'N'`` axial force, ``'SG'`` a
+Pasternak spring, ``'MB'`` a beam layer: e.g. ``'TN-SG-MB-S'``.
+
+Symbols used in formulas (the paper's): the rail is node 1 (``EI``, ``m1``;
+Timoshenko ``kGA``, ``rhoI``; axial force ``N_a``); spring ``j`` (counted from
+the rail) has ``kj``, ``cj`` and Pasternak ``Gj``; the mass layer below spring
+``j`` is node ``j+1`` with ``m(j+1)`` and bending stiffness ``EI(j+1)``. The
+paper's track is ``Spring(k1, c1), Mass(m2), Spring(k2, c2)``.
 
 This module is pure Python (no SymPy, no NumPy at import).
 """
 
 from __future__ import annotations
 
+import difflib
 import math
+import re
 from collections.abc import Iterable
 from dataclasses import dataclass, field, replace
 
-from .validate import check_nonnegative, check_positive
+from .validate import check_nonnegative, check_positive, check_real
 
-__all__ = ["Rail", "Spring", "Mass", "Track"]
+__all__ = ["Rail", "Spring", "Mass", "Track", "parameter_symbols", "split_signature", "getattr_path"]
+
+
+RAIL_KINDS = ("euler-bernoulli", "timoshenko")
+
+
+def _check_name(field: str, name):
+    if name is None:
+        return None
+    if not isinstance(name, str) or not name.strip() or len(name) > 64:
+        raise ValueError(f"{field}: expected a short text label such as 'pad', got {name!r}")
+    return name.strip()
 
 
 @dataclass(frozen=True)
 class Rail:
-    """An infinite Euler-Bernoulli rail.
+    """An infinite rail: Euler-Bernoulli (default) or Timoshenko, optionally under an axial force.
+
+    Fixed-frame equations (variants notes sec. 1), load ``q``, support force
+    density ``s``, primes ``d/dx'``. Euler-Bernoulli:
+    ``m w_tt + EI w'''' - N w'' + s = q``. Timoshenko (rotation ``psi``):
+    ``m w_tt - kGA (w'' - psi') - N w'' + s = q`` and
+    ``rhoI psi_tt - EI psi'' - kGA (w' - psi) = 0``.
 
     Parameters
     ----------
@@ -36,21 +65,61 @@ class Rail:
         ``EI`` [N m^2], > 0.
     mass : float
         ``m1``, mass per unit length [kg/m], > 0.
+    kind : str, optional
+        ``'euler-bernoulli'`` (default) or ``'timoshenko'``.
+    shear_stiffness : float, optional
+        ``kGA``, shear stiffness kappa G A [N], > 0; Timoshenko only (required there).
+    rotary_inertia : float, optional
+        ``rhoI``, rotary inertia per length [kg m], >= 0; Timoshenko only (required there).
+    axial_force : float, optional
+        ``N_a`` [N], tension positive (thermal compression is negative). Default 0.
     """
 
     bending_stiffness: float
     mass: float
+    kind: str = "euler-bernoulli"
+    shear_stiffness: float | None = None
+    rotary_inertia: float | None = None
+    axial_force: float = 0.0
 
     def __post_init__(self) -> None:
         object.__setattr__(
             self, "bending_stiffness", check_positive("rail.bending_stiffness", self.bending_stiffness)
         )
         object.__setattr__(self, "mass", check_positive("rail.mass", self.mass))
+        if self.kind not in RAIL_KINDS:
+            close = difflib.get_close_matches(str(self.kind), RAIL_KINDS, n=1, cutoff=0.5)
+            hint = f"; did you mean {close[0]!r}?" if close else ""
+            raise ValueError(f"rail.kind: expected 'euler-bernoulli' or 'timoshenko', got {self.kind!r}{hint}")
+        if self.kind == "timoshenko":
+            for name in ("shear_stiffness", "rotary_inertia"):
+                if getattr(self, name) is None:
+                    raise ValueError(f"rail.{name}: required for kind = 'timoshenko', got None")
+            object.__setattr__(self, "shear_stiffness", check_positive("rail.shear_stiffness", self.shear_stiffness))
+            object.__setattr__(
+                self, "rotary_inertia", check_nonnegative("rail.rotary_inertia", self.rotary_inertia)
+            )
+        else:
+            for name in ("shear_stiffness", "rotary_inertia"):
+                if getattr(self, name) is not None:
+                    raise ValueError(
+                        f"rail.{name}: only for kind = 'timoshenko' (this rail is {self.kind!r}), "
+                        f"got {getattr(self, name)!r}"
+                    )
+        object.__setattr__(self, "axial_force", check_real("rail.axial_force", self.axial_force))
+
+    @property
+    def code(self) -> str:
+        """The rail's part of :attr:`Track.signature`: ``'EB'`` or ``'T'``, plus ``'N'`` with an axial force."""
+        return ("T" if self.kind == "timoshenko" else "EB") + ("N" if self.axial_force != 0.0 else "")
 
 
 @dataclass(frozen=True)
 class Spring:
-    """A continuous spring-damper layer (Winkler layer with viscous damping).
+    """A continuous spring-damper layer (Winkler, or Pasternak with a shear stiffness).
+
+    Force density on the node above (variants notes sec. 2), ``du = u_above -
+    u_below``: ``k du + c du_t - G du_x'x'``.
 
     Parameters
     ----------
@@ -58,32 +127,63 @@ class Spring:
         ``kj``, stiffness per unit length [N/m^2], > 0.
     damping : float, optional
         ``cj``, viscous damping per unit length [N s/m^2], >= 0. Default 0.
+    shear_stiffness : float, optional
+        ``Gj``, Pasternak shear stiffness [N], >= 0. Default 0 (Winkler).
+    name : str, optional
+        A label (``'pad'``, ``'ballast'``) used in messages, plots and the audit.
     """
 
     stiffness: float
     damping: float = 0.0
+    shear_stiffness: float = 0.0
+    name: str | None = None
     kind = "spring"
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "stiffness", check_positive("stiffness", self.stiffness))
         object.__setattr__(self, "damping", check_nonnegative("damping", self.damping))
+        object.__setattr__(self, "shear_stiffness", check_nonnegative("shear_stiffness", self.shear_stiffness))
+        object.__setattr__(self, "name", _check_name("name", self.name))
+
+    @property
+    def code(self) -> str:
+        """``'S'``, or ``'SG'`` with a Pasternak shear stiffness."""
+        return "SG" if self.shear_stiffness != 0.0 else "S"
 
 
 @dataclass(frozen=True)
 class Mass:
-    """A continuous inertial layer (e.g. sleepers smeared along the track).
+    """A continuous inertial layer: sleepers smeared along the track, or with bending stiffness a beam (slab).
+
+    ``m_j u_tt + EI_j u_x'x'x'x' + (springs) = 0`` (variants notes sec. 2).
 
     Parameters
     ----------
     mass : float
         ``mj``, mass per unit length [kg/m], > 0.
+    bending_stiffness : float, optional
+        ``EIj`` [N m^2], >= 0. Default 0 (no bending: sleepers); > 0 a slab or a
+        continuous sleeper beam.
+    name : str, optional
+        A label (``'sleepers'``, ``'slab'``) used in messages, plots and the audit.
     """
 
     mass: float
+    bending_stiffness: float = 0.0
+    name: str | None = None
     kind = "mass"
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "mass", check_positive("mass", self.mass))
+        object.__setattr__(
+            self, "bending_stiffness", check_nonnegative("bending_stiffness", self.bending_stiffness)
+        )
+        object.__setattr__(self, "name", _check_name("name", self.name))
+
+    @property
+    def code(self) -> str:
+        """``'M'``, or ``'MB'`` with a bending stiffness (a beam layer)."""
+        return "MB" if self.bending_stiffness != 0.0 else "M"
 
 
 Layer = Spring | Mass
@@ -169,32 +269,95 @@ class Track:
         return tuple(layer for layer in self.support if isinstance(layer, Mass))
 
     # -- parameters in kernel order ------------------------------------
+    @property
+    def signature(self) -> str:
+        """The variant's kernel key: the :attr:`topology` for a plain Euler-Bernoulli track, else codes.
+
+        ``'SMS'`` for the paper's track; ``'<rail>-<layer>-...'`` when any
+        variant feature is present, with rail ``EB``/``T`` (+ ``N`` for an
+        axial force) and layers ``S``/``SG`` (Pasternak) and ``M``/``MB``
+        (beam), e.g. ``'T-S-M-S'`` or ``'EB-S-MB-S'``.
+        """
+        codes = [layer.code for layer in self.support]
+        if self.rail.code == "EB" and all(len(c) == 1 for c in codes):
+            return self.topology
+        return "-".join([self.rail.code] + codes)
+
+    @property
+    def is_variant(self) -> bool:
+        """True if the track uses any variant feature (its signature is not the bare topology)."""
+        return self.signature != self.topology
+
+    def layer_label(self, index: int) -> str:
+        """A human name of layer ``index``: its ``name``, else ``'support[i]'``.
+
+        Parameters
+        ----------
+        index : int
+            Position of the layer in :attr:`support` (0 = just below the rail).
+
+        Returns
+        -------
+        str
+            ``'pad'``, ``'ballast'``, ... or ``'support[2]'`` for an unnamed layer.
+        """
+        name = self.support[index].name
+        return name if name else f"support[{index}]"
+
+    def field_label(self, path: str) -> str:
+        """A human name for a dotted field: ``'support[2].stiffness'`` -> ``'ballast stiffness'``.
+
+        Parameters
+        ----------
+        path : str
+            A dotted field of the model file (``rail.mass``, ``support[0].damping``).
+
+        Returns
+        -------
+        str
+            With the layer's ``name`` when it has one (``'pad damping'``),
+            ``'rail mass'`` for the rail, else the path itself.
+        """
+        m = re.fullmatch(r"support\[(\d+)\]\.(\w+)", path)
+        if m and int(m.group(1)) < len(self.support) and self.support[int(m.group(1))].name:
+            return f"{self.support[int(m.group(1))].name} {m.group(2).replace('_', ' ')}"
+        m = re.fullmatch(r"rail\.(\w+)", path)
+        if m:
+            return f"rail {m.group(1).replace('_', ' ')}"
+        return path
+
+    # -- parameters in kernel order ------------------------------------
     def parameter_symbols(self) -> tuple[str, ...]:
         """Names of the physical parameters in kernel argument order.
 
-        ``('EI', 'm1', 'k1', 'c1', 'm2', 'k2', 'c2', ...)``: the rail, then for
-        each spring ``j`` its ``kj, cj`` followed by the mass below it.
+        ``('EI', 'm1', 'k1', 'c1', 'm2', 'k2', 'c2', ...)``: the rail (then
+        ``kGA, rhoI`` for a Timoshenko rail and ``N_a`` for an axial force),
+        then for each spring ``j`` its ``kj, cj`` (and ``Gj``, Pasternak)
+        followed by the mass below it (``mj``, and ``EIj`` for a beam layer).
         """
-        return parameter_symbols(self.topology)
+        return parameter_symbols(self.signature)
 
     def parameter_values(self) -> tuple[float, ...]:
         """Parameter values in the order of :meth:`parameter_symbols`."""
-        values = [self.rail.bending_stiffness, self.rail.mass]
-        for layer in self.support:
-            if isinstance(layer, Spring):
-                values += [layer.stiffness, layer.damping]
-            else:
-                values.append(layer.mass)
-        return tuple(values)
+        return tuple(getattr_path(self, f) for f in self.parameter_fields())
 
     def parameter_fields(self) -> tuple[str, ...]:
-        """Public field names in the order of :meth:`parameter_symbols`."""
+        """Public field names (dotted paths) in the order of :meth:`parameter_symbols`."""
+        r = self.rail
         names = ["rail.bending_stiffness", "rail.mass"]
+        if r.kind == "timoshenko":
+            names += ["rail.shear_stiffness", "rail.rotary_inertia"]
+        if r.axial_force != 0.0:
+            names.append("rail.axial_force")
         for i, layer in enumerate(self.support):
             if isinstance(layer, Spring):
                 names += [f"support[{i}].stiffness", f"support[{i}].damping"]
+                if layer.shear_stiffness != 0.0:
+                    names.append(f"support[{i}].shear_stiffness")
             else:
                 names.append(f"support[{i}].mass")
+                if layer.bending_stiffness != 0.0:
+                    names.append(f"support[{i}].bending_stiffness")
         return tuple(names)
 
     @property
@@ -262,17 +425,85 @@ class Track:
         return cls(Rail(bending_stiffness, rail_mass), tuple(layers))
 
 
-def parameter_symbols(topology: str) -> tuple[str, ...]:
-    """Kernel argument names (after ``omega, V``) for a chain topology like ``'SMS'``."""
+def getattr_path(obj, path: str):
+    """The value at a dotted field path such as ``'support[2].stiffness'`` or ``'rail.mass'``.
+
+    Parameters
+    ----------
+    obj : Track
+        Where to look (``rail``, ``support[i]`` and their attributes).
+    path : str
+        The dotted path.
+
+    Returns
+    -------
+    object
+        The value.
+    """
+    for part in path.split("."):
+        m = re.fullmatch(r"(\w+)\[(\d+)\]", part)
+        obj = getattr(obj, m.group(1))[int(m.group(2))] if m else getattr(obj, part)
+    return obj
+
+
+def split_signature(signature: str) -> tuple[str, tuple[str, ...]]:
+    """``'T-S-M-S'`` -> ``('T', ('S', 'M', 'S'))``; a bare topology ``'SMS'`` -> ``('EB', ('S', 'M', 'S'))``.
+
+    Parameters
+    ----------
+    signature : str
+        A :attr:`Track.signature`.
+
+    Returns
+    -------
+    rail_code, layer_codes : str, tuple of str
+        ``'EB'``, ``'EBN'``, ``'T'`` or ``'TN'``, and one code per layer.
+
+    Raises
+    ------
+    ValueError
+        If the signature has an unknown code.
+    """
+    if "-" in signature:
+        rail, *layers = signature.split("-")
+    else:
+        rail, layers = "EB", list(signature)
+    if rail not in ("EB", "EBN", "T", "TN") or not layers or any(c not in ("S", "SG", "M", "MB") for c in layers):
+        raise ValueError(f"signature: expected e.g. 'SMS' or 'T-S-MB-SG', got {signature!r}")
+    return rail, tuple(layers)
+
+
+def parameter_symbols(signature: str) -> tuple[str, ...]:
+    """Kernel argument names (after ``omega, V``) for a signature like ``'SMS'`` or ``'TN-SG-MB-S'``.
+
+    Parameters
+    ----------
+    signature : str
+        A :attr:`Track.signature` (a bare topology is a plain Euler-Bernoulli track).
+
+    Returns
+    -------
+    tuple of str
+        ``EI, m1`` [, ``kGA, rhoI``] [, ``N_a``], then per spring ``kj, cj``
+        [, ``Gj``] and per mass layer ``mj`` [, ``EIj``].
+
+    Raises
+    ------
+    ValueError
+        If the signature has an unknown code.
+    """
+    rail, layers = split_signature(signature)
     names = ["EI", "m1"]
+    if rail.startswith("T"):
+        names += ["kGA", "rhoI"]
+    if rail.endswith("N"):
+        names.append("N_a")
     spring, node = 0, 1
-    for ch in topology:
-        if ch == "S":
+    for code in layers:
+        if code.startswith("S"):
             spring += 1
-            names += [f"k{spring}", f"c{spring}"]
-        elif ch == "M":
+            names += [f"k{spring}", f"c{spring}"] + ([f"G{spring}"] if code == "SG" else [])
+        else:
             node += 1
-            names.append(f"m{node}")
-        else:  # pragma: no cover - guarded by Track validation
-            raise ValueError(f"topology: unknown layer code {ch!r} in {topology!r}")
+            names += [f"m{node}"] + ([f"EI{node}"] if code == "MB" else [])
     return tuple(names)
