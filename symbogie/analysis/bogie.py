@@ -12,6 +12,16 @@ With ``G_ij = G(x_i - x_j)`` (receiver ``i``, source ``j``), ``G_H = 1/kH`` and
 rail at the contact ``w_i = sum_j G_ij dQ_j`` and wheel ``z_i = dQ_i / (w^2
 M_i) = -G_w,i dQ_i`` (the paper prints ``+G_w``: a sign slip). Everything is
 per unit roughness amplitude ``r0`` with phase zero at the leading wheel.
+
+A vehicle with bogie frames and a car body (variants notes sec. 3) replaces
+``diag(G_w,i)`` by its wheel receptance matrix ``H_v(w)``
+(:func:`symbogie.numeric.vehicle.wheel_receptance`):
+
+.. math::
+
+    (G + I/k_H + H_v)\\,\\Delta Q = -r, \\qquad z = -H_v \\Delta Q, \\qquad w = G \\Delta Q .
+
+Free wheels (no bogies) give exactly today's ``H_v = diag(-1/(w^2 M_i))``.
 """
 
 from __future__ import annotations
@@ -23,8 +33,9 @@ import numpy as np
 from ..model.vehicle import Model
 from ..numeric.green import green, track_roots
 from ..numeric.receptance import as_frequencies, as_positions
+from ..numeric.vehicle import wheel_receptance
 
-__all__ = ["FRF", "frf", "deflection", "system_matrix", "receptance_matrix"]
+__all__ = ["FRF", "frf", "deflection", "system_matrix", "receptance_matrix", "vehicle_receptance"]
 
 
 @dataclass(frozen=True)
@@ -89,18 +100,52 @@ def receptance_matrix(model: Model, omega) -> np.ndarray:
     return g[:, index]
 
 
+def vehicle_receptance(model: Model, omega) -> np.ndarray:
+    """The vehicle's wheel receptance ``H_v(w)`` [m/N], shape (n, n_wheels, n_wheels).
+
+    ``diag(-1/(w^2 M_i))`` for free wheels (model notes sec. 6); the wheel block
+    of ``D(w)^{-1}`` with bogie frames and a body (variants notes sec. 3, see
+    :func:`symbogie.numeric.vehicle.wheel_receptance`). Wheel ``z = -H_v dQ``.
+
+    Parameters
+    ----------
+    model : Model
+        The vehicle's wheels, bogies and body (the track is not used).
+    omega : complex or array_like of complex
+        Angular frequencies ``w`` [rad/s], finite and nonzero; may be complex.
+
+    Returns
+    -------
+    complex ndarray, shape (n_omega, n_wheels, n_wheels)
+        ``H_v(w)`` [m/N].
+
+    Raises
+    ------
+    ValueError
+        If ``model`` is not a Model or an ``omega`` is zero or not finite.
+    """
+    if not isinstance(model, Model):
+        raise ValueError(f"model: expected a Model, got {model!r}")
+    return wheel_receptance(model.vehicle, omega)
+
+
 def system_matrix(model: Model, omega) -> np.ndarray:
-    """``A(w) = G + diag(G_H + G_w,i)`` [m/N], shape (n, n_wheels, n_wheels); ``A dQ = -r``.
+    """``A(w) = G + I/kH + H_v`` [m/N], shape (n, n_wheels, n_wheels); ``A dQ = -r``.
 
     The coupled wheel-rail system of model notes sec. 6 (paper eqs 11-13 with
-    corrected signs):
+    corrected signs), with free wheels:
 
     .. math::
 
         A_{ij}(\\omega) = G(x_i - x_j) + \\delta_{ij}\\left(\\frac{1}{k_H} - \\frac{1}{\\omega^2 M_i}\\right),
-        \\qquad \\sum_j A_{ij}\\,\\Delta Q_j = -r_i .
+        \\qquad \\sum_j A_{ij}\\,\\Delta Q_j = -r_i ;
 
-    The zeros of ``det A`` in complex ``omega`` are the poles of the coupled system.
+    with bogie frames and a body ``diag(-1/(w^2 M_i))`` is replaced by the
+    vehicle's wheel receptance ``H_v(w)`` (variants notes sec. 3,
+    :func:`vehicle_receptance`): ``A = G + I/k_H + H_v``.
+    The zeros of ``det A`` in complex ``omega`` are the poles of the coupled
+    system (with bogies, ``det A`` also has poles: the modes of the vehicle in
+    the air, where ``det D(w) = 0``).
 
     Parameters
     ----------
@@ -128,13 +173,23 @@ def system_matrix(model: Model, omega) -> np.ndarray:
 
 
 def _matrices(model: Model, omega: np.ndarray):
-    """``G`` and ``A = G + diag(G_H + G_w)`` for nonzero ``omega``."""
+    """``G`` and ``A = G + I/kH + H_v`` for nonzero ``omega``."""
     G = receptance_matrix(model, omega)
     A = G.copy()
-    M = np.asarray(model.vehicle.masses())
-    idx = np.arange(len(M))
-    A[:, idx, idx] += 1.0 / model.vehicle.contact_stiffness - 1.0 / (omega[:, None] ** 2 * M[None, :])
+    _add_vehicle(model, omega, A)
     return G, A
+
+
+def _add_vehicle(model: Model, omega: np.ndarray, A: np.ndarray) -> None:
+    """``A += I/kH + H_v`` in place (free wheels: the same arithmetic as ``1/kH - 1/(w^2 M_i)``)."""
+    v = model.vehicle
+    M = np.asarray(v.masses())
+    idx = np.arange(len(M))
+    if not v.has_suspension:
+        A[:, idx, idx] += 1.0 / v.contact_stiffness - 1.0 / (omega[:, None] ** 2 * M[None, :])
+        return
+    A += wheel_receptance(v, omega)
+    A[:, idx, idx] += 1.0 / v.contact_stiffness
 
 
 def roughness_phase(model: Model, omega) -> np.ndarray:
@@ -158,7 +213,8 @@ def frf(model: Model, frequency_hz) -> FRF:
     Roughness ``r(x') = r0 exp(i w x'/V)`` (wavelength ``2 pi V / w``): wheel
     ``i`` sees ``r0 exp(i w t) exp(-i w a_i / V)`` (model notes sec. 3). At
     ``f = 0`` the limit is taken: the wheels follow the roughness, no dynamic
-    force.
+    force. With bogie frames and a body the wheel is ``z = -H_v dQ`` (variants
+    notes sec. 3); free wheels ``z_i = dQ_i / (w^2 M_i)``.
 
     Parameters
     ----------
@@ -189,9 +245,21 @@ def frf(model: Model, frequency_hz) -> FRF:
     wheel[~moving] = r[~moving]
     M = np.asarray(model.vehicle.masses())
     rows = np.flatnonzero(moving)
+    sprung = model.vehicle.has_suspension
     for start in range(0, rows.size, FRF_CHUNK):  # memory stays bounded for long grids
         idx = rows[start : start + FRF_CHUNK]
         w = omega[idx]
+        if sprung:  # A = G + I/kH + H_v (variants notes sec. 3); wheel z = -H_v dQ
+            G = receptance_matrix(model, w)
+            H = wheel_receptance(model.vehicle, w)
+            A = G + H
+            k = np.arange(n_w)
+            A[:, k, k] += 1.0 / model.vehicle.contact_stiffness
+            q = _solve(A, -r[idx])
+            dQ[idx] = q
+            rail[idx] = np.matmul(G, q[:, :, None])[:, :, 0]
+            wheel[idx] = -np.matmul(H, q[:, :, None])[:, :, 0]
+            continue
         # A = G + diag(G_H + G_w) built in place (no copy of G): only the diagonal differs
         A = receptance_matrix(model, w)
         k = np.arange(n_w)

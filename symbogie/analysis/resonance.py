@@ -61,6 +61,7 @@ import numpy as np
 
 from ..model.validate import check_positive
 from ..model.vehicle import Model
+from ..numeric.vehicle import coupled_coordinates, dynamic_stiffness, vehicle_response, wheel_receptance
 from .bogie import frf, system_matrix
 
 __all__ = [
@@ -71,6 +72,8 @@ __all__ = [
     "damping_study",
     "frf_peaks",
     "pole_count",
+    "mode_participation",
+    "mode_label",
 ]
 
 #: Poles closer than this [Hz] are one cluster (reported with multiplicity).
@@ -140,6 +143,7 @@ def _newton(
     alive = np.ones(n, dtype=bool)
     k = np.asarray(branch, dtype=int).copy()
     masses = np.asarray(model.vehicle.masses(), dtype=float)
+    sprung = model.vehicle.has_suspension
     first = True
     for _ in range(maxit):
         idx = np.where(alive & ~done)[0]
@@ -166,7 +170,13 @@ def _newton(
         p[idx] -= step
         # a true zero, not a flat spot: |mu| small against the size of the terms that make up A
         w = 2 * np.pi * p[idx]
-        scale = 1.0 / model.vehicle.contact_stiffness + np.max(1.0 / np.abs(w[:, None] ** 2 * masses[None, :]), axis=1)
+        if sprung:  # the size of the vehicle's wheel receptance H_v (variants notes sec. 3)
+            hv = wheel_receptance(model.vehicle, w)
+            scale = 1.0 / model.vehicle.contact_stiffness + np.max(np.abs(np.diagonal(hv, axis1=1, axis2=2)), axis=1)
+        else:  # free wheels: H_v = diag(-1/(w^2 M_i))
+            scale = 1.0 / model.vehicle.contact_stiffness + np.max(
+                1.0 / np.abs(w[:, None] ** 2 * masses[None, :]), axis=1
+            )
         scale = np.maximum(scale, np.max(np.abs(mu), axis=1))
         small = np.abs(mu[rows, kk]) <= 1e-6 * scale
         done[idx] |= (np.abs(step) < tol * np.maximum(1.0, np.abs(p[idx]))) & ~bad & small
@@ -221,6 +231,12 @@ def pole_count(model: Model, fmin: float, fmax: float, im_max: float, im_min: fl
 
         n = \\frac{1}{2\\pi} \\oint_{\\partial R} d \\arg \\det A(2 \\pi p) .
 
+    With bogie frames or a body, ``det A`` has poles where the vehicle in the air
+    resonates (``det D(w) = 0``, the poles of ``H_v``, variants notes sec. 3); the
+    winding number is then taken of ``det A det D_c``, with ``D_c`` the block of
+    the vehicle's dynamic stiffness over the sprung wheels, frames and body,
+    which is analytic there: it counts the poles of the coupled system.
+
     Parameters
     ----------
     model : Model
@@ -251,8 +267,13 @@ def pole_count(model: Model, fmin: float, fmax: float, im_max: float, im_min: fl
     corners = [complex(fmin, im_min), complex(fmax, im_min), complex(fmax, im_max), complex(fmin, im_max)]
     n_init = 201 * max(1, model.vehicle.n_wheels // 3)
 
+    _, coords = coupled_coordinates(model.vehicle)
+
     def phase(z):
         sign, _ = np.linalg.slogdet(_A(model, z))
+        if coords.size:  # det A det D_c: the poles of H_v (vehicle modes in the air) cancel
+            D = dynamic_stiffness(model.vehicle, 2.0 * np.pi * np.asarray(z, dtype=complex))
+            sign = sign * np.linalg.slogdet(D[:, coords[:, None], coords[None, :]])[0]
         if not np.all(np.isfinite(sign)) or np.any(sign == 0):
             raise ArithmeticError(f"pole_count: det A is singular or not finite on the boundary near {z[0]}")
         return sign
@@ -390,6 +411,31 @@ def _n_checked(poles, cuts) -> int:
     return int(sum(all(abs(p.real - c) > CUT_GAP_HZ for c in cuts) for p in poles))
 
 
+def _rigid_track_poles(model: Model) -> np.ndarray:
+    """Complex frequencies ``p`` [Hz], ``Re p > 0``, of the vehicle's frame and body modes with the wheels held.
+
+    Zeros of ``det(K_rr + i w C_rr - w^2 M_rr)`` over the frame and body
+    coordinates (variants notes sec. 3), from the companion matrix of
+    ``s^2 M + s C + K`` with ``s = i w``.
+    """
+    v = model.vehicle
+    if not v.has_suspension:
+        return np.zeros(0, dtype=complex)
+    from ..numeric.vehicle import matrices
+
+    M, C, K = matrices(v)
+    r = np.arange(v.n_wheels, v.n_coordinates)
+    Mi = 1.0 / np.diag(M)[r]
+    n = r.size
+    comp = np.zeros((2 * n, 2 * n))
+    comp[:n, n:] = np.eye(n)
+    comp[n:, :n] = -Mi[:, None] * K[np.ix_(r, r)]
+    comp[n:, n:] = -Mi[:, None] * C[np.ix_(r, r)]
+    s_ = np.linalg.eigvals(comp)
+    p = -1j * s_ / (2.0 * np.pi)
+    return p[p.real > 0]
+
+
 def _find_poles(model: Model, fmin: float, fmax: float, im_max: float, df: float | None = None, check: bool = True):
     """All poles in the search rectangle, with multiplicity; returns (poles, modes, grid, gain, count)."""
     f = _scan_grid(fmin, fmax, df)
@@ -409,6 +455,13 @@ def _find_poles(model: Model, fmin: float, fmax: float, im_max: float, df: float
             for k in ks:
                 seeds.append(p_c[r])
                 branches.append(int(k))
+    # the vehicle's own modes (frame and body on a rigid track) seed the poles near them: with damping
+    # they need not show as minima of sigma_min on the real axis, and sit below the coarse complex grid
+    for q in _rigid_track_poles(model):
+        if fmin <= q.real <= fmax and -IM_BELOW <= q.imag <= im_max:
+            for k in range(model.vehicle.n_wheels):
+                seeds.append(q)
+                branches.append(k)
     found: list[complex] = []
     modes: list[np.ndarray] = []
     _refine_seeds(model, seeds, branches, found, modes, fmin, fmax, im_max, step)
@@ -604,6 +657,110 @@ def _shows_as_peak(model: Model, poles: np.ndarray, n_local: int = 201):
     return shows, reasons
 
 
+# ------------------------------------------------------------------ modal participation
+#: Coordinates whose share of the vehicle's kinetic energy is at least this fraction of the largest share
+#: are named together in a mode's label.
+LABEL_SHARE = 0.5
+
+
+def mode_participation(model: Model, pole_hz, contact_force) -> dict:
+    """Share of each vehicle coordinate in the kinetic energy of a mode of the coupled system.
+
+    At the pole ``p`` (``w = 2 pi p``) the mode's contact forces ``dQ`` (a null
+    vector of ``A(w)``) drive the vehicle: ``u = -D(w)^{-1} B dQ`` (variants notes
+    sec. 3). The share of coordinate ``k`` is
+
+    .. math::
+
+        s_k = \\frac{M_{kk} |u_k|^2}{\\sum_l M_{ll} |u_l|^2},
+
+    its part of the vehicle's kinetic energy (``M`` is diagonal: wheel, frame and
+    body masses and pitch inertias). The track's own motion is not counted.
+
+    Parameters
+    ----------
+    model : Model
+        Track and vehicle.
+    pole_hz : complex
+        The pole ``p = w / 2 pi`` [Hz].
+    contact_force : array_like of complex, shape (n_wheels,)
+        The mode's contact forces ``dQ`` (any normalisation).
+
+    Returns
+    -------
+    dict
+        ``{coordinate name: share}`` with the names of
+        :meth:`~symbogie.model.vehicle.Vehicle.coordinate_names` (``'wheel 1'``,
+        ``'frame 1 bounce'``, ``'body pitch'``, ...); the shares add up to 1.
+
+    Raises
+    ------
+    ValueError
+        If ``pole_hz`` is zero or not finite, or ``contact_force`` has the wrong length.
+    """
+    _check_model(model)
+    v = model.vehicle
+    w = 2.0 * np.pi * complex(pole_hz)
+    q = np.asarray(contact_force, dtype=complex).reshape(1, -1)
+    u = vehicle_response(v, np.array([w]), q)[0]
+    m = np.concatenate(
+        [
+            np.asarray(v.masses(), dtype=float),
+            np.array([x for b in v.bogies for x in (b.frame_mass, b.frame_pitch_inertia)]),
+            np.array([] if v.body is None else [v.body.mass, v.body.pitch_inertia]),
+        ]
+    )
+    e = m * np.abs(u) ** 2
+    total = e.sum()
+    e = e / total if total > 0 and np.isfinite(total) else np.full(e.shape, 1.0 / e.size)
+    return {name: float(x) for name, x in zip(v.coordinate_names(), e)}
+
+
+def mode_label(participation: dict) -> str:
+    """A short name for a mode from its kinetic-energy shares (:func:`mode_participation`).
+
+    The coordinates whose share is at least ``LABEL_SHARE`` (0.5) times the
+    largest are named: wheels as ``'wheel 2 on track (P2-type)'`` or
+    ``'wheels 1, 3 on track (P2-type)'`` (the unsprung mass bouncing on the track
+    stiffness), frame and body coordinates by name (``'frame 1 pitch'``,
+    ``'body bounce'``), joined by ``' + '``.
+
+    Parameters
+    ----------
+    participation : dict
+        ``{coordinate name: share}``.
+
+    Returns
+    -------
+    str
+        The label (``''`` for an empty dict).
+    """
+    if not participation:
+        return ""
+    top = max(participation.values())
+    names = [k for k, x in participation.items() if x >= LABEL_SHARE * top]
+    wheels = [k.split()[1] for k in names if k.startswith("wheel ")]
+    parts = [k for k in names if not k.startswith("wheel ")]
+    # the dominant group first
+    lead = max(names, key=lambda k: participation[k])
+    if wheels:
+        w = ("wheel " if len(wheels) == 1 else "wheels ") + ", ".join(wheels) + " on track (P2-type)"
+        parts = [w] + parts if lead.startswith("wheel ") else parts + [w]
+    return " + ".join(parts)
+
+
+def _labels(model: Model, poles, modes):
+    parts, labels = [], []
+    for p, x in zip(poles, modes):
+        try:
+            d = mode_participation(model, p, x)
+        except (ValueError, np.linalg.LinAlgError):
+            d = {}
+        parts.append(d)
+        labels.append(mode_label(d))
+    return labels, parts
+
+
 # ------------------------------------------------------------------ results
 @dataclass(frozen=True)
 class Resonances:
@@ -627,6 +784,13 @@ class Resonances:
         Whether the dampings were set to zero.
     band_hz : tuple
         ``(fmin, fmax, im_max)`` of the search rectangle [Hz].
+    labels : list of str
+        For each pole of ``poles_hz``, which bodies move most (:func:`mode_label`):
+        ``'body bounce'``, ``'frame 1 pitch'``, ``'wheel 2 on track (P2-type)'``, ...
+        (suppressed poles carry theirs under the key ``"label"``).
+    participation : list of dict
+        For each pole of ``poles_hz``, ``{coordinate: share of the vehicle's kinetic
+        energy}`` (:func:`mode_participation`).
     """
 
     frequency_hz: np.ndarray
@@ -636,6 +800,8 @@ class Resonances:
     count: int | None = None
     undamped: bool = True
     band_hz: tuple = ()
+    labels: list = field(default_factory=list)
+    participation: list = field(default_factory=list)
 
     def to_dict(self) -> dict:
         """JSON-ready: complex numbers as ``[re, im]`` pairs."""
@@ -645,11 +811,14 @@ class Resonances:
             "damping_ratio": [float(z) for z in self.damping_ratio],
             "suppressed": [
                 {"pole_hz": [float(s["pole_hz"].real), float(s["pole_hz"].imag)], "reason": s["reason"]}
+                | ({"label": s["label"]} if "label" in s else {})
                 for s in self.suppressed
             ],
             "count": self.count,
             "undamped": self.undamped,
             "band_hz": [float(b) for b in self.band_hz],
+            "labels": list(self.labels),
+            "participation": [{k: float(x) for k, x in d.items()} for d in self.participation],
         }
 
 
@@ -670,7 +839,8 @@ def resonances(
     model : Model
         Track and vehicle (any number of wheels; any speed ``V``, including 0).
     undamped : bool
-        If True (default) all track dampings are set to zero first.
+        If True (default) all dampings are set to zero first: the track's and the
+        suspension's (:meth:`~symbogie.model.vehicle.Model.without_damping`).
     fmax, fmin : float
         Band [Hz] of the real parts of the poles searched, ``0 < fmin < fmax``.
     im_max : float, optional
@@ -685,18 +855,26 @@ def resonances(
     -------
     Resonances
         ``frequency_hz`` ascending; poles to ``STEP_TOL_HZ`` (Newton), far
-        better than the 1e-4 Hz asked for.
+        better than the 1e-4 Hz asked for; each pole labelled by the bodies that
+        move most (``labels``, ``participation``). With bogie frames and a body the
+        poles include the vehicle's modes (body and frame bounce and pitch: pass a
+        ``fmin`` below 1 Hz for the body).
     """
     _check_model(model)
     fmin, fmax = _check_band(fmin, fmax)
     if df is not None:
         df = check_positive("df", df)
-    m = model.with_damping_scaled(0.0) if undamped else model
+    m = model.without_damping() if undamped else model
     im_max = _default_im_max(m, fmax) if im_max is None else check_positive("im_max", im_max)
-    poles, _, f, gain, count = _find_poles(m, fmin, fmax, im_max, df, check)
+    poles, pmodes, f, gain, count = _find_poles(m, fmin, fmax, im_max, df, check)
     shows, reasons = _shows_as_peak(m, poles)
     kept = poles[shows]
-    sup = [{"pole_hz": complex(p), "reason": r} for p, s, r in zip(poles, shows, reasons) if not s]
+    labels, parts = _labels(m, poles, pmodes)
+    sup = [
+        {"pole_hz": complex(p), "reason": r, "label": lab}
+        for p, s, r, lab in zip(poles, shows, reasons, labels)
+        if not s
+    ]
     return Resonances(
         frequency_hz=kept.real.copy(),
         poles_hz=kept,
@@ -705,6 +883,8 @@ def resonances(
         count=count,
         undamped=bool(undamped),
         band_hz=(fmin, fmax, im_max),
+        labels=[lab for lab, s in zip(labels, shows) if s],
+        participation=[d for d, s in zip(parts, shows) if s],
     )
 
 
