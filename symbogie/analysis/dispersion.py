@@ -1,0 +1,677 @@
+"""Speed as a subject: dispersion branches, critical speeds, and the response as the speed is swept.
+
+Free waves of the undamped track at rest, ``u exp(i (q x' + Om t))``, satisfy
+the Hermitian generalised eigenproblem (variants notes sec. 4)
+
+.. math::
+
+    \\mathbf K(q)\\,\\mathbf u = \\Omega^2\\,\\mathbf M\\,\\mathbf u ,
+
+assembled in the fixed frame by :mod:`symbogie.numeric.wavenumber` for every
+track variant. Its solutions ``Om_n(q)`` are the dispersion branches. A
+constant load moving at ``V`` excites, in the frame of the load, the waves
+with ``Om = V q`` (the kinematic line); it resonates where the line touches
+a branch,
+
+.. math::
+
+    \\Omega_n(q^*) = V q^*, \\qquad \\frac{d\\Omega_n}{dq}(q^*) = V ,
+
+i.e. at the interior minima of the phase speed ``Om_n(q)/q``: the critical
+speeds. For one spring layer under an Euler-Bernoulli rail with axial force
+``N`` this is ``V_cr = sqrt((2 sqrt(k EI) + N)/m)`` (Kenney 1954 for
+``N = 0``: ``(4 k EI / m^2)^(1/4)``). A mass layer without bending stiffness
+gives a *flat* branch (``Om -> sqrt((k_above + k_below)/m_j)``, phase speed
+``-> 0``): an undamped track radiates into it at any speed, and that branch
+has no critical speed of its own.
+
+:func:`speed_sweep` follows the dead-load deflection of a vehicle (model
+notes sec. 6, ``w(x) = sum_j Q0_j G(x - x_j; w = 0)``) and the undamped
+resonances of the coupled system over a range of speeds.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..model.track import Track
+from ..model.validate import check_positive
+from ..model.vehicle import Model
+from ..numeric import wavenumber as _wn
+from ..numeric.receptance import as_positions
+from .bogie import deflection
+from .resonance import resonances as _resonances
+
+__all__ = [
+    "Dispersion",
+    "CriticalSpeeds",
+    "SpeedSweep",
+    "dispersion",
+    "critical_speeds",
+    "speed_sweep",
+]
+
+TWO_PI = 2.0 * math.pi
+
+FLAT_EXPLANATION = (
+    "{names} {verb} no bending stiffness: {pron} a continuum of uncoupled oscillators, so {branches} "
+    "flatten{s} to a constant frequency and {its} phase speed falls to 0 as the wavenumber grows. "
+    "Undamped, the track radiates waves into {them} at ANY speed V > 0 (roots of P(lambda) on the "
+    "imaginary axis); {pron2} no critical speed of {its} own. Damping or bending stiffness in the layer "
+    "removes this."
+)
+
+
+def _check_track(track) -> Track:
+    if isinstance(track, Model):
+        return track.track
+    if not isinstance(track, Track):
+        raise ValueError(f"track: expected a Track (or a Model), got {track!r}")
+    return track
+
+
+def _flat_layers(track: Track) -> list[str]:
+    names = []
+    layers = track.support
+    for i, layer in enumerate(layers):
+        if layer.kind == "mass" and layer.bending_stiffness == 0.0:
+            if layers[i - 1].shear_stiffness == 0.0 and layers[i + 1].shear_stiffness == 0.0:
+                names.append(track.layer_label(i))
+    return names
+
+
+def _flat_explanation(track: Track) -> str:
+    names = _flat_layers(track)
+    if not names:
+        return ""
+    many = len(names) > 1
+    return FLAT_EXPLANATION.format(
+        names=("the mass layers " + ", ".join(repr(n) for n in names)) if many else f"the mass layer {names[0]!r}",
+        verb="have" if many else "has",
+        pron="they are each" if many else "it is",
+        branches="their branches" if many else "its branch",
+        s="" if many else "s",
+        its="their" if many else "its",
+        them="them" if many else "it",
+        pron2="they have" if many else "it has",
+    )
+
+
+# ------------------------------------------------------------------ dispersion
+@dataclass(frozen=True)
+class Dispersion:
+    """Dispersion branches of the undamped track at rest.
+
+    Attributes
+    ----------
+    wavenumber : ndarray, shape (n_q,)
+        ``q`` [1/m] (angular wavenumber, ``2 pi / wavelength``).
+    frequency_hz : ndarray, shape (n_q, n_branches)
+        ``Om_n(q) / 2 pi`` [Hz], ascending along each row.
+    fields : tuple of str
+        The track's fields (``'rail'``, ``'rail rotation'``, the mass layers).
+    flat : ndarray of bool, shape (n_branches,)
+        True for the branches that flatten (a mass layer without bending).
+    signature : str
+        The track's :attr:`symbogie.Track.signature`.
+    explanation : str
+        Why the flat branches flatten and what it means ('' if none).
+    """
+
+    wavenumber: np.ndarray
+    frequency_hz: np.ndarray
+    fields: tuple
+    flat: np.ndarray
+    signature: str
+    explanation: str = ""
+
+    units = {"wavenumber": "1/m", "frequency_hz": "Hz", "phase_speed": "m/s"}
+
+    @property
+    def n_branches(self) -> int:
+        """Number of branches (one per field with mass)."""
+        return self.frequency_hz.shape[1]
+
+    @property
+    def phase_speed(self) -> np.ndarray:
+        """``Om_n(q) / q`` [m/s], shape (n_q, n_branches) (inf at ``q = 0``)."""
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return TWO_PI * self.frequency_hz / np.abs(self.wavenumber)[:, None]
+
+    def to_dict(self) -> dict:
+        """JSON-ready: ``wavenumber`` [1/m], ``frequency_hz`` [Hz] (rows per wavenumber), units and flags."""
+        return {
+            "signature": self.signature,
+            "fields": list(self.fields),
+            "units": dict(self.units),
+            "wavenumber": self.wavenumber.tolist(),
+            "frequency_hz": self.frequency_hz.tolist(),
+            "flat": [bool(f) for f in self.flat],
+            "explanation": self.explanation,
+        }
+
+    def plot(self, ax=None, speeds=None):
+        """Draw the branches ``f_n(q)`` [Hz] and, optionally, kinematic lines ``Om = V q``.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Where to draw; a new figure if None.
+        speeds : sequence of float, optional
+            Speeds ``V`` [m/s] whose kinematic lines ``f = V q / 2 pi`` are drawn
+            (e.g. a :class:`CriticalSpeeds`).
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+        """
+        if ax is None:
+            import matplotlib.pyplot as plt
+
+            _, ax = plt.subplots(figsize=(7, 4.5))
+        q = self.wavenumber
+        for n in range(self.n_branches):
+            kind = "flat branch" if self.flat[n] else "branch"
+            ax.plot(q, self.frequency_hz[:, n], lw=1.4, label=f"{kind} {n + 1}")
+        if speeds is not None:
+            top = float(np.nanmax(self.frequency_hz))
+            for V in np.atleast_1d(np.asarray(speeds, dtype=float)):
+                ax.plot(q, V * q / TWO_PI, "--", lw=0.9, color="0.4")
+                qt = min(float(q[-1]), TWO_PI * top / V) if V > 0 else float(q[-1])
+                ax.annotate(f"V = {V:.0f} m/s", (qt, V * qt / TWO_PI), fontsize="small", color="0.3")
+            ax.set_ylim(0, 1.05 * top)
+        ax.set_xlabel("wavenumber q [1/m]")
+        ax.set_ylabel("frequency [Hz]")
+        ax.set_title(f"dispersion of the undamped track ({self.signature})")
+        ax.legend(fontsize="small")
+        ax.grid(True, alpha=0.3)
+        return ax
+
+
+def _as_wavenumbers(wavenumber) -> np.ndarray:
+    try:
+        q = np.atleast_1d(np.asarray(wavenumber, dtype=float))
+    except (TypeError, ValueError):
+        raise ValueError(f"wavenumber: expected real numbers [1/m], got {wavenumber!r}") from None
+    if q.ndim != 1:
+        raise ValueError(f"wavenumber: expected a 1-D array [1/m], got shape {q.shape}")
+    bad = ~np.isfinite(q)
+    if bad.any():
+        raise ValueError(f"wavenumber: must be finite [1/m], got {q[bad][0]!r}")
+    return q
+
+
+def dispersion(track, wavenumber) -> Dispersion:
+    """Branch frequencies [Hz] of the undamped track at rest at each wavenumber, ascending.
+
+    Solves ``K(q) u = Om^2 M u`` (Hermitian, fixed frame; variants notes
+    sec. 4) for every track variant, ``K``, ``M`` from
+    :func:`symbogie.numeric.wavenumber.matrices`. For one spring layer under
+    an Euler-Bernoulli rail: ``Om^2 = (EI q^4 + N q^2 + k) / m``.
+
+    Parameters
+    ----------
+    track : Track or Model
+        The track (a Model's track); dampings are ignored.
+    wavenumber : array_like, shape (n_q,)
+        ``q`` [1/m], finite (the branches are even in ``q``).
+
+    Returns
+    -------
+    Dispersion
+        ``frequency_hz`` (n_q, n_branches) [Hz], ascending per wavenumber.
+
+    Raises
+    ------
+    ValueError
+        For a bad track or wavenumber, or an unstable track (compressive
+        ``rail.axial_force`` beyond buckling), naming the field and value.
+    """
+    track = _check_track(track)
+    q = _as_wavenumbers(wavenumber)
+    omega = _wn.branches(track, q)
+    n_flat = _wn.flat_branch_count(track)
+    flat = np.arange(omega.shape[1]) < n_flat
+    return Dispersion(q, omega / TWO_PI, _wn.field_labels(track), flat, track.signature, _flat_explanation(track))
+
+
+# ------------------------------------------------------------------ critical speeds
+@dataclass(frozen=True)
+class CriticalSpeeds:
+    """Critical speeds of the undamped track; behaves as an array of the speeds [m/s].
+
+    Attributes
+    ----------
+    speed : ndarray, shape (n,)
+        Critical speeds ``V_cr`` [m/s], ascending.
+    wavenumber : ndarray, shape (n,)
+        ``q*`` [1/m] where the kinematic line ``Om = V_cr q`` touches the branch.
+    frequency_hz : ndarray, shape (n,)
+        ``Om_n(q*) / 2 pi`` [Hz], the fixed-frame frequency of that wave.
+    branch : ndarray of int, shape (n,)
+        Index of the branch (0 = lowest).
+    flat_branches : tuple of int
+        Indices of the branches that flatten (no critical speed of their own).
+    radiates_at_any_speed : bool
+        True if a flat branch exists: undamped, the track radiates at every ``V > 0``.
+    explanation : str
+        Why (empty when no branch is flat).
+    signature : str
+        The track's :attr:`symbogie.Track.signature`.
+    """
+
+    speed: np.ndarray
+    wavenumber: np.ndarray
+    frequency_hz: np.ndarray
+    branch: np.ndarray
+    flat_branches: tuple = ()
+    radiates_at_any_speed: bool = False
+    explanation: str = ""
+    signature: str = ""
+
+    units = {"speed": "m/s", "wavenumber": "1/m", "frequency_hz": "Hz"}
+
+    def __array__(self, dtype=None, copy=None):
+        return np.asarray(self.speed, dtype=dtype)
+
+    def __len__(self) -> int:
+        return len(self.speed)
+
+    def __getitem__(self, i):
+        return self.speed[i]
+
+    def __iter__(self):
+        return iter(self.speed)
+
+    @property
+    def lowest(self) -> float:
+        """The lowest critical speed [m/s] (``nan`` if there is none)."""
+        return float(self.speed[0]) if len(self.speed) else math.nan
+
+    def to_dict(self) -> dict:
+        """JSON-ready: lists of ``speed`` [m/s], ``wavenumber`` [1/m], ``frequency_hz`` [Hz], ``branch``, flags."""
+        return {
+            "signature": self.signature,
+            "units": dict(self.units),
+            "speed": self.speed.tolist(),
+            "wavenumber": self.wavenumber.tolist(),
+            "frequency_hz": self.frequency_hz.tolist(),
+            "branch": [int(b) for b in self.branch],
+            "flat_branches": [int(b) for b in self.flat_branches],
+            "radiates_at_any_speed": bool(self.radiates_at_any_speed),
+            "explanation": self.explanation,
+        }
+
+    def plot(self, ax=None, track=None, wavenumber=None):
+        """Phase speeds ``Om_n/q`` [m/s] of the branches with the critical speeds marked.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Where to draw; a new figure if None.
+        track : Track, optional
+            Draw its phase-speed curves too (else only the points).
+        wavenumber : array_like, optional
+            ``q`` [1/m] for the curves; default a logarithmic range around the points.
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+        """
+        if ax is None:
+            import matplotlib.pyplot as plt
+
+            _, ax = plt.subplots(figsize=(7, 4.5))
+        if track is not None:
+            if wavenumber is None:
+                centre = float(np.median(self.wavenumber)) if len(self.wavenumber) else 1.0
+                wavenumber = np.logspace(math.log10(centre) - 2, math.log10(centre) + 1.5, 600)
+            d = dispersion(track, wavenumber)
+            c = d.phase_speed
+            for n in range(d.n_branches):
+                ax.loglog(d.wavenumber, c[:, n], lw=1.3, ls=":" if d.flat[n] else "-",
+                          label=f"{'flat ' if d.flat[n] else ''}branch {n + 1}")
+        for V, q, n in zip(self.speed, self.wavenumber, self.branch):
+            ax.plot([q], [V], "o", color="C3")
+            ax.axhline(V, color="C3", ls="--", lw=0.8)
+            ax.annotate(f"V_cr = {V:.1f} m/s (branch {n + 1})", (q, V), textcoords="offset points",
+                        xytext=(6, 6), fontsize="small", color="C3")
+        ax.set_xlabel("wavenumber q [1/m]")
+        ax.set_ylabel("phase speed Om/q [m/s]")
+        ax.set_title("critical speeds: minima of the phase speed")
+        if track is not None:
+            ax.legend(fontsize="small")
+        ax.grid(True, which="both", alpha=0.3)
+        return ax
+
+
+def critical_speeds(track) -> CriticalSpeeds:
+    """Critical speeds [m/s] of the undamped track, ascending, with their wavenumbers and frequencies.
+
+    The interior local minima over ``q > 0`` of each branch's phase speed
+    ``Om_n(q)/q`` (variants notes sec. 4): where the kinematic line
+    ``Om = V q`` is tangent to a branch, ``Om_n(q*) = V q*`` and
+    ``dOm_n/dq (q*) = V``. Found on a logarithmic wavenumber grid and refined
+    on the tangency condition with the group velocity from Hellmann-Feynman
+    (:func:`symbogie.numeric.wavenumber.phase_speed_minima`), to about
+    ``1e-15`` relative. One spring layer: ``V_cr = sqrt((2 sqrt(k EI) + N)/m)``.
+
+    Parameters
+    ----------
+    track : Track or Model
+        The track (a Model's track); dampings are ignored.
+
+    Returns
+    -------
+    CriticalSpeeds
+        Array-like over the speeds; ``radiates_at_any_speed`` and
+        ``explanation`` say whether a flat branch (a mass layer without
+        bending stiffness) makes the undamped track radiate at every speed.
+
+    Raises
+    ------
+    ValueError
+        For a bad track, or an unstable one (compressive axial force beyond buckling).
+    """
+    track = _check_track(track)
+    found = _wn.phase_speed_minima(track)
+    n_flat = _wn.flat_branch_count(track)
+    return CriticalSpeeds(
+        speed=np.array([d["speed"] for d in found]),
+        wavenumber=np.array([d["wavenumber"] for d in found]),
+        frequency_hz=np.array([d["omega"] / TWO_PI for d in found]),
+        branch=np.array([d["branch"] for d in found], dtype=int),
+        flat_branches=tuple(range(n_flat)),
+        radiates_at_any_speed=n_flat > 0,
+        explanation=_flat_explanation(track),
+        signature=track.signature,
+    )
+
+
+# ------------------------------------------------------------------ speed sweep
+@dataclass(frozen=True)
+class SpeedSweep:
+    """Dead-load deflection and undamped resonances of a vehicle at a range of speeds.
+
+    Attributes
+    ----------
+    speed : ndarray, shape (n_V,)
+        Speeds ``V`` [m/s].
+    x : ndarray, shape (n_x,)
+        Positions [m] relative to the leading wheel (positive ahead).
+    deflection : ndarray, shape (n_V, n_x)
+        Rail deflection [m] (positive downward) under the static wheel loads.
+    wheel_deflection : ndarray, shape (n_V, n_wheels)
+        Deflection [m] under each wheel.
+    peak : ndarray, shape (n_V,)
+        Largest deflection over ``x`` [m].
+    peak_position : ndarray, shape (n_V,)
+        Where it is [m] (behind the leading wheel when negative: the lag).
+    static_peak : float
+        The largest deflection at ``V = 0`` [m].
+    static_wheel_deflection : ndarray, shape (n_wheels,)
+        Deflection under each wheel at ``V = 0`` [m].
+    amplification : ndarray, shape (n_V,)
+        Dynamic amplification factor ``peak / static_peak`` [-].
+    wheel_amplification : ndarray, shape (n_V, n_wheels)
+        ``wheel_deflection / static_wheel_deflection`` [-].
+    critical_speeds : CriticalSpeeds
+        Of the model's track.
+    resonance_hz : list of ndarray or None
+        Undamped resonances [Hz] of the coupled system at each speed
+        (:func:`symbogie.resonances`, ``undamped=True``); None if not computed.
+    band_hz : tuple
+        ``(fmin, fmax)`` [Hz] of the resonance search.
+    """
+
+    speed: np.ndarray
+    x: np.ndarray
+    deflection: np.ndarray
+    wheel_deflection: np.ndarray
+    peak: np.ndarray
+    peak_position: np.ndarray
+    static_peak: float
+    static_wheel_deflection: np.ndarray
+    amplification: np.ndarray
+    wheel_amplification: np.ndarray
+    critical_speeds: CriticalSpeeds
+    resonance_hz: list | None = None
+    band_hz: tuple = field(default_factory=tuple)
+
+    units = {
+        "speed": "m/s",
+        "x": "m",
+        "deflection": "m",
+        "wheel_deflection": "m",
+        "peak": "m",
+        "peak_position": "m",
+        "static_peak": "m",
+        "amplification": "-",
+        "wheel_amplification": "-",
+        "resonance_hz": "Hz",
+    }
+
+    def to_dict(self, profiles: bool = True) -> dict:
+        """JSON-ready dictionary of the sweep (units under ``'units'``).
+
+        Parameters
+        ----------
+        profiles : bool, optional
+            Include the full deflection profiles ``deflection`` (n_V x n_x). Default True.
+
+        Returns
+        -------
+        dict
+        """
+        out = {
+            "units": dict(self.units),
+            "speed": self.speed.tolist(),
+            "peak": self.peak.tolist(),
+            "peak_position": self.peak_position.tolist(),
+            "amplification": self.amplification.tolist(),
+            "wheel_deflection": self.wheel_deflection.tolist(),
+            "wheel_amplification": self.wheel_amplification.tolist(),
+            "static_peak": float(self.static_peak),
+            "static_wheel_deflection": self.static_wheel_deflection.tolist(),
+            "critical_speeds": self.critical_speeds.to_dict(),
+            "resonance_hz": None if self.resonance_hz is None else [r.tolist() for r in self.resonance_hz],
+            "band_hz": [float(b) for b in self.band_hz],
+        }
+        if profiles:
+            out["x"] = self.x.tolist()
+            out["deflection"] = self.deflection.tolist()
+        return out
+
+    def plot(self, ax=None):
+        """Amplification factor against speed (and the resonances on a second panel if computed).
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes or sequence of two, optional
+            Where to draw; a new figure if None (two panels when resonances
+            were computed).
+
+        Returns
+        -------
+        matplotlib.axes.Axes or list of Axes
+        """
+        two = self.resonance_hz is not None
+        if ax is None:
+            import matplotlib.pyplot as plt
+
+            _, axes = plt.subplots(1, 2 if two else 1, figsize=(12 if two else 7, 4.5), squeeze=False)
+            axes = list(axes[0])
+        else:
+            axes = list(ax) if isinstance(ax, (list, tuple, np.ndarray)) else [ax]
+        a = axes[0]
+        a.plot(self.speed, self.amplification, "-", lw=1.5, label="peak / static peak")
+        for V in self.critical_speeds.speed:
+            for b in axes[: 2 if two else 1]:
+                b.axvline(V, color="C3", ls="--", lw=0.9)
+            a.annotate(f"V_cr = {V:.0f} m/s", (V, 1.0), textcoords="offset points", xytext=(4, 4),
+                       fontsize="small", color="C3")
+        a.set_xlabel("speed V [m/s]")
+        a.set_ylabel("dynamic amplification factor [-]")
+        a.set_title("dead-load deflection against speed")
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize="small")
+        if two and len(axes) > 1:
+            b = axes[1]
+            for V, f in zip(self.speed, self.resonance_hz):
+                if len(f):
+                    b.plot(np.full(len(f), V), f, ".", color="C0", ms=4)
+            b.set_xlabel("speed V [m/s]")
+            b.set_ylabel("undamped resonance [Hz]")
+            b.set_title("resonances of the coupled system")
+            b.grid(True, alpha=0.3)
+        return axes if len(axes) > 1 else a
+
+
+#: Relative distance to a critical speed within which an undamped static response is refused.
+AT_CRITICAL_RTOL = 1e-10
+
+
+def check_not_critical(track: Track, speeds, crit: CriticalSpeeds | None = None) -> None:
+    """Refuse speeds at a critical speed of an undamped track (the static response is infinite).
+
+    Parameters
+    ----------
+    track : Track
+        The track.
+    speeds : array_like
+        ``V`` [m/s].
+    crit : CriticalSpeeds, optional
+        The track's critical speeds, if already known.
+
+    Raises
+    ------
+    ValueError
+        If the track is undamped and ``|V| = V_cr`` to ``AT_CRITICAL_RTOL``
+        (relative), naming the speed and ``V_cr``.
+    """
+    if not track.undamped:
+        return
+    crit = critical_speeds(track) if crit is None else crit
+    for V in np.atleast_1d(np.asarray(speeds, dtype=float)):
+        for vc in crit.speed:
+            if abs(abs(V) - vc) <= AT_CRITICAL_RTOL * vc:
+                raise ValueError(
+                    f"speed: V = {V!r} m/s is the critical speed V_cr = {vc!r} m/s of the undamped track: "
+                    "the static response is infinite there (add damping, or move off V_cr)"
+                )
+
+
+def _as_speeds(speeds) -> np.ndarray:
+    try:
+        v = np.atleast_1d(np.asarray(speeds, dtype=float))
+    except (TypeError, ValueError):
+        raise ValueError(f"speeds: expected real numbers [m/s], got {speeds!r}") from None
+    if v.ndim != 1 or v.size == 0:
+        raise ValueError(f"speeds: expected a non-empty 1-D array [m/s], got shape {v.shape}")
+    bad = ~np.isfinite(v)
+    if bad.any():
+        raise ValueError(f"speeds: must be finite [m/s], got {v[bad][0]!r}")
+    return v
+
+
+def speed_sweep(
+    model: Model,
+    speeds,
+    x=None,
+    *,
+    resonances: bool = True,
+    fmin: float = 5.0,
+    fmax: float = 200.0,
+) -> SpeedSweep:
+    """Dead-load deflection, its peak and the amplification factor, and the undamped resonances, against speed.
+
+    At each speed ``V`` the deflection ``w(x) = sum_j Q0_j G(x - x_j; w = 0, V)``
+    (model notes sec. 6, :func:`symbogie.analysis.bogie.deflection`), its peak
+    over ``x`` and the dynamic amplification factor against the static
+    (``V = 0``) peak; for one wheel on one undamped spring layer below the
+    critical speed, Kenney's ``w(0) = (P lambda / 2k) / sqrt(1 - alpha^2)``,
+    ``alpha = V / V_cr``. With ``resonances=True`` also the resonances of the
+    coupled system with the track's dampings set to zero,
+    :func:`symbogie.analysis.resonance.resonances` (``undamped=True``, without
+    the argument-principle count, for speed).
+
+    Parameters
+    ----------
+    model : Model
+        Track and vehicle (static loads ``Q0`` on the wheels).
+    speeds : array_like, shape (n_V,)
+        ``V`` [m/s], finite, sub- and supercritical; the sign is the travel direction.
+    x : array_like, optional
+        Positions [m] relative to the leading wheel; default 400 points from
+        10 m behind the last wheel to 10 m ahead.
+    resonances : bool, optional
+        Also compute the undamped resonances at each speed (slower). Default True.
+    fmin, fmax : float, optional
+        Band [Hz] of the resonance search. Default 5-200 Hz.
+
+    Returns
+    -------
+    SpeedSweep
+
+    Raises
+    ------
+    ValueError
+        For a bad model, speed or position; or for an undamped track at
+        exactly a critical speed (the static response is infinite), naming
+        the speed and ``V_cr``.
+    """
+    if not isinstance(model, Model):
+        raise ValueError(f"model: expected a Model, got {model!r}")
+    v = _as_speeds(speeds)
+    xw = np.asarray(model.vehicle.positions, dtype=float)
+    if x is None:
+        xs = np.linspace(xw.min() - 10.0, 10.0, 400)
+    else:
+        xs = as_positions(x)
+    if resonances:
+        fmin = check_positive("fmin", fmin)
+        fmax = check_positive("fmax", fmax)
+        if fmax <= fmin:
+            raise ValueError(f"fmax: must be > fmin ({fmin!r} Hz), got {fmax!r}")
+    crit = critical_speeds(model.track)
+    check_not_critical(model.track, v, crit)
+    pts = np.concatenate([xs, xw])
+    w0 = deflection(model.with_speed(0.0), pts)
+    static_peak = float(w0[: xs.size].max())
+    static_wheels = w0[xs.size :]
+    W = np.empty((v.size, pts.size))
+    res = [] if resonances else None
+    for i, V in enumerate(v):
+        m = model.with_speed(float(V))
+        W[i] = w0 if V == 0 else deflection(m, pts)
+        if resonances:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                r = _resonances(m, undamped=True, fmin=fmin, fmax=fmax, check=False)
+            res.append(np.asarray(r.frequency_hz, dtype=float))
+    prof = W[:, : xs.size]
+    wheels = W[:, xs.size :]
+    k = np.argmax(prof, axis=1)
+    peak = prof[np.arange(v.size), k]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        amp = peak / static_peak
+        wamp = wheels / static_wheels[None, :]
+    return SpeedSweep(
+        speed=v,
+        x=xs,
+        deflection=prof,
+        wheel_deflection=wheels,
+        peak=peak,
+        peak_position=xs[k],
+        static_peak=static_peak,
+        static_wheel_deflection=static_wheels,
+        amplification=amp,
+        wheel_amplification=wamp,
+        critical_speeds=crit,
+        resonance_hz=res,
+        band_hz=(fmin, fmax) if resonances else (),
+    )
