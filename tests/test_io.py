@@ -34,9 +34,9 @@ def test_model_to_dict_has_exactly_the_issue_keys():
     assert set(d) == {"rail", "support", "vehicle"}
     assert d["rail"] == {"bending_stiffness": 6.42e6, "mass": 60.0}
     assert d["support"] == [
-        {"kind": "spring", "stiffness": 400e6, "damping": 92.95e3},
-        {"kind": "mass", "mass": 129.0},
-        {"kind": "spring", "stiffness": 400e6, "damping": 92.95e3},
+        {"kind": "spring", "name": "pad", "stiffness": 400e6, "damping": 92.95e3},
+        {"kind": "mass", "name": "sleepers", "mass": 129.0},
+        {"kind": "spring", "name": "ballast", "stiffness": 400e6, "damping": 92.95e3},
     ]
     assert d["vehicle"] == {
         "speed": 60.0,
@@ -165,7 +165,11 @@ BAD = [
     (lambda d: d["vehicle"].update(sped=1.0), r"^vehicle\.sped: unknown key; did you mean 'speed'\?"),
     (lambda d: d.update(vehicel={}), r"^vehicel: unknown key; did you mean 'vehicle'\?"),
     (lambda d: d["vehicle"].update(colour="red"), r"^vehicle\.colour: unknown key; valid keys: speed, wheel_mass"),
-    (lambda d: d["support"][1].update(stiffness=1.0), r"^support\[1\]\.stiffness: unknown key; valid keys: kind, mass"),
+    (
+        lambda d: d["support"][1].update(stiffness=1.0),
+        r"^support\[1\]\.stiffness: unknown key \(a mass layer has no stiffness: that is a spring layer's\); "
+        r"valid keys: kind, name, mass, bending_stiffness",
+    ),
     (
         lambda d: d["support"][0].update(kind="sprig"),
         r"^support\[0\]\.kind: expected 'spring' or 'mass', got 'sprig'; did you mean 'spring'\?",

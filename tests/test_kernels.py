@@ -9,14 +9,15 @@ import numpy as np
 import pytest
 
 from symbogie.numeric import kernels
-from symbogie.numeric._kernels import BUILTIN
-from symbogie.symbolic.codegen import builtin_path, kernel_source
+from symbogie.numeric._kernels import BUILTIN, GENERATOR_VERSION
+from symbogie.numeric.kernels import builtin_path
+from symbogie.symbolic.codegen import kernel_source
 
 
 @pytest.mark.parametrize("topology", sorted(BUILTIN))
 def test_committed_kernel_is_up_to_date(topology):
-    assert builtin_path(topology).read_text(encoding="utf-8") == kernel_source(topology), (
-        f"regenerate with: python -m symbogie.symbolic.codegen ({topology})"
+    assert builtin_path(topology).read_text(encoding="utf-8") == kernel_source(topology, GENERATOR_VERSION), (
+        f"regenerate with: python -m symbogie.numeric.kernels ({topology})"
     )
 
 

@@ -1,16 +1,20 @@
 """High-precision references with mpmath, independent of SymPy and of the kernels.
 
 Nothing here uses the generated kernels or the SymPy derivation. The operator
-matrix is assembled directly from the chain as a tridiagonal matrix of
-polynomials in ``lambda`` (the moving-frame time derivative is
-``d/dt -> i w - V lambda``):
+matrix is assembled directly from the fixed-frame equations of the chain and
+its variant (Timoshenko rail, axial force, Pasternak springs, beam layers;
+variants notes sec. 1-2) as a matrix of polynomials in ``lambda`` (the
+moving-frame time derivative is ``d/dt -> i w - V lambda``):
 
-* rail: ``EI lambda^4 + m1 (i w - V lambda)^2 + k1 + c1 (i w - V lambda)``
-* node ``j``: ``mj (i w - V lambda)^2`` plus the impedances of the springs above and below
-* off-diagonal ``j, j+1``: ``-(kj + cj (i w - V lambda))``
+* rail: ``EI lambda^4 - N_a lambda^2 + m1 (i w - V lambda)^2`` plus the spring below
+  (Timoshenko: two rows, for ``w`` and the rotation ``psi``)
+* node ``j``: ``mj (i w - V lambda)^2 + EIj lambda^4`` plus the springs above and below
+* spring ``j``: ``zj = kj + cj (i w - V lambda) - Gj lambda^2``, off-diagonal ``-zj``
 
-``P`` is its determinant and ``N`` the determinant without the rail, both by the
-three-term recurrence for tridiagonal determinants, in mpmath arithmetic.
+``P`` is its determinant and ``N`` the determinant without the rail, by
+cofactor expansion, in mpmath arithmetic. The wavenumber integral takes the
+rail's entry of ``H(q, w - V q)^-1``, the fixed-frame dynamic stiffness
+(:func:`fixed_frame_matrix`) inverted by :func:`mpmath.lu_solve` at each ``q``.
 
 Two independent evaluations of ``G(s)`` are offered:
 
@@ -29,10 +33,11 @@ from dataclasses import dataclass
 
 import mpmath as mp
 
-from ..model.track import Mass, Spring, Track
+from ..model.track import Mass, Track
 
 __all__ = [
     "polynomials",
+    "fixed_frame_matrix",
     "residue_green",
     "integral_green",
     "ReferenceRoots",
@@ -60,29 +65,99 @@ def _pscale(a, c):
     return [c * x for x in a]
 
 
+def _layer_matrix(track: Track, dt, lam_poly):
+    """The operator matrix ``L`` as polynomials in ``lambda`` (ascending lists), by hand from the fixed frame.
+
+    ``dt`` is ``d/dt`` (a polynomial), ``lam_poly`` is ``d/dx`` (``[0, 1]``).
+    Fields: rail ``w``, [rail rotation ``psi``], mass layers from the top.
+    """
+    r = track.rail
+    l2 = _pmul(lam_poly, lam_poly)
+    l4 = _pmul(l2, l2)
+    dt2 = _pmul(dt, dt)
+    timo = r.kind == "timoshenko"
+    n_mass = sum(isinstance(layer, Mass) for layer in track.support)
+    n = 1 + (1 if timo else 0) + n_mass
+    zero = [mp.mpc(0)]
+    L = [[list(zero) for _ in range(n)] for _ in range(n)]
+    N_a = mp.mpf(r.axial_force)
+    if timo:
+        kga, rhoi = mp.mpf(r.shear_stiffness), mp.mpf(r.rotary_inertia)
+        # m w_tt - kGA (w'' - psi') - N w'' ;  rhoI psi_tt - EI psi'' - kGA (w' - psi)
+        L[0][0] = _padd(_pscale(dt2, mp.mpf(r.mass)), _pscale(l2, -(kga + N_a)))
+        L[0][1] = _pscale(lam_poly, kga)
+        L[1][0] = _pscale(lam_poly, -kga)
+        L[1][1] = _padd(_padd(_pscale(dt2, rhoi), _pscale(l2, -mp.mpf(r.bending_stiffness))), [kga])
+    else:
+        L[0][0] = _padd(_padd(_pscale(l4, mp.mpf(r.bending_stiffness)), _pscale(dt2, mp.mpf(r.mass))),
+                        _pscale(l2, -N_a))
+    node_index = [0]  # matrix index of each displacement node (rail, then the mass layers)
+    k = 2 if timo else 1
+    for layer in track.support:
+        if isinstance(layer, Mass):
+            node_index.append(k)
+            L[k][k] = _padd(_pscale(dt2, mp.mpf(layer.mass)), _pscale(l4, mp.mpf(layer.bending_stiffness)))
+            k += 1
+    node = 0
+    for layer in track.support:
+        if isinstance(layer, Mass):
+            node += 1
+            continue
+        # force density on the node above: k du + c du_t - G du''
+        z = _padd(_padd([mp.mpf(layer.stiffness)], _pscale(dt, mp.mpf(layer.damping))),
+                  _pscale(l2, -mp.mpf(layer.shear_stiffness)))
+        a = node_index[node]
+        L[a][a] = _padd(L[a][a], z)
+        if node + 1 < len(node_index):
+            b = node_index[node + 1]
+            L[b][b] = _padd(L[b][b], z)
+            L[a][b] = _padd(L[a][b], _pscale(z, -1))
+            L[b][a] = _padd(L[b][a], _pscale(z, -1))
+    return L
+
+
+def _pdet(M):
+    """Determinant of a small matrix of polynomials by cofactor expansion along the first row."""
+    n = len(M)
+    if n == 1:
+        return M[0][0]
+    total = [mp.mpc(0)]
+    for j in range(n):
+        if all(c == 0 for c in M[0][j]):
+            continue
+        minor = [[M[i][c] for c in range(n) if c != j] for i in range(1, n)]
+        term = _pmul(M[0][j], _pdet(minor))
+        total = _padd(total, term if j % 2 == 0 else _pscale(term, -1))
+    return total
+
+
 def polynomials(track: Track, omega, speed):
     """``P`` and ``N`` as ascending coefficient lists (mpmath numbers) at the current precision.
 
     ``P(lambda) = det L`` and ``N(lambda)`` = the rail cofactor of ``L`` (the
     determinant with the rail's row and column removed), with ``D -> lambda``:
     model notes sec. 4 (paper eq 9 corrected: ``det L = L11 L22 - L12 L21``)
-    generalised to any chain. ``L`` is tridiagonal; with ``d_t = i w - V
-    lambda`` (paper eq 5),
+    generalised to any chain and variant. ``L`` is written here by hand from
+    the fixed-frame equations (variants notes sec. 1-2), with ``d/dx ->
+    lambda`` and ``d/dt -> d_t = i w - V lambda`` (paper eq 5), not from the
+    SymPy derivation:
 
     .. math::
 
-        L_{11} = EI\\,\\lambda^4 + m_1 d_t^2 + k_1 + c_1 d_t, \\qquad
-        L_{j,j+1} = L_{j+1,j} = -(k_j + c_j d_t),
+        L_{11} = EI\\,\\lambda^4 - N_a \\lambda^2 + m_1 d_t^2 + z_1, \\qquad
+        z_j = k_j + c_j d_t - G_j \\lambda^2, \\qquad L_{j,j+1} = L_{j+1,j} = -z_j,
 
-    and node ``j > 1`` has ``mj d_t^2`` plus the impedances ``k + c d_t`` of
-    the springs above and below it. Both determinants use the three-term
-    recurrence ``g_j = L_jj g_{j+1} - L_{j,j+1}^2 g_{j+2}``. For a single
-    spring layer ``N = 1``.
+    a mass node has ``m_j d_t^2 + EI_j lambda^4`` plus the ``z`` of the springs
+    above and below it, and a Timoshenko rail has the rows
+    ``(m_1 d_t^2 - (kGA + N_a) lambda^2 + z_1, kGA lambda)`` and
+    ``(-kGA lambda, rhoI d_t^2 - EI lambda^2 + kGA)``. Both determinants by
+    cofactor expansion of the matrix of polynomials. For a single spring
+    layer under an Euler-Bernoulli rail ``N = 1``.
 
     Parameters
     ----------
     track : Track
-        The rail and its support chain.
+        The rail and its support chain (any built-in variant).
     omega : number
         Circular frequency ``w`` [rad/s] (may be complex).
     speed : number
@@ -98,27 +173,37 @@ def polynomials(track: Track, omega, speed):
     w = mp.mpc(omega)
     V = mp.mpf(speed)
     dt = [1j * w, -V]  # d/dt in the moving frame, as a polynomial in lambda
-    dt2 = _pmul(dt, dt)
-    springs = [layer for layer in track.support if isinstance(layer, Spring)]
-    masses = [track.rail.mass] + [layer.mass for layer in track.support if isinstance(layer, Mass)]
-    imp = [_padd([mp.mpf(sp.stiffness)], _pscale(dt, mp.mpf(sp.damping))) for sp in springs]
-    n = len(masses)
-    diag = []
-    for j in range(n):
-        a = _pscale(dt2, mp.mpf(masses[j]))
-        a = _padd(a, imp[j])  # spring below node j
-        if j > 0:
-            a = _padd(a, imp[j - 1])  # spring above
-        diag.append(a)
-    diag[0] = _padd(diag[0], [0, 0, 0, 0, mp.mpf(track.rail.bending_stiffness)])
-    off2 = [_pmul(imp[j], imp[j]) for j in range(n - 1)]  # (-(k + c dt))^2
-    g_next2, g_next = [mp.mpc(1)], diag[n - 1]  # g_{n+1}, g_n
-    if n == 1:
-        return g_next, [mp.mpc(1)]
-    for j in range(n - 2, -1, -1):
-        g = _padd(_pmul(diag[j], g_next), _pscale(_pmul(off2[j], g_next2), -1))
-        g_next2, g_next = g_next, g
-    return g_next, g_next2
+    L = _layer_matrix(track, dt, [mp.mpc(0), mp.mpc(1)])
+    P = _pdet(L)
+    if len(L) == 1:
+        return P, [mp.mpc(1)]
+    return P, _pdet([row[1:] for row in L[1:]])
+
+
+def fixed_frame_matrix(track: Track, q, Omega):
+    """The track's dynamic stiffness in the fixed frame for a wave ``exp(i (q x' + Omega t))``.
+
+    The matrix of :func:`polynomials` evaluated with ``d/dx' -> i q`` and
+    ``d/dt -> i Omega`` (variants notes sec. 2: spring ``k + i Omega c + G q^2``,
+    mass ``EI_j q^4 - m_j Omega^2``): a number matrix, rail first.
+
+    Parameters
+    ----------
+    track : Track
+        The rail and its support chain.
+    q : number
+        Wavenumber [1/m].
+    Omega : number
+        Fixed-frame circular frequency [rad/s].
+
+    Returns
+    -------
+    mpmath.matrix
+        ``H(q, Omega)``, square; the rail's receptance is ``(H^-1)_{11}``.
+    """
+    L = _layer_matrix(track, [1j * mp.mpc(Omega)], [1j * mp.mpc(q)])
+    n = len(L)
+    return mp.matrix([[mp.mpc(sum(L[i][j])) for j in range(n)] for i in range(n)])
 
 
 def _trim(c):
@@ -340,7 +425,7 @@ def _tail(N, P, K, s, sign, terms=40):
 
 
 def integral_green(track: Track, omega, speed, s, dps: int = 20, error: bool = False):
-    """``G(s)`` [m/N] as the wavenumber integral ``1/(2 pi) int N(ik)/P(ik) e^{iks} dk``.
+    """``G(s)`` [m/N] as the wavenumber integral ``1/(2 pi) int H(k, w - V k)^-1_{11} e^{iks} dk``.
 
     Damped tracks only (the integrand must have no pole on the real axis).
     The integrand is folded onto ``k >= 0``. ``[0, K]`` (``K`` beyond every
@@ -357,7 +442,8 @@ def integral_green(track: Track, omega, speed, s, dps: int = 20, error: bool = F
 
     .. math::
 
-        G(s) = \\frac{1}{2\\pi} \\int_{-\\infty}^{\\infty} \\frac{N(ik)}{P(ik)}\\, e^{iks}\\, dk .
+        G(s) = \\frac{1}{2\\pi} \\int_{-\\infty}^{\\infty} \\left[H(k, \\omega - V k)^{-1}\\right]_{11} e^{iks}\\, dk
+        = \\frac{1}{2\\pi} \\int_{-\\infty}^{\\infty} \\frac{N(ik)}{P(ik)}\\, e^{iks}\\, dk .
 
     Parameters
     ----------
@@ -394,9 +480,14 @@ def integral_green(track: Track, omega, speed, s, dps: int = 20, error: bool = F
             K = max(K, 400 / abs(s))
         marks = {abs(r.imag) for r in active} | {abs(r.imag) + d * abs(r.real) for r in active for d in (-2, 2)}
 
-        def f(k):
-            z = 1j * k
-            return _peval(N, z) / _peval(P, z) * mp.exp(1j * k * s)
+        e0 = mp.matrix([1] + [0] * (len(fixed_frame_matrix(track, 0, omega)) - 1))
+
+        def f(k):  # the rail's entry of H(q, w - V q)^-1 (fixed frame: the wave's frequency is w - V q)
+            try:
+                h = mp.lu_solve(fixed_frame_matrix(track, k, mp.mpc(omega) - mp.mpf(speed) * k), e0)[0]
+            except ZeroDivisionError:  # far out on the tail (|k| ~ 1e10): LU loses the small entries
+                h = _peval(N, 1j * k) / _peval(P, 1j * k)
+            return h * mp.exp(1j * k * s)
 
         def folded(k):
             return f(k) + f(-k)

@@ -4,15 +4,23 @@ A model file has exactly these keys (unknown keys are errors, with the
 nearest valid key suggested)::
 
     [rail]
+    kind = "euler-bernoulli"        # optional; or "timoshenko" (then shear_stiffness, rotary_inertia)
     bending_stiffness = 6.42e6      # EI [N m^2]
     mass = 60.0                     # m1 [kg/m]
+    # shear_stiffness = 2.5e8       # kGA [N]     (timoshenko only)
+    # rotary_inertia = 0.24         # rhoI [kg m] (timoshenko only)
+    # axial_force = -1.0e6          # N [N], tension positive (optional, default 0)
     [[support]]                     # layers from the rail downward
-    kind = "spring"                 # railpad
+    kind = "spring"
+    name = "pad"                    # optional label used in messages, plots, the audit
     stiffness = 400e6               # k1 [N/m^2]
     damping = 92.95e3               # c1 [N s/m^2] (optional, default 0)
+    # shear_stiffness = 0.0         # G [N], Pasternak (optional, default 0)
     [[support]]
-    kind = "mass"                   # sleepers
+    kind = "mass"
+    name = "sleepers"
     mass = 129.0                    # m2 [kg/m]
+    # bending_stiffness = 0.0       # EIj [N m^2]: > 0 a beam layer, e.g. a slab (optional)
     [[support]]
     kind = "spring"                 # ballast, to rigid ground
     stiffness = 400e6
@@ -61,9 +69,9 @@ __all__ = [
 ]
 
 _TOP = ("rail", "support", "vehicle")
-_RAIL = ("bending_stiffness", "mass")
-_SPRING = ("kind", "stiffness", "damping")
-_MASS = ("kind", "mass")
+_RAIL = ("kind", "bending_stiffness", "mass", "shear_stiffness", "rotary_inertia", "axial_force")
+_SPRING = ("kind", "name", "stiffness", "damping", "shear_stiffness")
+_MASS = ("kind", "name", "mass", "bending_stiffness")
 _VEHICLE = ("speed", "wheel_mass", "axle_spacing", "static_load", "contact_stiffness")
 _KINDS = ("spring", "mass")
 
@@ -96,6 +104,8 @@ def _presets() -> dict:
         "mazilu-gheti-one-layer": with_track(presets.one_layer),
         "mazilu-gheti-three-layer": with_track(presets.three_layer),
         "two-bogies": two_bogies,
+        "mazilu-gheti-timoshenko": with_track(presets.timoshenko_track),
+        "slab-track": with_track(presets.slab_track),
     }
 
 
@@ -142,6 +152,83 @@ def _relabel(prefix: str, make):
         raise ValueError(f"{prefix}{exc}") from None
 
 
+def _text(field: str, value) -> str:
+    if not isinstance(value, str):
+        raise ValueError(f"{field}: expected a text in quotes, got {value!r}")
+    return value
+
+
+def _rail_from(rail: dict) -> Rail:
+    """A :class:`Rail` from its table; the timoshenko keys only with ``kind = 'timoshenko'``."""
+    kind = _text("rail.kind", rail.get("kind", "euler-bernoulli"))
+    opt = {}
+    for key in ("shear_stiffness", "rotary_inertia"):
+        if key in rail:
+            opt[key] = _number(f"rail.{key}", rail[key])
+    return Rail(
+        bending_stiffness=_number("rail.bending_stiffness", rail["bending_stiffness"]),
+        mass=_number("rail.mass", rail["mass"]),
+        kind=kind,
+        axial_force=_number("rail.axial_force", rail.get("axial_force", 0.0)),
+        **opt,
+    )
+
+
+def _layer_from(i: int, layer) -> Spring | Mass:
+    field = f"support[{i}]"
+    if not isinstance(layer, dict):
+        raise ValueError(f"{field}: expected a table, got {layer!r}")
+    if "kind" not in layer:
+        raise ValueError(f"{field}.kind: missing key (one of {', '.join(map(repr, _KINDS))})")
+    kind = layer["kind"]
+    if kind not in _KINDS:
+        close = difflib.get_close_matches(str(kind), _KINDS, n=1, cutoff=0.6)
+        hint = f"; did you mean {close[0]!r}?" if close else ""
+        raise ValueError(f"{field}.kind: expected 'spring' or 'mass', got {kind!r}{hint}")
+    name = _text(f"{field}.name", layer["name"]) if "name" in layer else None
+    if kind == "spring":
+        _table(field, layer, _SPRING, ("kind", "stiffness"))
+        k = _number(f"{field}.stiffness", layer["stiffness"])
+        c = _number(f"{field}.damping", layer.get("damping", 0.0))
+        g = _number(f"{field}.shear_stiffness", layer.get("shear_stiffness", 0.0))
+        return _relabel(f"{field}.", lambda: Spring(stiffness=k, damping=c, shear_stiffness=g, name=name))
+    if "stiffness" in layer or "damping" in layer:
+        key = "stiffness" if "stiffness" in layer else "damping"
+        raise ValueError(
+            f"{field}.{key}: unknown key (a mass layer has no {key}: that is a spring layer's); "
+            f"valid keys: {', '.join(_MASS)}"
+        )
+    _table(field, layer, _MASS, ("kind", "mass"))
+    m = _number(f"{field}.mass", layer["mass"])
+    e = _number(f"{field}.bending_stiffness", layer.get("bending_stiffness", 0.0))
+    return _relabel(f"{field}.", lambda: Mass(mass=m, bending_stiffness=e, name=name))
+
+
+def _track_to_dict(track: Track) -> tuple[dict, list]:
+    """The ``[rail]`` table and the ``[[support]]`` list of ``track``; optional keys only when set."""
+    r = track.rail
+    rail = {"bending_stiffness": r.bending_stiffness, "mass": r.mass}
+    if r.kind != "euler-bernoulli":
+        rail = {"kind": r.kind, **rail, "shear_stiffness": r.shear_stiffness, "rotary_inertia": r.rotary_inertia}
+    if r.axial_force != 0.0:
+        rail["axial_force"] = r.axial_force
+    support = []
+    for layer in track.support:
+        d = {"kind": layer.kind}
+        if layer.name:
+            d["name"] = layer.name
+        if isinstance(layer, Spring):
+            d.update(stiffness=layer.stiffness, damping=layer.damping)
+            if layer.shear_stiffness != 0.0:
+                d["shear_stiffness"] = layer.shear_stiffness
+        else:
+            d["mass"] = layer.mass
+            if layer.bending_stiffness != 0.0:
+                d["bending_stiffness"] = layer.bending_stiffness
+        support.append(d)
+    return rail, support
+
+
 # -- dict <-> Model -------------------------------------------------------------------------------
 def model_from_dict(data) -> Model:
     """Build a :class:`~symbogie.model.Model` from the parsed TOML structure.
@@ -175,38 +262,15 @@ def model_from_dict(data) -> Model:
                 f"{key}: missing {'array of tables [[' if key == 'support' else 'table ['}{key}"
                 f"{']]' if key == 'support' else ']'}"
             )
-    rail = _table("rail", data["rail"], _RAIL, _RAIL)
-    rail = Rail(
-        bending_stiffness=_number("rail.bending_stiffness", rail["bending_stiffness"]),
-        mass=_number("rail.mass", rail["mass"]),
-    )
+    rail = _table("rail", data["rail"], _RAIL, ("bending_stiffness", "mass"))
+    rail = _relabel("", lambda: _rail_from(rail))
 
     support = data["support"]
     if not isinstance(support, list):
         raise ValueError(f"support: expected an array of tables ([[support]]), got {support!r}")
     if not support:
         raise ValueError("support: at least one layer is required, got []")
-    layers = []
-    for i, layer in enumerate(support):
-        field = f"support[{i}]"
-        if not isinstance(layer, dict):
-            raise ValueError(f"{field}: expected a table, got {layer!r}")
-        if "kind" not in layer:
-            raise ValueError(f"{field}.kind: missing key (one of {', '.join(map(repr, _KINDS))})")
-        kind = layer["kind"]
-        if kind not in _KINDS:
-            close = difflib.get_close_matches(str(kind), _KINDS, n=1, cutoff=0.6)
-            hint = f"; did you mean {close[0]!r}?" if close else ""
-            raise ValueError(f"{field}.kind: expected 'spring' or 'mass', got {kind!r}{hint}")
-        if kind == "spring":
-            _table(field, layer, _SPRING, ("kind", "stiffness"))
-            k = _number(f"{field}.stiffness", layer["stiffness"])
-            c = _number(f"{field}.damping", layer.get("damping", 0.0))
-            layers.append(_relabel(f"{field}.", lambda k=k, c=c: Spring(stiffness=k, damping=c)))
-        else:
-            _table(field, layer, _MASS, _MASS)
-            m = _number(f"{field}.mass", layer["mass"])
-            layers.append(_relabel(f"{field}.", lambda m=m: Mass(mass=m)))
+    layers = [_layer_from(i, layer) for i, layer in enumerate(support)]
     track = Track(rail, tuple(layers))
 
     veh = _table("vehicle", data["vehicle"], _VEHICLE, _VEHICLE)
@@ -240,19 +304,14 @@ def model_to_dict(model: Model) -> dict:
     """
     if not isinstance(model, Model):
         raise ValueError(f"model: expected a Model, got {model!r}")
-    support = []
-    for layer in model.track.support:
-        if isinstance(layer, Spring):
-            support.append({"kind": "spring", "stiffness": layer.stiffness, "damping": layer.damping})
-        else:
-            support.append({"kind": "mass", "mass": layer.mass})
+    rail, support = _track_to_dict(model.track)
     v = model.vehicle
 
     def scalar_or_list(value):
         return list(value) if isinstance(value, tuple) else value
 
     return {
-        "rail": {"bending_stiffness": model.track.rail.bending_stiffness, "mass": model.track.rail.mass},
+        "rail": rail,
         "support": support,
         "vehicle": {
             "speed": v.speed,
@@ -271,6 +330,11 @@ _UNITS = {
     "stiffness": "[N/m^2]",
     "damping": "[N s/m^2]",
     "layer.mass": "[kg/m]",
+    "layer.bending_stiffness": "EIj [N m^2] (beam layer)",
+    "rail.shear_stiffness": "kGA [N] (timoshenko)",
+    "rail.rotary_inertia": "rhoI [kg m] (timoshenko)",
+    "rail.axial_force": "N [N], tension positive",
+    "shear_stiffness": "G [N] (Pasternak)",
     "speed": "V [m/s]",
     "wheel_mass": "M [kg]",
     "axle_spacing": "[m], leading wheel first",
@@ -306,12 +370,13 @@ def dumps(model: Model) -> str:
     """
     d = model_to_dict(model)
     lines = ["# symbogie model file (SI units)", "[rail]"]
-    lines.append(f"bending_stiffness = {_fmt(d['rail']['bending_stiffness'])}  # {_UNITS['bending_stiffness']}")
-    lines.append(f"mass = {_fmt(d['rail']['mass'])}  # {_UNITS['rail.mass']}")
+    for key, value in d["rail"].items():
+        unit = _UNITS.get(f"rail.{key}", _UNITS.get(key))
+        lines.append(f"{key} = {_fmt(value)}" + (f"  # {unit}" if unit else ""))
     for layer in d["support"]:
         lines += ["", "[[support]]"]
         for key, value in layer.items():
-            unit = _UNITS["layer.mass"] if key == "mass" else _UNITS.get(key)
+            unit = _UNITS.get(f"layer.{key}", _UNITS.get(key))
             lines.append(f"{key} = {_fmt(value)}" + (f"  # {unit}" if unit else ""))
     lines += ["", "[vehicle]"]
     for key, value in d["vehicle"].items():

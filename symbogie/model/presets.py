@@ -10,7 +10,15 @@ from __future__ import annotations
 from .track import Mass, Rail, Spring, Track
 from .vehicle import Model, Vehicle
 
-__all__ = ["mazilu_gheti", "mazilu_gheti_track", "thompson_track", "one_layer", "three_layer"]
+__all__ = [
+    "mazilu_gheti",
+    "mazilu_gheti_track",
+    "thompson_track",
+    "one_layer",
+    "three_layer",
+    "timoshenko_track",
+    "slab_track",
+]
 
 
 def mazilu_gheti_track() -> Track:
@@ -21,7 +29,11 @@ def mazilu_gheti_track() -> Track:
     """
     return Track(
         Rail(bending_stiffness=6.42e6, mass=60.0),
-        (Spring(stiffness=400e6, damping=92.95e3), Mass(mass=129.0), Spring(stiffness=400e6, damping=92.95e3)),
+        (
+            Spring(stiffness=400e6, damping=92.95e3, name="pad"),
+            Mass(mass=129.0, name="sleepers"),
+            Spring(stiffness=400e6, damping=92.95e3, name="ballast"),
+        ),
     )
 
 
@@ -61,7 +73,7 @@ def thompson_track() -> Track:
     """
     return Track(
         Rail(6.38043e6, 60.2),
-        (Spring(300e6, 3e4), Mass(250.0), Spring(100e6, 8e4)),
+        (Spring(300e6, 3e4, name="pad"), Mass(250.0, name="sleepers"), Spring(100e6, 8e4, name="ballast")),
     )
 
 
@@ -78,4 +90,34 @@ def three_layer() -> Track:
     80e6 N/m^2 with 60e3 N s/m^2 (illustrative values).
     """
     t = mazilu_gheti_track()
-    return Track(t.rail, t.support + (Mass(400.0), Spring(80e6, 60e3)))
+    return Track(t.rail, t.support + (Mass(400.0, name="ballast mass"), Spring(80e6, 60e3, name="subgrade")))
+
+
+def timoshenko_track() -> Track:
+    """The paper's track under a Timoshenko rail (shear and rotary inertia of a UIC60-like rail).
+
+    ``kGA = 2.5e8`` N (kappa ~ 0.4, G = 81 GPa, A = 7.7e-3 m^2), ``rhoI = 0.24``
+    kg m (7850 kg/m^3 x 3.06e-5 m^4); the rest as :func:`mazilu_gheti_track`
+    (variants notes sec. 5).
+    """
+    t = mazilu_gheti_track()
+    r = t.rail
+    return Track(
+        Rail(r.bending_stiffness, r.mass, kind="timoshenko", shear_stiffness=2.5e8, rotary_inertia=0.24), t.support
+    )
+
+
+def slab_track() -> Track:
+    """Slab track: rail, pad, a concrete slab (a beam layer), subgrade (illustrative values).
+
+    Pad 300e6 N/m^2 with 3e4 N s/m^2; slab 1300 kg/m with ``EI = 2.2e8`` N m^2
+    per rail; subgrade 100e6 N/m^2 with 6e4 N s/m^2 (variants notes sec. 5).
+    """
+    return Track(
+        Rail(6.42e6, 60.0),
+        (
+            Spring(300e6, 3e4, name="pad"),
+            Mass(1300.0, bending_stiffness=2.2e8, name="slab"),
+            Spring(100e6, 6e4, name="subgrade"),
+        ),
+    )

@@ -35,7 +35,7 @@ from dataclasses import dataclass, field, replace
 
 from .validate import check_nonnegative, check_positive, check_real
 
-__all__ = ["Rail", "Spring", "Mass", "Track", "parameter_symbols", "split_signature", "getattr_path"]
+__all__ = ["Rail", "Spring", "Mass", "Track", "CustomTrack", "parameter_symbols", "split_signature", "getattr_path"]
 
 
 RAIL_KINDS = ("euler-bernoulli", "timoshenko")
@@ -507,3 +507,141 @@ def parameter_symbols(signature: str) -> tuple[str, ...]:
             node += 1
             names += [f"m{node}"] + ([f"EI{node}"] if code == "MB" else [])
     return tuple(names)
+
+
+@dataclass(frozen=True)
+class CustomTrack:
+    """A track variant of the user's own, as data: what the numerics need of it.
+
+    Made by :func:`symbogie.symbolic.custom.custom_track` from fixed-frame
+    equations written in SymPy; it stands wherever a :class:`Track` does in
+    the receptance, the FRF, the dead-load deflection, the resonances and the
+    damping study. It holds no SymPy object: ``source`` is the SymPy ``srepr``
+    of the equations, so a new process regenerates the kernel if the cache
+    lacks it.
+
+    Parameters
+    ----------
+    name : str
+        A label for messages and plots.
+    signature : str
+        ``'U-<16 hex digits>'``, a hash of ``source``: the kernel key.
+    parameter_names : tuple of str
+        The physical parameters in kernel argument order.
+    values : tuple of float
+        Their values, SI units, finite.
+    damping_parameters : tuple of str
+        Names among ``parameter_names`` that :meth:`with_damping_scaled` scales.
+    source : str
+        ``srepr`` of the equations (see :mod:`symbogie.symbolic.custom`).
+    """
+
+    name: str
+    signature: str
+    parameter_names: tuple
+    values: tuple
+    damping_parameters: tuple = ()
+    source: str = ""
+
+    def __post_init__(self) -> None:
+        if not re.fullmatch(r"U-[0-9a-f]{16}", str(self.signature)):
+            raise ValueError(f"signature: expected 'U-' and 16 hex digits, got {self.signature!r}")
+        names = tuple(self.parameter_names)
+        values = tuple(check_real(f"parameters.{n}", v) for n, v in zip(names, self.values, strict=True))
+        for d in self.damping_parameters:
+            if d not in names:
+                raise ValueError(f"damping_parameters: {d!r} is not one of the parameters {list(names)}")
+        object.__setattr__(self, "parameter_names", names)
+        object.__setattr__(self, "values", values)
+        object.__setattr__(self, "damping_parameters", tuple(self.damping_parameters))
+
+    @property
+    def topology(self) -> str:
+        """The signature (a user's variant has no spring/mass chain)."""
+        return self.signature
+
+    @property
+    def is_variant(self) -> bool:
+        """Always True."""
+        return True
+
+    def parameter_symbols(self) -> tuple[str, ...]:
+        """The parameter names in kernel argument order."""
+        return self.parameter_names
+
+    def parameter_values(self) -> tuple[float, ...]:
+        """The parameter values in kernel argument order."""
+        return self.values
+
+    def parameter_fields(self) -> tuple[str, ...]:
+        """``parameters.<name>`` for each parameter."""
+        return tuple(f"parameters.{n}" for n in self.parameter_names)
+
+    def field_label(self, path: str) -> str:
+        """The parameter's name for ``parameters.<name>``.
+
+        Parameters
+        ----------
+        path : str
+            ``parameters.<name>``.
+
+        Returns
+        -------
+        str
+            ``<name>`` (the path itself if it is not of that form).
+        """
+        return path.split(".", 1)[1] if path.startswith("parameters.") else path
+
+    @property
+    def undamped(self) -> bool:
+        """True if every damping parameter is zero."""
+        return all(self.values[self.parameter_names.index(d)] == 0.0 for d in self.damping_parameters)
+
+    def with_values(self, **values) -> CustomTrack:
+        """A copy with some parameter values changed.
+
+        Parameters
+        ----------
+        **values : float
+            New values by parameter name (SI units).
+
+        Returns
+        -------
+        CustomTrack
+            The copy.
+
+        Raises
+        ------
+        ValueError
+            For an unknown parameter name or a non-finite value.
+        """
+        new = list(self.values)
+        for k, v in values.items():
+            if k not in self.parameter_names:
+                close = difflib.get_close_matches(k, self.parameter_names, n=1)
+                hint = f"; did you mean {close[0]!r}?" if close else ""
+                raise ValueError(f"parameters.{k}: not a parameter of {self.name!r}{hint}")
+            new[self.parameter_names.index(k)] = v
+        return replace(self, values=tuple(new))
+
+    def with_damping_scaled(self, factor: float) -> CustomTrack:
+        """A copy with every damping parameter multiplied by ``factor``.
+
+        Parameters
+        ----------
+        factor : float
+            Scale [-], finite and >= 0.
+
+        Returns
+        -------
+        CustomTrack
+            The scaled copy.
+
+        Raises
+        ------
+        ValueError
+            If ``factor`` is negative or not finite.
+        """
+        factor = check_nonnegative("damping_scale", factor)
+        return self.with_values(**{d: self.values[self.parameter_names.index(d)] * factor
+                                   for d in self.damping_parameters})

@@ -46,9 +46,9 @@ import numpy as np
 
 from ..model.track import Track
 from . import roots as _rt
-from .kernels import get_kernel
+from .kernels import kernel_for
 
-__all__ = ["Roots", "track_roots", "green", "AXIS_TOL"]
+__all__ = ["Roots", "track_roots", "green", "coefficient_arrays", "static_degree", "AXIS_TOL"]
 
 #: Roots with ``|Re lambda| <= AXIS_TOL * |lambda|`` are treated as lying on the
 #: imaginary axis; their side is decided by limiting absorption.
@@ -95,10 +95,41 @@ _polish = _rt.polish
 
 
 def coefficient_arrays(track: Track, omega: np.ndarray, speed: float):
-    """Coefficients of ``P``, ``N`` and ``dP/domega``, each (n, degree+1), descending."""
-    kernel = get_kernel(track.topology)
+    """Coefficients of ``P``, ``N`` and ``dP/domega`` from the track's generated kernel.
+
+    Parameters
+    ----------
+    track : Track or CustomTrack
+        The track (any variant).
+    omega : ndarray, shape (n,)
+        Circular frequencies [rad/s], real or complex.
+    speed : float
+        ``V`` [m/s].
+
+    Returns
+    -------
+    P, N, dP_domega : complex ndarray, each (n, degree + 1)
+        Descending powers of ``lambda`` (model notes sec. 5).
+    """
+    kernel = kernel_for(track)
     P, N, dP = kernel.coefficients(omega, speed, *track.parameter_values())
     return P.T, N.T, dP.T
+
+
+def static_degree(track) -> int:
+    """Degree of ``P`` at ``V = 0``: the number of near roots (the rest run off to infinity as ``V -> 0``).
+
+    Parameters
+    ----------
+    track : Track or CustomTrack
+        The track.
+
+    Returns
+    -------
+    int
+        ``DEGREE_P_STATIC`` of its kernel (4 for a plain Euler-Bernoulli chain).
+    """
+    return int(getattr(kernel_for(track), "DEGREE_P_STATIC", 4))
 
 
 def _strip_leading_zeros(P: np.ndarray, dP: np.ndarray):
@@ -130,36 +161,36 @@ def _sides(lam, P, dPw):
 SPLIT_RATIO = 1e5
 
 
-def _far_ratio(P: np.ndarray) -> np.ndarray:
-    """Estimated ratio of the smallest far root to the near-root scale, per row."""
+def _far_ratio(P: np.ndarray, d0: int = 4) -> np.ndarray:
+    """Estimated ratio of the smallest far root to the near-root scale, per row (``d0`` near roots)."""
     d = P.shape[1] - 1
-    if d <= 4:
+    if d <= d0:
         return np.zeros(P.shape[0])
     a = np.abs(P)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        beta = (a[:, -1] / a[:, -5]) ** 0.25  # near-root scale from the V = 0 part
-        ref = a[:, -5] * beta**4
+        beta = (a[:, -1] / a[:, -(d0 + 1)]) ** (1.0 / d0)  # near-root scale from the V = 0 part
+        ref = a[:, -(d0 + 1)] * beta**d0
         est = np.full(P.shape[0], np.inf)
-        for j in range(d - 4):
+        for j in range(d - d0):
             cj = a[:, j] * beta ** (d - j)
-            est = np.minimum(est, np.where(cj > 0, (ref / cj) ** (1.0 / (d - 4 - j)), np.inf))
+            est = np.minimum(est, np.where(cj > 0, (ref / cj) ** (1.0 / (d - d0 - j)), np.inf))
     return np.where(np.isfinite(beta) & (beta > 0), est, 0.0)
 
 
-def _robust(P: np.ndarray):
+def _robust(P: np.ndarray, d0: int = 4):
     """All roots by companion eigenvalues + Newton; the V -> 0 split. Returns lam, far."""
     d = P.shape[1] - 1
-    split = _far_ratio(P) > SPLIT_RATIO
+    split = _far_ratio(P, d0) > SPLIT_RATIO
     lam = np.empty((P.shape[0], d), dtype=complex)
     far = np.zeros(lam.shape, dtype=bool)
     if (~split).any():
         lam[~split] = _polish(P[~split], _companion_roots(P[~split]))
     if split.any():
         Ps = P[split]
-        near = _polish(Ps, _companion_roots(Ps[:, -5:]))
+        near = _polish(Ps, _companion_roots(Ps[:, -(d0 + 1) :]))
         with np.errstate(over="ignore", invalid="ignore"):
-            lam[split] = np.concatenate([near, _companion_roots(Ps[:, : d - 3])], axis=1)
-        far[split, 4:] = True
+            lam[split] = np.concatenate([near, _companion_roots(Ps[:, : d - d0 + 1])], axis=1)
+        far[split, d0:] = True
     return lam, far
 
 
@@ -170,7 +201,7 @@ CHUNK = 16384
 FAST_PATH = True
 
 
-def _fast(P: np.ndarray, dPw: np.ndarray, omega: np.ndarray):
+def _fast(P: np.ndarray, dPw: np.ndarray, omega: np.ndarray, d0: int = 4):
     """Certified fast roots on a real grid, robust path for the rows it cannot certify.
 
     Returns lam, far (both root-major, (d, n)) and fallback (n,): the rows
@@ -181,7 +212,7 @@ def _fast(P: np.ndarray, dPw: np.ndarray, omega: np.ndarray):
     far = np.zeros((d, n), dtype=bool)
     fallback = np.ones(n, dtype=bool)
     # tiny leading coefficients (V -> 0: far roots) and too few frequencies: robust
-    fast = ~(_far_ratio(P) > SPLIT_RATIO)
+    fast = ~(_far_ratio(P, d0) > SPLIT_RATIO)
     if FAST_PATH and fast.sum() >= _rt.MIN_FAST:
         rows = np.flatnonzero(fast)
         order = rows[np.argsort(omega[rows], kind="stable")]  # unsorted input: sort, then continue
@@ -198,7 +229,7 @@ def _fast(P: np.ndarray, dPw: np.ndarray, omega: np.ndarray):
                 lam[:, idx[ok]] = lam_c[:, ok]
             fallback[idx[ok]] = False
     if fallback.any():
-        lam_r, far_r = _robust(P[fallback])
+        lam_r, far_r = _robust(P[fallback], d0)
         lam[:, fallback], far[:, fallback] = lam_r.T, far_r.T
     return lam, far, fallback
 
@@ -207,12 +238,13 @@ def _roots_real(track: Track, omega: np.ndarray, speed: float):
     """P, dP/dw (n, D+1), roots, residues, far flags (n, d) and the fallback rows (n,)."""
     P, N, dPw = coefficient_arrays(track, omega, speed)
     P, dPw = _strip_leading_zeros(P, dPw)
+    d0 = static_degree(track)
     if np.iscomplexobj(omega) and np.any(omega.imag != 0):
-        lam, far = _robust(P)  # complex frequencies: no continuation grid
+        lam, far = _robust(P, d0)  # complex frequencies: no continuation grid
         lam, far = lam.T.copy(), far.T.copy()
         fallback = np.ones(P.shape[0], dtype=bool)
     else:
-        lam, far, fallback = _fast(P, dPw, np.real(omega).astype(float))
+        lam, far, fallback = _fast(P, dPw, np.real(omega).astype(float), d0)
     # residues N / P' root-major: NumPy's loops then run over the frequencies
     Pt, Nt = np.ascontiguousarray(P.T), np.ascontiguousarray(N.T)
     with np.errstate(over="ignore", invalid="ignore"):
@@ -302,7 +334,7 @@ def _track_vertically(track: Track, omega: np.ndarray, speed: float, lam: np.nda
     P, dPw = _strip_leading_zeros(P, dPw)
     if P.shape[1] - 1 != lam.shape[1]:
         return np.zeros(n, bool)
-    ok &= ~(_far_ratio(P) > SPLIT_RATIO)
+    ok &= ~(_far_ratio(P, static_degree(track)) > SPLIT_RATIO)
     cur = lam.copy()
     for k in range(1, VERTICAL_STEPS + 1):
         w = omega.real + 1j * omega.imag * (k / VERTICAL_STEPS)

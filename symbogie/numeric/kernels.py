@@ -1,12 +1,14 @@
-"""Finding the NumPy kernel of a support chain, generating it when needed.
+"""Finding the NumPy kernel of a support chain or variant, generating it when needed.
 
 Built-in chains (one layer ``'S'``, the paper's ``'SMS'``, three layers
 ``'SMSMS'``) have kernels committed in :mod:`symbogie.numeric._kernels`; loading them
-imports NumPy only. Any other chain is generated on first use by
-:mod:`symbogie.symbolic.codegen` (which imports SymPy, once) and cached as a
-Python file under the cache directory, keyed by a hash of the chain's topology
-and of the generator's version; later processes load the cached file without
-SymPy.
+imports NumPy only. Any other chain or variant (``'T-S-M-S'``, a user's
+``'U-...'``) is generated on first use by :mod:`symbogie.symbolic.codegen`
+(which imports SymPy, once) and cached as a Python file under the cache
+directory, keyed by a hash of the variant's signature and of the generator's
+version; later processes load the cached file without SymPy.
+
+``python -m symbogie.numeric.kernels`` rewrites the committed kernels.
 
 The cache directory is ``$SYMBOGIE_CACHE_DIR`` if set, else
 ``$XDG_CACHE_HOME/symbogie`` or ``~/.cache/symbogie``.
@@ -25,7 +27,7 @@ from types import ModuleType
 
 from ._kernels import BUILTIN, GENERATOR_VERSION
 
-__all__ = ["get_kernel", "cache_dir", "cache_key"]
+__all__ = ["get_kernel", "kernel_for", "cache_dir", "cache_key", "builtin_path", "regenerate_builtin"]
 
 
 def cache_dir() -> Path:
@@ -38,12 +40,12 @@ def cache_dir() -> Path:
 
 
 def cache_key(topology: str) -> str:
-    """Hash of the chain topology and the generator version (16 hex digits).
+    """Hash of the variant's signature and the generator version (16 hex digits).
 
     Parameters
     ----------
     topology : str
-        Chain code such as ``'SMS'`` (:attr:`symbogie.Track.topology`).
+        The signature, such as ``'SMS'`` or ``'T-S-M-S'`` (:attr:`symbogie.Track.signature`).
 
     Returns
     -------
@@ -76,31 +78,93 @@ def _write_atomic(path: Path, text: str) -> None:
 
 
 @cache
-def get_kernel(topology: str) -> ModuleType:
-    """The kernel module for a chain topology such as ``'SMS'``.
+def get_kernel(topology: str, source: str | None = None) -> ModuleType:
+    """The kernel module for a signature such as ``'SMS'`` or ``'T-S-M-S'``.
 
     Parameters
     ----------
     topology : str
-        ``'S'`` for springs and ``'M'`` for masses, from the rail downward
-        (:attr:`symbogie.Track.topology`).
+        The variant's signature (:attr:`symbogie.Track.signature`): ``'S'`` for
+        springs and ``'M'`` for masses, from the rail downward, for a plain
+        chain; codes joined by ``-`` for a variant; ``'U-<hash>'`` for a user's.
+    source : str, optional
+        For a user's variant (``'U-...'``): the ``srepr`` of its equations
+        (:attr:`symbogie.model.track.CustomTrack.source`), used when the cache
+        lacks the kernel.
 
     Returns
     -------
     module
         With ``coefficients(omega, V, *parameters)``, ``ARGUMENTS``,
-        ``DEGREE_P`` and ``DEGREE_N``.
+        ``DEGREE_P``, ``DEGREE_N`` and ``DEGREE_P_STATIC``.
+
+    Raises
+    ------
+    ValueError
+        If a user's kernel is not cached and no ``source`` is given.
     """
     if topology in BUILTIN:
         return importlib.import_module(f"symbogie.numeric._kernels.{BUILTIN[topology]}")
     key = cache_key(topology)
     path = cache_dir() / f"chain_{topology}_{key}.py"
-    name = f"symbogie_kernel_{topology}_{key}"
+    name = f"symbogie_kernel_{topology.replace('-', '_')}_{key}"
     if path.exists():
         module = _load_file(path, name)
         if getattr(module, "GENERATOR_VERSION", None) == GENERATOR_VERSION and module.TOPOLOGY == topology:
             return module
+    if topology.startswith("U-"):
+        if not source:
+            raise ValueError(f"signature: no cached kernel for the user variant {topology!r} and no source given")
+        from ..symbolic.custom import spec_from_source  # imports SymPy: only for a new variant
+
+        chain = spec_from_source(source)
+    else:
+        chain = topology
     from ..symbolic.codegen import kernel_source  # imports SymPy: only for a new chain
 
-    _write_atomic(path, kernel_source(topology))
+    _write_atomic(path, kernel_source(chain, GENERATOR_VERSION))
     return _load_file(path, name)
+
+
+def kernel_for(track) -> ModuleType:
+    """The kernel of a :class:`~symbogie.model.track.Track` or a user's :class:`~symbogie.model.track.CustomTrack`.
+
+    Parameters
+    ----------
+    track : Track or CustomTrack
+        The track.
+
+    Returns
+    -------
+    module
+        As :func:`get_kernel`.
+    """
+    return get_kernel(track.signature, getattr(track, "source", None))
+
+
+def builtin_path(topology: str) -> Path:
+    """Path of the committed kernel module of a built-in chain.
+
+    Parameters
+    ----------
+    topology : str
+        A key of ``BUILTIN`` (``'S'``, ``'SMS'``, ``'SMSMS'``).
+
+    Returns
+    -------
+    pathlib.Path
+        ``symbogie/numeric/_kernels/chain_<topology>.py``.
+    """
+    return Path(__file__).resolve().parent / "_kernels" / f"{BUILTIN[topology]}.py"
+
+
+def regenerate_builtin() -> None:
+    """Rewrite the committed kernels of the built-in chains (imports SymPy)."""
+    from ..symbolic.codegen import kernel_source
+
+    for topology in BUILTIN:
+        builtin_path(topology).write_text(kernel_source(topology, GENERATOR_VERSION), encoding="utf-8")
+
+
+if __name__ == "__main__":  # python -m symbogie.numeric.kernels
+    regenerate_builtin()

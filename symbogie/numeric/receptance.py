@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..model.track import Track
+from ..model.track import CustomTrack, Track
 from ..model.validate import check_real
 from ..model.vehicle import Model
 from .green import green, track_roots
 
-__all__ = ["receptance", "as_frequencies", "as_positions"]
+__all__ = ["receptance", "as_frequencies", "as_positions", "check_limits"]
 
 
 def as_frequencies(frequency_hz, name: str = "frequency_hz") -> np.ndarray:
@@ -80,13 +80,45 @@ def _track_and_speed(model, speed):
     if isinstance(model, Model):
         track = model.track
         speed = model.speed if speed is None else speed
-    elif isinstance(model, Track):
+    elif isinstance(model, (Track, CustomTrack)):
         track = model
         if speed is None:
             raise ValueError("speed: required when a Track (not a Model) is given, got None")
     else:
         raise ValueError(f"model: expected a Model or a Track, got {model!r}")
     return track, check_real("speed", speed)
+
+
+def check_limits(
+    track, speed: float, frequency_hz=None, speed_name: str = "speed", frequency_name: str = "frequency_hz"
+):
+    """Refuse up front a speed or frequency outside the documented valid range (docs/limits.md).
+
+    ``|V| <= 2 v_cr`` (:func:`symbogie.model.validate.check_speed`, ``v_cr = (4 k1 EI /
+    m1^2)^(1/4)``) and ``f <= FREQUENCY_MAX_HZ`` [Hz]: where the receptance is checked against
+    the mpmath reference, instead of an overflow or a failed root search deep inside.
+
+    Parameters
+    ----------
+    track : Track
+        The track.
+    speed : float
+        ``V`` [m/s].
+    frequency_hz : array_like, optional
+        Frequencies [Hz] (already validated as finite and >= 0).
+    speed_name, frequency_name : str, optional
+        Field names used in the messages.
+
+    Raises
+    ------
+    ValueError
+        Naming the field, the value and the valid range.
+    """
+    from ..model.validate import check_frequencies_max, check_speed
+
+    check_speed(speed_name, speed, track)
+    if frequency_hz is not None and np.size(frequency_hz):
+        check_frequencies_max(frequency_name, float(np.max(frequency_hz)))
 
 
 def receptance(model, frequency_hz, x, speed=None) -> np.ndarray:
@@ -122,6 +154,7 @@ def receptance(model, frequency_hz, x, speed=None) -> np.ndarray:
     """
     track, V = _track_and_speed(model, speed)
     f = as_frequencies(frequency_hz)
+    check_limits(track, V, f)
     xs = as_positions(x)
     roots = track_roots(track, 2.0 * np.pi * f, V)
     return green(roots, xs)

@@ -18,6 +18,14 @@ Steps (model notes sections 1-5; paper eqs 2, 5, 6, 9, 10):
 5. :func:`greens_function` -- the residue form
    ``G(s) = +- sum N(lambda_j) exp(lambda_j s) / P'(lambda_j)``.
 
+Variants (variants notes sec. 1-2): a Timoshenko rail adds the rotation field
+``psi`` (``kGA``, ``rhoI``), an axial force ``N_a`` adds ``-N_a w_x'x'`` to the
+rail, a Pasternak spring ``Gj`` adds ``-Gj du_x'x'`` to its force, a beam layer
+``EIj u_x'x'x'x'``. Every chain is first written as a :class:`VariantSpec`
+(fields, fixed-frame equations, parameters in kernel order, the loaded field);
+a user's own variant is a ``VariantSpec`` written by hand
+(:mod:`symbogie.symbolic.custom`) and goes through the same steps.
+
 Symbols: ``x`` moving-frame coordinate [m] (positive ahead), ``xp`` the fixed
 coordinate ``x'``, ``t`` time [s], ``V`` speed [m/s], ``omega`` circular
 frequency [rad/s], ``lam`` the wavenumber-like root variable ``lambda`` [1/m]
@@ -32,7 +40,7 @@ from functools import cache
 
 import sympy as sp
 
-from ..model.track import Mass, Rail, Spring, Track, parameter_symbols
+from ..model.track import CustomTrack, Track, parameter_symbols, split_signature
 
 __all__ = [
     "Derivation",
@@ -44,6 +52,9 @@ __all__ = [
     "characteristic_polynomial",
     "rail_cofactor",
     "greens_function",
+    "VariantSpec",
+    "builtin_spec",
+    "unknowns",
 ]
 
 x, xp, t, s, xi = sp.symbols("x x' t s xi", real=True)
@@ -54,52 +65,205 @@ D = sp.Symbol("D")  # stands for d/dx in printed operators
 F = sp.Function("F")  # amplitude of the moving point load
 
 
-def _topology(chain) -> str:
-    if isinstance(chain, Track):
-        return chain.topology
-    if isinstance(chain, str) and chain and set(chain) <= {"S", "M"}:
-        # validate the alternation with dummy values
-        Track(Rail(1.0, 1.0), tuple(Spring(1.0) if c == "S" else Mass(1.0) for c in chain))
+@dataclass(frozen=True)
+class VariantSpec:
+    """A track model as equations: the input of every derivation step.
+
+    Attributes
+    ----------
+    signature : str
+        The kernel key: ``'SMS'``, ``'T-S-M-S'``, ... for built-in chains
+        (:attr:`symbogie.Track.signature`), ``'U-<hash>'`` for a user's variant.
+    fields : tuple of sympy.Function
+        The unknown fields (undefined functions), rail displacement first for
+        built-in chains; each is applied to ``(x', t)`` in the equations.
+    equations : tuple of sympy.Expr
+        Fixed-frame equations ``expr = 0`` in ``(xp, t)``, one per field,
+        without the load.
+    parameters : tuple of sympy.Symbol
+        Physical parameters in kernel argument order (after ``omega, V``).
+    load_field : int
+        Index of the field (and equation) that carries the moving point load.
+    """
+
+    signature: str
+    fields: tuple
+    equations: tuple
+    parameters: tuple
+    load_field: int = 0
+
+    @property
+    def topology(self) -> str:
+        """The chain's topology (``'SMS'``) of a built-in signature; the signature itself otherwise."""
+        if self.signature.startswith("U-"):
+            return self.signature
+        return "".join(c[0] for c in split_signature(self.signature)[1])
+
+
+def _resolve(chain) -> VariantSpec:
+    if isinstance(chain, VariantSpec):
         return chain
+    if isinstance(chain, CustomTrack):
+        from .custom import spec_from_source
+
+        return spec_from_source(chain.source)
+    if isinstance(chain, Track):
+        return builtin_spec(chain.signature)
+    if isinstance(chain, str) and chain:
+        if "-" not in chain and not set(chain) <= {"S", "M"}:
+            raise ValueError(f"chain: expected a Track or a topology string like 'SMS', got {chain!r}")
+        return builtin_spec(chain)
     raise ValueError(f"chain: expected a Track or a topology string like 'SMS', got {chain!r}")
+
+
+def _topology(chain) -> str:
+    """The signature of ``chain`` (the kernel key)."""
+    return _resolve(chain).signature
 
 
 def symbols_for(chain) -> dict[str, sp.Symbol]:
     """The physical-parameter symbols of a chain, keyed by name (``EI``, ``m1``, ``k1`` ...).
 
-    All are declared positive, except dampings which are nonnegative.
+    All are declared positive, except dampings, Pasternak shear stiffnesses,
+    beam-layer bending stiffnesses and the rotary inertia (nonnegative) and the
+    axial force ``N_a`` (real, tension positive).
 
     Parameters
     ----------
-    chain : Track or str
-        The support chain: a :class:`symbogie.Track` or its topology string
-        (``'S'`` spring, ``'M'`` mass, from the rail down, e.g. ``'SMS'``).
+    chain : Track or str or VariantSpec
+        The support chain: a :class:`symbogie.Track`, its signature
+        (``'SMS'``, ``'T-S-M-S'``; a bare topology of ``'S'`` spring and ``'M'``
+        mass, from the rail down, is a plain Euler-Bernoulli chain), or a
+        :class:`VariantSpec`.
 
     Returns
     -------
     dict of str to sympy.Symbol
-        ``EI`` [N m^2], ``m1`` [kg/m], then per spring ``kj`` [N/m^2], ``cj``
-        [N s/m^2] and per mass layer ``mj`` [kg/m], in kernel argument order.
+        ``EI`` [N m^2], ``m1`` [kg/m], [``kGA`` [N], ``rhoI`` [kg m]],
+        [``N_a`` [N]], then per spring ``kj`` [N/m^2], ``cj`` [N s/m^2],
+        [``Gj`` [N]] and per mass layer ``mj`` [kg/m], [``EIj`` [N m^2]], in
+        kernel argument order.
 
     Raises
     ------
     ValueError
-        If ``chain`` is neither a Track nor a topology string of ``'S'`` and
-        ``'M'`` (the message names ``chain``), or the string does not
-        alternate or end in a spring (the message names ``support[i].kind``).
+        If ``chain`` is not a Track, a VariantSpec or a valid signature (the
+        message names ``chain``, ``signature`` or ``support[i].kind``).
     """
-    names = parameter_symbols(_topology(chain))
+    return {str(p): p for p in _resolve(chain).parameters}
+
+
+def _symbols(names) -> dict[str, sp.Symbol]:
     out = {}
     for name in names:
-        if name.startswith("c"):
+        if name == "N_a":
+            out[name] = sp.Symbol(name, real=True)
+        elif name.startswith(("c", "G", "rhoI")) or (name.startswith("EI") and name != "EI"):
             out[name] = sp.Symbol(name, nonnegative=True, real=True)
         else:
             out[name] = sp.Symbol(name, positive=True)
     return out
 
 
-def _nodes(topology: str) -> int:
-    return 1 + topology.count("M")
+def _check_chain(sig: str) -> None:
+    """Alternation and the final spring, with the messages of :class:`symbogie.Track`."""
+    _, layers = split_signature(sig)
+    kind = {"S": "spring", "M": "mass"}
+    for i, code in enumerate(layers):
+        expected = "S" if i % 2 == 0 else "M"
+        if code[0] != expected:
+            raise ValueError(
+                f"support[{i}].kind: expected {kind[expected]!r} (layers alternate spring, mass, "
+                f"spring, ... starting below the rail), got {kind[code[0]]!r}"
+            )
+    if layers[-1][0] != "S":
+        raise ValueError(
+            f"support[{len(layers) - 1}].kind: the chain must end in a spring to rigid ground, got 'mass'"
+        )
+
+
+@cache
+def builtin_spec(signature: str) -> VariantSpec:
+    """The fixed-frame equations of a built-in chain (model notes sec. 1, variants notes sec. 1-2).
+
+    Node 1 is the rail (``w1``; a Timoshenko rail adds its rotation ``psi``),
+    node ``j+1`` the ``j``-th mass layer; spring ``j`` joins node ``j`` to
+    node ``j+1`` (the last spring to rigid ground) with the force density
+    ``kj du + cj du_t - Gj du_x'x'`` on the node above, ``du = u_above - u_below``:
+
+    .. math::
+
+        \\text{EB: } m_1 \\ddot w_1 + EI\\,w_1'''' - N_a w_1'' + s_1 = q,
+
+        \\text{T: } m_1 \\ddot w_1 - kGA\\,(w_1'' - \\psi') - N_a w_1'' + s_1 = q, \\quad
+        \\rho I\\,\\ddot\\psi - EI\\,\\psi'' - kGA\\,(w_1' - \\psi) = 0,
+
+        m_j \\ddot w_j + EI_j w_j'''' + s_j - s_{j-1} = 0 .
+
+    Parameters
+    ----------
+    signature : str
+        A :attr:`symbogie.Track.signature` (``'SMS'``, ``'T-S-M-S'``, ...).
+
+    Returns
+    -------
+    VariantSpec
+        Fields, equations without the load, parameters in kernel order, load on field 0.
+
+    Raises
+    ------
+    ValueError
+        For an unknown signature or a chain that does not alternate or end in a spring.
+    """
+    _check_chain(signature)
+    rail, layers = split_signature(signature)
+    p = _symbols(parameter_symbols(signature))
+    n_nodes = 1 + sum(c.startswith("M") for c in layers)
+    w = [sp.Function(f"w{j}") for j in range(1, n_nodes + 1)]
+    W = [f(xp, t) for f in w]
+    fields = [w[0]]
+    Na = p.get("N_a", sp.Integer(0))
+    rail_eq = p["m1"] * sp.diff(W[0], t, 2) - Na * sp.diff(W[0], xp, 2)
+    if rail.startswith("T"):
+        psi = sp.Function("psi")
+        Psi = psi(xp, t)
+        fields.append(psi)
+        rail_eq += -p["kGA"] * (sp.diff(W[0], xp, 2) - sp.diff(Psi, xp))
+        rot = p["rhoI"] * sp.diff(Psi, t, 2) - p["EI"] * sp.diff(Psi, xp, 2) - p["kGA"] * (sp.diff(W[0], xp) - Psi)
+        eqs = [rail_eq, rot]
+    else:
+        eqs = [rail_eq + p["EI"] * sp.diff(W[0], xp, 4)]
+    node_eq = {0: 0}  # node -> index of its equation
+    node = 0
+    for code in layers:
+        if code.startswith("M"):
+            node += 1
+            fields.append(w[node])
+            node_eq[node] = len(eqs)
+            e = p[f"m{node + 1}"] * sp.diff(W[node], t, 2)
+            if code == "MB":
+                e += p[f"EI{node + 1}"] * sp.diff(W[node], xp, 4)
+            eqs.append(e)
+    node, spring = 0, 0
+    for code in layers:
+        if code.startswith("M"):
+            node += 1
+            continue
+        spring += 1
+        du = W[node] - (W[node + 1] if node + 1 < n_nodes else sp.Integer(0))  # the last spring: rigid ground
+        force = p[f"k{spring}"] * du + p[f"c{spring}"] * sp.diff(du, t)
+        if code == "SG":
+            force -= p[f"G{spring}"] * sp.diff(du, xp, 2)
+        eqs[node_eq[node]] += force
+        if node + 1 < n_nodes:
+            eqs[node_eq[node + 1]] -= force
+    return VariantSpec(
+        signature=signature,
+        fields=tuple(fields),
+        equations=tuple(sp.expand(e) for e in eqs),
+        parameters=tuple(p[n] for n in parameter_symbols(signature)),
+        load_field=0,
+    )
 
 
 def fixed_frame_equations(chain) -> list[sp.Expr]:
@@ -107,10 +271,11 @@ def fixed_frame_equations(chain) -> list[sp.Expr]:
 
     Node 1 is the rail, node ``j+1`` the ``j``-th mass layer; spring ``j``
     joins node ``j`` to node ``j+1`` (the last spring to rigid ground). Each
-    returned expression equals zero; the rail's carries the moving point load
-    ``F(t) delta(x' - V t - xi)`` (a load at moving-frame position ``xi``).
-    These are the track equations of model notes sec. 1 (paper eq 2),
-    generalised to any chain; for the paper's ``'SMS'`` chain
+    returned expression equals zero; the loaded field's equation carries the
+    moving point load ``F(t) delta(x' - V t - xi)`` (a load at moving-frame
+    position ``xi``). These are the track equations of model notes sec. 1
+    (paper eq 2), generalised to any chain and to the variants of
+    :func:`builtin_spec`; for the paper's ``'SMS'`` chain
 
     .. math::
 
@@ -123,45 +288,46 @@ def fixed_frame_equations(chain) -> list[sp.Expr]:
 
     Parameters
     ----------
-    chain : Track or str
-        The support chain: a :class:`symbogie.Track` or its topology string
-        (``'S'`` spring, ``'M'`` mass, from the rail down, e.g. ``'SMS'``).
+    chain : Track or str or VariantSpec
+        The support chain: a :class:`symbogie.Track`, its signature (``'SMS'``,
+        ``'T-S-M-S'``; a bare topology of ``'S'`` spring and ``'M'`` mass, from
+        the rail down) or a :class:`VariantSpec`.
 
     Returns
     -------
     list of sympy.Expr
-        ``lhs - rhs`` of each equation, rail first, unknowns ``w1(x', t)``, ...
+        ``lhs - rhs`` of each equation, loaded field first for built-in chains,
+        unknowns ``w1(x', t)``, ...
 
     Raises
     ------
     ValueError
-        If ``chain`` is neither a Track nor a topology string of ``'S'`` and
-        ``'M'`` (the message names ``chain``), or the string does not
-        alternate or end in a spring (the message names ``support[i].kind``).
+        If ``chain`` is not a Track, a VariantSpec or a valid signature (the
+        message names ``chain``, ``signature`` or ``support[i].kind``).
     """
-    topo = _topology(chain)
-    p = symbols_for(topo)
-    n = _nodes(topo)
-    w = [sp.Function(f"w{j}")(xp, t) for j in range(1, n + 1)]
-    eqs = [p["EI"] * sp.diff(w[0], xp, 4) + p["m1"] * sp.diff(w[0], t, 2)]
-    eqs += [p[f"m{j}"] * sp.diff(w[j - 1], t, 2) for j in range(2, n + 1)]
-    n_springs = topo.count("S")
-    for j in range(1, n_springs + 1):
-        upper = w[j - 1]
-        lower = w[j] if j < n else sp.Integer(0)  # last spring: rigid ground
-        force = p[f"k{j}"] * (upper - lower) + p[f"c{j}"] * (sp.diff(upper, t) - sp.diff(lower, t))
-        eqs[j - 1] += force
-        if j < n:
-            eqs[j] -= force
-    eqs[0] -= F(t) * sp.DiracDelta(xp - V * t - xi)
+    spec = _resolve(chain)
+    eqs = list(spec.equations)
+    eqs[spec.load_field] -= F(t) * sp.DiracDelta(xp - V * t - xi)
     return [sp.expand(e) for e in eqs]
 
 
 def unknowns(chain, frame: str = "moving") -> list[sp.Expr]:
-    """The displacement functions ``w_j(x', t)`` (fixed) or ``w_j(x, t)`` (moving)."""
-    n = _nodes(_topology(chain))
+    """The fields ``w_j(x', t)`` (``frame='fixed'``) or ``w_j(x, t)`` (moving), in equation order.
+
+    Parameters
+    ----------
+    chain : Track or str or VariantSpec
+        The support chain (as for :func:`fixed_frame_equations`).
+    frame : str, optional
+        ``'moving'`` (default) or ``'fixed'``.
+
+    Returns
+    -------
+    list of sympy.Expr
+        The applied field functions.
+    """
     arg = xp if frame == "fixed" else x
-    return [sp.Function(f"w{j}")(arg, t) for j in range(1, n + 1)]
+    return [f(arg, t) for f in _resolve(chain).fields]
 
 
 def moving_frame_equations(chain) -> list[sp.Expr]:
@@ -174,9 +340,10 @@ def moving_frame_equations(chain) -> list[sp.Expr]:
 
     Parameters
     ----------
-    chain : Track or str
-        The support chain: a :class:`symbogie.Track` or its topology string
-        (``'S'`` spring, ``'M'`` mass, from the rail down, e.g. ``'SMS'``).
+    chain : Track or str or VariantSpec
+        The support chain: a :class:`symbogie.Track`, its signature (``'SMS'``,
+        ``'T-S-M-S'``; a bare topology of ``'S'`` spring and ``'M'`` mass, from
+        the rail down) or a :class:`VariantSpec`.
 
     Returns
     -------
@@ -191,8 +358,8 @@ def moving_frame_equations(chain) -> list[sp.Expr]:
         alternate or end in a spring (the message names ``support[i].kind``).
     """
     fixed = fixed_frame_equations(chain)
-    n = len(fixed)
-    u = [sp.Function(f"w{j}") for j in range(1, n + 1)]
+    u = _resolve(chain).fields
+    n = len(u)
     out = []
     for e in fixed:
         for j in range(n):
@@ -220,8 +387,8 @@ def _harmonic_rows(chain) -> sp.Matrix:
 
 
 @cache
-def _operator_matrix_cached(topo: str) -> sp.Matrix:
-    return _harmonic_rows(topo)
+def _operator_matrix_cached(spec: VariantSpec) -> sp.Matrix:
+    return _harmonic_rows(spec)
 
 
 def operator_matrix(chain, variable: sp.Symbol = lam) -> sp.Matrix:
@@ -244,9 +411,10 @@ def operator_matrix(chain, variable: sp.Symbol = lam) -> sp.Matrix:
 
     Parameters
     ----------
-    chain : Track or str
-        The support chain: a :class:`symbogie.Track` or its topology string
-        (``'S'`` spring, ``'M'`` mass, from the rail down, e.g. ``'SMS'``).
+    chain : Track or str or VariantSpec
+        The support chain: a :class:`symbogie.Track`, its signature (``'SMS'``,
+        ``'T-S-M-S'``; a bare topology of ``'S'`` spring and ``'M'`` mass, from
+        the rail down) or a :class:`VariantSpec`.
     variable : sympy.Symbol, optional
         The symbol that stands for ``d/dx`` in the result: :data:`lam`
         (default) or :data:`D`.
@@ -264,7 +432,7 @@ def operator_matrix(chain, variable: sp.Symbol = lam) -> sp.Matrix:
         ``'M'`` (the message names ``chain``), or the string does not
         alternate or end in a spring (the message names ``support[i].kind``).
     """
-    L = _operator_matrix_cached(_topology(chain))
+    L = _operator_matrix_cached(_resolve(chain))
     return L if variable is lam else L.subs(lam, variable)
 
 
@@ -278,9 +446,10 @@ def characteristic_polynomial(chain) -> sp.Poly:
 
     Parameters
     ----------
-    chain : Track or str
-        The support chain: a :class:`symbogie.Track` or its topology string
-        (``'S'`` spring, ``'M'`` mass, from the rail down, e.g. ``'SMS'``).
+    chain : Track or str or VariantSpec
+        The support chain: a :class:`symbogie.Track`, its signature (``'SMS'``,
+        ``'T-S-M-S'``; a bare topology of ``'S'`` spring and ``'M'`` mass, from
+        the rail down) or a :class:`VariantSpec`.
 
     Returns
     -------
@@ -312,9 +481,10 @@ def rail_cofactor(chain) -> sp.Poly:
 
     Parameters
     ----------
-    chain : Track or str
-        The support chain: a :class:`symbogie.Track` or its topology string
-        (``'S'`` spring, ``'M'`` mass, from the rail down, e.g. ``'SMS'``).
+    chain : Track or str or VariantSpec
+        The support chain: a :class:`symbogie.Track`, its signature (``'SMS'``,
+        ``'T-S-M-S'``; a bare topology of ``'S'`` spring and ``'M'`` mass, from
+        the rail down) or a :class:`VariantSpec`.
 
     Returns
     -------
@@ -331,7 +501,9 @@ def rail_cofactor(chain) -> sp.Poly:
     L = operator_matrix(chain)
     if L.shape[0] == 1:
         return sp.Poly(sp.Integer(1), lam)
-    return sp.Poly(sp.expand(L[1:, 1:].det(method="berkowitz")), lam)
+    k = _resolve(chain).load_field
+    keep = [i for i in range(L.shape[0]) if i != k]
+    return sp.Poly(sp.expand(L.extract(keep, keep).det(method="berkowitz")), lam)
 
 
 def greens_function(chain) -> sp.Expr:
@@ -385,6 +557,8 @@ class Derivation:
     ----------
     topology : str
         The chain's topology, e.g. ``'SMS'``.
+    signature : str
+        The variant's signature (its kernel key), e.g. ``'SMS'`` or ``'T-S-M-S'``.
     fixed_frame : tuple of sympy.Expr
         Step 1, :func:`fixed_frame_equations` (model notes sec. 1).
     moving_frame : tuple of sympy.Expr
@@ -398,6 +572,7 @@ class Derivation:
     """
 
     topology: str
+    signature: str
     fixed_frame: tuple
     moving_frame: tuple
     operator: sp.Matrix
@@ -430,7 +605,7 @@ class Derivation:
         parts += [r"\textbf{Operator } L(D;\omega,V):", r"L = " + sp.latex(self.operator.subs(lam, D))]
         parts += [r"\textbf{Characteristic polynomial:}", r"P(\lambda) = " + sp.latex(self.P.as_expr())]
         parts += [r"\textbf{Rail cofactor:}", r"N(\lambda) = " + sp.latex(self.N.as_expr())]
-        parts += [r"\textbf{Green's function:}", r"G(s) = " + sp.latex(greens_function(self.topology))]
+        parts += [r"\textbf{Green's function:}", r"G(s) = " + sp.latex(greens_function(self.signature))]
         return "\n\n".join(parts)
 
 
@@ -439,9 +614,10 @@ def derive(chain) -> Derivation:
 
     Parameters
     ----------
-    chain : Track or str
-        The support chain: a :class:`symbogie.Track` or its topology string
-        (``'S'`` spring, ``'M'`` mass, from the rail down, e.g. ``'SMS'``).
+    chain : Track or str or VariantSpec
+        The support chain: a :class:`symbogie.Track`, its signature (``'SMS'``,
+        ``'T-S-M-S'``; a bare topology of ``'S'`` spring and ``'M'`` mass, from
+        the rail down) or a :class:`VariantSpec`.
 
     Returns
     -------
@@ -455,12 +631,13 @@ def derive(chain) -> Derivation:
         ``'M'`` (the message names ``chain``), or the string does not
         alternate or end in a spring (the message names ``support[i].kind``).
     """
-    topo = _topology(chain)
+    spec = _resolve(chain)
     return Derivation(
-        topology=topo,
-        fixed_frame=tuple(fixed_frame_equations(topo)),
-        moving_frame=tuple(moving_frame_equations(topo)),
-        operator=operator_matrix(topo),
-        P=characteristic_polynomial(topo),
-        N=rail_cofactor(topo),
+        topology=spec.topology,
+        signature=spec.signature,
+        fixed_frame=tuple(fixed_frame_equations(spec)),
+        moving_frame=tuple(moving_frame_equations(spec)),
+        operator=operator_matrix(spec),
+        P=characteristic_polynomial(spec),
+        N=rail_cofactor(spec),
     )

@@ -1,0 +1,225 @@
+"""Track variants of the user's own: fixed-frame equations in SymPy in, the same pipeline out.
+
+A researcher writes the fixed-frame equations of a track that symbogie does not
+ship -- fields of ``(x', t)``, their derivatives in ``x'`` and ``t``, physical
+parameters as SymPy symbols -- and names the field that carries the moving
+load. :func:`custom_track` checks them, runs every step of
+:mod:`symbogie.symbolic.derivation` (moving frame, operator matrix ``L``,
+``P = det L``, the loaded field's cofactor ``N``), generates and caches the
+NumPy kernel on first use (:func:`symbogie.numeric.kernels.get_kernel`), and
+returns a :class:`symbogie.model.track.CustomTrack` that the
+receptance, FRF, deflection, resonances and damping study accept like a
+built-in track. Example, a rail with Kelvin-Voigt bending damping on a pad
+(``EI (1 + eta d/dt) w''''``)::
+
+    import sympy as sp
+    from symbogie.symbolic import custom
+    from symbogie.symbolic.derivation import t, xp
+
+    EI, m, k, c, eta = sp.symbols("EI m1 k1 c1 eta", positive=True)
+    w = sp.Function("w")
+    W = w(xp, t)
+    rail = EI * (sp.diff(W, xp, 4) + eta * sp.diff(W, xp, 4, t)) + m * sp.diff(W, t, 2) + k * W + c * sp.diff(W, t)
+    track = custom.custom_track([rail], [w], {EI: 6.4e6, m: 60.0, k: 3e8, c: 3e4, eta: 1e-4},
+                                damping=[c, eta], name="Kelvin-Voigt rail")
+
+The equations must be linear with constant coefficients (the moving-frame
+harmonic substitution ``exp(lambda x + i w t)`` must leave no ``x`` or ``t``),
+and the loaded field's response must decay: ``deg N < deg P``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import keyword
+from functools import cache
+
+import sympy as sp
+
+from ..model.track import CustomTrack
+from .derivation import V as _V
+from .derivation import VariantSpec, characteristic_polynomial, lam, omega, operator_matrix, rail_cofactor, t, xp
+
+__all__ = ["custom_spec", "custom_track", "spec_from_source", "RESERVED"]
+
+#: Names a parameter may not have (they are the kernel's own variables).
+RESERVED = frozenset({"omega", "V", "P", "N", "dP", "np", "lam", "x", "t"})
+
+
+def _check_parameters(parameters) -> tuple:
+    params = tuple(parameters)
+    if not params:
+        raise ValueError("parameters: at least one physical parameter is required, got none")
+    names = set()
+    for p in params:
+        if not isinstance(p, sp.Symbol):
+            raise ValueError(f"parameters: expected SymPy symbols, got {p!r}")
+        name = str(p)
+        if not name.isidentifier() or keyword.iskeyword(name) or name in RESERVED or name.startswith(("x", "_")):
+            raise ValueError(
+                f"parameters.{name}: not usable as a kernel argument (a Python identifier, not one of "
+                f"{sorted(RESERVED)}, not starting with 'x' or '_')"
+            )
+        if name in names:
+            raise ValueError(f"parameters.{name}: given twice")
+        names.add(name)
+    return params
+
+
+def custom_spec(equations, fields, parameters, load_field: int = 0) -> VariantSpec:
+    """Check a user's fixed-frame equations and wrap them as a :class:`~symbogie.symbolic.derivation.VariantSpec`.
+
+    Parameters
+    ----------
+    equations : sequence of sympy.Expr
+        One expression per field, each ``= 0``, in the fixed frame: functions of
+        :data:`symbogie.symbolic.derivation.xp` (``x'``) and
+        :data:`~symbogie.symbolic.derivation.t`, without the load.
+    fields : sequence of sympy.Function
+        The undefined functions (``sp.Function('w')``), in the order of the equations.
+    parameters : sequence of sympy.Symbol
+        The physical parameters in kernel argument order.
+    load_field : int, optional
+        Index of the field whose equation carries the moving point load. Default 0.
+
+    Returns
+    -------
+    VariantSpec
+        With signature ``'U-<hash of the equations>'``.
+
+    Raises
+    ------
+    ValueError
+        If the counts differ, a field is not an undefined function, a symbol
+        other than the parameters, ``x'`` and ``t`` appears, the equations are
+        not linear with constant coefficients, or ``deg N >= deg P``.
+    """
+    eqs = tuple(sp.sympify(e) for e in equations)
+    fns = tuple(fields)
+    params = _check_parameters(parameters)
+    if not eqs or len(eqs) != len(fns):
+        raise ValueError(f"equations: expected one equation per field ({len(fns)} fields), got {len(eqs)}")
+    for f in fns:
+        if not (isinstance(f, sp.core.function.UndefinedFunction)):
+            raise ValueError(f"fields: expected undefined functions such as sp.Function('w'), got {f!r}")
+    if not isinstance(load_field, int) or not 0 <= load_field < len(fns):
+        raise ValueError(f"load_field: expected an index 0..{len(fns) - 1}, got {load_field!r}")
+    allowed = set(params) | {xp, t}
+    for i, e in enumerate(eqs):
+        extra = e.free_symbols - allowed
+        if extra:
+            raise ValueError(
+                f"equations[{i}]: symbols {sorted(map(str, extra))} are neither parameters nor x', t "
+                "(declare them in parameters)"
+            )
+        for app in e.atoms(sp.core.function.AppliedUndef):
+            if app.func not in fns:
+                raise ValueError(f"equations[{i}]: {app} is not one of the fields {[str(f) for f in fns]}")
+            if app.args != (xp, t):
+                raise ValueError(f"equations[{i}]: field {app} must be applied to (x', t), got {app.args}")
+    source = sp.srepr(sp.Tuple(sp.Tuple(*eqs), sp.Tuple(*[f(xp, t) for f in fns]), sp.Tuple(*params),
+                               sp.Integer(load_field)))
+    spec = _spec(source)
+    L = operator_matrix(spec)
+    bad = L.free_symbols - set(params) - {lam, omega, _V}
+    if bad:
+        raise ValueError(
+            "equations: not linear with constant coefficients (the harmonic substitution leaves "
+            f"{sorted(map(str, bad))})"
+        )
+    P, N = characteristic_polynomial(spec), rail_cofactor(spec)
+    if P.is_zero or N.degree() >= P.degree():
+        raise ValueError(
+            f"equations: the loaded field's response does not decay (deg N = {N.degree()} >= deg P = "
+            f"{P.degree()}); the residue form needs deg N < deg P"
+        )
+    return spec
+
+
+@cache
+def _spec(source: str) -> VariantSpec:
+    eqs, applied, params, load = sp.sympify(source)
+    sig = "U-" + hashlib.sha256(source.encode()).hexdigest()[:16]
+    return VariantSpec(
+        signature=sig,
+        fields=tuple(a.func for a in applied),
+        equations=tuple(eqs),
+        parameters=tuple(params),
+        load_field=int(load),
+    )
+
+
+def spec_from_source(source: str) -> VariantSpec:
+    """The :class:`~symbogie.symbolic.derivation.VariantSpec` stored in a :class:`CustomTrack`'s ``source``.
+
+    Parameters
+    ----------
+    source : str
+        The SymPy ``srepr`` written by :func:`custom_spec`.
+
+    Returns
+    -------
+    VariantSpec
+        The same spec (same signature).
+
+    Raises
+    ------
+    ValueError
+        If ``source`` is not such a text.
+    """
+    try:
+        return _spec(source)
+    except (SyntaxError, TypeError, ValueError, sp.SympifyError) as exc:
+        raise ValueError(f"source: not the srepr of a symbogie variant ({exc})") from None
+
+
+def custom_track(equations, fields, parameters: dict, load_field: int = 0, damping=(), name: str = "custom"):
+    """A user's own track variant, checked and derived; its kernel is generated on first use and cached.
+
+    Parameters
+    ----------
+    equations : sequence of sympy.Expr
+        Fixed-frame equations ``= 0`` in ``x'`` (:data:`symbogie.symbolic.derivation.xp`)
+        and ``t``, one per field, without the load (see :func:`custom_spec`).
+    fields : sequence of sympy.Function
+        The undefined functions, in the order of the equations.
+    parameters : dict of sympy.Symbol to float
+        Parameter symbols and their values (SI units); the dict's order is the
+        kernel argument order.
+    load_field : int, optional
+        Index of the field that carries the moving point load. Default 0.
+    damping : sequence of sympy.Symbol, optional
+        The parameters that :meth:`CustomTrack.with_damping_scaled` scales
+        (the damping study, ``undamped=True``).
+    name : str, optional
+        A label for messages and plots.
+
+    Returns
+    -------
+    CustomTrack
+        Accepted by :func:`symbogie.receptance`, :class:`symbogie.Model`,
+        :func:`symbogie.frf`, :func:`symbogie.resonances`, ...
+
+    Raises
+    ------
+    ValueError
+        As :func:`custom_spec`, or for a damping symbol that is not a parameter
+        or a non-finite value.
+    """
+    if not isinstance(parameters, dict):
+        raise ValueError(f"parameters: expected a dict of symbol -> value, got {parameters!r}")
+    spec = custom_spec(equations, fields, list(parameters), load_field)
+    damping = tuple(damping)
+    for d in damping:
+        if d not in parameters:
+            raise ValueError(f"damping: {d} is not one of the parameters")
+    source = sp.srepr(sp.Tuple(sp.Tuple(*spec.equations), sp.Tuple(*[f(xp, t) for f in spec.fields]),
+                               sp.Tuple(*spec.parameters), sp.Integer(spec.load_field)))
+    return CustomTrack(
+        name=name,
+        signature=spec.signature,
+        parameter_names=tuple(str(p) for p in spec.parameters),
+        values=tuple(float(v) for v in parameters.values()),
+        damping_parameters=tuple(str(d) for d in damping),
+        source=source,
+    )
