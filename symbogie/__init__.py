@@ -15,6 +15,7 @@ kernel is generated once, through a lazy import).
 
 from . import _compat
 from .analysis.bogie import FRF, deflection, frf
+from .analysis.dispersion import CriticalSpeeds, Dispersion, SpeedSweep, critical_speeds, dispersion, speed_sweep
 from .analysis.resonance import DampingStudy, Resonances, damping_study, resonances
 from .model import presets
 from .model.io import load_model, save_model
@@ -28,21 +29,27 @@ _compat.install()
 __getattr__ = _compat.module_getattr
 
 __all__ = [
+    "CriticalSpeeds",
+    "Dispersion",
     "FRF",
     "DampingStudy",
     "Mass",
     "Model",
     "Rail",
     "Resonances",
+    "SpeedSweep",
     "Spring",
     "Track",
     "Vehicle",
+    "critical_speeds",
     "damping_study",
     "deflection",
+    "dispersion",
     "frf",
     "load_model",
     "presets",
     "receptance",
     "resonances",
     "save_model",
+    "speed_sweep",
 ]
