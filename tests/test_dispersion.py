@@ -417,3 +417,49 @@ def test_mpmath_polynomials_match_the_reference_assembly():
             ratio = Pr[-1] / P[-1]
             assert max(abs(a * ratio - b) for a, b in zip(P, Pr)) < mp.mpf(10) ** -30 * scale, name
             assert max(abs(a * ratio - b) for a, b in zip(N, Nr)) < mp.mpf(10) ** -30 * max(abs(c) for c in Nr), name
+
+
+# ------------------------------------------------------------------ command line
+def test_cli_critical(capsys):
+    from symbogie.app.cli import main
+
+    assert main(["critical", "mazilu-gheti-one-layer", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert abs(data["speed"][0] / kenney(presets.one_layer()) - 1) < 1e-10
+    assert main(["critical", "mazilu-gheti"]) == 0
+    out = capsys.readouterr().out
+    assert "1377.82" in out and "any speed" in out.lower()
+    assert main(["critical", "no-such-model"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("symbogie: error:") and err.count("\n") == 1
+
+
+def test_cli_sweep_speed(capsys, tmp_path):
+    from symbogie.app.cli import main
+
+    png = tmp_path / "sweep.png"
+    assert main(["sweep-speed", "mazilu-gheti-one-layer", "--vmax", "1000", "--n", "3", "--csv", "--plot",
+                 str(png)]) == 0
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert lines[0].startswith("speed_m_per_s,peak_m,peak_position_m,amplification") and len(lines) == 4
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    v, peak, _, daf = (float(c) for c in lines[2].split(",")[:4])
+    direct = speed_sweep(_cli_model("mazilu-gheti-one-layer"), [v], resonances=False)
+    assert peak == direct.peak[0] and daf == direct.amplification[0]
+    assert main(["sweep-speed", "mazilu-gheti", "--vmax", "100", "--n", "2", "--json", "--resonances"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert len(data["resonance_hz"]) == 2 and data["units"]["speed"] == "m/s"
+    # bad input: one line, exit 2, no file
+    bad = tmp_path / "bad.png"
+    assert main(["sweep-speed", "mazilu-gheti", "--vmax", "-5", "--plot", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert "--vmax" in err and err.count("\n") == 1 and not bad.exists()
+    assert main(["sweep-speed", "mazilu-gheti", "--vmax", "10", "--plot", str(tmp_path / "x.txt")]) == 2
+    assert "--plot" in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == [png]
+
+
+def _cli_model(name):
+    from symbogie.model.io import resolve_model
+
+    return resolve_model(name)

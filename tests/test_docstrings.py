@@ -48,6 +48,11 @@ MODULES = [
     "symbogie.app.reproduce",
     "symbogie.app.widgets",
     "symbogie.app.plotting",
+    "symbogie.numeric.wavenumber",
+    "symbogie.numeric.precision",
+    "symbogie.analysis.dispersion",
+    "symbogie.app.commands.critical",
+    "symbogie.app.commands.sweep_speed",
 ]
 
 #: Parameter names that carry a physical quantity: the documentation must give
@@ -89,6 +94,13 @@ IMPLEMENTS_EQUATION = [
     "symbogie.analysis.reference.polynomials",
     "symbogie.analysis.reference.integral_green",
     "symbogie.analysis.reference.residue_green",
+    "symbogie.numeric.wavenumber.matrices",
+    "symbogie.numeric.wavenumber.branches",
+    "symbogie.numeric.wavenumber.phase_speed_minima",
+    "symbogie.numeric.precision.refine_roots",
+    "symbogie.analysis.dispersion.dispersion",
+    "symbogie.analysis.dispersion.critical_speeds",
+    "symbogie.analysis.dispersion.speed_sweep",
 ]
 CITATION = re.compile(r"\beqs?\b\.?\s*\(?\d|notes sec|\bsec\.\s*\d|\.\. math::|:math:")
 

@@ -1,0 +1,86 @@
+"""``symbogie critical MODEL [--json]``: the critical speeds of the model's track.
+
+The interior minima of the phase speed of each free-wave branch of the
+undamped track at rest (:func:`symbogie.critical_speeds`, variants notes
+sec. 4): speed [m/s], wavenumber [1/m] and frequency [Hz] of the wave the
+kinematic line ``Om = V q`` touches, and a note when a flat branch (a mass
+layer without bending stiffness) makes the undamped track radiate at any
+speed. ``--json`` prints :meth:`symbogie.CriticalSpeeds.to_dict`.
+"""
+
+from __future__ import annotations
+
+__all__ = ["NAME", "add_parser", "run"]
+
+NAME = "critical"
+
+
+def add_parser(sub, parents) -> None:
+    """Add the ``critical`` subcommand to the argparse subparsers ``sub``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The ``symbogie`` subparsers.
+    parents : dict
+        Shared parent parsers of :mod:`symbogie.app.cli` (``'common'``, ``'out'`` are used).
+    """
+    from ..cli import MODEL_HELP
+
+    p = sub.add_parser(
+        NAME,
+        parents=[parents["common"], parents["out"]],
+        help="critical speeds of the track (minima of the phase speed of its free waves)",
+        description="Critical speeds [m/s] of the undamped track at rest: where the kinematic line Om = V q "
+        "touches a dispersion branch Om_n(q) (an interior minimum of the phase speed Om_n/q), with the "
+        "wavenumber q [1/m] and frequency [Hz] of that wave. A mass layer without bending stiffness gives a "
+        "flat branch: the undamped track then radiates at any speed, which is reported.",
+    )
+    p.add_argument("model", metavar="MODEL", help=MODEL_HELP)
+    p.add_argument("--json", action="store_true", help="JSON output (full precision)")
+
+
+def run(args) -> str:
+    """The critical speeds of the model's track as a table (or JSON).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        ``model``, ``json``, ``progress``.
+
+    Returns
+    -------
+    str
+        The table, or the JSON of :meth:`symbogie.CriticalSpeeds.to_dict`.
+
+    Raises
+    ------
+    ValueError
+        For a bad model, or an unstable track (axial force beyond buckling).
+    """
+    import json
+
+    from ...analysis.dispersion import critical_speeds
+    from ...model.io import resolve_model
+    from ..cli import _table
+    from ..output import Progress, jsonable
+
+    model = resolve_model(args.model)
+    with Progress(1, args.progress) as bar:
+        bar.step("critical speeds")
+        c = critical_speeds(model.track)
+    if args.json:
+        return json.dumps(jsonable(c.to_dict()), indent=1)
+    lines = [f"Critical speeds of the undamped track {c.signature!r} (minima of the phase speed Om_n/q):"]
+    if len(c):
+        rows = [[v, v * 3.6, q, f, str(int(n) + 1)] for v, q, f, n in zip(c.speed, c.wavenumber, c.frequency_hz,
+                                                                          c.branch)]
+        lines.append(
+            _table(["V_cr [m/s]", "V_cr [km/h]", "q [1/m]", "f [Hz]", "branch"], rows, fmt="{:.8g}").rstrip()
+        )
+    else:
+        lines.append("  none (no branch has an interior minimum of its phase speed)")
+    if c.radiates_at_any_speed:
+        flat = ", ".join(str(b + 1) for b in c.flat_branches)
+        lines.append(f"flat branch(es) {flat}: {c.explanation}")
+    return "\n".join(lines) + "\n"
