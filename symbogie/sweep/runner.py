@@ -1,0 +1,289 @@
+"""Running a study: chunks of models out to workers, each finished chunk into the store.
+
+Execution (:func:`run`):
+
+- ``workers=1``: every chunk in this process, one after the other;
+- default / ``workers=N``: ``N`` local worker processes (default: the CPU
+  count), a :class:`dask.distributed.LocalCluster` when ``distributed`` is
+  installed, else a :class:`concurrent.futures.ProcessPoolExecutor`;
+- ``scheduler="tcp://host:8786"`` (or a :class:`distributed.Client`, or a
+  cluster object such as a ``dask_jobqueue.SLURMCluster`` or a
+  ``dask_kubernetes`` cluster): the chunks go to that Dask cluster. The same
+  code runs everywhere; only the scheduler differs.
+
+At most two chunks per worker are in flight, so memory is bounded by the chunk
+size whatever the study size. Results come back to this process, which alone
+writes the store (:class:`~symbogie.sweep.store.Store`), chunk by chunk, each
+with its completion record last. A rerun with the same ``out`` skips finished
+chunks; a worker that dies has its chunks recomputed by the scheduler
+(Dask retries a task whose worker was lost).
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import math
+import os
+import time
+from dataclasses import dataclass, replace
+
+from .compute import evaluate
+from .store import open_store, require_zarr
+from .study import Study, load_study, parse_study
+
+__all__ = ["run", "RunSummary"]
+
+
+@dataclass(frozen=True)
+class RunSummary:
+    """What :func:`run` did.
+
+    Attributes
+    ----------
+    out : str
+        The store's path.
+    n_models, n_chunks : int
+        Size of the study.
+    computed : int
+        Chunks computed by this run.
+    skipped : int
+        Chunks found finished in the store and not computed again.
+    failed_models : int
+        Models of the whole store whose evaluation raised (NaN values, ``error`` text).
+    failed_chunks : tuple of int
+        Chunks whose task itself failed (not written; a rerun retries them).
+    complete : bool
+        True if every chunk is in the store.
+    elapsed : float
+        Wall time of this run [s].
+    rate : float
+        Models computed per second by this run [1/s] (0 if none).
+    executor : str
+        Where the chunks ran (``'serial'``, ``'LocalCluster(2)'``, ...).
+    """
+
+    out: str
+    n_models: int
+    n_chunks: int
+    computed: int
+    skipped: int
+    failed_models: int
+    failed_chunks: tuple
+    complete: bool
+    elapsed: float
+    rate: float
+    executor: str
+
+
+class _Serial:
+    """An executor that runs each call at once, in this process."""
+
+    def submit(self, fn, *args):
+        f = cf.Future()
+        try:
+            f.set_result(fn(*args))
+        except BaseException as exc:  # noqa: BLE001 - handed to the caller through the future
+            if isinstance(exc, KeyboardInterrupt):
+                raise
+            f.set_exception(exc)
+        return f
+
+    def shutdown(self, wait=True, cancel_futures=False):
+        pass
+
+
+def _executor(scheduler, workers, n_todo):
+    """``(executor, n_slots, label, closers)`` for the requested execution."""
+    if scheduler is not None:
+        try:
+            import distributed
+        except ImportError:
+            require_zarr()
+            raise ImportError(
+                "symbogie sweep --scheduler needs dask.distributed: pip install 'symbogie[sweep]'"
+            ) from None
+        closers = []
+        if isinstance(scheduler, distributed.Client):
+            client = scheduler
+        elif isinstance(scheduler, str):
+            try:
+                client = distributed.Client(scheduler, timeout="20s")
+            except (OSError, TimeoutError) as exc:
+                raise ValueError(f"--scheduler: cannot connect to {scheduler!r} ({exc})") from None
+            closers.append(client.close)
+        elif hasattr(scheduler, "scheduler_address"):
+            client = distributed.Client(scheduler)
+            closers.append(client.close)
+        else:
+            raise ValueError(f"scheduler: expected an address, a distributed.Client or a cluster, got {scheduler!r}")
+        n = max(1, sum(w.get("nthreads", 1) for w in client.scheduler_info().get("workers", {}).values()))
+        return client.get_executor(pure=False), n, f"Dask {client.scheduler.address}", closers
+    if workers is None:
+        workers = os.cpu_count() or 1
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise ValueError(f"--workers: expected a whole number >= 1, got {workers!r}")
+    workers = min(workers, max(n_todo, 1))
+    if workers == 1:
+        return _Serial(), 1, "serial", []
+    try:
+        import logging
+
+        from distributed import Client, LocalCluster
+    except ImportError:
+        pool = cf.ProcessPoolExecutor(max_workers=workers)
+        return pool, workers, f"ProcessPool({workers})", [lambda: pool.shutdown(cancel_futures=True)]
+    cluster = LocalCluster(
+        n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0", silence_logs=logging.ERROR
+    )
+    client = Client(cluster)
+    return client.get_executor(pure=False), workers, f"LocalCluster({workers})", [client.close, cluster.close]
+
+
+def _as_study(study, base_dir=None) -> Study:
+    if isinstance(study, Study):
+        return study
+    if isinstance(study, dict):
+        return parse_study(study, base_dir=base_dir)
+    if isinstance(study, (str, os.PathLike)):
+        return load_study(study)
+    raise ValueError(f"study: expected a Study, a study file path or a dict, got {study!r}")
+
+
+def _fmt_eta(seconds: float) -> str:
+    if not math.isfinite(seconds):
+        return "?"
+    seconds = int(round(seconds))
+    h, rem = divmod(seconds, 3600)
+    m, s = divmod(rem, 60)
+    return f"{h}:{m:02d}:{s:02d}" if h else f"{m}:{s:02d}"
+
+
+def run(study, out, scheduler=None, workers=None, progress=None) -> RunSummary:
+    """Run a parameter study and write its results to a Zarr store (resumable).
+
+    Parameters
+    ----------
+    study : Study or str or os.PathLike or dict
+        A :class:`~symbogie.sweep.study.Study`, a study file, or its parsed TOML.
+    out : str or os.PathLike
+        The result store (a directory, e.g. ``results.zarr``). Missing: created.
+        Holding this study: finished chunks are skipped. Holding another study:
+        refused (``ValueError``).
+    scheduler : str or distributed.Client or cluster, optional
+        A Dask scheduler address (``'tcp://host:8786'``), a client, or a cluster
+        object (LocalCluster, dask-jobqueue, Kubernetes). Default: local workers.
+    workers : int, optional
+        Local worker processes when ``scheduler`` is None (default: the CPU
+        count; 1 runs in this process).
+    progress : callable or object with ``step(label)``, optional
+        Called after every finished chunk: ``progress(done, total, rate, eta)``
+        with models done (including skipped ones) and in total, the rate
+        [models/s] and the remaining time [s]; or an
+        :class:`symbogie.app.output.Progress`, whose ``step`` gets the text
+        ``"120/400 models, 35.2 models/s, ETA 0:08"``.
+
+    Returns
+    -------
+    RunSummary
+
+    Raises
+    ------
+    ValueError
+        For a bad study, a bad ``out`` (another study's store, not a store, a
+        missing parent directory), bad ``workers`` or an unreachable scheduler;
+        nothing is written then.
+    ImportError
+        Without the optional extra ``sweep`` (the message names it).
+    """
+    study = _as_study(study)
+    if scheduler is not None and workers is not None:
+        raise ValueError("--workers: give either --workers or --scheduler, not both")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise ValueError(f"--workers: expected a whole number >= 1, got {workers!r}")
+    require_zarr()
+    store = open_store(out, study)[0] if os.path.exists(os.fspath(out)) else None  # refuses another study's store
+    done = store.done() if store is not None else set()
+    todo = [c for c in range(study.n_chunks) if c not in done]
+    label = "nothing to do"
+    if store is None:
+        parent = os.path.dirname(os.fspath(out)) or "."
+        if not os.path.isdir(parent):
+            raise ValueError(f"--out: directory {parent!r} does not exist")
+        if not os.access(parent, os.W_OK | os.X_OK):
+            raise ValueError(f"--out: directory {parent!r} is not writable")
+    if todo:  # connect / start the workers before creating anything
+        if hasattr(progress, "step"):
+            progress.step(f"starting workers for {len(todo)} chunks ({len(done)} already done)")
+        executor, slots, label, closers = _executor(scheduler, workers, len(todo))
+        try:
+            if store is None:
+                store = open_store(out, study)[0]
+        except BaseException:
+            for close in closers:
+                close()
+            raise
+    core = replace(study, samples=None)  # the values travel with each chunk
+    t0 = time.monotonic()
+    sizes = {c: math.prod(s.stop - s.start for s in study.region(c)) for c in range(study.n_chunks)}
+    models_done = sum(sizes[c] for c in done)
+    computed_models = 0
+    failed_chunks = []
+
+    def report():
+        elapsed = time.monotonic() - t0
+        rate = computed_models / elapsed if elapsed > 0 else 0.0
+        left = study.n_models - models_done
+        eta = left / rate if rate > 0 else math.inf
+        if progress is None:
+            return
+        if hasattr(progress, "step"):
+            progress.step(f"{models_done}/{study.n_models} models, {rate:.3g} models/s, ETA {_fmt_eta(eta)}")
+        else:
+            progress(models_done, study.n_models, rate, eta)
+
+    if todo:
+        pending = {}
+        queue = list(todo)
+        try:
+            while queue or pending:
+                while queue and len(pending) < 2 * slots:
+                    c = queue.pop(0)
+                    pending[executor.submit(evaluate, core, study.values(study.region(c)))] = c
+                finished, _ = cf.wait(list(pending), return_when=cf.FIRST_COMPLETED)
+                for fut in finished:
+                    c = pending.pop(fut)
+                    try:
+                        result = fut.result()
+                    except Exception:  # noqa: BLE001 - a lost chunk is retried by a rerun
+                        failed_chunks.append(c)
+                        continue
+                    store.write(c, result)
+                    models_done += sizes[c]
+                    computed_models += sizes[c]
+                    del result
+                    report()
+        finally:
+            for fut in pending:
+                fut.cancel()
+            for close in closers:
+                try:
+                    close()
+                except Exception:  # noqa: BLE001 - best effort on the way out
+                    pass
+            complete = store.finish()
+    else:
+        complete = store.finish()
+    elapsed = time.monotonic() - t0
+    return RunSummary(
+        out=str(out),
+        n_models=study.n_models,
+        n_chunks=study.n_chunks,
+        computed=len(todo) - len(failed_chunks),
+        skipped=len(done),
+        failed_models=store.failed(),
+        failed_chunks=tuple(sorted(failed_chunks)),
+        complete=complete,
+        elapsed=elapsed,
+        rate=computed_models / elapsed if computed_models and elapsed > 0 else 0.0,
+        executor=label,
+    )
