@@ -463,3 +463,27 @@ def _cli_model(name):
     from symbogie.model.io import resolve_model
 
     return resolve_model(name)
+
+
+def test_near_tangency_of_the_papers_sleeper_branch():
+    """The flat branch has no minimum but a shoulder: the log-slope of its phase speed (from the
+    closed-form quadratic, by central differences on a fine grid here) peaks near 733 m/s; a
+    lightly damped track's deflection peaks there too (within 5 %), far below V_cr."""
+    t = presets.mazilu_gheti_track()
+    c = critical_speeds(t)
+    (sh,) = c.near_tangencies
+    q = np.logspace(0, 0.7, 20001)
+    a = M1 * M2
+    b = -(M1 * (K1 + K2) + M2 * (EI * q**4 + K1))
+    cc = (EI * q**4 + K1) * (K1 + K2) - K1**2
+    low = np.sqrt((-b - np.sqrt(b**2 - 4 * a * cc)) / (2 * a)) / q
+    slope = np.gradient(np.log(low), np.log(q))
+    i = int(np.argmax(slope))
+    assert sh["branch"] == 0 and abs(sh["slope"] - slope[i]) < 1e-6
+    # a flat maximum: its location only to ~1e-3 on this grid, the speed there to |slope| times that
+    assert abs(sh["wavenumber"] / q[i] - 1) < 1e-3 and abs(sh["speed"] / low[i] - 1) < 0.35e-3
+    model = _one_wheel(t.with_damping_scaled(0.1))
+    V = np.linspace(500.0, 1000.0, 101)
+    s = speed_sweep(model, V, resonances=False)
+    assert abs(V[np.argmax(s.peak)] / sh["speed"] - 1) < 0.05
+    assert sh["speed"] < 0.6 * c.lowest

@@ -262,6 +262,13 @@ class CriticalSpeeds:
         Why (empty when no branch is flat).
     signature : str
         The track's :attr:`symbogie.Track.signature`.
+    near_tangencies : tuple of dict
+        Shoulders of branches without a minimum there: ``{"speed" [m/s],
+        "wavenumber" [1/m], "frequency_hz" [Hz], "branch", "slope"}`` where the
+        falling phase speed is flattest (log-slope ``slope`` [-] locally
+        largest, :func:`symbogie.numeric.wavenumber.phase_speed_shoulders`).
+        Not critical speeds (the undamped static response stays finite), but a
+        damped track's deflection peaks near them.
     """
 
     speed: np.ndarray
@@ -272,6 +279,7 @@ class CriticalSpeeds:
     radiates_at_any_speed: bool = False
     explanation: str = ""
     signature: str = ""
+    near_tangencies: tuple = ()
 
     units = {"speed": "m/s", "wavenumber": "1/m", "frequency_hz": "Hz"}
 
@@ -304,6 +312,9 @@ class CriticalSpeeds:
             "flat_branches": [int(b) for b in self.flat_branches],
             "radiates_at_any_speed": bool(self.radiates_at_any_speed),
             "explanation": self.explanation,
+            "near_tangencies": [
+                {k: (int(v) if k == "branch" else float(v)) for k, v in d.items()} for d in self.near_tangencies
+            ],
         }
 
     def plot(self, ax=None, track=None, wavenumber=None):
@@ -340,6 +351,10 @@ class CriticalSpeeds:
             ax.axhline(V, color="C3", ls="--", lw=0.8)
             ax.annotate(f"V_cr = {V:.1f} m/s (branch {n + 1})", (q, V), textcoords="offset points",
                         xytext=(6, 6), fontsize="small", color="C3")
+        for d in self.near_tangencies:
+            ax.plot([d["wavenumber"]], [d["speed"]], "s", mfc="none", color="C2")
+            ax.annotate(f"shoulder {d['speed']:.0f} m/s", (d["wavenumber"], d["speed"]), textcoords="offset points",
+                        xytext=(6, -12), fontsize="small", color="C2")
         ax.set_xlabel("wavenumber q [1/m]")
         ax.set_ylabel("phase speed Om/q [m/s]")
         ax.set_title("critical speeds: minima of the phase speed")
@@ -370,7 +385,9 @@ def critical_speeds(track) -> CriticalSpeeds:
     CriticalSpeeds
         Array-like over the speeds; ``radiates_at_any_speed`` and
         ``explanation`` say whether a flat branch (a mass layer without
-        bending stiffness) makes the undamped track radiate at every speed.
+        bending stiffness) makes the undamped track radiate at every speed;
+        ``near_tangencies`` lists the shoulders of the branches (where a damped
+        track's deflection also peaks).
 
     Raises
     ------
@@ -389,6 +406,11 @@ def critical_speeds(track) -> CriticalSpeeds:
         radiates_at_any_speed=n_flat > 0,
         explanation=_flat_explanation(track),
         signature=track.signature,
+        near_tangencies=tuple(
+            {"speed": d["speed"], "wavenumber": d["wavenumber"], "frequency_hz": d["omega"] / TWO_PI,
+             "branch": d["branch"], "slope": d["slope"]}
+            for d in _wn.phase_speed_shoulders(track)
+        ),
     )
 
 

@@ -53,6 +53,7 @@ __all__ = [
     "branches",
     "flat_branch_count",
     "phase_speed_minima",
+    "phase_speed_shoulders",
     "moving_operator",
 ]
 
@@ -427,10 +428,7 @@ def phase_speed_minima(track: Track):
         Points where two sorted branches cross (a kink, not a tangency) are
         left out.
     """
-    q_lo, q_hi = _scales(track)
-    lo = math.log10(q_lo) - GRID_MARGIN_DECADES
-    hi = math.log10(q_hi) + GRID_MARGIN_DECADES
-    q = np.logspace(lo, hi, int(math.ceil((hi - lo) * GRID_PER_DECADE)) + 1)
+    q = _grid(track)
     h, omega = _tangency(track, q)
     out = []
     for n in range(h.shape[1]):
@@ -442,6 +440,76 @@ def phase_speed_minima(track: Track):
             if abs(hs[0, n]) > 1e-6 * w:  # a kink where sorted branches cross
                 continue
             out.append({"speed": w / qs, "wavenumber": qs, "omega": w, "branch": n})
+    out.sort(key=lambda d: d["speed"])
+    return out
+
+
+def _grid(track: Track) -> np.ndarray:
+    q_lo, q_hi = _scales(track)
+    lo = math.log10(q_lo) - GRID_MARGIN_DECADES
+    hi = math.log10(q_hi) + GRID_MARGIN_DECADES
+    return np.logspace(lo, hi, int(math.ceil((hi - lo) * GRID_PER_DECADE)) + 1)
+
+
+def phase_speed_shoulders(track: Track, max_slope: float = -0.05):
+    """Near-tangencies: where a branch's phase speed, falling, is flattest (``d ln c / d ln q`` locally largest).
+
+    A branch whose phase speed ``c_n = Om_n/q`` has no interior minimum may
+    still nearly level off: at a local maximum of the log-slope
+    ``s_n = d ln c_n / d ln q = h_n / Om_n < 0`` the kinematic line ``Om = V q``
+    with ``V = c_n`` crosses the branch at a grazing angle. The undamped static
+    response stays finite there, but a damped track's deflection peaks near
+    such a speed (for the paper's track the sleeper branch has one near
+    730 m/s, well below the critical speed of 1378 m/s). Local maxima of
+    ``s_n`` on the grid of :func:`phase_speed_minima` between ``-1`` and
+    ``max_slope`` are refined by golden section in ``log q``.
+
+    Parameters
+    ----------
+    track : Track
+        The track (dampings ignored).
+    max_slope : float, optional
+        Only shoulders with ``s_n`` below this [-] (flatter ones are near-minima:
+        a true minimum has ``s_n = 0``). Default -0.05.
+
+    Returns
+    -------
+    list of dict
+        ``speed`` [m/s], ``wavenumber`` [1/m], ``omega`` [rad/s], ``branch``,
+        ``slope`` (``s_n`` there, [-]), sorted by speed.
+    """
+    q = _grid(track)
+    h, omega = _tangency(track, q)
+    slope = h / omega
+
+    def s_at(x, n):
+        hh, om = _tangency(track, np.array([math.exp(x)]))
+        return float(hh[0, n] / om[0, n])
+
+    out = []
+    g = (math.sqrt(5.0) - 1.0) / 2.0
+    for n in range(slope.shape[1]):
+        s = slope[:, n]
+        idx = np.flatnonzero((s[1:-1] > s[:-2]) & (s[1:-1] >= s[2:]) & (s[1:-1] < 0)) + 1
+        for i in idx:
+            a, b = math.log(q[i - 1]), math.log(q[i + 1])
+            c, d = b - g * (b - a), a + g * (b - a)
+            fc, fd = s_at(c, n), s_at(d, n)
+            while b - a > 1e-9:
+                if fc > fd:
+                    b, d, fd = d, c, fc
+                    c = b - g * (b - a)
+                    fc = s_at(c, n)
+                else:
+                    a, c, fc = c, d, fd
+                    d = a + g * (b - a)
+                    fd = s_at(d, n)
+            qs = math.exp(0.5 * (a + b))
+            _, om = _tangency(track, np.array([qs]))
+            val = s_at(math.log(qs), n)
+            if -1.0 < val < max_slope:
+                w = float(om[0, n])
+                out.append({"speed": w / qs, "wavenumber": qs, "omega": w, "branch": n, "slope": val})
     out.sort(key=lambda d: d["speed"])
     return out
 

@@ -80,6 +80,12 @@ def run(args) -> str:
         )
     else:
         lines.append("  none (no branch has an interior minimum of its phase speed)")
+    if c.near_tangencies:
+        lines.append("Near-tangencies (shoulders of a falling phase speed; a damped track's deflection peaks near):")
+        rows = [[d["speed"], d["speed"] * 3.6, d["wavenumber"], d["frequency_hz"], str(int(d["branch"]) + 1),
+                 d["slope"]] for d in c.near_tangencies]
+        lines.append(_table(["V [m/s]", "V [km/h]", "q [1/m]", "f [Hz]", "branch", "d ln c/d ln q"], rows,
+                            fmt="{:.6g}").rstrip())
     if c.radiates_at_any_speed:
         flat = ", ".join(str(b + 1) for b in c.flat_branches)
         lines.append(f"flat branch(es) {flat}: {c.explanation}")
