@@ -31,6 +31,17 @@ nearest valid key suggested)::
     axle_spacing = [2.10, 2.25]     # [m], leading wheel first; [] for one wheel
     static_load = 100e3             # Q0 [N]: one value, or one per wheel
     contact_stiffness = 1.5e9       # kH [N/m]
+    [[vehicle.bogie]]               # optional, any number; each wheel in at most one bogie
+    wheels = [0, 1, 2]              # indices, leading wheel 0
+    frame_mass = 3000.0             # M_b [kg]
+    frame_pitch_inertia = 4000.0    # J_b [kg m^2] about the bogie centre
+    primary_stiffness = 1.5e6       # k_p [N/m] per wheel
+    primary_damping = 2.0e4         # c_p [N s/m] per wheel (optional, default 0)
+    [vehicle.body]                  # optional; needs at least one bogie
+    mass = 38e3                     # M_c [kg]
+    pitch_inertia = 1.9e6           # J_c [kg m^2] about the body centre
+    secondary_stiffness = 0.55e6    # k_s [N/m] per bogie
+    secondary_damping = 3.0e4       # c_s [N s/m] per bogie (optional, default 0)
 
 Every error is a :class:`ValueError` whose message starts with the dotted
 field (``support[0].stiffness``, ``vehicle.wheel_mass[2]``) and shows the
@@ -55,7 +66,7 @@ from pathlib import Path
 
 from .track import Mass, Rail, Spring, Track
 from .validate import check_real as _number
-from .vehicle import Model, Vehicle
+from .vehicle import Body, Bogie, Model, Vehicle, _prefixed
 
 __all__ = [
     "load_model",
@@ -72,7 +83,10 @@ _TOP = ("rail", "support", "vehicle")
 _RAIL = ("kind", "bending_stiffness", "mass", "shear_stiffness", "rotary_inertia", "axial_force")
 _SPRING = ("kind", "name", "stiffness", "damping", "shear_stiffness")
 _MASS = ("kind", "name", "mass", "bending_stiffness")
-_VEHICLE = ("speed", "wheel_mass", "axle_spacing", "static_load", "contact_stiffness")
+_VEHICLE_REQUIRED = ("speed", "wheel_mass", "axle_spacing", "static_load", "contact_stiffness")
+_VEHICLE = _VEHICLE_REQUIRED + ("bogie", "body")
+_BOGIE = ("wheels", "frame_mass", "frame_pitch_inertia", "primary_stiffness", "primary_damping")
+_BODY = ("mass", "pitch_inertia", "secondary_stiffness", "secondary_damping")
 _KINDS = ("spring", "mass")
 
 
@@ -104,6 +118,7 @@ def _presets() -> dict:
         "mazilu-gheti-one-layer": with_track(presets.one_layer),
         "mazilu-gheti-three-layer": with_track(presets.three_layer),
         "two-bogies": two_bogies,
+        "mazilu-gheti-bogie-body": presets.mazilu_gheti_bogie_body,
         "mazilu-gheti-timoshenko": with_track(presets.timoshenko_track),
         "slab-track": with_track(presets.slab_track),
     }
@@ -115,6 +130,7 @@ PRESETS = {
     "mazilu-gheti-one-layer": "the paper's bogie on its rail and railpad over rigid ground",
     "mazilu-gheti-three-layer": "the paper's bogie on a three-layer track (ballast mass, subgrade)",
     "two-bogies": "two of the paper's bogies, 10 m apart (6 wheels)",
+    "mazilu-gheti-bogie-body": "two of the paper's bogies with frames, primary suspension and a car body (6 wheels)",
 }
 
 
@@ -273,7 +289,7 @@ def model_from_dict(data) -> Model:
     layers = [_layer_from(i, layer) for i, layer in enumerate(support)]
     track = Track(rail, tuple(layers))
 
-    veh = _table("vehicle", data["vehicle"], _VEHICLE, _VEHICLE)
+    veh = _table("vehicle", data["vehicle"], _VEHICLE, _VEHICLE_REQUIRED)
     spacing = veh["axle_spacing"]
     if not isinstance(spacing, list):
         raise ValueError(f"vehicle.axle_spacing: expected a list of spacings [m] ([] for one wheel), got {spacing!r}")
@@ -283,8 +299,89 @@ def model_from_dict(data) -> Model:
         axle_spacing=tuple(_number(f"vehicle.axle_spacing[{i}]", a) for i, a in enumerate(spacing)),
         static_load=_number_or_list("vehicle.static_load", veh["static_load"]),
         contact_stiffness=_number("vehicle.contact_stiffness", veh["contact_stiffness"]),
+        **_suspension_from(veh),
     )
     return Model(track, vehicle)
+
+
+def _suspension_from(veh: dict) -> dict:
+    """``bogies`` and ``body`` from the ``[[vehicle.bogie]]`` and ``[vehicle.body]`` tables (variants notes sec. 5)."""
+    out: dict = {}
+    if "bogie" in veh:
+        tables = veh["bogie"]
+        if not isinstance(tables, list):
+            raise ValueError(f"vehicle.bogie: expected an array of tables ([[vehicle.bogie]]), got {tables!r}")
+        bogies = []
+        for b, tbl in enumerate(tables):
+            field = f"vehicle.bogie[{b}]"
+            _table(field, tbl, _BOGIE, _BOGIE[:4])
+            wheels = tbl["wheels"]
+            if not isinstance(wheels, list):
+                raise ValueError(f"{field}.wheels: expected a list of wheel indices (leading wheel 0), got {wheels!r}")
+            kw = {k: _number(f"{field}.{k}", tbl[k]) for k in _BOGIE[1:] if k in tbl}
+            bogies.append(_prefixed(field, lambda kw=kw, wheels=wheels: Bogie(wheels=tuple(wheels), **kw)))
+        out["bogies"] = tuple(bogies)
+    if "body" in veh:
+        tbl = veh["body"]
+        if not isinstance(tbl, dict):
+            raise ValueError(f"vehicle.body: expected a table ([vehicle.body]), got {tbl!r}")
+        _table("vehicle.body", tbl, _BODY, _BODY[:3])
+        kw = {k: _number(f"vehicle.body.{k}", tbl[k]) for k in _BODY if k in tbl}
+        out["body"] = _prefixed("vehicle.body", lambda: Body(**kw))
+    return out
+
+
+def _suspension_to(v: Vehicle) -> dict:
+    """The ``bogie`` and ``body`` entries of the vehicle table (none for free wheels)."""
+    out: dict = {}
+    if v.bogies:
+        out["bogie"] = [
+            {
+                "wheels": list(b.wheels),
+                "frame_mass": b.frame_mass,
+                "frame_pitch_inertia": b.frame_pitch_inertia,
+                "primary_stiffness": b.primary_stiffness,
+                "primary_damping": b.primary_damping,
+            }
+            for b in v.bogies
+        ]
+    if v.body is not None:
+        out["body"] = {
+            "mass": v.body.mass,
+            "pitch_inertia": v.body.pitch_inertia,
+            "secondary_stiffness": v.body.secondary_stiffness,
+            "secondary_damping": v.body.secondary_damping,
+        }
+    return out
+
+
+_SUSPENSION_UNITS = {
+    "wheels": "indices, leading wheel 0",
+    "frame_mass": "M_b [kg]",
+    "frame_pitch_inertia": "J_b [kg m^2] about the bogie centre",
+    "primary_stiffness": "k_p [N/m] per wheel",
+    "primary_damping": "c_p [N s/m] per wheel",
+    "mass": "M_c [kg]",
+    "pitch_inertia": "J_c [kg m^2] about the body centre",
+    "secondary_stiffness": "k_s [N/m] per bogie",
+    "secondary_damping": "c_s [N s/m] per bogie",
+}
+
+
+def _suspension_lines(d: dict) -> list:
+    """TOML lines of the ``[[vehicle.bogie]]`` and ``[vehicle.body]`` tables."""
+    lines: list = []
+    for b in d.get("bogie", []):
+        lines += ["", "[[vehicle.bogie]]"]
+        lines += [
+            f"{k} = {'[' + ', '.join(str(int(i)) for i in x) + ']' if k == 'wheels' else _fmt(x)}"
+            f"  # {_SUSPENSION_UNITS[k]}"
+            for k, x in b.items()
+        ]
+    if "body" in d:
+        lines += ["", "[vehicle.body]"]
+        lines += [f"{k} = {_fmt(x)}  # {_SUSPENSION_UNITS[k]}" for k, x in d["body"].items()]
+    return lines
 
 
 def model_to_dict(model: Model) -> dict:
@@ -319,7 +416,8 @@ def model_to_dict(model: Model) -> dict:
             "axle_spacing": list(v.axle_spacing),
             "static_load": scalar_or_list(v.static_load),
             "contact_stiffness": v.contact_stiffness,
-        },
+        }
+        | _suspension_to(v),
     }
 
 
@@ -380,7 +478,9 @@ def dumps(model: Model) -> str:
             lines.append(f"{key} = {_fmt(value)}" + (f"  # {unit}" if unit else ""))
     lines += ["", "[vehicle]"]
     for key, value in d["vehicle"].items():
-        lines.append(f"{key} = {_fmt(value)}  # {_UNITS[key]}")
+        if key not in ("bogie", "body"):
+            lines.append(f"{key} = {_fmt(value)}  # {_UNITS[key]}")
+    lines += _suspension_lines(d["vehicle"])
     return "\n".join(lines) + "\n"
 
 

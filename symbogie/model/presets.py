@@ -8,7 +8,7 @@ resonance frequencies.
 from __future__ import annotations
 
 from .track import Mass, Rail, Spring, Track
-from .vehicle import Model, Vehicle
+from .vehicle import Body, Bogie, Model, Vehicle
 
 __all__ = [
     "mazilu_gheti",
@@ -18,6 +18,7 @@ __all__ = [
     "three_layer",
     "timoshenko_track",
     "slab_track",
+    "mazilu_gheti_bogie_body",
 ]
 
 
@@ -119,5 +120,49 @@ def slab_track() -> Track:
             Spring(300e6, 3e4, name="pad"),
             Mass(1300.0, bending_stiffness=2.2e8, name="slab"),
             Spring(100e6, 6e4, name="subgrade"),
+        ),
+    )
+
+
+def mazilu_gheti_bogie_body(speed: float = 60.0) -> Model:
+    """Two of the paper's three-axle bogies with frames, primary suspension and a car body, on the paper's track.
+
+    Wheels as in the paper (M = 1000 kg, a12 = 2.10 m, a23 = 2.25 m, Q0 =
+    100 kN, kH = 1.5 GN/m), a second bogie 10 m behind the first (six wheels).
+    Each bogie (wheels 0-2 and 3-5): frame ``M_b = 3000`` kg, ``J_b = 4000`` kg
+    m^2, primary ``k_p = 1.5e6`` N/m and ``c_p = 2.0e4`` N s/m per wheel; body
+    ``M_c = 38e3`` kg, ``J_c = 1.9e6`` kg m^2, secondary ``k_s = 0.55e6`` N/m and
+    ``c_s = 3.0e4`` N s/m per bogie (illustrative values, variants notes sec. 5).
+
+    Parameters
+    ----------
+    speed : float, optional
+        Vehicle speed ``V`` [m/s], finite. Default 60.
+
+    Returns
+    -------
+    Model
+        The vehicle on :func:`mazilu_gheti_track`.
+
+    Raises
+    ------
+    ValueError
+        If ``speed`` is not a finite real number.
+    """
+    bogies = tuple(
+        Bogie(wheels=w, frame_mass=3000.0, frame_pitch_inertia=4000.0, primary_stiffness=1.5e6, primary_damping=2.0e4)
+        for w in ((0, 1, 2), (3, 4, 5))
+    )
+    body = Body(mass=38e3, pitch_inertia=1.9e6, secondary_stiffness=0.55e6, secondary_damping=3.0e4)
+    return Model(
+        mazilu_gheti_track(),
+        Vehicle(
+            speed=speed,
+            wheel_mass=1000.0,
+            axle_spacing=(2.10, 2.25, 10.0, 2.10, 2.25),
+            static_load=100e3,
+            contact_stiffness=1.5e9,
+            bogies=bogies,
+            body=body,
         ),
     )
