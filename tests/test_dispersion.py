@@ -103,6 +103,22 @@ def test_branches_are_roots_of_P_at_rest(name):
                 assert abs(P_at(qq, w) / slope) <= 1e-12 * w, (name, qq, n)
 
 
+@pytest.mark.parametrize("name", ["one", "paper", "three"])
+def test_branches_are_roots_of_the_generated_kernel_at_rest(name):
+    """The same with the SymPy-generated kernel's P and dP/dw (built-in chains), in double precision:
+    the Newton correction |P / (dP/dw)| at lambda = i q, w = Om is below 1e-9 Om."""
+    from symbogie.numeric.green import coefficient_arrays
+
+    track = VARIANTS[name].with_damping_scaled(0.0)
+    q = np.array([0.05, 0.7, 2.5, 9.0])
+    om = wn.branches(track, q)
+    for n in range(om.shape[1]):
+        P, _, dP = coefficient_arrays(track, om[:, n].astype(complex), 0.0)
+        powers = (1j * q)[:, None] ** np.arange(P.shape[1] - 1, -1, -1)[None, :]
+        step = (P * powers).sum(axis=1) / (dP * powers).sum(axis=1)
+        assert np.all(np.abs(step) <= 1e-9 * om[:, n]), (name, n, np.abs(step) / om[:, n])
+
+
 def test_timoshenko_tends_to_euler_bernoulli():
     """kGA -> inf, rhoI -> 0: the Timoshenko branches approach the Euler-Bernoulli ones, O(1/kGA)."""
     q = np.array([0.3, 1.0, 3.0])

@@ -43,6 +43,7 @@ MODULES = [
     "symbogie.symbolic.codegen",
     "symbogie.analysis.resonance",
     "symbogie.analysis.audit",
+    "symbogie.analysis.poles",
     "symbogie.model.io",
     "symbogie.app.cli",
     "symbogie.app.reproduce",

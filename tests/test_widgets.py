@@ -275,17 +275,53 @@ def test_parameter_sets_start_with_the_printed_set():
 
 
 def test_parameter_sets_list_the_audit_candidates(monkeypatch):
-    fake = {
-        "candidates": [
-            {"parameter": "vehicle.wheel_mass", "value": 2600.0, "resonances_hz": [43.0], "merged_damped_peak": False},
-            {"parameter": "support[2].stiffness", "value": 7e7, "resonances_hz": [43.0], "merged_damped_peak": True},
-        ]
-    }
-    monkeypatch.setattr(w, "_audit_result", lambda: fake)
+    fake = (
+        {"parameter": "vehicle.wheel_mass", "value": 2600.0, "resonances_hz": [43.0], "merged_damped_peak": False},
+        {"parameter": "support[2].stiffness", "value": 7e7, "resonances_hz": [43.0], "merged_damped_peak": True},
+    )
+    monkeypatch.setattr(w, "AUDIT_CANDIDATES", fake)
     sets = w.parameter_sets()
     assert list(sets.values()) == ["printed", ("vehicle.wheel_mass", 2600.0), ("support[2].stiffness", 7e7)]
     labels = list(sets)
-    assert "does not merge" in labels[1] and "(merges)" in labels[2]
+    assert labels[1] == "wheel mass M = 2600 kg (does not merge)"
+    assert "k2 = 70 MN/m^2 (merges)" in labels[2]
+
+
+def test_candidate_labels_use_layer_names_and_engineering_units():
+    from dataclasses import replace
+
+    track = mazilu_gheti().track
+    named = replace(
+        track, support=tuple(replace(la, name=n) for la, n in zip(track.support, ("pad", "sleepers", "ballast")))
+    )
+    c = {"parameter": "support[2].stiffness", "value": 70247508.80616872, "merged_damped_peak": True}
+    assert w.candidate_label(c, named) == "ballast stiffness k2 = 70.2 MN/m^2 (merges)"
+    c = {"parameter": "vehicle.wheel_mass", "value": 2628.056128028751, "merged_damped_peak": False}
+    assert w.candidate_label(c, named) == "wheel mass M = 2628 kg (does not merge)"
+
+
+def test_the_page_does_not_run_the_audit(monkeypatch):
+    import symbogie.analysis.audit as audit
+
+    def boom(*a, **k):
+        raise AssertionError("the audit ran")
+
+    monkeypatch.setattr(audit, "audit", boom)
+    monkeypatch.setattr(audit, "scan", boom)
+    assert len(w.parameter_sets()) == 1 + len(w.AUDIT_CANDIDATES)
+
+
+@pytest.mark.slow
+def test_shipped_audit_candidates_equal_a_fresh_audit():
+    from symbogie.analysis.audit import audit
+
+    fresh = audit()["candidates"]
+    assert [c["parameter"] for c in fresh] == [c["parameter"] for c in w.AUDIT_CANDIDATES]
+    for new, shipped in zip(fresh, w.AUDIT_CANDIDATES, strict=True):
+        # the audit bisects log q to 1e-10: values agree far better than 1e-8
+        assert new["value"] == pytest.approx(shipped["value"], rel=1e-8)
+        np.testing.assert_allclose(new["resonances_hz"], shipped["resonances_hz"], atol=1e-6)
+        assert new["merged_damped_peak"] == shipped["merged_damped_peak"]
 
 
 def test_candidate_sets_build_models_and_poles_track_to_them():
@@ -319,6 +355,12 @@ def test_make_app_redraws_when_the_damping_slider_moves():
     assert app.last.state.damping_scale == pytest.approx(w.damping_slider_to_scale(0.3))
     assert not np.allclose(app.last.magnitude, first.magnitude)
     assert len(app.trail) == 2  # the initial poles and the new ones
+    # the browser figures hold the new data (float32 for the transfer: 7 digits)
+    frf_fig, pole_fig = app.figures
+    lines = next(m for m in frf_fig.marks if len(np.shape(m.y)) == 2 and np.shape(m.y)[1] == 2000)
+    np.testing.assert_allclose(lines.y, app.last.magnitude.T, rtol=1e-6)
+    crosses = next(m for m in pole_fig.marks if getattr(m, "marker", None) == "cross")
+    np.testing.assert_allclose(crosses.x + 1j * crosses.y, app.last.poles_hz, rtol=1e-6)
     app.controls["quantity"].value = "contact_force"
     assert app.last.ylabel == w.QUANTITIES["contact_force"][1]
     app.controls["n_wheels"].value = 2
@@ -338,6 +380,78 @@ def test_frf_peaks_finds_analytic_maxima():
     assert len(peaks) == 2 and all(len(p) == 1 for p in peaks)
     assert peaks[0][0] == pytest.approx(math.sqrt(60.0**2 - 2.0**2 / 2), abs=2e-3)
     assert peaks[1][0] == pytest.approx(math.sqrt(85.0**2 - 5.0**2 / 2), abs=2e-3)
+
+
+def test_widgets_and_analyses_give_the_same_poles_and_peaks():
+    """The widgets share the analyses' code: no second pole tracker or peak finder in widgets.py."""
+    from symbogie.analysis import resonance
+
+    assert w.frf_peaks is resonance.frf_peaks
+    d = w.update(w.State(damping_scale=0.0))
+    for state in (w.State(damping_scale=0.3), w.State(damping_scale=1.3, speed=80.0), w.State(spacings=(2.6, 1.9))):
+        d = w.update(state, d)
+        assert d.how == "followed"
+        model = state.model()
+        theirs = resonance.coupled_poles(model, state.fmin, state.fmax)
+        assert d.poles_hz.shape == theirs.shape
+        # Newton stops at steps below 1e-9 |p|: both ends agree to far better than 1e-7 Hz
+        np.testing.assert_allclose(d.poles_hz, theirs, atol=1e-7)
+        direct = frf(model, d.frequency_hz)
+        for ours, ref in zip(d.peaks_hz, resonance.frf_peaks(d.frequency_hz, direct.wheel), strict=True):
+            np.testing.assert_allclose(ours, ref, rtol=0, atol=1e-9)
+    source = open(w.__file__).read()
+    for banned in ("def _aberth", "def _newton", "np.linalg.eig(", "y[1:-1] > y[:-2]"):
+        assert banned not in source
+
+
+# ----------------------------------------------------------------- throttle
+
+
+class _Clock:
+    def __init__(self):
+        self.t = 0.0
+        self.timers = []
+
+    def __call__(self):
+        return self.t
+
+    def call_later(self, delay, fn):
+        self.timers.append((self.t + delay, fn))
+        return object()
+
+    def advance(self, dt):
+        self.t += dt
+        due = [x for x in self.timers if x[0] <= self.t]
+        self.timers = [x for x in self.timers if x[0] > self.t]
+        for _, fn in due:
+            fn()
+
+
+def test_throttle_runs_once_for_the_newest_values_of_a_burst():
+    clock, seen = _Clock(), []
+    th = w.Throttle(seen.append, interval=0.05, clock=clock, call_later=clock.call_later)
+    th(1)  # idle: at once
+    assert seen == [1]
+    for v in range(2, 40):  # a drag: many values inside the interval
+        clock.t += 0.001
+        th(v)
+    assert seen == [1] and len(clock.timers) == 1  # one trailing call scheduled, nothing queued
+    clock.advance(0.05)
+    assert seen == [1, 39]  # the newest value only, the others dropped
+    assert th.calls == 2
+    clock.advance(1.0)
+    th(40)  # idle again: at once
+    assert seen == [1, 39, 40]
+
+
+def test_throttle_without_an_event_loop_runs_every_call():
+    seen = []
+    th = w.Throttle(seen.append, interval=10.0)
+    th(1)
+    th(2)
+    assert seen == [1, 2]
+    with pytest.raises(ValueError, match="interval"):
+        w.Throttle(seen.append, interval=-1.0)
 
 
 def test_draw_shows_the_pole_trail_only_for_matching_shapes(nominal):

@@ -29,6 +29,7 @@ __all__ = [
     "damped_frf_figure",
     "root_locus_figure",
     "audit_figure",
+    "parameter_label",
 ]
 
 #: FRF quantities: attribute of :class:`symbogie.analysis.bogie.FRF` -> (axis label with units, symbol).
@@ -37,6 +38,61 @@ QUANTITIES = {
     "rail": (r"rail under wheel $|w_i / r_0|$ [m/m]", "w"),
     "contact_force": (r"contact force $|\Delta Q_i / r_0|$ [N/m]", r"\Delta Q"),
 }
+
+
+#: Field (last part of a dotted path) -> (engineering unit, factor from SI) for :func:`parameter_label`.
+ENGINEERING_UNITS = {
+    "support.stiffness": ("MN/m^2", 1e-6),
+    "support.damping": ("kN s/m^2", 1e-3),
+    "support.shear_stiffness": ("MN", 1e-6),
+    "support.mass": ("kg/m", 1.0),
+    "support.bending_stiffness": ("MN m^2", 1e-6),
+    "rail.bending_stiffness": ("MN m^2", 1e-6),
+    "rail.mass": ("kg/m", 1.0),
+    "rail.shear_stiffness": ("MN", 1e-6),
+    "rail.rotary_inertia": ("kg m", 1.0),
+    "rail.axial_force": ("kN", 1e-3),
+    "vehicle.wheel_mass": ("kg", 1.0),
+    "vehicle.axle_spacing": ("m", 1.0),
+    "vehicle.static_load": ("kN", 1e-3),
+    "vehicle.contact_stiffness": ("GN/m", 1e-9),
+    "vehicle.speed": ("m/s", 1.0),
+}
+
+
+def parameter_label(path: str, value: float, track=None, symbol: str | None = None) -> str:
+    """A parameter a person reads: ``'ballast stiffness k2 = 70.2 MN/m^2'``, ``'wheel mass M = 2628 kg'``.
+
+    Parameters
+    ----------
+    path : str
+        Dotted field of the model file (``'support[2].stiffness'``, ``'vehicle.wheel_mass'``).
+    value : float
+        Its value in SI units (N/m^2, kg, m, ...).
+    track : symbogie.model.Track, optional
+        For the layer names (:meth:`~symbogie.model.Track.field_label`); without it, or for
+        an unnamed layer, the path is shown.
+    symbol : str, optional
+        The paper's symbol (``'k2'``), shown after the name.
+
+    Returns
+    -------
+    str
+        Name, symbol, ``=``, the value in engineering units (3 significant digits, whole
+        numbers from 1000 on) and the unit.
+    """
+    head, _, field = path.rpartition(".")
+    base, field = head.split("[")[0], field.split("[")[0]  # 'support[2]' -> 'support', 'axle_spacing[0]' -> ...
+    key = f"{base}.{field}"
+    if base == "vehicle":
+        name = field.replace("_", " ")
+    else:
+        name = track.field_label(path) if track is not None else path
+    unit, factor = ENGINEERING_UNITS.get(key, ("", 1.0))
+    v = float(value) * factor
+    number = f"{v:.0f}" if abs(v) >= 1000 else f"{v:.3g}"
+    sym = f" {symbol}" if symbol else ""
+    return f"{name}{sym} = {number}{' ' + unit if unit else ''}"
 
 
 def _figure(**kwargs):

@@ -10,50 +10,58 @@ Everything a callback does is a plain function here with a unit test:
 
 * :func:`damping_slider_to_scale` / :func:`scale_to_damping_slider` -- slider
   position ``p`` in [0, 1] to damping scale in [0, 2] (logarithmic near 0);
+* :func:`parameter_sets` -- the printed set and the audit's candidates, shipped as
+  data (:data:`AUDIT_CANDIDATES`, a test checks them against a fresh audit);
 * :func:`build_model` -- a :class:`~symbogie.model.Model` from the widget values;
-* :func:`update` -- FRFs at ``n_freq`` frequencies and the tracked poles;
-* :func:`draw` -- the two plots from that data;
-* :func:`make_app` -- the ipywidgets UI wiring them together (imports
-  ipywidgets only when called).
+* :func:`update` -- FRFs at ``n_freq`` frequencies and the poles;
+* :func:`draw` -- the two plots from that data with matplotlib (static pictures);
+* :class:`Throttle` -- at most one update at a time, always for the newest values;
+* :func:`make_app` -- the ipywidgets UI (imports ipywidgets and bqplot only when called).
 
 Poles. A pole is a complex frequency ``f = w / (2 pi)`` [Hz] where the
 coupled system matrix ``A(w) = G(w) + diag(G_H + G_w,i)`` (model notes sec. 6,
 :func:`symbogie.analysis.bogie.system_matrix`) is singular; ``Im f > 0`` is a decaying
-mode for ``exp(i w t)``. There is one wheel-on-track pole per wheel in the
-band of the wheel resonances. :func:`update` does not search the plane each
-time: it *tracks* the poles from the previous update by Aberth-Newton steps on
-``det A`` (a few evaluations of ``A`` at complex frequencies), continuing from
-the previous model to the new one in sub-steps when the change is large. A
-fresh start (no previous poles, a different number of wheels or parameter
-set, or a continuation that would need many sub-steps) begins at the peaks of
-the undamped FRF and continues in damping from zero.
+mode for ``exp(i w t)``. The widgets compute no pole of their own: a fresh start is
+:func:`symbogie.analysis.resonance.coupled_poles` over the frequency band, and a slider
+move follows the previous poles with :func:`symbogie.analysis.poles.follow_poles` (Newton
+on the eigenvalue branches of ``A``, as the resonance search does), along the straight
+path between the old and the new widget values, bisected where a step is not safe. The
+peaks are :func:`symbogie.analysis.resonance.frf_peaks`.
 
-Timing: an update (FRFs of three wheels at 2000 frequencies plus the poles)
-takes a few tens of milliseconds on a 2-core machine; the notebook prints a
-measurement. Drawing and PNG encoding by matplotlib take longer than the
-update itself.
+Speed. The live figure is drawn in the browser by bqplot: a slider move sends the
+new curves (float32 arrays, binary) and the browser redraws them; the kernel spends
+a few tens of milliseconds on an update (FRFs of three wheels at 2000 frequencies plus
+the poles) and nothing on drawing. The measurement is ``benchmarks/browser.py``
+(``docs/performance.md``).
 """
 
 from __future__ import annotations
 
 import math
 import numbers
+import time
+import warnings
 from dataclasses import dataclass, field, replace
-from functools import lru_cache
 
 import numpy as np
 
-from ..analysis.bogie import FRF, frf, system_matrix
+from ..analysis.audit import PARAMETERS as AUDIT_SYMBOLS
+from ..analysis.audit import candidate_model
+from ..analysis.bogie import FRF, frf
+from ..analysis.poles import follow_poles, pole_modes
+from ..analysis.resonance import coupled_poles, frf_peaks
 from ..model import presets
-from ..model.track import Mass, Rail, Spring, Track
 from ..model.validate import check_real as _real
 from ..model.vehicle import Model, Vehicle
+from .plotting import parameter_label
 
 __all__ = [
     "MAX_SCALE",
     "QUANTITIES",
+    "AUDIT_CANDIDATES",
     "State",
     "PlotData",
+    "Throttle",
     "damping_slider_to_scale",
     "scale_to_damping_slider",
     "parameter_sets",
@@ -150,46 +158,59 @@ def scale_to_damping_slider(scale) -> float:
 
 # --------------------------------------------------------------------------- parameter sets
 
+#: The candidate sets of :func:`symbogie.analysis.audit.audit` (``audit()["candidates"]``), shipped
+#: so that the page opens without running the audit (6-15 s); ``tests/test_widgets.py`` checks
+#: them against a fresh audit. Values in SI units, resonances [Hz].
+AUDIT_CANDIDATES = (
+    {
+        "parameter": "vehicle.wheel_mass",
+        "value": 2628.056128028751,
+        "resonances_hz": [43.09173319519147, 44.0611438161528, 45.038857468303924],
+        "merged_damped_peak": False,
+    },
+    {
+        "parameter": "support[2].stiffness",
+        "value": 70247508.80616872,
+        "resonances_hz": [43.17735757022963, 44.12264677470334, 44.95909683860196],
+        "merged_damped_peak": True,
+    },
+)
 
-def _audit_candidates() -> list[dict]:
-    """The audit's candidate sets, or [] when :mod:`symbogie.analysis.audit` is not available."""
-    try:
-        return list(_audit_result()["candidates"])
-    except ImportError:
-        return []
 
-
-@lru_cache(maxsize=1)
-def _audit_result() -> dict:
-    from ..analysis.audit import audit
-
-    return audit()
-
-
-def candidate_label(candidate: dict) -> str:
-    """Dropdown label of an audit candidate, e.g. ``'vehicle.wheel_mass = 2628 (does not merge)'``.
+def candidate_label(candidate: dict, track=None) -> str:
+    """Dropdown label of an audit candidate, e.g. ``'ballast stiffness k2 = 70.2 MN/m^2 (merges)'``.
 
     Parameters
     ----------
     candidate : dict
-        One entry of ``symbogie.analysis.audit.audit()["candidates"]`` (keys ``parameter``,
-        ``value``, ``merged_damped_peak``).
+        One entry of :data:`AUDIT_CANDIDATES` (keys ``parameter``, ``value`` [SI],
+        ``merged_damped_peak``).
+    track : symbogie.model.Track, optional
+        The track whose layer names label the parameter (default: the printed set's,
+        :func:`symbogie.presets.mazilu_gheti_track`).
+
+    Returns
+    -------
+    str
+        Human name, the paper's symbol, the value in engineering units
+        (:func:`symbogie.app.plotting.parameter_label`) and whether the damped peaks merge.
     """
+    track = presets.mazilu_gheti_track() if track is None else track
     merged = "merges" if candidate.get("merged_damped_peak") else "does not merge"
-    return f"{candidate['parameter']} = {candidate['value']:.4g} ({merged})"
+    name = parameter_label(candidate["parameter"], candidate["value"], track, AUDIT_SYMBOLS.get(candidate["parameter"]))
+    return f"{name} ({merged})"
 
 
 def parameter_sets(include_candidates: bool = True) -> dict:
     """Parameter sets for the dropdown: label -> spec accepted by :func:`base_model`.
 
-    The first entry is the paper's printed set (spec ``'printed'``); then one
-    entry per candidate of :func:`symbogie.analysis.audit.audit` (spec ``(parameter,
-    value)``) when that module is available.
+    The first entry is the paper's printed set (spec ``'printed'``); then one entry per
+    audit candidate of :data:`AUDIT_CANDIDATES` (spec ``(parameter, value)``).
 
     Parameters
     ----------
     include_candidates : bool
-        Add the audit's candidates (runs the audit once per process, a few seconds).
+        Add the audit's candidates.
 
     Returns
     -------
@@ -198,8 +219,9 @@ def parameter_sets(include_candidates: bool = True) -> dict:
     """
     out = {"printed (paper, as printed)": PRINTED}
     if include_candidates:
-        for c in _audit_candidates():
-            out[candidate_label(c)] = (c["parameter"], float(c["value"]))
+        track = presets.mazilu_gheti_track()
+        for c in AUDIT_CANDIDATES:
+            out[candidate_label(c, track)] = (c["parameter"], float(c["value"]))
     return out
 
 
@@ -212,6 +234,10 @@ def base_model(parameter_set=PRINTED) -> Model:
         ``'printed'`` is :func:`symbogie.presets.mazilu_gheti`; a pair or an audit
         candidate dict (keys ``parameter``, ``value``) is
         :func:`symbogie.analysis.audit.candidate_model`; a :class:`Model` is used as is.
+
+    Returns
+    -------
+    Model
 
     Raises
     ------
@@ -229,13 +255,6 @@ def base_model(parameter_set=PRINTED) -> Model:
     if isinstance(parameter_set, dict) and {"parameter", "value"} <= set(parameter_set):
         parameter_set = (parameter_set["parameter"], parameter_set["value"])
     if isinstance(parameter_set, tuple) and len(parameter_set) == 2 and isinstance(parameter_set[0], str):
-        try:
-            from ..analysis.audit import candidate_model
-        except ImportError:
-            raise ValueError(
-                f"parameter_set: candidate sets need symbogie.analysis.audit, which is not available; "
-                f"got {parameter_set!r}"
-            ) from None
         return candidate_model(parameter_set[0], _real("parameter_set value", parameter_set[1]))
     raise ValueError(f"parameter_set: expected 'printed', a (parameter, value) pair or a Model, got {parameter_set!r}")
 
@@ -308,104 +327,49 @@ def build_model(parameter_set=PRINTED, damping_scale=1.0, speed=60.0, n_wheels=3
 # --------------------------------------------------------------------------- poles
 
 
-def _det(model: Model, f_hz: np.ndarray) -> np.ndarray:
-    """``det(kH A(2 pi f))`` [-] (scaled to O(1)) at complex frequencies ``f`` [Hz]."""
-    A = system_matrix(model, 2.0 * np.pi * np.asarray(f_hz, dtype=complex))
-    return np.linalg.det(A * model.vehicle.contact_stiffness)
+def _quiet_poles(model: Model, fmin: float, fmax: float) -> tuple[np.ndarray, str]:
+    """:func:`~symbogie.analysis.resonance.coupled_poles` with its warnings returned as text (not printed)."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        poles = coupled_poles(model, fmin, fmax)
+    return poles, "; ".join(str(c.message) for c in caught)
 
 
-def _aberth(model: Model, guess: np.ndarray, max_iter: int = 8, tol: float = 1e-9):
-    """Simultaneous Newton (Aberth) iteration for zeros of ``det A``; returns (poles, converged, moved).
+def fresh_poles(model: Model, fmin: float = 40.0, fmax: float = 110.0) -> np.ndarray:
+    """The poles [Hz] of ``model`` with ``fmin <= Re f <= fmax``, without a previous state.
 
-    The derivative is a central complex difference (``det A`` is analytic in
-    ``f`` away from the real axis' branch structure, which the continuation of
-    root sides preserves). The Aberth correction keeps the iterates apart, so
-    two starting points cannot collapse onto one pole.
+    This is :func:`symbogie.analysis.resonance.coupled_poles` (search rectangle
+    ``fmin..fmax`` by ``-0.5 Hz..0.1 fmax``, or lower for an undamped moving track),
+    with its warnings silenced; the app shows them in its status line instead.
+
+    Parameters
+    ----------
+    model : Model
+        Track and vehicle.
+    fmin, fmax : float
+        Band [Hz] of the real parts, ``0 < fmin < fmax``.
+
+    Returns
+    -------
+    complex ndarray
+        Poles [Hz] sorted by real part, ``Im > 0`` decaying.
     """
-    z = np.asarray(guess, dtype=complex).copy()
-    n = z.size
-    start = z.copy()
-    for _ in range(max_iter):
-        h = 1e-4 * np.maximum(np.abs(z), 1.0)
-        vals = _det(model, np.concatenate([z, z + h, z - h]))
-        F, Fp, Fm = vals[:n], vals[n : 2 * n], vals[2 * n :]
-        dF = (Fp - Fm) / (2.0 * h)
-        with np.errstate(all="ignore"):
-            ratio = F / dF
-            diff = z[:, None] - z[None, :]
-            np.fill_diagonal(diff, np.inf)
-            sigma = np.sum(1.0 / diff, axis=1)
-            step = ratio / (1.0 - ratio * sigma)
-        if not np.all(np.isfinite(step)):
-            return z, False, np.abs(z - start)
-        z = z - step
-        if np.max(np.abs(step)) <= tol * np.max(np.abs(z)):
-            return z, True, np.abs(z - start)
-    return z, False, np.abs(z - start)
-
-
-def _lerp_model(a: Model, b: Model, t: float) -> Model:
-    """Linear interpolation of every parameter between two models of equal structure."""
-
-    def mix(x, y):
-        return (1.0 - t) * x + t * y
-
-    layers = []
-    for la, lb in zip(a.track.support, b.track.support, strict=True):
-        if isinstance(la, Spring):
-            layers.append(Spring(mix(la.stiffness, lb.stiffness), mix(la.damping, lb.damping)))
-        else:
-            layers.append(Mass(mix(la.mass, lb.mass)))
-    track = Track(
-        Rail(
-            mix(a.track.rail.bending_stiffness, b.track.rail.bending_stiffness),
-            mix(a.track.rail.mass, b.track.rail.mass),
-        ),
-        tuple(layers),
-    )
-    va, vb = a.vehicle, b.vehicle
-    vehicle = Vehicle(
-        speed=mix(va.speed, vb.speed),
-        wheel_mass=tuple(mix(x, y) for x, y in zip(va.masses(), vb.masses(), strict=True)),
-        axle_spacing=tuple(mix(x, y) for x, y in zip(va.axle_spacing, vb.axle_spacing, strict=True)),
-        static_load=tuple(mix(x, y) for x, y in zip(va.loads(), vb.loads(), strict=True)),
-        contact_stiffness=mix(va.contact_stiffness, vb.contact_stiffness),
-    )
-    return Model(track, vehicle)
-
-
-def _compatible(a: Model, b: Model) -> bool:
-    return a.track.topology == b.track.topology and a.vehicle.n_wheels == b.vehicle.n_wheels
-
-
-def _separation(z: np.ndarray) -> float:
-    if z.size < 2:
-        return np.inf
-    d = np.abs(z[:, None] - z[None, :])
-    np.fill_diagonal(d, np.inf)
-    return float(d.min())
-
-
-def _model_at(a: Model, b: Model, t: float) -> Model:
-    return a if t == 0.0 else b if t == 1.0 else _lerp_model(a, b, t)
+    return _quiet_poles(model, fmin, fmax)[0]
 
 
 def track_poles(previous_model: Model, previous_poles, model: Model, max_depth: int = 7) -> np.ndarray:
     """Carry poles [Hz] of ``previous_model`` over to ``model`` (same structure).
 
-    Predictor-corrector continuation along the path from the previous model
-    to the new one (every parameter interpolated linearly, ``t`` from 0 to 1):
-    an Euler step ``z - (dF/dt) / (dF/dz)`` with ``F = det A`` predicts the
-    poles, Aberth steps correct them. A segment whose corrector does not
-    converge, or lands farther from the prediction than a quarter of the poles'
-    spacing, is bisected, down to ``2**-max_depth`` of the path.
+    :func:`symbogie.analysis.poles.follow_poles` along the straight path between the two
+    models (every parameter interpolated linearly,
+    :func:`symbogie.analysis.poles.interpolate_models`).
 
     Parameters
     ----------
     previous_model : Model
         The model whose poles are known.
     previous_poles : array_like of complex
-        Its poles [Hz], one per wheel.
+        Its poles [Hz].
     model : Model
         The new model: same support chain and number of wheels.
     max_depth : int
@@ -413,7 +377,7 @@ def track_poles(previous_model: Model, previous_poles, model: Model, max_depth: 
 
     Returns
     -------
-    complex ndarray, shape (n_wheels,)
+    complex ndarray
         Poles sorted by real part [Hz].
 
     Raises
@@ -421,82 +385,16 @@ def track_poles(previous_model: Model, previous_poles, model: Model, max_depth: 
     ValueError
         If the two models differ in support chain or number of wheels.
     RuntimeError
-        If the tracking does not converge even with the finest sub-steps.
+        If the following does not converge even with the finest sub-steps.
     """
     if not _compatible(previous_model, model):
         raise ValueError("model: tracking needs the same support chain and number of wheels as previous_model")
-    z = np.asarray(previous_poles, dtype=complex)
-    n = z.size
-
-    def walk(z0, t0, t1, depth):
-        start = _model_at(previous_model, model, t0)
-        delta = 1e-3 * (t1 - t0)
-        nudged = _model_at(previous_model, model, t0 + delta)
-        h = 1e-4 * np.maximum(np.abs(z0), 1.0)
-        F = _det(start, np.concatenate([z0, z0 + h, z0 - h]))
-        dFdz = (F[n : 2 * n] - F[2 * n :]) / (2.0 * h)
-        dFdt = (_det(nudged, z0) - F[:n]) / 1e-3  # per unit of this segment
-        with np.errstate(all="ignore"):
-            guess = z0 - dFdt / dFdz
-        if not np.all(np.isfinite(guess)):
-            guess = z0
-        z1, ok, _ = _aberth(_model_at(previous_model, model, t1), guess)
-        limit = 0.25 * min(_separation(z0), 0.2 * float(np.min(np.abs(z0))))
-        if ok and np.max(np.abs(z1 - guess)) <= limit:
-            return z1
-        if depth >= max_depth:
-            raise RuntimeError(f"pole tracking did not converge between t={t0} and t={t1}")
-        tm = 0.5 * (t0 + t1)
-        return walk(walk(z0, t0, tm, depth + 1), tm, t1, depth + 1)
-
-    out = walk(z, 0.0, 1.0, 0)
-    return out[np.argsort(out.real)]
+    out, _ = follow_poles((previous_model, model), previous_poles, max_depth=max_depth)
+    return np.sort_complex(out)
 
 
-def _undamped_peak_guesses(model: Model, fmin: float, fmax: float, n_freq: int = 4000) -> np.ndarray:
-    """``n_wheels`` starting guesses [Hz]: peaks of the undamped wheel FRFs, strongest first."""
-    f = np.linspace(fmin, fmax, n_freq)
-    mag = np.abs(frf(model, f).wheel)
-    peaks: list[tuple[float, float]] = []
-    for i in range(mag.shape[1]):
-        a = mag[:, i]
-        idx = np.nonzero((a[1:-1] > a[:-2]) & (a[1:-1] >= a[2:]))[0] + 1
-        peaks += [(float(a[j]), float(f[j])) for j in idx]
-    freqs: list[float] = []
-    df = f[1] - f[0]
-    for _, fp in sorted(peaks, reverse=True):
-        if all(abs(fp - q) > 2 * df for q in freqs):
-            freqs.append(fp)
-    n = model.vehicle.n_wheels
-    freqs = sorted(freqs[:n]) or [0.5 * (fmin + fmax)]
-    while len(freqs) < n:  # coincident peaks: split the last guess, Aberth separates them
-        freqs.append(freqs[-1] * (1.0 + 0.003 * len(freqs)))
-    return np.asarray(freqs, dtype=complex) + 1e-6j
-
-
-def fresh_poles(model: Model, fmin: float = 5.0, fmax: float = 200.0) -> np.ndarray:
-    """The wheel-on-track poles [Hz] of ``model`` without a previous state.
-
-    Starts at the peaks of the undamped FRFs (limiting absorption: the
-    undamped poles sit just above the real axis, radiation being the only loss)
-    and continues in damping from 0 to the model's damping with
-    :func:`track_poles`.
-
-    Parameters
-    ----------
-    model : Model
-        Track and vehicle (``speed`` > 0).
-    fmin, fmax : float
-        Band [Hz] searched for the undamped peaks.
-
-    Returns
-    -------
-    complex ndarray, shape (n_wheels,)
-        Poles [Hz] sorted by real part, ``Im > 0`` decaying.
-    """
-    undamped = replace(model, track=model.track.with_damping_scaled(0.0))
-    z0, _, _ = _aberth(undamped, _undamped_peak_guesses(undamped, fmin, fmax), max_iter=20)
-    return track_poles(undamped, z0, model)
+def _compatible(a: Model, b: Model) -> bool:
+    return a.track.signature == b.track.signature and a.vehicle.n_wheels == b.vehicle.n_wheels
 
 
 # --------------------------------------------------------------------------- update
@@ -541,7 +439,7 @@ class State:
 
 @dataclass(frozen=True)
 class PlotData:
-    """What :func:`draw` shows.
+    """What :func:`draw` and the app show.
 
     Attributes
     ----------
@@ -552,10 +450,19 @@ class PlotData:
     magnitude : ndarray, shape (n_freq, n_wheels)
         ``|quantity|`` per wheel, unit in :attr:`ylabel`.
     ylabel : str
-    poles_hz : complex ndarray, shape (n_wheels,)
-        Wheel-on-track poles [Hz], ``Im > 0`` decaying.
+    poles_hz : complex ndarray, shape (n_poles,)
+        Poles [Hz] with ``fmin <= Re f <= fmax``, ``Im > 0`` decaying, by real part.
     frf : FRF
         All three quantities (switching the quantity reuses them).
+    peaks_hz : list of ndarray
+        Peak frequencies [Hz] of ``magnitude``, per wheel
+        (:func:`symbogie.analysis.resonance.frf_peaks`).
+    modes : complex ndarray, shape (n_poles, n_wheels)
+        Eigenvectors of ``A`` at the poles (where the next update starts from).
+    how : str
+        ``'fresh'`` (a search), ``'followed'`` (from the previous update) or ``'reused'``.
+    note : str
+        Warnings of the pole search, if any.
     """
 
     state: State
@@ -565,6 +472,10 @@ class PlotData:
     ylabel: str
     poles_hz: np.ndarray
     frf: FRF = field(repr=False)
+    peaks_hz: list = field(default_factory=list, repr=False)
+    modes: np.ndarray | None = field(default=None, repr=False)
+    how: str = "fresh"
+    note: str = ""
 
 
 def _check_state(state: State) -> None:
@@ -584,19 +495,58 @@ def _same_physics(a: State, b: State) -> bool:
     return replace(a, quantity="wheel") == replace(b, quantity="wheel")
 
 
+def _followable(a: State, b: State) -> bool:
+    """Same parameter set, wheels and band: the poles can be followed from ``a`` to ``b``."""
+    return (a.parameter_set, a.n_wheels, a.fmin, a.fmax) == (b.parameter_set, b.n_wheels, b.fmin, b.fmax)
+
+
+def _state_path(a: State, b: State):
+    """``t -> Model`` on the straight line between the widget values of ``a`` and ``b``."""
+    sa, sb = np.asarray(a.spacings, dtype=float), np.asarray(b.spacings, dtype=float)
+
+    def model(t: float) -> Model:
+        if t == 0.0:
+            return a.model()
+        if t == 1.0:
+            return b.model()
+        return build_model(
+            a.parameter_set,
+            (1 - t) * a.damping_scale + t * b.damping_scale,
+            (1 - t) * a.speed + t * b.speed,
+            a.n_wheels,
+            tuple((1 - t) * sa + t * sb),
+        )
+
+    return model
+
+
+def _poles(state: State, model: Model, previous: PlotData | None):
+    """(poles, modes, how, note): followed from ``previous`` where that is safe, else a fresh search."""
+    if previous is not None and previous.modes is not None and _followable(previous.state, state):
+        try:  # a few sub-steps at most; a long way round is slower than a fresh search
+            p, x = follow_poles(_state_path(previous.state, state), previous.poles_hz, previous.modes, max_depth=3)
+        except RuntimeError:
+            p = None
+        if p is not None and np.all((p.real >= state.fmin) & (p.real <= state.fmax)):
+            order = np.argsort(p.real)
+            return p[order], x[order], "followed", ""
+    p, note = _quiet_poles(model, state.fmin, state.fmax)
+    return p, pole_modes(model, p), "fresh", note
+
+
 def update(state: State, previous: PlotData | None = None) -> PlotData:
-    """The data for the plots: FRFs of every wheel and the coupled system's poles.
+    """The data for the plots: FRFs of every wheel, their peaks and the coupled system's poles.
 
     Parameters
     ----------
     state : State
         The widget values.
     previous : PlotData, optional
-        The last update. Its poles are the starting point of the tracking
-        (same parameter set and structure; if the continuation needs more
-        than ``2**3`` sub-steps, or the set changed, the poles are found
-        afresh with :func:`fresh_poles`); when only the quantity changed its
-        FRFs are reused.
+        The last update. With the same parameter set, number of wheels and band its poles
+        are followed to the new values (:func:`symbogie.analysis.poles.follow_poles`, at most
+        ``2**3`` sub-steps); otherwise, or if that fails or a pole leaves the band, they
+        are searched afresh (:func:`fresh_poles`). When only the quantity changed its
+        FRFs and poles are reused.
 
     Returns
     -------
@@ -611,42 +561,35 @@ def update(state: State, previous: PlotData | None = None) -> PlotData:
     model = state.model()
     attr, ylabel = QUANTITIES[state.quantity]
     if previous is not None and _same_physics(previous.state, state):
-        result, poles = previous.frf, previous.poles_hz
+        result, poles, modes, how, note = previous.frf, previous.poles_hz, previous.modes, "reused", previous.note
     else:
         f = np.linspace(state.fmin, state.fmax, int(state.n_freq))
         result = frf(model, f)
-        poles = None
-        if (
-            previous is not None
-            and _compatible(previous.model, model)
-            and previous.state.parameter_set == state.parameter_set
-        ):
-            try:  # a few continuation sub-steps at most; a long way round is slower than a fresh start
-                poles = track_poles(previous.model, previous.poles_hz, model, max_depth=3)
-            except RuntimeError:
-                poles = None
-        if poles is None:
-            poles = fresh_poles(model)
+        poles, modes, how, note = _poles(state, model, previous)
+    magnitude = np.abs(getattr(result, attr))
     return PlotData(
         state=state,
         model=model,
         frequency_hz=result.frequency_hz,
-        magnitude=np.abs(getattr(result, attr)),
+        magnitude=magnitude,
         ylabel=ylabel,
         poles_hz=poles,
         frf=result,
+        peaks_hz=frf_peaks(result.frequency_hz, magnitude),
+        modes=modes,
+        how=how,
+        note=note,
     )
 
 
-# --------------------------------------------------------------------------- drawing
+# --------------------------------------------------------------------------- drawing (matplotlib, static)
 
 
-def make_axes(figsize=(10.0, 4.0)):
-    """A figure with the FRF axes and the pole-plane axes side by side.
+def make_axes(figsize=(10.0, 4.6)):
+    """A figure with the FRF axes and the pole-plane axes side by side (constrained layout).
 
-    A bare :class:`matplotlib.figure.Figure` (not registered with pyplot), so
-    a notebook shows it only where :func:`make_app` displays it (inside its
-    Output), never a second time at the end of the cell.
+    A bare :class:`matplotlib.figure.Figure` (not registered with pyplot), so a notebook
+    shows it only where it is displayed, never a second time at the end of the cell.
 
     Parameters
     ----------
@@ -661,67 +604,38 @@ def make_axes(figsize=(10.0, 4.0)):
     """
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=figsize)
-    ax_frf, ax_poles = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.6, 1.0]})
-    fig.subplots_adjust(left=0.08, right=0.98, bottom=0.13, top=0.92, wspace=0.28)  # fixed: no layout pass per redraw
+    fig = Figure(figsize=figsize, layout="constrained")
+    ax_frf, ax_poles = fig.subplots(1, 2, width_ratios=[1.6, 1.0])
     return fig, (ax_frf, ax_poles)
 
 
-def frf_peaks(frequency_hz, magnitude) -> list:
-    """Local maxima of ``magnitude`` per wheel, refined by a parabola in frequency.
-
-    Parameters
-    ----------
-    frequency_hz : array_like, shape (n_freq,)
-        Equally spaced frequencies [Hz].
-    magnitude : array_like, shape (n_freq, n_wheels)
-        FRF values (complex or magnitudes; ``|.|`` is taken).
-
-    Returns
-    -------
-    list of ndarray
-        Peak frequencies [Hz] of each wheel. Uses
-        :func:`symbogie.analysis.resonance.frf_peaks` when that module is available.
-    """
-    try:
-        from ..analysis.resonance import frf_peaks as peaks
-    except ImportError:
-        peaks = None
-    if peaks is not None:
-        return [np.asarray(p, dtype=float) for p in peaks(frequency_hz, magnitude)]
-    f = np.asarray(frequency_hz, dtype=float)
-    a = np.abs(np.asarray(magnitude))
-    out = []
-    for i in range(a.shape[1]):
-        y = a[:, i]
-        k = np.nonzero((y[1:-1] > y[:-2]) & (y[1:-1] >= y[2:]))[0] + 1
-        y0, y1, y2 = y[k - 1], y[k], y[k + 1]
-        denom = y0 - 2.0 * y1 + y2
-        shift = np.where(denom != 0, 0.5 * (y0 - y2) / np.where(denom != 0, denom, 1.0), 0.0)
-        out.append(f[k] + shift * (f[1] - f[0]))
-    return out
-
-
 def _remove_artists(ax) -> None:
-    """Remove the plotted artists and the legend but keep the axes and their ticks.
-
-    ``Axes.clear`` would also rebuild every tick on the next draw, which is most
-    of a redraw's cost (~60 ms of ~130 ms for the two panels).
-    """
+    """Remove the plotted artists and the legend but keep the axes and their ticks."""
     for artist in [*ax.lines, *ax.collections, *ax.patches, *ax.texts]:
         artist.remove()
     if ax.get_legend() is not None:
         ax.get_legend().remove()
 
 
-def draw(axes, data: PlotData, trail=()) -> None:
-    """Draw ``data`` on ``axes = (ax_frf, ax_poles)``, replacing what was drawn before.
+def _pole_limits(data: PlotData):
+    """Axis limits [Hz] of the pole plane that stay put while the damping slider moves."""
+    s, p = data.state, data.poles_hz
+    if p.size == 0:
+        return (s.fmin, s.fmax), (-0.3, 6.0)
+    lo = max(s.fmin, 5.0 * math.floor((float(np.min(p.real)) - 4.0) / 5.0))
+    hi = min(s.fmax, 5.0 * math.ceil((float(np.max(p.real)) + 4.0) / 5.0))
+    top = max(6.0, 2.0 * math.ceil(0.6 * float(np.max(p.imag))))
+    return (lo, hi if hi > lo else s.fmax), (-0.05 * top, top)
 
-    Left: ``|quantity|`` of every wheel against frequency [Hz] (log scale),
-    with the real parts of the poles marked. Right: the poles in the complex
-    frequency plane, ``Re f`` [Hz] against ``Im f`` [Hz] (``Im f > 0``
-    decaying), with the damping ratio ``Im f / |f|`` in the legend. Labels
-    are plain text (no mathtext: it would be parsed again on every redraw).
+
+def draw(axes, data: PlotData, trail=()) -> None:
+    """Draw ``data`` on ``axes = (ax_frf, ax_poles)`` with matplotlib, replacing what was drawn before.
+
+    Left: ``|quantity|`` of every wheel against frequency [Hz] (log scale), with the
+    real parts of the poles (dotted) and the peaks (triangles) marked. Right: the poles
+    in the complex frequency plane, ``Re f`` [Hz] against ``Im f`` [Hz] (``Im f > 0``
+    decaying), with the damping ratio ``Im f / |f|`` in the legend. Both legends sit
+    below their axes, so that they cover no curve and no pole.
 
     Parameters
     ----------
@@ -730,57 +644,346 @@ def draw(axes, data: PlotData, trail=()) -> None:
     data : PlotData
         From :func:`update`.
     trail : sequence of complex ndarray
-        Earlier pole arrays [Hz], drawn as faint dots (the path the poles
-        took while a slider moved); arrays of another shape are ignored.
+        Earlier pole arrays [Hz], drawn as faint dots (the path the poles took while a
+        slider moved); arrays of another shape are ignored.
     """
     ax_frf, ax_poles = axes
     _remove_artists(ax_frf)
     _remove_artists(ax_poles)
-    if ax_frf.get_yscale() != "log":
-        ax_frf.set_yscale("log")
+    ax_frf.set_yscale("log")
     s = data.state
-    colors = [f"C{i}" for i in range(data.magnitude.shape[1])]
     for i in range(data.magnitude.shape[1]):
-        ax_frf.plot(data.frequency_hz, data.magnitude[:, i], color=colors[i], label=f"wheel {i + 1}", gid=f"frf-{i}")
+        ax_frf.plot(data.frequency_hz, data.magnitude[:, i], color=f"C{i}", label=f"wheel {i + 1}", gid=f"frf-{i}")
     for p in data.poles_hz:
         ax_frf.axvline(p.real, color="0.6", lw=0.7, ls=":")
-    for i, fp in enumerate(frf_peaks(data.frequency_hz, data.magnitude)):
+    for i, fp in enumerate(data.peaks_hz):
         yp = np.interp(fp, data.frequency_hz, data.magnitude[:, i])
-        ax_frf.plot(fp, yp, "v", color=colors[i], ms=6, label=f"{len(fp)} peak(s) of wheel {i + 1}")
+        ax_frf.plot(fp, yp, "v", color=f"C{i}", ms=6, label=f"{len(fp)} peak(s), wheel {i + 1}")
     ax_frf.relim()
     ax_frf.autoscale_view()
     ax_frf.set_xlabel("frequency f [Hz]")
     ax_frf.set_ylabel(data.ylabel)
     ax_frf.set_xlim(s.fmin, s.fmax)
-    ax_frf.set_title(f"damping x{s.damping_scale:.3g}, V = {s.speed:.0f} m/s", y=1.0)  # fixed y: no title auto-layout
-    ax_frf.legend(loc="upper right", fontsize="small")
+    ax_frf.set_title(f"damping x{s.damping_scale:.3g}, V = {s.speed:.0f} m/s")
+    ax_frf.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=3, fontsize="small")
     ax_frf.grid(True, alpha=0.3)
     earlier = [np.asarray(t) for t in trail if np.shape(t) == data.poles_hz.shape]
     if earlier:
         pts = np.concatenate(earlier)
         ax_poles.plot(pts.real, pts.imag, ".", color="0.7", ms=4, label="earlier positions")
     for k, p in enumerate(data.poles_hz):
-        zeta = p.imag / abs(p)
-        ax_poles.plot(p.real, p.imag, "x", ms=9, mew=2, color=f"C{k}", label=f"pole {k + 1}: zeta = {zeta:.3f}")
-    # limits that stay put while the damping slider moves (the real parts hardly change)
-    lo = max(s.fmin, 5.0 * math.floor((float(np.min(data.poles_hz.real)) - 4.0) / 5.0))
-    hi = min(s.fmax, 5.0 * math.ceil((float(np.max(data.poles_hz.real)) + 4.0) / 5.0))
-    ax_poles.set_xlim(lo, hi if hi > lo else s.fmax)
-    top = max(6.0, 2.0 * math.ceil(0.6 * float(np.max(data.poles_hz.imag))))
-    ax_poles.set_ylim(-0.05 * top, top)
+        ax_poles.plot(
+            p.real, p.imag, "x", ms=9, mew=2, color=f"C{k % 10}", label=f"pole {k + 1}: ζ = {p.imag / abs(p):.3f}"
+        )
+    xlim, ylim = _pole_limits(data)
+    ax_poles.set_xlim(*xlim)
+    ax_poles.set_ylim(*ylim)
     ax_poles.axhline(0.0, color="0.3", lw=0.8)
     ax_poles.set_xlabel("Re f [Hz]")
-    ax_poles.set_ylabel("Im f [Hz]  (decay rate / 2π)")
-    ax_poles.set_title("poles of the coupled system", y=1.0)
-    ax_poles.legend(loc="upper left", fontsize="small")
+    ax_poles.set_ylabel("Im f [Hz] (decay rate / 2π)")
+    ax_poles.set_title("poles of the coupled system")
+    ax_poles.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2, fontsize="small")
     ax_poles.grid(True, alpha=0.3)
 
 
-# --------------------------------------------------------------------------- the app
+# --------------------------------------------------------------------------- throttling
 
 
-def make_app(initial: State | None = None, include_candidates: bool = True):
-    """The ipywidgets UI of notebook 03: sliders, dropdowns, and the figure in an Output.
+class Throttle:
+    """Call ``func`` for the newest arguments, at most once per ``interval`` after the last call ended.
+
+    A slider with ``continuous_update`` sends a value every few milliseconds while it is
+    dragged, faster than an update takes. Calling ``func`` for every value would queue a
+    backlog (the picture would trail the hand by more and more). A Throttle runs ``func``
+    at once when it has been idle for ``interval``; otherwise it only remembers the newest
+    arguments and runs ``func`` once for them when ``interval`` has passed since the last
+    call ended (a trailing call). Values overtaken meanwhile are dropped, never queued.
+
+    Parameters
+    ----------
+    func : callable
+        Called with the arguments of the newest call.
+    interval : float
+        [s] of idle time between the end of one call and the start of the next.
+    clock : callable, optional
+        Monotonic time [s] (default :func:`time.monotonic`).
+    call_later : callable, optional
+        ``call_later(delay_s, callback)`` schedules the trailing call; default the running
+        asyncio loop's (a Jupyter kernel's). Without one every call runs at once.
+
+    Attributes
+    ----------
+    calls : int
+        How many times ``func`` ran.
+    """
+
+    def __init__(self, func, interval: float = 0.04, clock=time.monotonic, call_later=None):
+        interval = _real("interval", interval)
+        if interval < 0:
+            raise ValueError(f"interval: must be >= 0 s, got {interval!r}")
+        self.func, self.interval, self.clock = func, interval, clock
+        self._call_later = call_later
+        self._pending = None
+        self._timer = None
+        self._last_end = -math.inf
+        self.calls = 0
+
+    @staticmethod
+    def _loop_call_later():
+        import asyncio
+
+        try:
+            return asyncio.get_running_loop().call_later
+        except RuntimeError:
+            return None
+
+    def __call__(self, *args) -> None:
+        """Submit new arguments: run now if idle long enough, else once later for the newest ones."""
+        self._pending = args
+        if self._timer is not None:
+            return
+        later = self._call_later or self._loop_call_later()
+        wait = self._last_end + self.interval - self.clock()
+        if later is None or wait <= 0:
+            self._run()
+        else:
+            self._timer = later(wait, self._fire)
+
+    def _fire(self) -> None:
+        self._timer = None
+        if self._pending is not None:
+            self._run()
+
+    def _run(self) -> None:
+        args, self._pending = self._pending, None
+        try:
+            self.func(*args)
+        finally:
+            self.calls += 1
+            self._last_end = self.clock()
+
+
+# --------------------------------------------------------------------------- the app: layout
+
+#: Line colours of wheels 1-4 (matplotlib's C0-C3, as in :func:`draw`).
+COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728")
+#: Most wheels the app's slider offers.
+APP_MAX_WHEELS = 4
+
+
+def _controls(state: State, sets: dict) -> dict:
+    """The input widgets by field name (layout only: no callbacks)."""
+    import ipywidgets as W
+
+    style = {"description_width": "11em"}
+    layout = W.Layout(width="34em")
+
+    def slider(kind, **kw):
+        return kind(continuous_update=True, style=style, layout=layout, **kw)
+
+    spec_to_label = {repr(v): k for k, v in sets.items()}
+    defaults = list(state.spacings) + [2.25] * 3
+    return {
+        "damping": slider(
+            W.FloatSlider,
+            value=scale_to_damping_slider(state.damping_scale),
+            min=0.0,
+            max=1.0,
+            step=0.005,
+            description="damping (slider)",
+            readout=False,
+        ),
+        "speed": slider(W.FloatSlider, value=state.speed, min=5.0, max=150.0, step=1.0, description="speed V [m/s]"),
+        "n_wheels": slider(
+            W.IntSlider, value=state.n_wheels, min=1, max=APP_MAX_WHEELS, step=1, description="number of wheels"
+        ),
+        "spacings": [
+            slider(
+                W.FloatSlider,
+                value=defaults[i],
+                min=0.5,
+                max=6.0,
+                step=0.05,
+                description=f"spacing a{i + 1}{i + 2} [m]",
+            )
+            for i in range(APP_MAX_WHEELS - 1)
+        ],
+        "quantity": W.Dropdown(
+            options=[(QUANTITIES[k][1].split(" |")[0], k) for k in QUANTITIES],
+            value=state.quantity,
+            description="quantity",
+            style=style,
+            layout=layout,
+        ),
+        "parameter_set": W.Dropdown(
+            options=list(sets),
+            value=spec_to_label.get(repr(state.parameter_set), list(sets)[0]),
+            description="parameter set",
+            style=style,
+            layout=W.Layout(width="46em"),
+        ),
+    }
+
+
+def _live_figures(state: State) -> dict:
+    """The two bqplot figures and their marks (drawn in the browser; :func:`_draw_live` fills them)."""
+    import bqplot as bq
+    import ipywidgets as W
+
+    xs, ys, unit = bq.LinearScale(min=state.fmin, max=state.fmax), bq.LogScale(), bq.LinearScale(min=0.0, max=1.0)
+    lines = bq.Lines(
+        x=np.zeros(2, np.float32), y=np.ones((1, 2), np.float32), scales={"x": xs, "y": ys}, colors=list(COLORS)
+    )
+    vlines = bq.Lines(
+        x=np.zeros((1, 2), np.float32), y=np.array([[0.0, 1.0]], np.float32), scales={"x": xs, "y": unit},
+        colors=["#999999"], line_style="dotted", stroke_width=1,
+    )  # fmt: skip
+    peaks = bq.Scatter(
+        x=[], y=[], scales={"x": xs, "y": ys}, marker="triangle-down", colors=[COLORS[0]], default_size=48
+    )
+    margin = {"top": 40, "bottom": 50, "left": 90, "right": 20}
+    frf_fig = bq.Figure(
+        marks=[vlines, lines, peaks],
+        axes=[
+            bq.Axis(scale=xs, label="frequency f [Hz]", num_ticks=8),
+            bq.Axis(scale=ys, orientation="vertical", label="", tick_format=".3~g", label_offset="70px"),
+        ],
+        fig_margin=margin, animation_duration=0, layout=W.Layout(width="640px", height="380px"),
+    )  # fmt: skip
+    pxs, pys = bq.LinearScale(min=60.0, max=80.0), bq.LinearScale(min=-0.3, max=6.0)
+    axis0 = bq.Lines(
+        x=[0.0, 1.0], y=[0.0, 0.0], scales={"x": bq.LinearScale(min=0.0, max=1.0), "y": pys}, colors=["#444"]
+    )
+    trail = bq.Scatter(x=[], y=[], scales={"x": pxs, "y": pys}, colors=["#bbbbbb"], default_size=10)
+    poles = bq.Scatter(x=[], y=[], scales={"x": pxs, "y": pys}, marker="cross", colors=["#000000"], default_size=90)
+    pole_fig = bq.Figure(
+        marks=[axis0, trail, poles],
+        axes=[
+            bq.Axis(scale=pxs, label="Re f [Hz]", num_ticks=6),
+            bq.Axis(scale=pys, orientation="vertical", label="Im f [Hz] (decay rate / 2π)", label_offset="45px"),
+        ],
+        title="poles of the coupled system", fig_margin={**margin, "left": 70}, animation_duration=0,
+        layout=W.Layout(width="420px", height="380px"),
+    )  # fmt: skip
+    return {
+        "frf_figure": frf_fig, "pole_figure": pole_fig, "lines": lines, "vlines": vlines, "peaks": peaks,
+        "y_axis": frf_fig.axes[1], "pole_scales": (pxs, pys), "trail": trail, "poles": poles,
+    }  # fmt: skip
+
+
+# --------------------------------------------------------------------------- the app: drawing
+
+
+def _draw_live(parts: dict, data: PlotData, trail=()) -> None:
+    """Send ``data`` to the bqplot marks of :func:`_live_figures`, each mark in one message."""
+    f32 = np.float32
+    p = data.poles_hz
+    with parts["lines"].hold_sync():
+        parts["lines"].x = data.frequency_hz.astype(f32)
+        parts["lines"].y = data.magnitude.T.astype(f32)
+    with parts["vlines"].hold_sync():
+        parts["vlines"].x = np.repeat(p.real[:, None], 2, axis=1).astype(f32) if p.size else np.zeros((1, 2), f32)
+        parts["vlines"].y = np.tile(np.array([0.0, 1.0], f32), (max(p.size, 1), 1))
+        parts["vlines"].visible = bool(p.size)
+    fp = [np.asarray(v, dtype=float) for v in data.peaks_hz]
+    yp = [np.interp(v, data.frequency_hz, data.magnitude[:, i]) for i, v in enumerate(fp)]
+    with parts["peaks"].hold_sync():  # one mark for all wheels: colours repeat per point, in wheel order
+        parts["peaks"].x = np.concatenate([np.zeros(0), *fp]).astype(f32)
+        parts["peaks"].y = np.concatenate([np.zeros(0), *yp]).astype(f32)
+        parts["peaks"].colors = [COLORS[i % len(COLORS)] for i, v in enumerate(fp) for _ in v] or [COLORS[0]]
+    parts["y_axis"].label = data.ylabel
+    parts["frf_figure"].title = f"damping x{data.state.damping_scale:.3g}, V = {data.state.speed:.0f} m/s"
+    (xlo, xhi), (ylo, yhi) = _pole_limits(data)
+    pxs, pys = parts["pole_scales"]
+    with pxs.hold_sync():
+        pxs.min, pxs.max = float(xlo), float(xhi)
+    with pys.hold_sync():
+        pys.min, pys.max = float(ylo), float(yhi)
+    earlier = [np.asarray(t) for t in trail if np.shape(t) == p.shape]
+    pts = np.concatenate(earlier) if earlier else np.zeros(0, complex)
+    with parts["trail"].hold_sync():
+        parts["trail"].x, parts["trail"].y = pts.real.astype(f32), pts.imag.astype(f32)
+    with parts["poles"].hold_sync():
+        parts["poles"].x, parts["poles"].y = p.real.astype(f32), p.imag.astype(f32)
+
+
+def _legend_html(data: PlotData) -> str:
+    """The legends as text beside the figures (a legend inside a plot would cover curves)."""
+    wheels = " &nbsp; ".join(
+        f"<span style='color:{COLORS[i % len(COLORS)]}'>&#9632; wheel {i + 1}</span>: {len(fp)} peak(s) "
+        f"({', '.join(f'{v:.1f}' for v in fp)} Hz)"
+        for i, fp in enumerate(data.peaks_hz)
+    )
+    rows = "".join(
+        f"<tr><td>pole {k + 1}</td><td>{q.real:.2f} {'+' if q.imag >= 0 else '-'} {abs(q.imag):.3f}i Hz</td>"
+        f"<td>&zeta; = {q.imag / abs(q):.4f}</td></tr>"
+        for k, q in enumerate(data.poles_hz)
+    )
+    return (
+        f"<div>{wheels} &nbsp; (&#9660; peaks, dotted lines: Re f of the poles)</div>"
+        "<table style='font-size:90%'><tr><th>×</th><th>complex frequency f</th><th>damping ratio</th></tr>"
+        f"{rows}</table>"
+    )
+
+
+# --------------------------------------------------------------------------- the app: callbacks
+
+
+class _App:
+    """Callbacks of :func:`make_app`: read the widgets, update, draw; state in ``box`` (the VBox)."""
+
+    def __init__(self, box, state: State, sets: dict, controls: dict, parts: dict, html: dict, throttle_s: float):
+        self.box, self.base, self.sets, self.controls, self.parts, self.html = box, state, sets, controls, parts, html
+        self.throttle = Throttle(self.refresh, throttle_s)
+
+    def state(self) -> State:
+        c, n = self.controls, self.controls["n_wheels"].value
+        return State(
+            parameter_set=self.sets[c["parameter_set"].value],
+            damping_scale=damping_slider_to_scale(c["damping"].value),
+            speed=c["speed"].value,
+            n_wheels=n,
+            spacings=tuple(sl.value for sl in c["spacings"][: n - 1]),
+            quantity=c["quantity"].value,
+            fmin=self.base.fmin,
+            fmax=self.base.fmax,
+            n_freq=self.base.n_freq,
+        )
+
+    def changed(self, *_) -> None:
+        """Any widget moved: the cheap feedback now, the update through the throttle."""
+        c = self.controls
+        for i, sl in enumerate(c["spacings"]):
+            sl.disabled = i >= c["n_wheels"].value - 1
+        scale = damping_slider_to_scale(c["damping"].value)
+        self.html["damping"].value = f"damping scale = <b>{scale:.4g}</b> x nominal"
+        self.throttle()
+
+    def refresh(self) -> None:
+        """Update from the widgets' values and draw; an error is shown in the status line."""
+        box, st = self.box, self.state()
+        t0 = time.perf_counter()
+        try:
+            data = update(st, box.last)
+        except (ValueError, RuntimeError) as exc:  # shown, not raised inside a callback
+            self.html["status"].value = f"<span style='color:#a00'>cannot update: {exc}</span>"
+            return
+        t1 = time.perf_counter()
+        if data.how == "fresh":
+            box.trail = []
+        _draw_live(self.parts, data, box.trail)
+        box.trail = (box.trail + [data.poles_hz])[-60:]
+        box.last = data
+        note = f" &nbsp;|&nbsp; <span style='color:#a60'>{data.note}</span>" if data.note else ""
+        self.html["status"].value = (  # one message for the legend and the status line
+            _legend_html(data)
+            + f"<div style='color:#555'>poles {data.how}; update {1e3 * (t1 - t0):.0f} ms, "
+            + f"figure data sent in {1e3 * (time.perf_counter() - t1):.0f} ms{note}</div>"
+        )
+
+
+def make_app(initial: State | None = None, include_candidates: bool = True, throttle_s: float = 0.04):
+    """The ipywidgets UI of notebook 03: sliders, dropdowns and two bqplot figures.
 
     Parameters
     ----------
@@ -788,168 +991,42 @@ def make_app(initial: State | None = None, include_candidates: bool = True):
         Starting values (default :class:`State()`: printed set, nominal damping, 60 m/s, 3 wheels).
     include_candidates : bool
         List the audit's candidate sets in the parameter-set dropdown.
+    throttle_s : float
+        [s] between the end of one update and the start of the next while a slider is
+        dragged (:class:`Throttle`).
 
     Returns
     -------
     ipywidgets.VBox
-        With attributes ``controls`` (dict of the widgets by field name),
-        ``output`` (the Output holding the figure) and ``refresh()`` (redraw
-        from the widgets' values); ``last`` holds the last :class:`PlotData`.
+        With attributes ``controls`` (dict of the widgets by field name), ``figures``
+        (the two bqplot Figures), ``refresh()`` (update from the widgets' values now),
+        ``last`` (the last :class:`PlotData`) and ``trail`` (earlier pole arrays).
     """
-    import io
-
     import ipywidgets as W
-    from IPython.display import Image, display
 
     state = initial or State()
+    if not 1 <= state.n_wheels <= APP_MAX_WHEELS:
+        raise ValueError(f"n_wheels: the app shows 1 to {APP_MAX_WHEELS} wheels, got {state.n_wheels!r}")
     sets = parameter_sets(include_candidates)
-    set_labels = list(sets)
-    spec_to_label = {repr(v): k for k, v in sets.items()}
-    style = {"description_width": "11em"}
-    layout = W.Layout(width="34em")
-    damping = W.FloatSlider(
-        value=scale_to_damping_slider(state.damping_scale),
-        min=0.0,
-        max=1.0,
-        step=0.005,
-        description="damping (slider)",
-        readout=False,
-        continuous_update=False,
-        style=style,
-        layout=layout,
-    )
-    damping_label = W.HTML()
-    speed = W.FloatSlider(
-        value=state.speed,
-        min=5.0,
-        max=150.0,
-        step=1.0,
-        description="speed V [m/s]",
-        continuous_update=False,
-        style=style,
-        layout=layout,
-    )
-    wheels = W.IntSlider(
-        value=state.n_wheels,
-        min=1,
-        max=4,
-        step=1,
-        description="number of wheels",
-        continuous_update=False,
-        style=style,
-        layout=layout,
-    )
-    defaults = list(state.spacings) + [2.25] * 3
-    spacing = [
-        W.FloatSlider(
-            value=defaults[i],
-            min=0.5,
-            max=6.0,
-            step=0.05,
-            description=f"spacing a{i + 1}{i + 2} [m]",
-            continuous_update=False,
-            style=style,
-            layout=layout,
-        )
-        for i in range(3)
+    controls = _controls(state, sets)
+    parts = _live_figures(state)
+    html = {"damping": W.HTML(), "status": W.HTML()}
+    box = W.VBox()
+    app = _App(box, state, sets, controls, parts, html, throttle_s)
+    for name in ("damping", "speed", "n_wheels", "spacings", "quantity", "parameter_set"):
+        for w in controls[name] if name == "spacings" else [controls[name]]:
+            w.observe(app.changed, names="value")
+    box.children = [
+        W.HBox([controls["damping"], html["damping"]]),
+        controls["speed"],
+        controls["n_wheels"],
+        *controls["spacings"],
+        controls["quantity"],
+        controls["parameter_set"],
+        W.HBox([parts["frf_figure"], parts["pole_figure"]]),
+        html["status"],
     ]
-    quantity = W.Dropdown(
-        options=[(QUANTITIES[k][1].split(" |")[0], k) for k in QUANTITIES],
-        value=state.quantity,
-        description="quantity",
-        style=style,
-        layout=layout,
-    )
-    pset = W.Dropdown(
-        options=set_labels,
-        value=spec_to_label.get(repr(state.parameter_set), set_labels[0]),
-        description="parameter set",
-        style=style,
-        layout=W.Layout(width="46em"),
-    )
-    status = W.HTML()
-    output = W.Output()
-
-    fig, axes = make_axes()
-
-    app = W.VBox()
-
-    def current_state() -> State:
-        n = wheels.value
-        return State(
-            parameter_set=sets[pset.value],
-            damping_scale=damping_slider_to_scale(damping.value),
-            speed=speed.value,
-            n_wheels=n,
-            spacings=tuple(sl.value for sl in spacing[: n - 1]),
-            quantity=quantity.value,
-            fmin=state.fmin,
-            fmax=state.fmax,
-            n_freq=state.n_freq,
-        )
-
-    def refresh(*_):
-        import time
-
-        for i, sl in enumerate(spacing):
-            sl.disabled = i >= wheels.value - 1
-        st = current_state()
-        damping_label.value = f"damping scale = <b>{st.damping_scale:.4g}</b> x nominal"
-        t0 = time.perf_counter()
-        try:
-            data = update(st, app.last)
-        except (ValueError, RuntimeError) as exc:  # shown, not raised inside a callback
-            status.value = f"<span style='color:#a00'>cannot update: {exc}</span>"
-            return
-        t1 = time.perf_counter()
-        if (
-            app.last is None
-            or not _compatible(app.last.model, data.model)
-            or (app.last.state.parameter_set != data.state.parameter_set)
-        ):
-            app.trail = []
-        draw(axes, data, app.trail)
-        app.trail = (app.trail + [data.poles_hz])[-60:]
-        peaks = frf_peaks(data.frequency_hz, data.magnitude)
-        png = io.BytesIO()
-        # a PNG for any front end (shown as <img src="data:...">); zlib level 1 encodes in ~10 ms
-        # instead of ~60 ms at the default level, for a file ~20 % larger
-        fig.savefig(png, format="png", dpi=90, pil_kwargs={"compress_level": 1})
-        output.clear_output(wait=True)
-        with output:
-            display(Image(data=png.getvalue(), format="png"))
-        app.last = data
-        counts = ", ".join(f"wheel {i + 1}: {len(p)}" for i, p in enumerate(peaks))
-        status.value = (
-            f"peaks per wheel: {counts} &nbsp;|&nbsp; update {1e3 * (t1 - t0):.0f} ms, "
-            f"draw {1e3 * (time.perf_counter() - t1):.0f} ms"
-        )
-
-    for w in [damping, speed, wheels, quantity, pset, *spacing]:
-        w.observe(refresh, names="value")
-
-    app.children = [
-        W.HBox([damping, damping_label]),
-        speed,
-        wheels,
-        *spacing,
-        quantity,
-        pset,
-        status,
-        output,
-    ]
-    app.controls = {
-        "damping": damping,
-        "speed": speed,
-        "n_wheels": wheels,
-        "spacings": spacing,
-        "quantity": quantity,
-        "parameter_set": pset,
-    }
-    app.output = output
-    app.figure = fig
-    app.last = None
-    app.trail = []
-    app.refresh = refresh
-    refresh()
-    return app
+    box.controls, box.figures = controls, (parts["frf_figure"], parts["pole_figure"])
+    box.last, box.trail, box.refresh = None, [], app.refresh
+    app.changed()
+    return box

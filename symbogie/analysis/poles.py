@@ -1,0 +1,332 @@
+"""Following poles of the coupled system from known ones: Newton on the eigenvalue branches of ``A``.
+
+:func:`symbogie.analysis.resonance.coupled_poles` finds every pole of the coupled
+bogie-track system in a search rectangle from scratch. When the model changes a little
+(a slider of notebook 03 moves, a parameter of the audit is scanned, the dampings are
+scaled), the poles of the new model are found faster, and without any choice between
+candidates, by *following* the known ones: the same Newton iteration on the eigenvalue
+branches that :mod:`~symbogie.analysis.resonance` uses (its method step 2), warm-started
+at the old poles, on the branch whose eigenvector overlaps most with the old one.
+
+A pole ``p`` [Hz] is a zero of one eigenvalue ``mu_k(p)`` of
+``A(2 pi p) = G + diag(1/k_H - 1/(w^2 M_i))`` (model notes sec. 6). Newton's step is
+
+.. math::
+
+    p \\leftarrow p - \\frac{\\mu_k(p)}{\\mu_k'(p)}, \\qquad
+    \\mu_k' = (X^{-1} A' X)_{kk},
+
+with ``X`` the right eigenvectors and ``A'`` a central difference in ``p``.
+
+:func:`follow_poles` walks a path of models ``t -> model(t)``, ``t`` from 0 to 1, and
+bisects any segment where Newton does not converge, where two poles would fall onto one,
+or where a pole jumps farther than half the distance to its nearest neighbour.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import numbers
+
+import numpy as np
+
+from ..model.vehicle import Model
+from .bogie import system_matrix
+
+__all__ = [
+    "STEP_TOL_HZ",
+    "MERGE_HZ",
+    "eigen_branches",
+    "newton",
+    "pole_modes",
+    "interpolate_models",
+    "follow_poles",
+]
+
+#: Newton stops when the step is below this [Hz] (as :data:`symbogie.analysis.resonance.STEP_TOL_HZ`).
+STEP_TOL_HZ = 1e-9
+#: Poles closer than this [Hz] count as one (as :data:`symbogie.analysis.resonance.MERGE_HZ`).
+MERGE_HZ = 1e-6
+
+
+def _check_model(model) -> Model:
+    if not isinstance(model, Model):
+        raise ValueError(f"model: expected a Model, got {model!r}")
+    return model
+
+
+def eigen_branches(model: Model, p_hz):
+    """Eigenvalues of ``A`` at complex frequencies, their derivatives and the right eigenvectors.
+
+    Parameters
+    ----------
+    model : Model
+        Track and vehicle (``A`` as :func:`symbogie.analysis.bogie.system_matrix`).
+    p_hz : array_like of complex, shape (n,)
+        Complex frequencies ``p = w / 2 pi`` [Hz].
+
+    Returns
+    -------
+    mu : complex ndarray, shape (n, n_wheels)
+        Eigenvalues ``mu_k`` of ``A`` [m/N].
+    dmu : complex ndarray, shape (n, n_wheels)
+        ``d mu_k / dp = (X^-1 A' X)_kk`` [m/N per Hz], ``A'`` by a central difference of
+        step ``1e-6 max(|p|, 1)`` Hz.
+    X : complex ndarray, shape (n, n_wheels, n_wheels)
+        Right eigenvectors, ``X[:, :, k]`` belongs to ``mu[:, k]``.
+    """
+    p = np.atleast_1d(np.asarray(p_hz, dtype=complex))
+    h = 1e-6 * np.maximum(np.abs(p), 1.0)
+    A_all = system_matrix(model, 2.0 * np.pi * np.concatenate([p, p + h, p - h]))
+    n = p.size
+    A, Ap, Am = A_all[:n], A_all[n : 2 * n], A_all[2 * n :]
+    dA = (Ap - Am) / (2.0 * h[:, None, None])
+    mu, X = np.linalg.eig(A)
+    Xi = np.linalg.inv(X)
+    dmu = np.einsum("nki,nij,njk->nk", Xi, dA, X)
+    return mu, dmu, X
+
+
+def _unit(X: np.ndarray) -> np.ndarray:
+    return X / np.linalg.norm(X, axis=1, keepdims=True)
+
+
+def newton(model: Model, p0, branch=None, modes=None, maxit: int = 60, tol: float = STEP_TOL_HZ):
+    """Poles [Hz] by Newton on eigenvalue branches of ``A``, from starting points ``p0``.
+
+    The branch of each start is ``branch[j]`` if given, else the eigenvector with the
+    largest overlap ``|x_old^H x|`` with ``modes[j]`` if given, else the branch with the
+    shortest Newton step. Afterwards each iterate follows its branch by eigenvector
+    overlap. A step longer than 5 Hz is cut to 5 Hz. An iterate has converged when its
+    step is below ``tol max(1, |p|)`` and ``|mu_k|`` is below ``1e-6`` of the size of the
+    terms of ``A`` (``1/k_H + max_i 1/|w^2 M_i|``, or ``max |mu|``): a zero, not a flat spot.
+
+    Parameters
+    ----------
+    model : Model
+        Track and vehicle.
+    p0 : array_like of complex, shape (n,)
+        Starting points [Hz].
+    branch : array_like of int, shape (n,), optional
+        Eigenvalue branch of each start.
+    modes : array_like of complex, shape (n, n_wheels), optional
+        Eigenvectors of the poles being followed (from an earlier call).
+    maxit : int
+        Largest number of Newton steps.
+    tol : float
+        Relative step tolerance [-] (times ``max(1, |p|)`` Hz).
+
+    Returns
+    -------
+    poles : complex ndarray, shape (n,)
+        [Hz], ``Im p > 0`` decaying for ``exp(i w t)``.
+    modes : complex ndarray, shape (n, n_wheels)
+        Unit eigenvectors of the branches at the poles.
+    converged : bool ndarray, shape (n,)
+
+    Raises
+    ------
+    ValueError
+        If ``model`` is not a Model or the shapes of ``branch``/``modes`` do not match ``p0``.
+    """
+    _check_model(model)
+    p = np.atleast_1d(np.asarray(p0, dtype=complex)).copy()
+    n, nw = p.size, model.vehicle.n_wheels
+    if branch is not None and np.shape(branch) != (n,):
+        raise ValueError(f"branch: expected {n} branch indices, got shape {np.shape(branch)}")
+    if modes is not None and np.shape(modes) != (n, nw):
+        raise ValueError(f"modes: expected shape {(n, nw)}, got {np.shape(modes)}")
+    x = np.zeros((n, nw), dtype=complex) if modes is None else np.asarray(modes, dtype=complex).copy()
+    done = np.zeros(n, dtype=bool)
+    alive = np.ones(n, dtype=bool)
+    masses = np.asarray(model.vehicle.masses(), dtype=float)
+    for it in range(maxit):
+        idx = np.where(alive & ~done)[0]
+        if idx.size == 0:
+            break
+        mu, dmu, X = eigen_branches(model, p[idx])
+        Xn = _unit(X)
+        rows = np.arange(idx.size)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            steps = mu / dmu
+        if it == 0 and branch is not None:
+            kk = np.asarray(branch, dtype=int)[idx]
+        elif it == 0 and modes is None:
+            kk = np.argmin(np.where(np.isfinite(steps), np.abs(steps), np.inf), axis=1)
+        else:  # follow the branch by eigenvector overlap
+            kk = np.argmax(np.abs(np.einsum("ni,nik->nk", x[idx].conj(), Xn)), axis=1)
+        step = steps[rows, kk]
+        x[idx] = Xn[rows, :, kk]
+        bad = ~np.isfinite(step)
+        alive[idx[bad]] = False
+        step = np.where(bad, 0.0, step)
+        big = np.abs(step) > 5.0
+        step = np.where(big, step / np.abs(np.where(big, step, 1.0)) * 5.0, step)
+        p[idx] -= step
+        w = 2 * np.pi * p[idx]
+        scale = 1.0 / model.vehicle.contact_stiffness + np.max(1.0 / np.abs(w[:, None] ** 2 * masses[None, :]), axis=1)
+        scale = np.maximum(scale, np.max(np.abs(mu), axis=1))
+        small = np.abs(mu[rows, kk]) <= 1e-6 * scale
+        done[idx] |= (np.abs(step) < tol * np.maximum(1.0, np.abs(p[idx]))) & ~bad & small
+    return p, x, done & alive
+
+
+def pole_modes(model: Model, poles_hz) -> np.ndarray:
+    """Unit eigenvectors of ``A`` that belong to known poles (the branch with the smallest ``|mu_k / mu_k'|``).
+
+    Coincident poles (within :data:`MERGE_HZ`, e.g. two far-apart bogies) get distinct
+    branches, in the order of their Newton step lengths.
+
+    Parameters
+    ----------
+    model : Model
+    poles_hz : array_like of complex, shape (n,)
+        Poles [Hz] of ``model``.
+
+    Returns
+    -------
+    complex ndarray, shape (n, n_wheels)
+        ``modes`` for :func:`newton` and :func:`follow_poles`.
+    """
+    _check_model(model)
+    p = np.atleast_1d(np.asarray(poles_hz, dtype=complex))
+    if p.size == 0:
+        return np.zeros((0, model.vehicle.n_wheels), dtype=complex)
+    mu, dmu, X = eigen_branches(model, p)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        steps = np.abs(mu / dmu)
+    steps = np.where(np.isfinite(steps), steps, np.inf)
+    out = np.empty((p.size, model.vehicle.n_wheels), dtype=complex)
+    for j in range(p.size):
+        same = [i for i in range(j) if abs(p[i] - p[j]) < MERGE_HZ]  # earlier coincident poles
+        order = np.argsort(steps[j])
+        out[j] = _unit(X[j : j + 1])[0, :, order[min(len(same), order.size - 1)]]
+    return out
+
+
+def _mix(a, b, t: float, where: str):
+    if isinstance(a, bool) or a is None or isinstance(a, str):
+        if a != b:
+            raise ValueError(f"{where}: cannot interpolate {a!r} and {b!r}")
+        return a
+    if isinstance(a, numbers.Integral) and a == b:
+        return a  # counts and indices stay integers
+    if isinstance(a, numbers.Real) and isinstance(b, numbers.Real):
+        return (1.0 - t) * a + t * b
+    if isinstance(a, tuple) and isinstance(b, tuple):
+        if len(a) != len(b):
+            raise ValueError(f"{where}: cannot interpolate {len(a)} values and {len(b)}")
+        return tuple(_mix(x, y, t, f"{where}[{i}]") for i, (x, y) in enumerate(zip(a, b)))
+    if dataclasses.is_dataclass(a) and type(a) is type(b):
+        values = {
+            f.name: _mix(getattr(a, f.name), getattr(b, f.name), t, f"{where}.{f.name}")
+            for f in dataclasses.fields(a)
+            if f.init
+        }
+        return dataclasses.replace(a, **values)
+    if a != b:
+        raise ValueError(f"{where}: cannot interpolate {a!r} and {b!r}")
+    return a
+
+
+def interpolate_models(a: Model, b: Model, t: float) -> Model:
+    """The model with every numeric parameter ``(1 - t) a + t b`` (same structure).
+
+    Parameters
+    ----------
+    a, b : Model
+        Models of the same structure (layers, wheels, names).
+    t : float
+        Path parameter [-], 0 gives ``a`` and 1 gives ``b``.
+
+    Returns
+    -------
+    Model
+
+    Raises
+    ------
+    ValueError
+        If the two models differ in anything but numbers (the message names the field).
+    """
+    _check_model(a)
+    _check_model(b)
+    if t == 0.0:
+        return a
+    if t == 1.0:
+        return b
+    return _mix(a, b, float(t), "model")
+
+
+def _separation(z: np.ndarray) -> float:
+    if z.size < 2:
+        return np.inf
+    d = np.abs(z[:, None] - z[None, :])
+    np.fill_diagonal(d, np.inf)
+    return float(d.min())
+
+
+def _acceptable(p0: np.ndarray, p1: np.ndarray, ok: np.ndarray) -> bool:
+    """Converged, no two poles fallen onto one, and every move within half the spacing."""
+    if p1.size == 0:
+        return True
+    if not np.all(ok):
+        return False
+    if _separation(p1) < MERGE_HZ <= _separation(p0):
+        return False
+    limit = 0.5 * max(_separation(p0), 0.01 * float(np.min(np.abs(p0))))
+    return float(np.max(np.abs(p1 - p0))) <= limit
+
+
+def follow_poles(path, start_hz, modes=None, max_depth: int = 8):
+    """Follow poles [Hz] along a path of models, bisecting where a step is not safe.
+
+    Parameters
+    ----------
+    path : callable or (Model, Model)
+        ``t -> Model`` for ``t`` in [0, 1], with ``start_hz`` the poles of ``path(0)``; a
+        pair ``(a, b)`` means :func:`interpolate_models` between them.
+    start_hz : array_like of complex, shape (n,)
+        Poles [Hz] of ``path(0)``.
+    modes : array_like of complex, shape (n, n_wheels), optional
+        Their eigenvectors (default :func:`pole_modes` at ``path(0)``).
+    max_depth : int
+        Largest number of bisections of a step (``2**-max_depth`` of the path).
+
+    Returns
+    -------
+    poles : complex ndarray, shape (n,)
+        Poles of ``path(1)`` [Hz], in the order of ``start_hz``.
+    modes : complex ndarray, shape (n, n_wheels)
+        Their eigenvectors.
+
+    Raises
+    ------
+    RuntimeError
+        If a step does not pass even at the finest subdivision.
+    ValueError
+        If ``path`` is neither a callable nor a pair of models.
+    """
+    if isinstance(path, tuple) and len(path) == 2:
+        a, b = path
+
+        def path(t):
+            return interpolate_models(a, b, t)
+
+    elif not callable(path):
+        raise ValueError(f"path: expected a callable t -> Model or a pair of Models, got {path!r}")
+    p = np.atleast_1d(np.asarray(start_hz, dtype=complex))
+    x = pole_modes(path(0.0), p) if modes is None else np.asarray(modes, dtype=complex)
+    if p.size == 0:
+        return p.copy(), x
+
+    def walk(p0, x0, t0, t1, depth):
+        p1, x1, ok = newton(path(t1), p0, modes=x0)
+        if _acceptable(p0, p1, ok):
+            return p1, x1
+        if depth >= max_depth:
+            raise RuntimeError(f"pole following did not converge between t = {t0:.6g} and t = {t1:.6g}")
+        tm = 0.5 * (t0 + t1)
+        pm, xm = walk(p0, x0, t0, tm, depth + 1)
+        return walk(pm, xm, tm, t1, depth + 1)
+
+    return walk(p, x, 0.0, 1.0, 0)
