@@ -1,0 +1,227 @@
+"""``symbogie simulate MODEL``: the vehicle rolling over a finite track in the time domain.
+
+Runs :func:`symbogie.timedomain.simulate` and prints a summary table (peak and
+minimum contact force per wheel, loss of contact), or the full time histories
+with ``--csv`` / ``--json``. Excitations (``--excitation``)::
+
+    harmonic:wavelength=0.6,amplitude=1e-5[,phase=0]
+    dip:depth=1e-3,length=0.5[,position=5][,shape=cosine|joint]
+    joint:depth=1e-3,length=1.0[,position=5]
+    flat:depth=1e-3,length=0.05[,wheel=1][,radius=0.46][,position=5]     (wheel counted from 1)
+    profile:FILE                                                           (distance [m], height [m])
+    psd:a=1e-7,n0=0.05,nmin=0.1,nmax=10[,components=400][,seed=0]       (S(n) = a / (n0 + n)^2)
+
+Bad input raises ValueError naming the flag (printed as one line by the CLI).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+__all__ = ["NAME", "add_parser", "run", "parse_excitation"]
+
+NAME = "simulate"
+
+_EXCITATION_HELP = (
+    "irregularity: harmonic:wavelength=W,amplitude=A | dip:depth=D,length=L[,position=X,shape=cosine|joint] | "
+    "joint:depth=D,length=L | flat:depth=D,length=L[,wheel=I,radius=R,position=X] | profile:FILE | "
+    "psd:a=A,n0=N0,nmin=N1,nmax=N2[,components=K,seed=S] (S(n) = A/(N0+n)^2 [m^2/(cycle/m)]); SI units [m]; "
+    "default: smooth rail"
+)
+
+
+def add_parser(sub, parents):
+    """Add the ``simulate`` subcommand to the argparse subparsers ``sub``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The CLI's subparsers.
+    parents : dict
+        Shared parent parsers: ``'common'`` (--progress), ``'fmt'`` (--json/--csv), ``'out'`` (--output).
+    """
+    p = sub.add_parser(
+        NAME,
+        parents=[parents["common"], parents["fmt"], parents["out"]],
+        help="time-domain simulation over a finite track (impacts, loss of contact)",
+        description="Finite-element track in the fixed frame, the wheels moving at V [m/s], Newmark time "
+        "integration; contact forces [N], wheel and rail displacements [m] against time [s]. Table: peak and "
+        "minimum contact force and loss of contact per wheel; --csv/--json: the full time histories.",
+    )
+    p.add_argument("model", metavar="MODEL", help="a TOML model file or a preset name (e.g. mazilu-gheti)")
+    p.add_argument("--duration", default="0.1", metavar="T", help="simulated time [s] (default 0.1)")
+    p.add_argument("--dt", default="1e-4", metavar="DT", help="time step [s] (default 1e-4)")
+    p.add_argument("--element", default="0.1", metavar="H", help="rail element length [m] (default 0.1)")
+    p.add_argument("--length", metavar="L", help="meshed track length [m] (default: the path plus 2 x 20 m)")
+    p.add_argument("--speed", metavar="V", help="override the model's speed V [m/s]")
+    p.add_argument("--excitation", metavar="SPEC", help=_EXCITATION_HELP)
+    p.add_argument("--contact", default="linear", metavar="LAW", help="linear (kH, default) or hertz")
+
+
+def _number(flag: str, text, positive=False) -> float:
+    try:
+        v = float(text)
+    except (TypeError, ValueError):
+        raise ValueError(f"{flag}: expected a number, got {text!r}") from None
+    if not math.isfinite(v) or (positive and v <= 0):
+        raise ValueError(f"{flag}: must be a finite number{' > 0' if positive else ''}, got {text!r}")
+    return v
+
+
+_KEYS = {
+    "harmonic": ({"wavelength", "amplitude"}, {"phase"}),
+    "dip": ({"depth", "length"}, {"position", "shape"}),
+    "joint": ({"depth", "length"}, {"position"}),
+    "flat": ({"depth", "length"}, {"wheel", "radius", "position"}),
+    "psd": ({"a", "n0", "nmin", "nmax"}, {"components", "seed"}),
+}
+
+
+def parse_excitation(spec: str | None, n_wheels: int = 1):
+    """Parse an ``--excitation`` value into a :class:`symbogie.timedomain.Excitation`.
+
+    Parameters
+    ----------
+    spec : str or None
+        ``KIND:key=value,...`` (see the module docstring) or ``profile:FILE``; None is a smooth rail.
+    n_wheels : int
+        Number of wheels (checks ``flat:wheel=I``, counted from 1).
+
+    Returns
+    -------
+    Excitation
+        The excitation.
+
+    Raises
+    ------
+    ValueError
+        Naming ``--excitation``: unknown kind, missing or unknown key, a value that is not a number.
+    """
+    from ... import timedomain as td
+
+    flag = "--excitation"
+    if spec is None:
+        return td.Smooth()
+    kind, _, rest = spec.partition(":")
+    kind = kind.strip().lower()
+    if kind == "profile":
+        if not rest:
+            raise ValueError(f"{flag}: profile needs a file, profile:FILE, got {spec!r}")
+        try:
+            return td.Profile.from_file(rest)
+        except ValueError as exc:
+            raise ValueError(f"{flag}: {exc}") from None
+    if kind not in _KEYS:
+        raise ValueError(f"{flag}: unknown kind {kind!r}; expected harmonic, dip, joint, flat, profile or psd")
+    required, optional = _KEYS[kind]
+    values = {}
+    for item in filter(None, (s.strip() for s in rest.split(","))):
+        key, eq, val = item.partition("=")
+        key = key.strip().lower()
+        if not eq:
+            raise ValueError(f"{flag}: expected key=value, got {item!r} in {spec!r}")
+        if key not in required | optional:
+            raise ValueError(f"{flag}: {kind} takes {', '.join(sorted(required | optional))}; got {key!r}")
+        values[key] = val.strip()
+    missing = required - set(values)
+    if missing:
+        raise ValueError(f"{flag}: {kind} needs {', '.join(sorted(missing))}, got {spec!r}")
+
+    def num(key, default=None):
+        return _number(f"{flag} {kind}:{key}", values[key]) if key in values else default
+
+    try:
+        if kind == "harmonic":
+            return td.Harmonic(num("wavelength"), num("amplitude"), num("phase", 0.0))
+        if kind in ("dip", "joint"):
+            shape = values.get("shape", "joint" if kind == "joint" else "cosine")
+            return td.RailDip(num("depth"), num("length"), num("position", 5.0), shape=shape)
+        if kind == "flat":
+            wheel = num("wheel", 1.0)
+            if wheel != int(wheel) or not 1 <= wheel <= n_wheels:
+                raise ValueError(f"wheel: expected a wheel number 1..{n_wheels}, got {values['wheel']!r}")
+            return td.WheelFlat(num("depth"), num("length"), wheel=int(wheel) - 1, wheel_radius=num("radius", 0.46),
+                                position=num("position", 5.0))
+        a, n0 = num("a"), num("n0")
+        comps = num("components", 400.0)
+        seed = num("seed", 0.0)
+        if comps != int(comps) or seed != int(seed):
+            raise ValueError(f"components/seed: expected whole numbers, got {comps!r}, {seed!r}")
+        if a < 0 or n0 < 0:
+            raise ValueError(f"a, n0: must be >= 0, got {a!r}, {n0!r}")
+        return td.RandomProfile(lambda n: a / (n0 + n) ** 2, num("nmin"), num("nmax"), n_components=int(comps),
+                                seed=int(seed))
+    except ValueError as exc:
+        msg = str(exc)
+        raise ValueError(msg if msg.startswith(flag) else f"{flag}: {kind}: {msg}") from None
+
+
+def run(args) -> str:
+    """Run the simulation described by the parsed arguments and return the text for stdout.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        From the parser of :func:`add_parser`.
+
+    Returns
+    -------
+    str
+        The summary table, or CSV / JSON of the time histories.
+
+    Raises
+    ------
+    ValueError
+        For bad input, naming the flag.
+    """
+    from ...model.io import resolve_model
+    from ...timedomain import simulate
+    from ..output import Progress
+
+    model = resolve_model(args.model)
+    if args.speed is not None:
+        model = model.with_speed(_number("--speed", args.speed))
+    duration = _number("--duration", args.duration, positive=True)
+    dt = _number("--dt", args.dt, positive=True)
+    if dt > duration:
+        raise ValueError(f"--dt: must not exceed --duration ({duration!r} s), got {args.dt!r}")
+    h = _number("--element", args.element, positive=True)
+    length = None if args.length is None else _number("--length", args.length, positive=True)
+    if args.contact not in ("linear", "hertz"):
+        raise ValueError(f"--contact: expected linear or hertz, got {args.contact!r}")
+    excitation = parse_excitation(args.excitation, model.vehicle.n_wheels)
+    with Progress(100, args.progress) as bar:
+        state = {"done": 0}
+
+        def progress(done, total):
+            while state["done"] < done * 100 // total:
+                state["done"] += 1
+                bar.step(f"t = {done * dt:.4g} of {duration:g} s")
+
+        try:
+            res = simulate(model, duration, dt=dt, excitation=excitation, contact=args.contact, element_length=h,
+                           length=length, progress=progress)
+        except ValueError as exc:
+            msg = str(exc)
+            for field, flag in (("length", "--length"), ("element_length", "--element"), ("dt", "--dt"),
+                                ("duration", "--duration"), ("contact", "--contact")):
+                if msg.startswith(field + ":"):
+                    msg = flag + msg[len(field):]
+                    break
+            raise ValueError(msg) from None
+    if args.json:
+        out = res.to_dict()
+        out["excitation"] = excitation.describe()
+        return json.dumps(out, indent=1)
+    if args.csv:
+        return res.to_csv()
+    loss = res.contact_loss()
+    lines = [f"time-domain run: {res.contact} contact, V = {res.speed:g} m/s, {duration:g} s in steps of {dt:g} s, "
+             f"{res.track_length:g} m of track, elements {res.element_length:g} m",
+             f"{'wheel':>5}  {'Q0 [kN]':>9}  {'max F [kN]':>10}  {'min F [kN]':>10}  loss of contact [s]"]
+    for i in range(res.n_wheels):
+        runs = ", ".join(f"{a:.5g}-{b:.5g}" for a, b in loss[i]) or "none"
+        lines.append(f"{i + 1:>5}  {res.static_load[i] / 1e3:9.4g}  {res.contact_force[:, i].max() / 1e3:10.5g}  "
+                     f"{res.contact_force[:, i].min() / 1e3:10.5g}  {runs}")
+    return "\n".join(lines) + "\n"

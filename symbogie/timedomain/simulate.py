@@ -1,0 +1,698 @@
+r"""Time-domain simulation of the vehicle rolling over a finite stretch of track (fixed frame).
+
+The track is the finite-element model of :mod:`symbogie.timedomain.fem`
+(``M u_tt + C u_t + K u = f``), the vehicle that of
+:mod:`symbogie.timedomain.vehicle` (``M_v q_tt + C_v q_t + K_v q = f_v``). Wheel
+``i`` is at ``x'_i(t) = x'_s - a_i + V t`` and touches the rail through the
+rail's shape functions there, ``w(x'_i) = N_i(t)^T u`` (the column ``N_i`` of
+``B(t)``). Its contact compression and force (model notes sec. 1; positive in
+compression, displacements positive downward, ``r`` positive in a dip)::
+
+    delta_i = z_i - N_i^T u - r_i(t),
+    F_i = kH delta_i                                   (linear)
+    F_i = C_H max(delta_i, 0)^(3/2)                    (Hertz: F = 0 is loss of contact)
+    f = B F,   f_v = P^T (Q0 - F)                      (P picks the wheel coordinates)
+
+Time integration: HHT-alpha (``alpha = 0``: Newmark average acceleration,
+``beta = 1/4``, ``gamma = 1/2``; ``alpha`` in (0, 1/3]: ``beta = (1 + alpha)^2 / 4``,
+``gamma = 1/2 + alpha``). With the predictors ``u~ = u_n + dt v_n + dt^2 (1/2 - beta) a_n``,
+``v~ = v_n + dt (1 - gamma) a_n`` the step is
+
+.. math::
+
+    S\,a_{n+1} = (1-\alpha) f_{n+1} + \alpha f_n - (1-\alpha)(C\tilde v + K\tilde u) - \alpha (C v_n + K u_n),
+    \qquad S = M + (1-\alpha)\gamma\,dt\,C + (1-\alpha)\beta\,dt^2 K,
+
+with ``S`` factored once (``scipy.sparse.linalg.splu``). The moving contacts are a
+low-rank coupling solved on the contact DOFs only (a Schur complement, no
+refactorisation): one multi-right-hand-side solve ``S^-1 [b, B_{n+1}]`` per step
+gives ``delta = delta_free - A F`` with the ``n_wheels x n_wheels`` matrix
+
+.. math::
+
+    A = (1-\alpha)\beta\,dt^2 \left(B^T S^{-1} B + P S_v^{-1} P^T\right),
+
+the discrete counterpart of ``G + H_v`` of model notes sec. 6. Linear contact:
+``(I + kH A) F = kH delta_free``; Hertz: Newton iterations on
+``delta + A f(delta) = delta_free`` (``A`` positive definite, ``f`` monotone: one solution).
+The state at ``t = 0`` is static under the static loads (``K u = B Q0``, the wheels
+resting on the rail with ``F_i = Q0_i``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from ..model.vehicle import Model
+from .excitation import Excitation, Harmonic, Smooth
+from .fem import TrackMesh, assemble
+from .vehicle import vehicle_matrices
+
+__all__ = ["simulate", "SimulationResult", "frf_estimate", "FRFEstimate", "hertz_constant", "static_deflection"]
+
+CONTACTS = ("linear", "hertz")
+
+
+def hertz_constant(contact_stiffness, static_load):
+    """The Hertz constant whose linearisation at the static load is ``kH``.
+
+    ``F = C_H delta^(3/2)`` linearised at ``F = Q0`` gives
+    ``kH = 3/2 C_H^(2/3) Q0^(1/3)``, so ``C_H = (kH / (1.5 Q0^(1/3)))^(3/2)``.
+
+    Parameters
+    ----------
+    contact_stiffness : float or array_like
+        ``kH`` [N/m], > 0.
+    static_load : float or array_like
+        ``Q0`` [N], > 0.
+
+    Returns
+    -------
+    float or ndarray
+        ``C_H`` [N/m^(3/2)].
+
+    Raises
+    ------
+    ValueError
+        If a static load is not > 0 (a Hertz contact without load has no linearisation).
+    """
+    q = np.asarray(static_load, dtype=float)
+    if np.any(~(q > 0)):
+        raise ValueError(f"static_load: Hertz contact from kH needs Q0 > 0 [N], got {static_load!r}")
+    return (np.asarray(contact_stiffness, dtype=float) / (1.5 * np.cbrt(q))) ** 1.5
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """Time histories of a time-domain run (wheels leading first).
+
+    Attributes
+    ----------
+    time : ndarray, shape (n_t,)
+        ``t`` [s], from 0 in steps of ``dt``.
+    contact_force : ndarray, shape (n_t, n_wheels)
+        Total contact force ``F_i`` [N], positive in compression (``Q0_i`` at rest).
+    wheel_displacement : ndarray, shape (n_t, n_wheels)
+        ``z_i`` [m], positive downward.
+    rail_displacement : ndarray, shape (n_t, n_wheels)
+        Rail deflection under wheel ``i``, ``w(x'_i(t), t)`` [m].
+    wheel_position : ndarray, shape (n_t, n_wheels)
+        Fixed-frame contact positions ``x'_i(t)`` [m].
+    irregularity : ndarray, shape (n_t, n_wheels)
+        ``r_i(t)`` [m] met by each wheel (positive in a dip).
+    static_load : ndarray, shape (n_wheels,)
+        ``Q0_i`` [N].
+    speed : float
+        ``V`` [m/s].
+    dt : float
+        Time step [s].
+    element_length : float
+        Element size [m].
+    contact : str
+        ``'linear'`` or ``'hertz'``.
+    track_length : float
+        Meshed length [m] (absorbers included).
+    snapshot_time : ndarray
+        Times [s] of the rail-deflection snapshots.
+    snapshot_x : ndarray
+        Node positions [m] of the snapshots.
+    snapshot_deflection : ndarray, shape (n_snapshots, n_nodes)
+        Rail deflection [m] at the nodes at each snapshot time.
+    energy : dict or None
+        With ``energy=True``: per time step, the track's stored energy, its
+        dissipated energy and the work of the contact forces on it [J], and
+        the same for the vehicle (work of the static loads and contact forces).
+    """
+
+    time: np.ndarray
+    contact_force: np.ndarray
+    wheel_displacement: np.ndarray
+    rail_displacement: np.ndarray
+    wheel_position: np.ndarray
+    irregularity: np.ndarray
+    static_load: np.ndarray
+    speed: float
+    dt: float
+    element_length: float
+    contact: str
+    track_length: float
+    snapshot_time: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    snapshot_x: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    snapshot_deflection: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    energy: dict | None = None
+
+    @property
+    def n_wheels(self) -> int:
+        """Number of wheels."""
+        return self.contact_force.shape[1]
+
+    def contact_loss(self) -> list[list[tuple[float, float]]]:
+        """Intervals of loss of contact (``F_i = 0``) per wheel.
+
+        Returns
+        -------
+        list of list of (float, float)
+            For each wheel, ``(t_start, t_end)`` [s] of every run of steps with
+            zero contact force (first and last step of the run).
+        """
+        out = []
+        for i in range(self.n_wheels):
+            lost = self.contact_force[:, i] <= 0.0
+            runs = []
+            k = 0
+            n = lost.size
+            while k < n:
+                if lost[k]:
+                    j = k
+                    while j + 1 < n and lost[j + 1]:
+                        j += 1
+                    runs.append((float(self.time[k]), float(self.time[j])))
+                    k = j + 1
+                else:
+                    k += 1
+            out.append(runs)
+        return out
+
+    def to_dict(self) -> dict:
+        """Everything as JSON-able lists (SI units in the key names).
+
+        Returns
+        -------
+        dict
+            ``time_s``, ``contact_force_n``, ``wheel_displacement_m``,
+            ``rail_displacement_m``, ``wheel_position_m``, ``irregularity_m``
+            (lists of per-wheel lists), the run parameters, and the loss-of-contact intervals.
+        """
+        return {
+            "speed_m_per_s": self.speed,
+            "dt_s": self.dt,
+            "element_length_m": self.element_length,
+            "contact": self.contact,
+            "track_length_m": self.track_length,
+            "n_wheels": self.n_wheels,
+            "static_load_n": self.static_load.tolist(),
+            "time_s": self.time.tolist(),
+            "contact_force_n": self.contact_force.T.tolist(),
+            "wheel_displacement_m": self.wheel_displacement.T.tolist(),
+            "rail_displacement_m": self.rail_displacement.T.tolist(),
+            "wheel_position_m": self.wheel_position.T.tolist(),
+            "irregularity_m": self.irregularity.T.tolist(),
+            "contact_loss_s": [[list(r) for r in runs] for runs in self.contact_loss()],
+            "max_contact_force_n": self.contact_force.max(axis=0).tolist(),
+            "min_contact_force_n": self.contact_force.min(axis=0).tolist(),
+        }
+
+    def to_csv(self) -> str:
+        """The time histories as CSV text, one row per time step (full precision).
+
+        Returns
+        -------
+        str
+            Columns ``time_s``, then per wheel ``i`` (from 1) ``contact_force_i_n``,
+            ``wheel_displacement_i_m``, ``rail_displacement_i_m``,
+            ``wheel_position_i_m``, ``irregularity_i_m``.
+        """
+        names = ("contact_force", "wheel_displacement", "rail_displacement", "wheel_position", "irregularity")
+        units = ("n", "m", "m", "m", "m")
+        header = ["time_s"] + [f"{q}_{i + 1}_{u}" for i in range(self.n_wheels) for q, u in zip(names, units)]
+        cols = [self.time] + [getattr(self, q)[:, i] for i in range(self.n_wheels) for q in names]
+        data = np.column_stack(cols)
+        lines = [",".join(header)]
+        lines += [",".join(repr(float(v)) for v in row) for row in data]
+        return "\n".join(lines) + "\n"
+
+    def plot(self, ax=None):
+        """Draw the contact forces [kN] against time [s] (matplotlib, imported lazily).
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Where to draw; a new figure if None.
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+            The axes drawn on.
+        """
+        if ax is None:
+            import matplotlib.pyplot as plt
+
+            _, ax = plt.subplots(figsize=(7, 3.5))
+        for i in range(self.n_wheels):
+            ax.plot(self.time, self.contact_force[:, i] / 1e3, lw=1, label=f"wheel {i + 1}")
+        ax.set_xlabel("time t [s]")
+        ax.set_ylabel("contact force F [kN]")
+        ax.set_title(f"{self.contact} contact, V = {self.speed:g} m/s")
+        ax.legend(loc="best", fontsize="small")
+        return ax
+
+
+def _check_number(name, value, positive=False, nonnegative=False):
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise ValueError(f"{name}: expected a number, got {value!r}")
+    v = float(value)
+    if not math.isfinite(v) or (positive and v <= 0) or (nonnegative and v < 0):
+        req = "> 0" if positive else ">= 0" if nonnegative else "finite"
+        raise ValueError(f"{name}: must be finite and {req}, got {value!r}")
+    return v
+
+
+def _require_free_or_supported(model: Model) -> None:
+    if not isinstance(model, Model):
+        raise ValueError(f"model: expected a Model, got {model!r}")
+
+
+def _layout(model: Model, duration, length, margin, absorber_length, start):
+    """Fixed-frame extent of the mesh: ``(x0, total_length)``."""
+    V = model.speed
+    a_last = model.vehicle.offsets[-1]
+    lo = start - a_last
+    hi = start + max(V, 0.0) * duration
+    lo = min(lo, start - a_last + min(V, 0.0) * duration)
+    span = hi - lo
+    if length is None:
+        total = span + 2 * (margin + absorber_length)
+        return lo - margin - absorber_length, total
+    length = _check_number("length", length, positive=True)
+    room = (length - span) / 2 - absorber_length
+    if room < 0.5 * margin:
+        raise ValueError(
+            f"length: {length!r} m leaves {room:.3g} m between the wheels' path ({span:.3g} m: bogie plus "
+            f"V x duration) and each absorber ({absorber_length:g} m); need at least {0.5 * margin:g} m"
+        )
+    return lo - room - absorber_length, length
+
+
+def static_deflection(model: Model, x, element_length: float = 0.1, margin: float = 20.0):
+    """Rail deflection [m] under the static wheel loads at rest, by the finite elements.
+
+    Solves ``K u = B Q0`` with the wheels at ``x'_i = -a_i`` on a stretch that
+    extends ``margin`` beyond the wheels (free ends); implements the static
+    limit of the fixed-frame equations of model notes sec. 1.
+
+    Parameters
+    ----------
+    model : Model
+        Track and wheels (``static_load`` [N], ``axle_spacing`` [m]).
+    x : array_like
+        Positions [m] relative to the leading wheel (positive ahead).
+    element_length : float, optional
+        ``h`` [m] (default 0.1).
+    margin : float, optional
+        Track beyond the first and last wheel [m] (default 20).
+
+    Returns
+    -------
+    ndarray
+        ``w(x)`` [m], positive downward.
+    """
+    import scipy.sparse.linalg as spl
+
+    x = np.atleast_1d(np.asarray(x, dtype=float))
+    a_last = model.vehicle.offsets[-1]
+    lo = min(-a_last, float(x.min())) - margin
+    hi = max(0.0, float(x.max())) + margin
+    mesh = assemble(model.track, lo, hi - lo, element_length)
+    f = np.zeros(mesh.n_dofs)
+    dofs, N = mesh.rail_shape(np.asarray(model.vehicle.positions))
+    np.add.at(f, dofs, N * np.asarray(model.vehicle.loads())[:, None])
+    u = spl.spsolve(mesh.stiffness.tocsc(), f)
+    return mesh.rail_deflection(u, x)
+
+
+def simulate(model: Model, duration: float, dt: float = 1e-4, excitation: Excitation | None = None,
+             contact: str = "linear", element_length: float = 0.1, length: float | None = None,
+             margin: float = 10.0, absorber_length: float = 10.0, absorber_damping: float = 2.0e4,
+             start: float = 0.0, alpha: float = 0.0, hertz: float | None = None, snapshots=None,
+             energy: bool = False, progress=None) -> SimulationResult:
+    """Simulate the vehicle rolling at ``V`` over the track in the fixed frame (Newmark / HHT-alpha).
+
+    Implements the scheme of the module docstring: finite elements for the
+    track (model notes sec. 1, variants notes sec. 1-2), the moving contacts as a
+    low-rank update per step, linear or Hertzian contact with loss of contact.
+
+    Parameters
+    ----------
+    model : Model
+        Track and vehicle (``speed`` [m/s] >= 0, wheels, static loads, ``kH``);
+        bogie frames and a body are included when the vehicle has them.
+    duration : float
+        Simulated time [s], > 0.
+    dt : float, optional
+        Time step [s], > 0 (default 1e-4).
+    excitation : Excitation, optional
+        Irregularities (default: a smooth rail, the moving constant loads).
+    contact : str, optional
+        ``'linear'`` (``F = kH delta``; may pull) or ``'hertz'`` (``F = C_H
+        delta^(3/2)``, ``F = 0`` for ``delta <= 0``).
+    element_length : float, optional
+        ``h`` [m], > 0 (default 0.1).
+    length : float, optional
+        Meshed length [m]; default: the wheels' path plus ``2 (margin + absorber_length)``.
+    margin : float, optional
+        Undamped track between the wheels' path and each absorber [m] (default 10).
+    absorber_length : float, optional
+        Length of each damped end extension [m], >= 0 (default 10).
+    absorber_damping : float, optional
+        Its largest mass-proportional damping ``eta_max`` [1/s], >= 0 (default 2e4).
+    start : float, optional
+        Fixed-frame position of the leading wheel at ``t = 0`` [m] (default 0).
+    alpha : float, optional
+        HHT parameter in [0, 1/3] [-]; 0 (default) is Newmark average acceleration.
+    hertz : float or sequence of float, optional
+        ``C_H`` [N/m^(3/2)] per wheel; default from ``kH`` and ``Q0`` by
+        :func:`hertz_constant` (same linearisation as the linear contact).
+    snapshots : array_like, optional
+        Times [s] at which the rail deflection along the whole mesh is stored.
+    energy : bool, optional
+        Record the energy balance (Newmark only, ``alpha = 0``).
+    progress : callable, optional
+        ``progress(done, total)`` called about 100 times (steps done, steps in all).
+
+    Returns
+    -------
+    SimulationResult
+        Time histories of the contact forces, wheels and rail under the wheels.
+
+    Raises
+    ------
+    ValueError
+        For a bad number (the message names the parameter), an unknown contact
+        law, a vehicle moving backwards, a mesh too short, a Hertz contact
+        without a constant, or a Newton iteration that does not converge.
+    """
+    import scipy.sparse.linalg as spl
+
+    _require_free_or_supported(model)
+    duration = _check_number("duration", duration, positive=True)
+    dt = _check_number("dt", dt, positive=True)
+    if dt > duration:
+        raise ValueError(f"dt: must not exceed duration ({duration!r} s), got {dt!r}")
+    element_length = _check_number("element_length", element_length, positive=True)
+    margin = _check_number("margin", margin, nonnegative=True)
+    absorber_length = _check_number("absorber_length", absorber_length, nonnegative=True)
+    absorber_damping = _check_number("absorber_damping", absorber_damping, nonnegative=True)
+    start = _check_number("start", start)
+    alpha = _check_number("alpha", alpha, nonnegative=True)
+    if alpha > 1.0 / 3.0 + 1e-12:
+        raise ValueError(f"alpha: HHT needs 0 <= alpha <= 1/3, got {alpha!r}")
+    if energy and alpha != 0.0:
+        raise ValueError(f"energy: the energy balance is recorded for alpha = 0 (Newmark) only, got alpha={alpha!r}")
+    if contact not in CONTACTS:
+        raise ValueError(f"contact: expected 'linear' or 'hertz', got {contact!r}")
+    V = model.speed
+    if V < 0:
+        raise ValueError(f"vehicle.speed: the simulation runs in +x', needs V >= 0 [m/s], got {V!r}")
+    excitation = Smooth() if excitation is None else excitation
+    if not isinstance(excitation, Excitation):
+        raise ValueError(f"excitation: expected an Excitation, got {excitation!r}")
+    veh = model.vehicle
+    nw = veh.n_wheels
+    Q0 = np.asarray(veh.loads(), dtype=float)
+    kH = float(veh.contact_stiffness)
+    if contact == "hertz":
+        if hertz is None:
+            CH = hertz_constant(kH, Q0) * np.ones(nw)
+        else:
+            CH = np.asarray(hertz, dtype=float) * np.ones(nw)
+            if CH.shape != (nw,) or np.any(~(CH > 0)) or not np.all(np.isfinite(CH)):
+                raise ValueError(f"hertz: expected C_H > 0 [N/m^1.5], one value or one per wheel, got {hertz!r}")
+    n_steps = int(round(duration / dt))
+    # ---- track and vehicle matrices
+    x0, total = _layout(model, duration, length, margin, absorber_length, start)
+    mesh: TrackMesh = assemble(model.track, x0, total, element_length, absorber_length, absorber_damping)
+    Mt, Ct, Kt = mesh.mass.tocsr(), mesh.damping.tocsr(), mesh.stiffness.tocsr()
+    Mv, Cv, Kv = vehicle_matrices(veh)
+    nv = Mv.shape[0]
+    if alpha == 0.0:
+        beta, gamma = 0.25, 0.5
+    else:
+        beta, gamma = (1 + alpha) ** 2 / 4, 0.5 + alpha
+    ca = 1.0 - alpha
+    S = (Mt + (ca * gamma * dt) * Ct + (ca * beta * dt * dt) * Kt).tocsc()
+    lu = spl.splu(S, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+    Sv = Mv + ca * gamma * dt * Cv + ca * beta * dt * dt * Kv
+    Svi = np.linalg.inv(Sv)
+    PSviPT = Svi[:nw, :nw]
+    # ---- wheel positions and irregularities at every time level
+    t = dt * np.arange(n_steps + 1)
+    offsets = np.asarray(veh.offsets)
+    X = start - offsets[None, :] + V * t[:, None]
+    r = np.column_stack([np.asarray(excitation.irregularity(i, X[:, i]), dtype=float) for i in range(nw)])
+    if r.shape != X.shape or not np.all(np.isfinite(r)):
+        raise ValueError("excitation: the irregularity must be finite at every contact point")
+    dofs_all, N_all = mesh.rail_shape(X.ravel())
+    dofs_all = dofs_all.reshape(n_steps + 1, nw, 4)
+    N_all = N_all.reshape(n_steps + 1, nw, 4)
+    # ---- static state at t = 0: K u = B Q0, wheels on the rail with F = Q0
+    f0 = np.zeros(mesh.n_dofs)
+    np.add.at(f0, dofs_all[0], N_all[0] * Q0[:, None])
+    u = spl.splu(Kt.tocsc(), permc_spec="MMD_AT_PLUS_A").solve(f0)
+    v = np.zeros_like(u)
+    a = np.zeros_like(u)
+    w_c = np.einsum("ik,ik->i", N_all[0], u[dofs_all[0]])
+    if contact == "linear":
+        delta0 = Q0 / kH
+    else:
+        delta0 = (Q0 / CH) ** (2.0 / 3.0)
+    q = np.zeros(nv)
+    q[:nw] = w_c + r[0] + delta0
+    if nv > nw:  # suspension at rest: K_v q = 0 on the sprung coordinates
+        s = slice(nw, nv)
+        q[s] = np.linalg.solve(Kv[s, s], -Kv[s, :nw] @ q[:nw])
+    qv = np.zeros(nv)
+    qa = np.zeros(nv)
+    F = Q0.copy()
+    # ---- outputs
+    out_F = np.empty((n_steps + 1, nw))
+    out_z = np.empty((n_steps + 1, nw))
+    out_w = np.empty((n_steps + 1, nw))
+    out_F[0], out_z[0], out_w[0] = F, q[:nw], w_c
+    snap_steps = []
+    if snapshots is not None:
+        st = np.atleast_1d(np.asarray(snapshots, dtype=float))
+        if np.any(~np.isfinite(st)) or np.any(st < 0) or np.any(st > duration + 1e-12):
+            raise ValueError(f"snapshots: times must lie in [0, duration = {duration!r}] s, got {snapshots!r}")
+        snap_steps = sorted(set(int(round(s / dt)) for s in st))
+    rail_value = np.arange(0, mesh.n_dofs, 2 * mesh.n_fields)
+    snaps = [u[rail_value].copy()] if 0 in snap_steps else []
+    if energy:
+        en = {k: np.zeros(n_steps + 1) for k in ("track_stored", "track_dissipated", "track_work",
+                                                 "vehicle_stored", "vehicle_dissipated", "vehicle_work")}
+        en["track_stored"][0] = 0.5 * u @ (Kt @ u)
+        en["vehicle_stored"][0] = 0.5 * q @ (Kv @ q)
+    # ---- time stepping
+    R = np.zeros((mesh.n_dofs, nw + 1), order="F")
+    cols = np.arange(nw)
+    bdt2 = beta * dt * dt
+    every = max(n_steps // 100, 1)
+    PTQ0 = np.zeros(nv)
+    PTQ0[:nw] = Q0
+    f_prev = np.zeros(mesh.n_dofs)  # B_n F_n (HHT only)
+    if alpha:
+        np.add.at(f_prev, dofs_all[0], N_all[0] * F[:, None])
+    eye = np.eye(nw)
+    tol = 1e-12 * max(float(np.max(np.abs(delta0))), 1e-9)
+    for n in range(n_steps):
+        ut = u + dt * v + (dt * dt * (0.5 - beta)) * a
+        vt = v + (dt * (1 - gamma)) * a
+        qt = q + dt * qv + (dt * dt * (0.5 - beta)) * qa
+        qvt = qv + (dt * (1 - gamma)) * qa
+        if alpha:
+            b = -ca * (Ct @ vt + Kt @ ut) - alpha * (Ct @ v + Kt @ u) + alpha * f_prev
+            bv = -ca * (Cv @ qvt + Kv @ qt) - alpha * (Cv @ qv + Kv @ q) + PTQ0
+            bv[:nw] -= alpha * F
+        else:
+            b = -(Ct @ vt + Kt @ ut)
+            bv = -(Cv @ qvt + Kv @ qt) + PTQ0
+        d1, N1 = dofs_all[n + 1], N_all[n + 1]
+        R[:, 0] = b
+        R[d1, cols[:, None] + 1] = N1
+        X_ = lu.solve(R)
+        R[d1, cols[:, None] + 1] = 0.0
+        XB = X_[d1]  # (nw, 4, nw+1): rows of S^-1 [b, B] at the contact DOFs
+        BtX = np.einsum("ik,ikj->ij", N1, XB)  # (nw, nw+1)
+        Svi_bv = Svi @ bv
+        w_free = np.einsum("ik,ik->i", N1, ut[d1]) + bdt2 * BtX[:, 0]
+        z_free = qt[:nw] + bdt2 * Svi_bv[:nw]
+        d_free = z_free - w_free - r[n + 1]
+        A = (ca * bdt2) * (BtX[:, 1:] + PSviPT)
+        if contact == "linear":
+            F = np.linalg.solve(eye + kH * A, kH * d_free)
+        else:
+            F = _hertz_newton(A, d_free, CH, np.maximum(d_free - A @ F, 0.0), tol)
+        a = X_[:, 0] + ca * (X_[:, 1:] @ F)
+        qa = Svi_bv.copy()
+        qa -= ca * (Svi[:, :nw] @ F)
+        u_new = ut + bdt2 * a
+        v_new = vt + gamma * dt * a
+        q_new = qt + bdt2 * qa
+        qv_new = qvt + gamma * dt * qa
+        if energy:
+            f_new = np.zeros(mesh.n_dofs)
+            np.add.at(f_new, d1, N1 * F[:, None])
+            f_old = np.zeros(mesh.n_dofs)
+            np.add.at(f_old, dofs_all[n], N_all[n] * out_F[n][:, None])
+            du = u_new - u
+            en["track_stored"][n + 1] = 0.5 * v_new @ (Mt @ v_new) + 0.5 * u_new @ (Kt @ u_new)
+            en["track_dissipated"][n + 1] = en["track_dissipated"][n] + du @ (Ct @ (0.5 * (v + v_new)))
+            en["track_work"][n + 1] = en["track_work"][n] + du @ (0.5 * (f_old + f_new))
+            dq = q_new - q
+            fv_old = PTQ0.copy()
+            fv_old[:nw] -= out_F[n]
+            fv_new = PTQ0.copy()
+            fv_new[:nw] -= F
+            en["vehicle_stored"][n + 1] = 0.5 * qv_new @ (Mv @ qv_new) + 0.5 * q_new @ (Kv @ q_new)
+            en["vehicle_dissipated"][n + 1] = en["vehicle_dissipated"][n] + dq @ (Cv @ (0.5 * (qv + qv_new)))
+            en["vehicle_work"][n + 1] = en["vehicle_work"][n] + dq @ (0.5 * (fv_old + fv_new))
+        u, v, q, qv = u_new, v_new, q_new, qv_new
+        if alpha:
+            f_prev = np.zeros(mesh.n_dofs)
+            np.add.at(f_prev, d1, N1 * F[:, None])
+        out_F[n + 1] = F
+        out_z[n + 1] = q[:nw]
+        out_w[n + 1] = np.einsum("ik,ik->i", N1, u[d1])
+        if n + 1 in snap_steps:
+            snaps.append(u[rail_value].copy())
+        if progress is not None and ((n + 1) % every == 0 or n + 1 == n_steps):
+            progress(n + 1, n_steps)
+    if energy:
+        en["track_stored"] -= en["track_stored"][0]
+        en["vehicle_stored"] -= en["vehicle_stored"][0]
+    return SimulationResult(
+        time=t, contact_force=out_F, wheel_displacement=out_z, rail_displacement=out_w, wheel_position=X,
+        irregularity=r, static_load=Q0, speed=float(V), dt=dt, element_length=mesh.element_length,
+        contact=contact, track_length=mesh.n_elements * mesh.element_length,
+        snapshot_time=dt * np.asarray(snap_steps, dtype=float), snapshot_x=mesh.nodes,
+        snapshot_deflection=np.asarray(snaps).reshape(len(snaps), mesh.n_elements + 1),
+        energy=en if energy else None,
+    )
+
+
+def _hertz_newton(A, d_free, CH, delta, tol, max_iter=60):
+    """Solve ``delta + A f(delta) = d_free``, ``f = C_H max(delta, 0)^(3/2)``; return ``F = f(delta)``."""
+    nw = d_free.size
+    eye = np.eye(nw)
+
+    def resid(d):
+        return d + A @ (CH * np.maximum(d, 0.0) ** 1.5) - d_free
+
+    res = resid(delta)
+    for _ in range(max_iter):
+        J = eye + A * (1.5 * CH * np.sqrt(np.maximum(delta, 0.0)))[None, :]
+        step = np.linalg.solve(J, -res)
+        lam = 1.0
+        norm0 = np.linalg.norm(res)
+        while True:  # backtracking on the residual (the kink at delta = 0)
+            trial = delta + lam * step
+            rt = resid(trial)
+            if np.linalg.norm(rt) < norm0 or lam < 1e-4:
+                break
+            lam *= 0.5
+        delta, res = trial, rt
+        if np.max(np.abs(lam * step)) <= tol and np.max(np.abs(res)) <= 10 * tol:
+            return CH * np.maximum(delta, 0.0) ** 1.5
+    raise ValueError(f"contact: the Hertz Newton iteration did not converge (residual {np.max(np.abs(res)):.3g} m); "
+                     "try a smaller dt")
+
+
+@dataclass(frozen=True)
+class FRFEstimate:
+    """Steady-state response to harmonic roughness estimated from a simulation (fields as ``symbogie.frf``).
+
+    Attributes
+    ----------
+    frequency_hz : ndarray, shape (n_freq,)
+        Frequencies [Hz].
+    contact_force : complex ndarray, shape (n_freq, n_wheels)
+        ``dQ_i / r0`` [N/m], positive in compression, phase zero at the leading wheel's roughness.
+    wheel : complex ndarray, shape (n_freq, n_wheels)
+        ``z_i / r0`` [m/m].
+    rail : complex ndarray, shape (n_freq, n_wheels)
+        ``w(x_i) / r0`` [m/m].
+    results : tuple of SimulationResult
+        The runs the estimates were fitted to, one per frequency.
+    """
+
+    frequency_hz: np.ndarray
+    contact_force: np.ndarray
+    wheel: np.ndarray
+    rail: np.ndarray
+    results: tuple
+
+
+def frf_estimate(model: Model, frequency_hz, dt: float = 1e-4, element_length: float = 0.1,
+                 settle: float = 0.3, window: float | None = None, amplitude: float = 1e-6,
+                 **kwargs) -> FRFEstimate:
+    """The FRF per unit roughness from one time-domain run (linear contact, harmonic roughness).
+
+    One run per frequency: the rail carries the harmonic roughness
+    ``r = r0 cos(k (x' - x'_s))``, ``k = 2 pi f / V`` (model notes sec. 3, so the
+    leading wheel meets ``r0 cos(w t)``); the static loads are set to zero (the
+    system is linear), and after ``settle`` seconds the histories are fitted by
+    least squares with ``c + p cos w t + s sin w t``: the complex amplitude
+    ``H = (p - i s) / r0`` is the estimate of the frequency-domain ``H exp(i w t)``.
+
+    Parameters
+    ----------
+    model : Model
+        Track and vehicle, ``speed`` [m/s] > 0.
+    frequency_hz : array_like
+        Distinct frequencies [Hz], > 0.
+    dt : float, optional
+        Time step [s] (default 1e-4).
+    element_length : float, optional
+        ``h`` [m] (default 0.1).
+    settle : float, optional
+        Time [s] before the fit window (transient decay), default 0.3.
+    window : float, optional
+        Fit window [s]; default the larger of 0.1 s and 4 periods.
+    amplitude : float, optional
+        ``r0`` [m] of each harmonic (default 1e-6; the result is per unit ``r0``).
+    **kwargs
+        Passed to :func:`simulate` (``margin``, ``absorber_length``, ``alpha``, ...).
+
+    Returns
+    -------
+    FRFEstimate
+        ``contact_force`` [N/m], ``wheel`` and ``rail`` [m/m], each (n_freq, n_wheels).
+
+    Raises
+    ------
+    ValueError
+        If ``V <= 0``, a frequency is not > 0, or frequencies repeat.
+    """
+    if not isinstance(model, Model):
+        raise ValueError(f"model: expected a Model, got {model!r}")
+    V = model.speed
+    if not V > 0:
+        raise ValueError(f"vehicle.speed: an FRF to moving roughness needs V > 0 [m/s], got {V!r}")
+    f = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
+    if f.size == 0 or np.any(~np.isfinite(f)) or np.any(f <= 0):
+        raise ValueError(f"frequency_hz: expected finite frequencies > 0 [Hz], got {frequency_hz!r}")
+    if np.unique(f).size != f.size:
+        raise ValueError(f"frequency_hz: frequencies must be distinct, got {frequency_hz!r}")
+    start = kwargs.pop("start", 0.0)
+    quiet = replace(model, vehicle=replace(model.vehicle, static_load=0.0))
+    out = {name: np.zeros((f.size, model.vehicle.n_wheels), dtype=complex) for name in ("contact_force", "wheel",
+                                                                                         "rail")}
+    results = []
+    for k, fk in enumerate(f):
+        win = max(0.1, 4.0 / fk) if window is None else window
+        lam = V / fk
+        exc = Harmonic(lam, amplitude, phase=-2 * np.pi * start / lam)
+        res = simulate(quiet, settle + win, dt=dt, excitation=exc, contact="linear", element_length=element_length,
+                       start=start, **kwargs)
+        results.append(res)
+        t = res.time
+        sel = t >= settle - 1e-12
+        wt = 2 * np.pi * fk * t[sel]
+        basis = np.column_stack([np.ones_like(wt), np.cos(wt), np.sin(wt)])
+        for name, series in (("contact_force", res.contact_force), ("wheel", res.wheel_displacement),
+                             ("rail", res.rail_displacement)):
+            coef, *_ = np.linalg.lstsq(basis, series[sel], rcond=None)
+            out[name][k] = (coef[1] - 1j * coef[2]) / amplitude
+    return FRFEstimate(frequency_hz=f, results=tuple(results), **out)
