@@ -58,7 +58,10 @@ def read_csv(text):
 
 
 def complex_of(d):
-    return np.asarray(d["real"]) + 1j * np.asarray(d["imag"])
+    """Complex array from the JSON encoding: ``[re, im]`` pairs in the last axis (docs/conventions.md)."""
+    a = np.asarray(d, dtype=float)
+    assert a.shape[-1] == 2
+    return a[..., 0] + 1j * a[..., 1]
 
 
 PAPER = presets.mazilu_gheti()

@@ -1,4 +1,4 @@
-"""Output helpers of the application layer: a progress bar, all-or-nothing files, JSON encoding.
+"""Output helpers of the application layer: a progress bar, all-or-nothing files, the JSON encoding, streaming.
 
 Shared by :mod:`symbogie.app.cli` and :mod:`symbogie.app.reproduce` (carried out of
 ``cli`` so that the two do not import each other).
@@ -7,13 +7,25 @@ Shared by :mod:`symbogie.app.cli` and :mod:`symbogie.app.reproduce` (carried out
 from __future__ import annotations
 
 import os
+import shutil
 import sys
 import tempfile
 import threading
 import time
+from contextlib import contextmanager
 from pathlib import Path
 
-__all__ = ["Progress", "AtomicFiles", "jsonable"]
+__all__ = [
+    "Progress",
+    "AtomicFiles",
+    "jsonable",
+    "result_dict",
+    "open_output",
+    "write_json_chunks",
+    "write_csv_chunks",
+    "FRF_UNITS",
+    "SPOOL_BYTES",
+]
 
 
 # -- progress -------------------------------------------------------------------------------------
@@ -223,7 +235,10 @@ class AtomicFiles:
 
 
 def jsonable(obj):
-    """A JSON-ready copy of ``obj``: arrays to lists, NumPy scalars to Python, complex to ``{"real", "imag"}``.
+    """A JSON-ready copy of ``obj``: the one JSON encoding of symbogie's results (docs/conventions.md).
+
+    Arrays become (nested) lists, NumPy scalars Python numbers, and every complex number the pair
+    ``[re, im]``, so a complex array of shape ``S`` becomes nested lists of shape ``S + (2,)``.
 
     Parameters
     ----------
@@ -242,9 +257,172 @@ def jsonable(obj):
     if isinstance(obj, (list, tuple)):
         return [jsonable(v) for v in obj]
     if isinstance(obj, np.ndarray):
-        return jsonable(obj.tolist())
+        if np.iscomplexobj(obj):
+            return np.stack([obj.real, obj.imag], axis=-1).tolist()
+        return obj.tolist()
     if isinstance(obj, complex | np.complexfloating):
-        return {"real": float(obj.real), "imag": float(obj.imag)}
+        return [float(obj.real), float(obj.imag)]
     if isinstance(obj, np.generic):
         return obj.item()
     return obj
+
+
+#: Units of the FRF's quantities, as written by :func:`result_dict`.
+FRF_UNITS = {"frequency_hz": "Hz", "wheel": "m/m", "rail": "m/m", "contact_force": "N/m"}
+
+
+def result_dict(result) -> dict:
+    """The JSON-ready dict of an analysis result: ``result.to_dict()`` through :func:`jsonable`.
+
+    The single conversion the command line uses for its JSON and CSV. A
+    :class:`symbogie.analysis.bogie.FRF` (which has no ``to_dict`` yet) gives
+    ``{"n_wheels", "units", "frequency_hz", "wheel", "rail", "contact_force"}``, the grid as an
+    array and each response as an ``(n_freq, n_wheels, 2)`` array of ``[re, im]`` pairs.
+
+    Parameters
+    ----------
+    result : object
+        A result with ``to_dict()`` (``Resonances``, ``DampingStudy``, ...) or an ``FRF``.
+
+    Returns
+    -------
+    dict
+        JSON types only.
+
+    Raises
+    ------
+    TypeError
+        For an object that is neither.
+    """
+    if hasattr(result, "to_dict"):
+        return jsonable(result.to_dict())
+    if all(hasattr(result, k) for k in FRF_UNITS):
+        out = {"n_wheels": int(result.contact_force.shape[1]), "units": dict(FRF_UNITS)}
+        for key in FRF_UNITS:
+            out[key] = jsonable(getattr(result, key))
+        return out
+    raise TypeError(f"result: expected an analysis result with to_dict(), got {type(result).__name__}")
+
+
+# -- streamed output ------------------------------------------------------------------------------
+#: Bytes of output held in memory before the buffer of :func:`open_output` spills to a temporary file.
+SPOOL_BYTES = 8 * 2**20
+
+
+@contextmanager
+def open_output(output=None, field: str = "--output"):
+    """A text file to write a command's output to, all-or-nothing.
+
+    With ``output`` a path, the file is a hidden temporary next to it (:class:`AtomicFiles`),
+    renamed to ``output`` when the block ends normally; without, a buffer (in memory up to
+    :data:`SPOOL_BYTES`, then a temporary file) copied to stdout at the end. Leaving the block by
+    an exception writes nothing. Long outputs are thus streamed chunk by chunk with bounded memory.
+
+    Parameters
+    ----------
+    output : str or os.PathLike, optional
+        Target file; its directory must exist. Default: stdout.
+    field : str
+        Option name used in error messages.
+
+    Yields
+    ------
+    file
+        A writable text file (UTF-8, ``\n`` line ends).
+
+    Raises
+    ------
+    ValueError
+        If ``output`` is a directory or its directory does not exist or is not writable.
+    """
+    if output is None:
+        with tempfile.SpooledTemporaryFile(max_size=SPOOL_BYTES, mode="w+", encoding="utf-8", newline="\n") as buf:
+            yield buf
+            buf.seek(0)
+            shutil.copyfileobj(buf, sys.stdout)
+            sys.stdout.flush()
+        return
+    p = Path(output)
+    if p.is_dir():
+        raise ValueError(f"{field}: is a directory: {str(p)!r}")
+    with AtomicFiles(p.parent if str(p.parent) else Path("."), field=field, create=False) as files:
+        with open(files.path(p.name), "w", encoding="utf-8", newline="\n") as fh:
+            yield fh
+
+
+def _spool():
+    return tempfile.SpooledTemporaryFile(max_size=SPOOL_BYTES, mode="w+", encoding="utf-8", newline="\n")
+
+
+def write_json_chunks(fh, head: dict, chunks, grid, indent: str = " ") -> None:
+    """Write one JSON object whose grid arrays arrive in chunks (memory: one chunk at a time).
+
+    Each chunk is a dict (already :func:`jsonable`) holding, for every key in ``grid``, the next
+    rows of its array; its other keys are taken from the first chunk. The rows of each grid key
+    go to their own spooled buffer and are joined at the end, so the text parses to the same
+    object as ``json.dumps`` of the whole result.
+
+    Parameters
+    ----------
+    fh : file
+        Text file to write to.
+    head : dict
+        Leading keys and their values (written as they are).
+    chunks : iterable of dict
+        Successive pieces of the result.
+    grid : sequence of str
+        The keys whose arrays are concatenated over the chunks (along their first axis).
+    indent : str, optional
+        Indentation of the keys.
+    """
+    import json
+
+    keys, values = list(head), dict(head)
+    spools = {k: _spool() for k in grid}
+    counts = dict.fromkeys(grid, 0)
+    try:
+        for i, chunk in enumerate(chunks):
+            if i == 0:
+                for k, v in chunk.items():
+                    if k not in keys:
+                        keys.append(k)
+                    if k not in grid:
+                        values.setdefault(k, v)
+            for k in grid:
+                for row in chunk.get(k, ()):
+                    spools[k].write((",\n" if counts[k] else "\n") + indent * 2 + json.dumps(row))
+                    counts[k] += 1
+        fh.write("{")
+        for i, k in enumerate(keys):
+            fh.write(("," if i else "") + "\n" + indent + json.dumps(k) + ": ")
+            if k not in spools:
+                fh.write(json.dumps(values[k]))
+                continue
+            fh.write("[")
+            spools[k].seek(0)
+            shutil.copyfileobj(spools[k], fh)
+            fh.write(("\n" + indent if counts[k] else "") + "]")
+        fh.write("\n}\n")
+    finally:
+        for sp in spools.values():
+            sp.close()
+
+
+def write_csv_chunks(fh, header, blocks) -> None:
+    """Write a CSV table whose rows arrive in blocks of floats, each value in full precision.
+
+    Parameters
+    ----------
+    fh : file
+        Text file to write to.
+    header : sequence of str
+        Column names.
+    blocks : iterable of array_like, shape (n_rows, n_columns)
+        Successive rows; values written with :func:`repr` (shortest text that round-trips).
+    """
+    import numpy as np
+
+    fh.write(",".join(header) + "\n")
+    for block in blocks:
+        rows = np.asarray(block, dtype=float).tolist()
+        fh.write("".join(",".join(map(repr, row)) + "\n" for row in rows))

@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .output import AtomicFiles, Progress, jsonable
+from .output import AtomicFiles, Progress, result_dict
 
 __all__ = ["run", "format_summary", "format_audit", "FREQUENCIES_HZ", "POSITIONS_M"]
 
@@ -112,96 +112,132 @@ def run(out_dir="symbogie-output", progress=True) -> dict:
         matplotlib.use("Agg")  # headless; an interactive session keeps its backend
     import matplotlib.pyplot as plt
 
-    from ..analysis.audit import audit, candidate_model
-    from ..analysis.bogie import deflection, frf
-    from ..analysis.resonance import damping_study, frf_peaks, resonances
     from ..model import presets
-    from . import plotting
 
     model = presets.mazilu_gheti()
-    f = FREQUENCIES_HZ
-    x = POSITIONS_M
     figures = []
     with AtomicFiles(out_dir) as files, Progress(len(STEPS), progress) as bar:
         try:
             bar.step("deflection")
-            curves = {
-                f"3 wheels, V = {model.speed:g} m/s": deflection(model, x),
-                "3 wheels, V = 0": deflection(model.with_speed(0.0), x),
-                f"single wheel, V = {model.speed:g} m/s": deflection(single_wheel(model), x),
-            }
-            files.write_text(
-                "fig2_deflection.csv",
-                _csv_text(
-                    ["x_m", "deflection_V60_m", "deflection_V0_m", "deflection_single_wheel_V60_m"],
-                    [x, *curves.values()],
-                ),
-            )
-
+            curves = _deflection_step(files, model)
             bar.step("undamped FRF")
-            undamped = model.with_damping_scaled(0.0)
-            res = resonances(model, undamped=True, fmax=FMAX_HZ, fmin=FMIN_HZ)
-            r0 = frf(undamped, f)
-            files.write_text("fig3_undamped_frf.csv", _csv_text(*_frf_columns(r0, ("wheel",))))
-
+            res, r0 = _undamped_step(files, model)
             bar.step("damped FRF")
-            r1 = frf(model, f)
-            peaks = frf_peaks(f, r1.wheel)
-            files.write_text("fig4_damped_frf.csv", _csv_text(*_frf_columns(r1)))
-
+            r1, peaks = _damped_step(files, model)
             bar.step("damping study")
-            study = damping_study(model, fmax=FMAX_HZ)
-            files.write_text("damping_study.json", json.dumps(jsonable(study.to_dict()), indent=1) + "\n")
-
+            study = _damping_step(files, model)
             bar.step("audit")
-            result = audit()
-            files.write_text("audit.json", json.dumps(result, indent=1) + "\n")
-            audit_frfs = {"printed": r1}
-            for c in result["candidates"]:
-                audit_frfs[f"{c['parameter']} = {c['value']:.6g}"] = frf(candidate_model(c["parameter"], c["value"]), f)
-
+            result, audit_frfs = _audit_step(files, r1)
             bar.step("figures")
             paper = result["printed"]["paper_resonances_hz"]
-            figs = {
-                "fig2_deflection.png": plotting.deflection_figure(
-                    x,
-                    curves,
-                    model.vehicle.positions,
-                    title="Rail deflection under the static loads (paper Fig. 2, printed parameters)",
-                ),
-                "fig3_undamped_frf.png": plotting.undamped_frf_figure(
-                    r0,
-                    res.frequency_hz,
-                    paper,
-                    title="Undamped track, V = 60 m/s (paper Fig. 3): computed vs printed resonances",
-                ),
-                "fig4_damped_frf.png": plotting.damped_frf_figure(
-                    r1, peaks, title="Damped track, V = 60 m/s (paper Fig. 4)"
-                ),
-                "root_locus.png": plotting.root_locus_figure(study),
-                "audit.png": plotting.audit_figure(result, audit_frfs),
-            }
-            figures = list(figs.values())
-            for name, fig in figs.items():
+            figures = _figures(model, curves, r0, res, paper, r1, peaks, study, result, audit_frfs)
+            for name, fig in figures.items():
                 fig.savefig(files.path(name), dpi=110, format="png")
-
             bar.step("writing")
-            summary = {
-                "model": "mazilu-gheti (the paper's printed parameter set)",
-                "speed_m_per_s": model.speed,
-                "undamped_resonances_hz": [float(v) for v in res.frequency_hz],
-                "paper_resonances_hz": list(paper),
-                "suppressed": res.to_dict()["suppressed"],
-                "damped_peaks_hz": [[float(v) for v in np.atleast_1d(p)] for p in peaks],
-                "audit": result,
-                "files": sorted([final.name for _, final in files.pending] + ["summary.json"]),
-                "out_dir": str(Path(out_dir)),
-            }
+            summary = _summary(model, res, paper, peaks, result, files, out_dir)
             files.write_text("summary.json", json.dumps(summary, indent=1) + "\n")
         finally:
-            for fig in figures:
+            for fig in dict(figures).values():
                 plt.close(fig)
     return summary
+
+
+def _deflection_step(files, model) -> dict:
+    """Fig. 2 data: deflection [m] at V = 60 m/s, V = 0 and under a single wheel; written as CSV."""
+    from ..analysis.bogie import deflection
+
+    x = POSITIONS_M
+    curves = {
+        f"3 wheels, V = {model.speed:g} m/s": deflection(model, x),
+        "3 wheels, V = 0": deflection(model.with_speed(0.0), x),
+        f"single wheel, V = {model.speed:g} m/s": deflection(single_wheel(model), x),
+    }
+    header = ["x_m", "deflection_V60_m", "deflection_V0_m", "deflection_single_wheel_V60_m"]
+    files.write_text("fig2_deflection.csv", _csv_text(header, [x, *curves.values()]))
+    return curves
+
+
+def _undamped_step(files, model):
+    """Fig. 3 data: the undamped resonances and wheel FRFs."""
+    from ..analysis.bogie import frf
+    from ..analysis.resonance import resonances
+
+    res = resonances(model, undamped=True, fmax=FMAX_HZ, fmin=FMIN_HZ)
+    r0 = frf(model.with_damping_scaled(0.0), FREQUENCIES_HZ)
+    files.write_text("fig3_undamped_frf.csv", _csv_text(*_frf_columns(r0, ("wheel",))))
+    return res, r0
+
+
+def _damped_step(files, model):
+    """Fig. 4 data: the damped FRFs and the wheel peaks [Hz]."""
+    from ..analysis.bogie import frf
+    from ..analysis.resonance import frf_peaks
+
+    r1 = frf(model, FREQUENCIES_HZ)
+    peaks = frf_peaks(FREQUENCIES_HZ, r1.wheel)
+    files.write_text("fig4_damped_frf.csv", _csv_text(*_frf_columns(r1)))
+    return r1, peaks
+
+
+def _damping_step(files, model):
+    """The damping study, written through the one JSON encoding (:func:`symbogie.app.output.result_dict`)."""
+    from ..analysis import resonance
+
+    study = resonance.damping_study(model, fmax=FMAX_HZ)
+    files.write_text("damping_study.json", json.dumps(result_dict(study), indent=1) + "\n")
+    return study
+
+
+def _audit_step(files, r1):
+    """The audit and the damped FRFs of its candidates."""
+    from ..analysis.audit import audit, candidate_model
+    from ..analysis.bogie import frf
+
+    result = audit()
+    files.write_text("audit.json", json.dumps(result, indent=1) + "\n")
+    audit_frfs = {"printed": r1}
+    for c in result["candidates"]:
+        audit_frfs[f"{c['parameter']} = {c['value']:.6g}"] = frf(
+            candidate_model(c["parameter"], c["value"]), FREQUENCIES_HZ
+        )
+    return result, audit_frfs
+
+
+def _figures(model, curves, r0, res, paper, r1, peaks, study, result, audit_frfs) -> dict:
+    """The five figures by file name."""
+    from . import plotting
+
+    return {
+        "fig2_deflection.png": plotting.deflection_figure(
+            POSITIONS_M,
+            curves,
+            model.vehicle.positions,
+            title="Rail deflection under the static loads (paper Fig. 2, printed parameters)",
+        ),
+        "fig3_undamped_frf.png": plotting.undamped_frf_figure(
+            r0,
+            res.frequency_hz,
+            paper,
+            title="Undamped track, V = 60 m/s (paper Fig. 3): computed vs printed resonances",
+        ),
+        "fig4_damped_frf.png": plotting.damped_frf_figure(r1, peaks, title="Damped track, V = 60 m/s (paper Fig. 4)"),
+        "root_locus.png": plotting.root_locus_figure(study),
+        "audit.png": plotting.audit_figure(result, audit_frfs),
+    }
+
+
+def _summary(model, res, paper, peaks, result, files, out_dir) -> dict:
+    return {
+        "model": "mazilu-gheti (the paper's printed parameter set)",
+        "speed_m_per_s": model.speed,
+        "undamped_resonances_hz": [float(v) for v in res.frequency_hz],
+        "paper_resonances_hz": list(paper),
+        "suppressed": result_dict(res)["suppressed"],
+        "damped_peaks_hz": [[float(v) for v in np.atleast_1d(p)] for p in peaks],
+        "audit": result,
+        "files": sorted([final.name for _, final in files.pending] + ["summary.json"]),
+        "out_dir": str(Path(out_dir)),
+    }
 
 
 def format_audit(result: dict) -> str:

@@ -1,11 +1,34 @@
-"""Small input checks shared by the public API. Every message names the field and its value."""
+"""Input checks shared by the public API, and the documented valid ranges (docs/limits.md).
+
+Every message names the field and its value; a value outside its valid range also gets the range
+and why it ends there. The ranges are where the method is checked against the mpmath reference
+(:func:`symbogie.analysis.reference.compare`), not where it overflows.
+"""
 
 from __future__ import annotations
 
 import math
 import numbers
 
-__all__ = ["check_real", "check_positive", "check_nonnegative"]
+__all__ = [
+    "check_real",
+    "check_positive",
+    "check_nonnegative",
+    "check_range",
+    "check_speed",
+    "check_frequencies_max",
+    "check_memory",
+    "check_model_ranges",
+    "critical_speed",
+    "speed_limit",
+    "FIELD_RANGES",
+    "FREQUENCY_MAX_HZ",
+    "SPEED_MAX_CRITICAL",
+    "WHEELS_MAX",
+    "LAYERS_MAX",
+    "WHEELBASE_MAX_M",
+    "MEMORY_BUDGET_BYTES",
+]
 
 
 def check_real(name: str, value) -> float:
@@ -86,3 +109,296 @@ def check_nonnegative(name: str, value) -> float:
     if value < 0.0:
         raise ValueError(f"{name}: must be >= 0, got {value!r}")
     return value
+
+
+# -- documented valid ranges (docs/limits.md) -------------------------------------------------------
+#: Highest frequency [Hz] any computation accepts. Up to here the fast receptance agrees with the
+#: mpmath residue reference to 1e-13 of |G(0)| on the presets (tests/test_robustness.py); above it
+#: the reference itself stops converging for the three-layer track.
+FREQUENCY_MAX_HZ = 1.0e4
+#: Speed limit as a multiple of the critical speed ``v_cr = (4 k1 EI / m1^2)^(1/4)`` of the rail on
+#: its top spring (Kenney). Up to ``2 v_cr`` the receptance agrees with the mpmath reference to
+#: 1e-10 of |G(0)| over the documented parameter ranges; at 3 v_cr it drifts to 2e-10, at 1e6 m/s
+#: the root finder fails.
+SPEED_MAX_CRITICAL = 2.0
+#: Most wheels in a vehicle (the coupled system is a dense n x n matrix per frequency).
+WHEELS_MAX = 32
+#: Most support layers under the rail (the kernel of a new chain is derived with SymPy on first use).
+LAYERS_MAX = 7
+#: Longest vehicle [m]: distance from the leading to the last wheel.
+WHEELBASE_MAX_M = 1000.0
+#: Memory budget [bytes] of one computation's arrays; longer requests are computed in chunks or refused.
+MEMORY_BUDGET_BYTES = 256 * 2**20
+
+#: Valid range ``(low, high, unit)`` of every model-file value, by its field name (the model-file keys).
+#: Wide enough for every railway track and vehicle (several decades around the usual values);
+#: at each edge the receptance is checked against the mpmath reference (tests/test_robustness.py).
+FIELD_RANGES = {
+    "rail.bending_stiffness": (1e4, 1e9, "N m^2"),
+    "rail.mass": (1.0, 1e4, "kg/m"),
+    "rail.shear_stiffness": (1e6, 1e12, "N"),
+    "rail.rotary_inertia": (0.0, 1e3, "kg m"),
+    "rail.axial_force": (-1e8, 1e8, "N"),
+    "spring.stiffness": (1e5, 1e11, "N/m^2"),
+    "spring.damping": (0.0, 1e7, "N s/m^2"),
+    "spring.shear_stiffness": (0.0, 1e9, "N"),
+    "mass.mass": (1.0, 1e5, "kg/m"),
+    "mass.bending_stiffness": (0.0, 1e10, "N m^2"),
+    "vehicle.wheel_mass": (1.0, 1e5, "kg"),
+    "vehicle.axle_spacing": (0.1, 1e3, "m"),
+    "vehicle.static_load": (0.0, 1e7, "N"),
+    "vehicle.contact_stiffness": (1e6, 1e12, "N/m"),
+    # bogie frames and car body: magnitudes of real vehicles (they do not enter the receptance)
+    "bogie.frame_mass": (1.0, 1e6, "kg"),
+    "bogie.frame_pitch_inertia": (1e-3, 1e8, "kg m^2"),
+    "bogie.primary_stiffness": (1e2, 1e11, "N/m"),
+    "bogie.primary_damping": (0.0, 1e9, "N s/m"),
+    "body.mass": (1.0, 1e7, "kg"),
+    "body.pitch_inertia": (1e-3, 1e10, "kg m^2"),
+    "body.secondary_stiffness": (1e2, 1e11, "N/m"),
+    "body.secondary_damping": (0.0, 1e9, "N s/m"),
+}
+
+_LIMITS_DOC = "see docs/limits.md"
+
+
+def check_range(name: str, value, low: float, high: float, unit: str = "", reason: str = "") -> float:
+    """``value`` as a float if it is finite and ``low <= value <= high``, else ``ValueError`` naming ``name``.
+
+    Parameters
+    ----------
+    name : str
+        The field's name, used in the message (``'support[0].stiffness'``).
+    value : object
+        The value to check: a real number.
+    low, high : float
+        The valid range, both ends included [``unit``].
+    unit : str, optional
+        Unit shown in the message (``'N/m^2'``).
+    reason : str, optional
+        Why the range ends there; default: a pointer to the limits page.
+
+    Returns
+    -------
+    float
+        ``float(value)``.
+
+    Raises
+    ------
+    ValueError
+        ``"<name>: <value> is outside the valid range <low>..<high> [<unit>] (<reason>)"``.
+    """
+    value = check_real(name, value)
+    if not low <= value <= high:
+        u = f" [{unit}]" if unit else ""
+        raise ValueError(
+            f"{name}: {value!r} is outside the valid range {low:g}..{high:g}{u} ({reason or _LIMITS_DOC})"
+        )
+    return value
+
+
+def critical_speed(track) -> float:
+    """Critical speed ``v_cr = (4 k1 EI / m1^2)^(1/4)`` [m/s] of the rail on its top spring (Kenney, 1954).
+
+    Parameters
+    ----------
+    track : Track
+        Uses the rail's ``EI`` [N m^2], ``m1`` [kg/m] and the first support spring's ``k1`` [N/m^2].
+
+    Returns
+    -------
+    float
+        ``v_cr`` [m/s]; ``inf`` for a track without a rail on a spring (user equations), which is
+        then not range-checked.
+    """
+    try:
+        k1 = float(track.support[0].stiffness)
+        EI = float(track.rail.bending_stiffness)
+        m1 = float(track.rail.mass)
+    except (AttributeError, IndexError, TypeError):  # a track of user equations: no rail on a spring
+        return math.inf
+    return math.sqrt(2.0 * math.sqrt(k1 * EI) / m1)  # = (4 k1 EI / m1^2)^(1/4), without overflow
+
+
+def speed_limit(track) -> float:
+    """Largest ``|V|`` [m/s] the receptance is valid for: ``SPEED_MAX_CRITICAL * v_cr``.
+
+    Parameters
+    ----------
+    track : Track
+        The track (see :func:`critical_speed`).
+
+    Returns
+    -------
+    float
+        ``2 v_cr`` [m/s].
+    """
+    return SPEED_MAX_CRITICAL * critical_speed(track)
+
+
+def check_speed(name: str, speed, track) -> float:
+    """``speed`` [m/s] as a float if ``|V| <= 2 v_cr`` of ``track``, else ``ValueError`` naming ``name``.
+
+    Parameters
+    ----------
+    name : str
+        The field or flag (``'vehicle.speed'``, ``'--speed'``).
+    speed : object
+        ``V`` [m/s].
+    track : Track
+        The track, for its critical speed (:func:`critical_speed`).
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    ValueError
+        If ``speed`` is not a finite number or ``|V| > 2 v_cr``.
+    """
+    V = check_real(name, speed)
+    limit = speed_limit(track)
+    if abs(V) > limit:
+        raise ValueError(
+            f"{name}: {V!r} m/s is beyond the valid range |V| <= {limit:.6g} m/s "
+            f"(twice the critical speed {critical_speed(track):.6g} m/s of this track, where the receptance "
+            f"is still checked to 1e-10; {_LIMITS_DOC})"
+        )
+    return V
+
+
+def check_frequencies_max(name: str, fmax) -> float:
+    """``fmax`` [Hz] if it is at most :data:`FREQUENCY_MAX_HZ`, else ``ValueError`` naming ``name``.
+
+    Parameters
+    ----------
+    name : str
+        The field or flag (``'frequency_hz'``, ``'--fmax'``).
+    fmax : float
+        Highest frequency requested [Hz].
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    ValueError
+        If ``fmax > FREQUENCY_MAX_HZ``.
+    """
+    fmax = check_real(name, fmax)
+    if fmax > FREQUENCY_MAX_HZ:
+        raise ValueError(
+            f"{name}: {fmax!r} Hz is beyond the valid range f <= {FREQUENCY_MAX_HZ:g} Hz "
+            f"(where the receptance is checked against the mpmath reference; {_LIMITS_DOC})"
+        )
+    return fmax
+
+
+def check_memory(name: str, n_bytes: float, what: str, hint: str = "") -> None:
+    """Refuse up front a request whose arrays would not fit :data:`MEMORY_BUDGET_BYTES`.
+
+    Parameters
+    ----------
+    name : str
+        The flag or argument that made the request that large (``'--fmax'``).
+    n_bytes : float
+        Estimated memory [bytes].
+    what : str
+        What needs it (``'a resonance search over 5-1e9 Hz'``).
+    hint : str, optional
+        What to change, appended to the message.
+
+    Raises
+    ------
+    ValueError
+        ``"<name>: <what> needs about <GB> GB, more than the budget of <MB> MB; <hint>"``.
+    """
+    if not n_bytes <= MEMORY_BUDGET_BYTES:
+        raise ValueError(
+            f"{name}: {what} needs about {n_bytes / 1e9:.3g} GB of memory, more than the budget of "
+            f"{MEMORY_BUDGET_BYTES / 2**20:.0f} MiB" + (f"; {hint}" if hint else "")
+        )
+
+
+def _layer_fields(i: int, layer) -> list:
+    kind = getattr(layer, "kind", "spring")
+    keys = ("stiffness", "damping", "shear_stiffness") if kind == "spring" else ("mass", "bending_stiffness")
+    return [(f"support[{i}].{k}", f"{kind}.{k}", getattr(layer, k, None)) for k in keys]
+
+
+def check_model_ranges(model):
+    """``model`` if every value lies in its documented range (:data:`FIELD_RANGES`), else ``ValueError``.
+
+    Checks the rail, every support layer, the vehicle's per-wheel values, the number of wheels
+    (<= :data:`WHEELS_MAX`), the number of layers (<= :data:`LAYERS_MAX`), the wheelbase
+    (<= :data:`WHEELBASE_MAX_M`) and the speed (``|V| <= 2 v_cr``, :func:`check_speed`).
+
+    Parameters
+    ----------
+    model : Model
+        Track and vehicle.
+
+    Returns
+    -------
+    Model
+        ``model`` unchanged.
+
+    Raises
+    ------
+    ValueError
+        Naming the model-file field (``support[0].stiffness``, ``vehicle.wheel_mass[2]``), the
+        value and the range.
+    """
+    track, vehicle = model.track, model.vehicle
+    fields = _track_fields(track) + _vehicle_fields(vehicle)
+    for name, key, value in fields:
+        if value is not None and key in FIELD_RANGES:
+            check_range(name, value, *FIELD_RANGES[key])
+    span = sum(vehicle.axle_spacing)
+    if span > WHEELBASE_MAX_M:
+        raise ValueError(
+            f"vehicle.axle_spacing: the wheels span {span:g} m, more than the {WHEELBASE_MAX_M:g} m supported "
+            f"({_LIMITS_DOC})"
+        )
+    check_speed("vehicle.speed", vehicle.speed, track)
+    return model
+
+
+def _track_fields(track) -> list:
+    if not hasattr(track, "rail") or not hasattr(track, "support"):
+        return []  # a track of user equations: only its speed is checked
+    if len(track.support) > LAYERS_MAX:
+        raise ValueError(
+            f"support: {len(track.support)} layers is more than the {LAYERS_MAX} supported "
+            f"(each new chain's kernel is derived symbolically; {_LIMITS_DOC})"
+        )
+    fields = [(f"rail.{k}", f"rail.{k}", getattr(track.rail, k, None)) for k in
+              ("bending_stiffness", "mass", "shear_stiffness", "rotary_inertia", "axial_force")]
+    for i, layer in enumerate(track.support):
+        fields += _layer_fields(i, layer)
+    return fields
+
+
+def _vehicle_fields(vehicle) -> list:
+    fields = []
+    n = vehicle.n_wheels
+    if n > WHEELS_MAX:
+        raise ValueError(f"vehicle.axle_spacing: {n} wheels is more than the {WHEELS_MAX} supported ({_LIMITS_DOC})")
+    for key in ("wheel_mass", "static_load"):
+        value = getattr(vehicle, key)
+        if isinstance(value, tuple):
+            fields += [(f"vehicle.{key}[{i}]", f"vehicle.{key}", v) for i, v in enumerate(value)]
+        else:
+            fields.append((f"vehicle.{key}", f"vehicle.{key}", value))
+    fields += [(f"vehicle.axle_spacing[{i}]", "vehicle.axle_spacing", a) for i, a in enumerate(vehicle.axle_spacing)]
+    fields.append(("vehicle.contact_stiffness", "vehicle.contact_stiffness", vehicle.contact_stiffness))
+    for b, bogie in enumerate(getattr(vehicle, "bogies", ()) or ()):
+        for k in ("frame_mass", "frame_pitch_inertia", "primary_stiffness", "primary_damping"):
+            fields.append((f"vehicle.bogie[{b}].{k}", f"bogie.{k}", getattr(bogie, k, None)))
+    body = getattr(vehicle, "body", None)
+    if body is not None:
+        for k in ("mass", "pitch_inertia", "secondary_stiffness", "secondary_damping"):
+            fields.append((f"vehicle.body.{k}", f"body.{k}", getattr(body, k, None)))
+    return fields
