@@ -430,6 +430,8 @@ def test_example_study_parses():
     study = sweep.load_study(ROOT / "examples" / "study_pad_ballast.toml")
     assert study.n_models == 12 and [p.path for p in study.parameters] == ["support[0].stiffness",
                                                                            "support[2].stiffness"]
+    assert study.dims == ("pad_stiffness", "ballast_stiffness")
+    np.testing.assert_allclose(study.axes[1].values, [50e6, 100e6, 200e6, 400e6], rtol=1e-14)
 
 
 def test_core_import_stays_light():
@@ -438,3 +440,23 @@ def test_core_import_stays_light():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"
 
+
+
+def test_process_pool_without_distributed_equals_serial(tmp_path, monkeypatch):
+    study = grid_study(tmp_path)
+    serial = tmp_path / "serial.zarr"
+    sweep.run(study, out=serial, workers=1)
+    monkeypatch.setitem(sys.modules, "distributed", None)  # import distributed -> ImportError
+    out = tmp_path / "pool.zarr"
+    s = sweep.run(study, out=out, workers=2)
+    assert s.executor == "ProcessPool(2)" and s.complete
+    assert_same_store(open_store(out), open_store(serial))
+
+
+def test_cli_without_the_extra_names_it(tmp_path, capsys, monkeypatch):
+    study = grid_study(tmp_path)
+    monkeypatch.setitem(sys.modules, "zarr", None)
+    rc = cli.main(["sweep", str(study), "--out", str(tmp_path / "o.zarr")])
+    _, err = capsys.readouterr()
+    assert rc == 2 and err.count("\n") == 1 and "pip install 'symbogie[sweep]'" in err
+    assert sorted(os.listdir(tmp_path)) == ["study.toml"]

@@ -7,7 +7,7 @@ of parameters, which are dotted keys of the model file
 on local worker processes or a Dask cluster (:mod:`symbogie.sweep.runner`) and
 writes a resumable Zarr store (:mod:`symbogie.sweep.store`), read with
 ``xarray.open_zarr``; :func:`plot` draws one quantity over one or two varied
-parameters (:mod:`symbogie.sweep.plot`)::
+parameters (:mod:`symbogie.sweep.plotting`)::
 
     import symbogie.sweep, xarray
     summary = symbogie.sweep.run("examples/study_pad_ballast.toml", out="pad_ballast.zarr", workers=2)
@@ -22,7 +22,7 @@ when a study runs or is plotted.
 from __future__ import annotations
 
 from .parameters import Parameter, apply_parameters, resolve_parameter
-from .plot import plot
+from .plotting import plot
 from .runner import RunSummary, run
 from .study import Study, latin_hypercube, load_study, parse_study
 

@@ -108,7 +108,7 @@ def _executor(scheduler, workers, n_todo):
         elif isinstance(scheduler, str):
             try:
                 client = distributed.Client(scheduler, timeout="20s")
-            except (OSError, TimeoutError) as exc:
+            except (OSError, TimeoutError, ValueError) as exc:
                 raise ValueError(f"--scheduler: cannot connect to {scheduler!r} ({exc})") from None
             closers.append(client.close)
         elif hasattr(scheduler, "scheduler_address"):

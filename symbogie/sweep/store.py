@@ -104,12 +104,14 @@ def _create(path: Path, study: Study) -> None:
     n_f = 0 if study.frequency_hz is None else study.frequency_hz.size
     coords = []
 
-    def array(name, data=None, *, shape=None, dtype="float64", chunk=None, dim_names, fill=np.nan, attrs=None):
+    def array(name, data=None, *, shape=None, dtype="float64", chunk=None, dim_names, fill=np.nan, attrs=None,
+              compress=True):
         if data is not None:
             data = np.asarray(data)
             shape, dtype = data.shape, data.dtype
+        extra = {} if compress else {"compressors": None}
         a = g.create_array(
-            name, shape=shape, dtype=dtype, chunks=chunk or shape, fill_value=fill, dimension_names=dim_names
+            name, shape=shape, dtype=dtype, chunks=chunk or shape, fill_value=fill, dimension_names=dim_names, **extra
         )
         if data is not None and data.size:
             a[...] = data
@@ -142,7 +144,7 @@ def _create(path: Path, study: Study) -> None:
         if q in FRF_QUANTITIES:
             array(VARIABLES[q], shape=study.shape + (n_f, study.n_wheels), dtype="complex128",
                   chunk=chunks + (n_f, study.n_wheels), dim_names=dims + ("frequency", "wheel"),
-                  fill=complex(np.nan, np.nan), attrs=attrs)
+                  fill=complex(np.nan, np.nan), attrs=attrs, compress=False)  # FRFs barely compress
         elif q in RESONANCE_QUANTITIES:
             k = _capacity(study)
             array(q, shape=study.shape + (k,), chunk=chunks + (k,), dim_names=dims + (_MODE_DIM[q],),

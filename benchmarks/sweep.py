@@ -1,0 +1,124 @@
+"""Throughput of parameter studies (symbogie.sweep): models per second on 1 and on 2 workers, as a ratio.
+
+Usage::
+
+    .venv/bin/python benchmarks/sweep.py             # 384 models, 500 frequencies (the issue's case)
+    .venv/bin/python benchmarks/sweep.py --quick     # 96 models
+    .venv/bin/python benchmarks/sweep.py --json results.json
+
+The study is the paper's preset (``mazilu-gheti``) with FRFs of contact force,
+wheel and rail at 500 frequencies, on a grid of ballast stiffness x speed,
+chunks of 16 models. Each configuration writes a fresh Zarr store; the rate is
+models / wall time of :func:`symbogie.sweep.run`, store writes included:
+
+- ``1 worker``: ``workers=1``, every chunk in this process (the baseline);
+- ``2 workers``: a ``LocalCluster`` of 2 single-threaded worker processes,
+  started before the clock (its start-up is reported on its own line), passed
+  as ``scheduler``;
+- ``2 workers, cold``: ``workers=2``, cluster start-up included.
+
+Runs are interleaved (1, 2, 1, 2, ...) and the best of ``--repeat`` is kept,
+so that load from other processes hits both alike. The ratio is the figure;
+the issue asks for >= 1.6 on a 2-core machine. Benchmarks are not tests:
+nothing here asserts a time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import shutil
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+import symbogie.sweep as sweep
+
+
+def study(n_models: int, n_freq: int = 500, chunk: int = 16):
+    n_speed = 8
+    n_k = max(1, n_models // n_speed)
+    return sweep.parse_study({
+        "model": "mazilu-gheti",
+        "chunk_size": chunk,
+        "outputs": {"frequency_hz": {"start": 10.0, "stop": 200.0, "num": n_freq},
+                    "quantities": ["contact_force", "wheel", "rail"]},
+        "vary": [
+            {"parameter": "ballast.stiffness", "logspace": [50e6, 800e6, n_k]},
+            {"parameter": "vehicle.speed", "linspace": [20.0, 120.0, n_speed]},
+        ],
+    })
+
+
+def timed_run(st, tmp: Path, **kw) -> float:
+    out = tmp / f"run-{time.monotonic_ns()}.zarr"
+    t = time.perf_counter()
+    s = sweep.run(st, out=out, **kw)
+    wall = time.perf_counter() - t
+    assert s.complete and s.computed == st.n_chunks and s.failed_models == 0
+    shutil.rmtree(out)
+    return wall
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--quick", action="store_true", help="96 models instead of 384")
+    ap.add_argument("--repeat", type=int, default=3, help="interleaved repeats (best kept), default 3")
+    ap.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
+    args = ap.parse_args(argv)
+
+    import logging
+
+    from distributed import Client, LocalCluster
+
+    st = study(96 if args.quick else 384)
+    print(f"python {platform.python_version()}, {os.cpu_count()} CPUs, numpy {np.__version__}; "
+          f"OMP_NUM_THREADS={os.environ.get('OMP_NUM_THREADS')}, OPENBLAS_NUM_THREADS="
+          f"{os.environ.get('OPENBLAS_NUM_THREADS')}")
+    print(f"study: {st.n_models} models x {st.frequency_hz.size} frequencies x {st.n_wheels} wheels, "
+          f"{st.n_chunks} chunks of {st.chunk_size}")
+    serial, parallel = [], []
+    with tempfile.TemporaryDirectory() as d:
+        tmp = Path(d)
+        t = time.perf_counter()
+        cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0",
+                               silence_logs=logging.ERROR)
+        client = Client(cluster)
+        startup = time.perf_counter() - t
+        try:
+            timed_run(st, tmp, scheduler=client)  # warm the workers (imports, kernels)
+            timed_run(st, tmp, workers=1)
+            for _ in range(args.repeat):
+                serial.append(timed_run(st, tmp, workers=1))
+                parallel.append(timed_run(st, tmp, scheduler=client))
+        finally:
+            client.close()
+            cluster.close()
+        cold = timed_run(st, tmp, workers=2)
+    n = st.n_models
+    r1, r2, rc = n / min(serial), n / min(parallel), n / cold
+    rows = [
+        ("1 worker (this process)", r1, 1.0),
+        ("2 workers (LocalCluster, warm)", r2, r2 / r1),
+        ("2 workers (workers=2, start-up included)", rc, rc / r1),
+    ]
+    print(f"{'configuration':44s} {'models/s':>10s} {'ratio':>7s}")
+    for name, rate, ratio in rows:
+        print(f"{name:44s} {rate:10.1f} {ratio:7.2f}")
+    print(f"LocalCluster start-up: {startup:.2f} s")
+    if args.json:
+        Path(args.json).write_text(json.dumps({
+            "n_models": n, "n_frequencies": int(st.frequency_hz.size), "chunk_size": st.chunk_size,
+            "models_per_s_1_worker": r1, "models_per_s_2_workers": r2, "models_per_s_2_workers_cold": rc,
+            "ratio_2_over_1": r2 / r1, "cluster_startup_s": startup,
+        }, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
