@@ -503,3 +503,17 @@ def test_near_tangency_of_the_papers_sleeper_branch():
     s = speed_sweep(model, V, resonances=False)
     assert abs(V[np.argmax(s.peak)] / sh["speed"] - 1) < 0.05
     assert sh["speed"] < 0.6 * c.lowest
+
+
+@pytest.mark.parametrize("ratio", [0.98, 1.02])
+def test_bogie_deflection_near_vcr_against_mpmath(ratio):
+    """The speed sweep's deflection of the paper's bogie (damping 0.1 x nominal) near V_cr against
+    sum_j Q0_j G(x - x_j) from the 50-digit residues: 1e-8 of the static peak."""
+    model = presets.mazilu_gheti().with_damping_scaled(0.1)
+    vcr = critical_speeds(model.track).lowest
+    x = np.array([-4.35, 1.0])
+    s = speed_sweep(model, [ratio * vcr], x=x, resonances=False)
+    xw, Q = model.vehicle.positions, model.vehicle.loads()
+    exact = [sum(q * complex(ref.residue_green(model.track, 0.0, ratio * vcr, xi - xj)).real for q, xj in zip(Q, xw))
+             for xi in x]
+    np.testing.assert_allclose(s.deflection[0], exact, rtol=0, atol=1e-8 * s.static_peak)
