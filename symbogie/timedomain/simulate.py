@@ -462,7 +462,7 @@ def simulate(model: Model, duration: float, dt: float = 1e-4, excitation: Excita
     q[:nw] = w_c + r[0] + delta0
     if nv > nw:  # suspension at rest: K_v q = 0 on the sprung coordinates
         s = slice(nw, nv)
-        q[s] = np.linalg.solve(Kv[s, s], -Kv[s, :nw] @ q[:nw])
+        q[s] = np.linalg.lstsq(Kv[s, s], -Kv[s, :nw] @ q[:nw], rcond=None)[0]  # lstsq: a free pitch
     qv = np.zeros(nv)
     qa = np.zeros(nv)
     F = Q0.copy()
