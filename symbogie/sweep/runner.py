@@ -21,6 +21,7 @@ chunks; a worker that dies has its chunks recomputed by the scheduler
 
 from __future__ import annotations
 
+import collections
 import concurrent.futures as cf
 import math
 import os
@@ -158,6 +159,80 @@ def _fmt_eta(seconds: float) -> str:
     return f"{h}:{m:02d}:{s:02d}" if h else f"{m}:{s:02d}"
 
 
+def _report(progress, done: int, total: int, computed: int, elapsed: float) -> None:
+    """Tell ``progress`` (a callback or an object with ``step``) the models done, the rate and the ETA."""
+    if progress is None:
+        return
+    rate = computed / elapsed if elapsed > 0 else 0.0
+    eta = (total - done) / rate if rate > 0 else math.inf
+    if hasattr(progress, "step"):
+        progress.step(f"{done}/{total} models, {rate:.3g} models/s, ETA {_fmt_eta(eta)}")
+    else:
+        progress(done, total, rate, eta)
+
+
+def _compute(study: Study, store, todo, executor, slots: int, finished) -> list:
+    """Send the chunks ``todo`` out (at most ``2 * slots`` in flight), write each result as it arrives.
+
+    Returns the chunks whose task failed (not written). ``finished(chunk)`` is called after each write.
+    """
+    core = replace(study, samples=None)  # the values travel with each chunk
+    queue = collections.deque(todo)
+    pending = {}
+    failed = []
+    try:
+        while queue or pending:
+            while queue and len(pending) < 2 * slots:
+                c = queue.popleft()
+                pending[executor.submit(evaluate, core, study.values(study.region(c)))] = c
+            done, _ = cf.wait(list(pending), return_when=cf.FIRST_COMPLETED)
+            for fut in done:
+                c = pending.pop(fut)
+                try:
+                    result = fut.result()
+                except Exception:  # noqa: BLE001 - a lost chunk is retried by a rerun
+                    failed.append(c)
+                    continue
+                store.write(c, result)
+                del result
+                finished(c)
+    finally:
+        for fut in pending:
+            fut.cancel()
+    return failed
+
+
+def _start(study: Study, out, scheduler, workers, progress):
+    """Open (or check) the store, find the chunks to do, start the workers, then create a missing store.
+
+    Returns ``(store, done, todo, executor, slots, label, closers)``; nothing is created before
+    the workers are up, and nothing is started when every chunk is done.
+    """
+    require_zarr()
+    store = open_store(out, study)[0] if os.path.exists(os.fspath(out)) else None  # refuses another study's store
+    done = store.done() if store is not None else set()
+    todo = [c for c in range(study.n_chunks) if c not in done]
+    executor, slots, label, closers = None, 0, "nothing to do", []
+    if store is None:
+        parent = os.path.dirname(os.fspath(out)) or "."
+        if not os.path.isdir(parent):
+            raise ValueError(f"--out: directory {parent!r} does not exist")
+        if not os.access(parent, os.W_OK | os.X_OK):
+            raise ValueError(f"--out: directory {parent!r} is not writable")
+    if todo:  # connect / start the workers before creating anything
+        if hasattr(progress, "step"):
+            progress.step(f"starting workers for {len(todo)} chunks ({len(done)} already done)")
+        executor, slots, label, closers = _executor(scheduler, workers, len(todo))
+        try:
+            if store is None:
+                store = open_store(out, study)[0]
+        except BaseException:
+            for close in closers:
+                close()
+            raise
+    return store, done, todo, executor, slots, label, closers
+
+
 def run(study, out, scheduler=None, workers=None, progress=None) -> RunSummary:
     """Run a parameter study and write its results to a Zarr store (resumable).
 
@@ -200,79 +275,28 @@ def run(study, out, scheduler=None, workers=None, progress=None) -> RunSummary:
         raise ValueError("--workers: give either --workers or --scheduler, not both")
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
         raise ValueError(f"--workers: expected a whole number >= 1, got {workers!r}")
-    require_zarr()
-    store = open_store(out, study)[0] if os.path.exists(os.fspath(out)) else None  # refuses another study's store
-    done = store.done() if store is not None else set()
-    todo = [c for c in range(study.n_chunks) if c not in done]
-    label = "nothing to do"
-    if store is None:
-        parent = os.path.dirname(os.fspath(out)) or "."
-        if not os.path.isdir(parent):
-            raise ValueError(f"--out: directory {parent!r} does not exist")
-        if not os.access(parent, os.W_OK | os.X_OK):
-            raise ValueError(f"--out: directory {parent!r} is not writable")
-    if todo:  # connect / start the workers before creating anything
-        if hasattr(progress, "step"):
-            progress.step(f"starting workers for {len(todo)} chunks ({len(done)} already done)")
-        executor, slots, label, closers = _executor(scheduler, workers, len(todo))
-        try:
-            if store is None:
-                store = open_store(out, study)[0]
-        except BaseException:
-            for close in closers:
-                close()
-            raise
-    core = replace(study, samples=None)  # the values travel with each chunk
+    store, done, todo, executor, slots, label, closers = _start(study, out, scheduler, workers, progress)
     t0 = time.monotonic()
-    sizes = {c: math.prod(s.stop - s.start for s in study.region(c)) for c in range(study.n_chunks)}
-    models_done = sum(sizes[c] for c in done)
-    computed_models = 0
+    sizes = [math.prod(s.stop - s.start for s in study.region(c)) for c in range(study.n_chunks)]
+    counts = {"done": sum(sizes[c] for c in done), "computed": 0}
+
+    def finished(chunk):
+        counts["done"] += sizes[chunk]
+        counts["computed"] += sizes[chunk]
+        _report(progress, counts["done"], study.n_models, counts["computed"], time.monotonic() - t0)
+
     failed_chunks = []
-
-    def report():
-        elapsed = time.monotonic() - t0
-        rate = computed_models / elapsed if elapsed > 0 else 0.0
-        left = study.n_models - models_done
-        eta = left / rate if rate > 0 else math.inf
-        if progress is None:
-            return
-        if hasattr(progress, "step"):
-            progress.step(f"{models_done}/{study.n_models} models, {rate:.3g} models/s, ETA {_fmt_eta(eta)}")
-        else:
-            progress(models_done, study.n_models, rate, eta)
-
-    if todo:
-        pending = {}
-        queue = list(todo)
-        try:
-            while queue or pending:
-                while queue and len(pending) < 2 * slots:
-                    c = queue.pop(0)
-                    pending[executor.submit(evaluate, core, study.values(study.region(c)))] = c
-                finished, _ = cf.wait(list(pending), return_when=cf.FIRST_COMPLETED)
-                for fut in finished:
-                    c = pending.pop(fut)
-                    try:
-                        result = fut.result()
-                    except Exception:  # noqa: BLE001 - a lost chunk is retried by a rerun
-                        failed_chunks.append(c)
-                        continue
-                    store.write(c, result)
-                    models_done += sizes[c]
-                    computed_models += sizes[c]
-                    del result
-                    report()
-        finally:
-            for fut in pending:
-                fut.cancel()
-            for close in closers:
-                try:
-                    close()
-                except Exception:  # noqa: BLE001 - best effort on the way out
-                    pass
-            complete = store.finish()
-    else:
+    try:
+        if todo:
+            failed_chunks = _compute(study, store, todo, executor, slots, finished)
+    finally:
+        for close in closers:
+            try:
+                close()
+            except Exception:  # noqa: BLE001 - best effort on the way out
+                pass
         complete = store.finish()
+    computed_models = counts["computed"]
     elapsed = time.monotonic() - t0
     return RunSummary(
         out=str(out),

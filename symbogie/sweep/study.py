@@ -591,8 +591,59 @@ def parse_study(data, base_dir=None) -> Study:
     if not isinstance(description, str):
         raise ValueError(f"description: expected text, got {description!r}")
 
-    # outputs
-    out = _table("outputs", data["outputs"], _OUTPUTS, ("quantities",))
+    quantities, freq, band, x = _parse_outputs(data["outputs"], model)
+    needs_frf = freq is not None
+
+    # varied parameters
+    if ("vary" in data) == ("sample" in data):
+        raise ValueError("study: give either grid axes [[vary]] or random sampling [sample], "
+                         + ("not both" if "vary" in data else "got neither"))
+    axes, sampling, n, seed, method, samples = (), (), 0, 0, "latin-hypercube", None
+    if "vary" in data:
+        axes = tuple(_parse_axes(data["vary"], model, needs_frf))
+        dims = [a.dim for a in axes]
+        n_models = int(np.prod([a.values.size for a in axes]))
+    else:
+        sampling, n, seed, method = _parse_sample(data["sample"], model)
+        dims = [d.dim for d in sampling]
+        n_models = n
+    _check_dims(dims, "vary" if axes else "sample.parameter")
+    keys = [p.parameter.path for p in (axes or sampling)]
+    for i, k in enumerate(keys):
+        if keys.index(k) != i:
+            where = f"vary[{i}].parameter" if axes else f"sample.parameter[{i}].name"
+            raise ValueError(f"{where}: {k!r} is varied twice")
+    if "chunk_size" in data:
+        chunk = _count("chunk_size", data["chunk_size"])
+    else:
+        chunk = max(1, min(CHUNK_SIZE_MAX, -(-n_models // 16)))
+    if sampling:
+        rng = np.random.default_rng(seed)
+        if method == "latin-hypercube":
+            samples = latin_hypercube(sampling, n, rng)
+        else:
+            samples = np.stack([d.draw(rng, n) for d in sampling], axis=1)
+    return Study(
+        model=model,
+        model_ref=ref,
+        quantities=quantities,
+        frequency_hz=freq,
+        resonance_band_hz=band,
+        deflection_x_m=x,
+        axes=axes,
+        sampling=sampling,
+        n_samples=n,
+        seed=seed,
+        method=method,
+        chunk_size=chunk,
+        samples=samples,
+        description=description,
+    )
+
+
+def _parse_outputs(data, model: Model):
+    """``(quantities, frequency_hz, (fmin, fmax), deflection_x_m)`` of the ``[outputs]`` table."""
+    out = _table("outputs", data, _OUTPUTS, ("quantities",))
     quantities = out["quantities"]
     if not isinstance(quantities, list) or not quantities:
         raise ValueError(
@@ -636,51 +687,7 @@ def parse_study(data, base_dir=None) -> Study:
         rear = -model.vehicle.offsets[-1]
         x = np.linspace(rear - 8.0, 8.0, 161)
 
-    # varied parameters
-    if ("vary" in data) == ("sample" in data):
-        raise ValueError("study: give either grid axes [[vary]] or random sampling [sample], "
-                         + ("not both" if "vary" in data else "got neither"))
-    axes, sampling, n, seed, method, samples = (), (), 0, 0, "latin-hypercube", None
-    if "vary" in data:
-        axes = tuple(_parse_axes(data["vary"], model, needs_frf))
-        dims = [a.dim for a in axes]
-        n_models = int(np.prod([a.values.size for a in axes]))
-    else:
-        sampling, n, seed, method = _parse_sample(data["sample"], model)
-        dims = [d.dim for d in sampling]
-        n_models = n
-    _check_dims(dims, "vary" if axes else "sample.parameter")
-    keys = [p.parameter.path for p in (axes or sampling)]
-    for i, k in enumerate(keys):
-        if keys.index(k) != i:
-            where = f"vary[{i}].parameter" if axes else f"sample.parameter[{i}].name"
-            raise ValueError(f"{where}: {k!r} is varied twice")
-    if "chunk_size" in data:
-        chunk = _count("chunk_size", data["chunk_size"])
-    else:
-        chunk = max(1, min(CHUNK_SIZE_MAX, -(-n_models // 16)))
-    if sampling:
-        rng = np.random.default_rng(seed)
-        if method == "latin-hypercube":
-            samples = latin_hypercube(sampling, n, rng)
-        else:
-            samples = np.stack([d.draw(rng, n) for d in sampling], axis=1)
-    return Study(
-        model=model,
-        model_ref=ref,
-        quantities=quantities,
-        frequency_hz=freq,
-        resonance_band_hz=(fmin, fmax),
-        deflection_x_m=x,
-        axes=axes,
-        sampling=sampling,
-        n_samples=n,
-        seed=seed,
-        method=method,
-        chunk_size=chunk,
-        samples=samples,
-        description=description,
-    )
+    return quantities, freq, (fmin, fmax), x
 
 
 def _check_dims(dims, field):
