@@ -136,6 +136,42 @@ def cancellation_error(track: Track, omega, speed: float, roots: Roots, reach: f
     return err, summation, g0
 
 
+#: Rows whose roots are all farther apart than this (relative to their own size) and whose residues
+#: sum to no more than ``SCREEN_SUM`` times ``|G(0)|`` skip the full estimate (it stays far below the
+#: tolerance there: the fast path's 1e-10 accuracy is checked over its whole test box).
+SCREEN_SEP = 0.05
+SCREEN_SUM = 1e4
+
+
+def _screened_estimate(track: Track, omega, speed, roots: Roots, reach: float):
+    """:func:`cancellation_error` on the rows a cheap screen (root separation, residue sum) flags; 0 elsewhere."""
+    lam, res = roots.lam, roots.residue
+    n, d = lam.shape
+    used = np.isfinite(lam) & (res != 0) & np.isfinite(res)
+    with np.errstate(all="ignore"):
+        re, im = lam.real, lam.imag
+        d2 = (re[:, :, None] - re[:, None, :]) ** 2 + (im[:, :, None] - im[:, None, :]) ** 2
+        d2[:, np.arange(d), np.arange(d)] = np.inf
+        size2 = re**2 + im**2
+        close = (np.where(used, d2.min(axis=2) / size2, np.inf) < SCREEN_SEP**2).any(axis=1)
+        r = np.where(used, np.abs(res), 0.0)
+        g0 = np.abs(np.where(roots.left & used, res, 0.0).sum(axis=1))
+        rsum = r.sum(axis=1)
+        flagged = close | ~(rsum <= SCREEN_SUM * g0)
+    err = np.zeros(n)
+    summation = _EPS * (rsum + reach * (r * np.sqrt(np.where(used, size2, 0.0))).sum(axis=1))
+    rows = np.flatnonzero(flagged)
+    if rows.size:
+        sub = replace(roots, omega=np.asarray(roots.omega)[rows], lam=lam[rows], residue=res[rows],
+                      left=roots.left[rows], on_axis=roots.on_axis[rows],
+                      fallback=None if roots.fallback is None else roots.fallback[rows])
+        e, sm, g = cancellation_error(track, np.atleast_1d(np.asarray(omega))[rows], speed, sub, reach)
+        err[rows], summation[rows], g0[rows] = e, sm, g
+    unflagged = ~flagged
+    err[unflagged] = summation[unflagged]
+    return err, summation, g0
+
+
 # ---------------------------------------------------------------- mpmath polynomials
 def _pmul(a, b):
     if not a or not b:
@@ -346,7 +382,7 @@ def refine_roots(
                 "the static (omega = 0) response is infinite there (a double root on the imaginary axis); "
                 "add damping or move off V_cr"
             )
-    err, summation, g0 = cancellation_error(track, omega, speed, roots, reach)
+    err, summation, g0 = _screened_estimate(track, omega, speed, roots, reach)
     need = ~(err <= tol * g0 / safety)
     rows = np.flatnonzero(need)
     report = {"rows": rows, "dps": np.zeros(rows.size, int), "estimate": err, "summation": summation, "g0": g0}
