@@ -116,7 +116,8 @@ def test_grid_store_equals_direct_frf_and_deflection(tmp_path):
     assert ds["chunk_record"].values[:, 0].tolist() == [1] * 6
 
 
-def test_sample_store_equals_direct_resonances_padded(tmp_path):
+def test_sample_store_equals_direct_resonances_padded(tmp_path, monkeypatch):
+    monkeypatch.setattr(sweep.store, "_capacity", lambda study: 1)  # room for 1: the mode axes must grow, then trim
     data = {
         "model": "mazilu-gheti",
         "outputs": {"quantities": ["undamped_resonances", "resonances"], "resonance_band_hz": [40.0, 120.0]},

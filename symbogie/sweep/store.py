@@ -50,6 +50,8 @@ FORMAT = 1
 RECORD_FIELDS = ("done", "undamped_resonances", "resonances", "failed")
 #: Name of each quantity's variable in the store (``wheel`` is also the wheel dimension).
 VARIABLES = {q: {"wheel": "wheel_displacement", "rail": "rail_displacement"}.get(q, q) for q in QUANTITIES}
+#: Chunk length of the sampled coordinates (written once, at creation) [models].
+COORD_CHUNK = 1 << 18
 _MODE_DIM = {"undamped_resonances": "mode", "resonances": "damped_mode"}
 _LONG = {
     "contact_force": "dynamic contact force per unit roughness amplitude, positive in compression",
@@ -125,11 +127,12 @@ def _create(path: Path, study: Study) -> None:
             array(axis.dim, axis.values, dim_names=(axis.dim,),
                   attrs={"units": p.units, "long_name": p.long_name, "parameter": p.path, "key": p.key})
     else:
-        array("sample", np.arange(study.n_samples, dtype="int64"), chunk=chunks, dim_names=("sample",), fill=-1,
+        coord_chunk = (min(study.n_samples, COORD_CHUNK),)  # written once: big chunks, few files
+        array("sample", np.arange(study.n_samples, dtype="int64"), chunk=coord_chunk, dim_names=("sample",), fill=-1,
               attrs={"long_name": f"model index of the {study.method} sample (seed {study.seed})"})
         for j, d in enumerate(study.sampling):
             p = d.parameter
-            array(d.dim, study.samples[:, j], chunk=chunks, dim_names=("sample",),
+            array(d.dim, study.samples[:, j], chunk=coord_chunk, dim_names=("sample",),
                   attrs={"units": p.units, "long_name": p.long_name, "parameter": p.path, "key": p.key,
                          "distribution": d.kind, "distribution_args": list(map(float, d.args))})
             coords.append(d.dim)

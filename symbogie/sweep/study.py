@@ -108,7 +108,10 @@ _TOP = ("model", "description", "chunk_size", "outputs", "vary", "sample")
 _OUTPUTS = ("frequency_hz", "quantities", "resonance_band_hz", "deflection_x_m")
 _VARY = ("parameter", "values", "linspace", "logspace", "name")
 _SAMPLE = ("n", "seed", "method", "parameter")
-_RESERVED = ("frequency", "wheel", "sample", "mode", "damped_mode", "chunk", "error", "warning") + tuple(QUANTITIES)
+_RESERVED = (
+    "frequency", "wheel", "sample", "mode", "damped_mode", "chunk", "record", "chunk_record", "error", "warning",
+    "wheel_displacement", "rail_displacement",
+) + tuple(QUANTITIES)
 #: Largest default chunk [models].
 CHUNK_SIZE_MAX = 64
 
