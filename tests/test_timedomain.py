@@ -377,20 +377,21 @@ def test_hertz_without_static_load_needs_a_constant():
 
 
 # -- vehicle with bogies -------------------------------------------------------------------------------------
-def _bogie_model():
-    from symbogie.model.vehicle import Bogie
+def _bogie_model(body=False):
+    from symbogie.model.vehicle import Body, Bogie
 
     base = presets.mazilu_gheti()
     bogie = Bogie(wheels=(0, 1, 2), frame_mass=3000.0, frame_pitch_inertia=4000.0, primary_stiffness=1.5e6,
                   primary_damping=2.0e4)
-    return replace(base, vehicle=replace(base.vehicle, bogies=(bogie,)))
+    car = Body(mass=38e3, pitch_inertia=1.9e6, secondary_stiffness=0.55e6, secondary_damping=3.0e4) if body else None
+    return replace(base, vehicle=replace(base.vehicle, bogies=(bogie,), body=car))
 
 
 @pytest.mark.slow
-def test_a_bogie_frame_vehicle_matches_the_frequency_domain():
+def test_a_bogie_and_body_vehicle_matches_the_frequency_domain():
     pytest.importorskip("symbogie.model.vehicle").__dict__.get("Bogie") or pytest.skip("no Bogie in the model")
-    model = _bogie_model()
-    f = [10.0, 50.0]
+    model = _bogie_model(body=True)
+    f = [20.0, 50.0]
     est = td.frf_estimate(model, f, settle=0.3, window=0.1, **QUICK)
     _compare(est, symbogie.frf(model, f), 0.01, 0.01)
 
@@ -412,7 +413,7 @@ def test_vehicle_matrices_of_a_bogie_are_symmetric_and_conserve_rigid_motion():
 
 
 # -- results -------------------------------------------------------------------------------------------------
-def test_result_to_dict_csv_and_plot():
+def test_result_to_dict_csv_npz_and_plot(tmp_path):
     model = presets.mazilu_gheti()
     res = td.simulate(model, 0.002, dt=2e-4, **QUICK)
     d = json.loads(json.dumps(res.to_dict()))
@@ -421,6 +422,10 @@ def test_result_to_dict_csv_and_plot():
     lines = res.to_csv().splitlines()
     assert lines[0].split(",")[:3] == ["time_s", "contact_force_1_n", "wheel_displacement_1_m"]
     assert len(lines) == 12 and float(lines[1].split(",")[1]) == pytest.approx(100e3)
+    res.to_npz(tmp_path / "run.npz")
+    with np.load(tmp_path / "run.npz") as z:
+        np.testing.assert_array_equal(z["contact_force"], res.contact_force)
+        assert float(z["speed"]) == 60.0 and str(z["contact"]) == "linear"
     ax = res.plot()
     assert len(ax.lines) == 3
     np.testing.assert_allclose(ax.lines[0].get_ydata(), res.contact_force[:, 0] / 1e3)

@@ -224,6 +224,20 @@ class SimulationResult:
         lines += [",".join(repr(float(v)) for v in row) for row in data]
         return "\n".join(lines) + "\n"
 
+    def to_npz(self, path) -> None:
+        """Save the time histories and snapshots to a NumPy ``.npz`` file (arrays named as the attributes).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file to write.
+        """
+        arrays = {name: np.asarray(getattr(self, name)) for name in (
+            "time", "contact_force", "wheel_displacement", "rail_displacement", "wheel_position", "irregularity",
+            "static_load", "snapshot_time", "snapshot_x", "snapshot_deflection")}
+        np.savez(path, speed=self.speed, dt=self.dt, element_length=self.element_length, contact=self.contact,
+                 track_length=self.track_length, **arrays)
+
     def plot(self, ax=None):
         """Draw the contact forces [kN] against time [s] (matplotlib, imported lazily).
 
