@@ -368,13 +368,16 @@ def _errors(track, V, f=0.0, s=(0.0, 2.0, -2.0), dps=60):
 
 @pytest.mark.parametrize(
     ("name", "scale", "ratio"),
-    [("one", 1e-10, 1.0), ("one", 1e-10, 1 + 1e-6), ("paper", 1e-8, 1.0), ("paper", 1e-10, 1 + 1e-6)],
+    [("one", 1e-10, 1.0), ("one", 1e-10, 1 + 1e-6), ("paper", 1e-8, 1.0), ("paper", 1e-10, 1 + 1e-6),
+     ("slab", 1e-8, 1.0), ("timoshenko", 1e-10, 1.0)],
 )
 def test_precision_path_recovers_digits_near_vcr(name, scale, ratio):
-    """Very lightly damped tracks at and within 1e-6 of V_cr: double precision misses 1e-8 |G(0)|
-    (clustered roots), the mpmath path agrees with the 60-digit residue sum to 1e-8 |G(0)|, and
+    """Very lightly damped tracks (plain, slab, Timoshenko) at and within 1e-6 of V_cr: double precision
+    misses 1e-8 |G(0)| (clustered roots), the mpmath path agrees with the 60-digit residue sum to 1e-8 |G(0)|, and
     the estimate was an upper bound of the double-precision error."""
-    track = {"one": presets.one_layer(), "paper": presets.mazilu_gheti_track()}[name].with_damping_scaled(scale)
+    tracks = {"one": presets.one_layer(), "paper": presets.mazilu_gheti_track(), "slab": presets.slab_track(),
+              "timoshenko": presets.timoshenko_track()}
+    track = tracks[name].with_damping_scaled(scale)
     vcr = critical_speeds(track).speed[0]
     double, refined, info = _errors(track, ratio * vcr)
     assert double > 1e-8  # shown: double precision alone is not enough here
