@@ -461,3 +461,29 @@ def test_cli_without_the_extra_names_it(tmp_path, capsys, monkeypatch):
     _, err = capsys.readouterr()
     assert rc == 2 and err.count("\n") == 1 and "pip install 'symbogie[sweep]'" in err
     assert sorted(os.listdir(tmp_path)) == ["study.toml"]
+
+
+def test_model_file_relative_to_the_study_with_named_layers(tmp_path):
+    text = (ROOT / "examples" / "three_layer.toml").read_text()
+    text = text.replace('kind = "spring"                 # subgrade', 'kind = "spring"\nname = "subgrade"  #', 1)
+    (tmp_path / "models").mkdir()
+    (tmp_path / "models" / "track.toml").write_text(text)
+    (tmp_path / "study.toml").write_text(
+        'model = "models/track.toml"\n[outputs]\nfrequency_hz = [40.0, 80.0]\nquantities = ["rail"]\n'
+        '[[vary]]\nparameter = "subgrade.stiffness"\nvalues = [40e6, 160e6]\n'
+        '[[vary]]\nparameter = "support[3].mass"\nvalues = [300.0]\n'
+    )
+    study = sweep.load_study(tmp_path / "study.toml")
+    assert [p.path for p in study.parameters] == ["support[4].stiffness", "support[3].mass"]
+    assert study.parameters[1].units == "kg/m"
+    out = tmp_path / "r.zarr"
+    sweep.run(study, out=out, workers=1)
+    ds = open_store(out)
+    base = symbogie.load_model(ROOT / "examples" / "three_layer.toml")
+    t = base.track
+    s = list(t.support)
+    s[3] = replace(s[3], mass=300.0)
+    s[4] = Spring(160e6, s[4].damping)
+    direct = symbogie.frf(Model(Track(t.rail, tuple(s)), base.vehicle), [40.0, 80.0]).rail
+    np.testing.assert_array_equal(ds["rail_displacement"].values[1, 0], direct)
+    assert ds["subgrade_stiffness"].attrs["long_name"] == "subgrade stiffness"

@@ -35,7 +35,7 @@ or, instead of ``[[vary]]``, random sampling::
     distribution = "uniform"               # low, high
     low = 20.0
     high = 120.0
-    # distribution = "normal" takes mean, std
+    # distribution = "normal" takes mean, std; dim = "speed" renames the coordinate in the store
 
 Quantities: ``contact_force`` [N/m], ``wheel`` [m/m], ``rail`` [m/m] (complex
 FRFs per unit roughness, :func:`symbogie.frf`), ``undamped_resonances`` and
