@@ -213,8 +213,13 @@ def test_frf_deflection_resonances_and_damping_study_run_on_variants(name):
     assert w[0] > 0 and w[1] > 0 and abs(w[2]) < 0.2 * w[0]  # down under the wheels, small (uplift) ahead
     res = symbogie.resonances(m, fmin=5.0, fmax=200.0)
     assert len(res.frequency_hz) >= 1
-    poles = np.atleast_1d(res.poles_hz)
-    assert np.all(np.isfinite(poles)) and np.all((poles.real > 5.0) & (poles.real < 200.0))
+    # each (undamped, the default) resonance is a zero of det A(w) of the undamped system
+    from symbogie.analysis.bogie import system_matrix
+
+    und = m.with_damping_scaled(0.0)
+    for p in np.atleast_1d(res.poles_hz)[:3]:
+        sv = np.linalg.svd(system_matrix(und, 2 * np.pi * np.array([p]))[0], compute_uv=False)
+        assert sv[-1] < 1e-6 * sv[0]
     ds = symbogie.damping_study(m, [0.0, 1.0], fmin=20.0, fmax=150.0, n_freq=200)
     assert len(ds.scales) == 2
 
