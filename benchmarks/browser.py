@@ -10,8 +10,8 @@ Voila serves the notebook (kernel messages polled in 1 s slices, tools/nbclient_
 Playwright drives Debian's Chromium (``/usr/bin/chromium``). Two figures are measured:
 
 * **page ready**: from the page request (which starts the kernel: Voila starts one per
-  page) to the moment the first slider handle and the figure are visible; the kernel start
-  is part of it, so this is an upper bound of "ready after the kernel started".
+  page) to the moment the first slider handle and the figure are visible, and from the
+  moment Voila's log says "Kernel started" (the log is polled every 10 ms) to the same.
 * **latency**: the damping slider is dragged like a hand does (mouse down, moves every
   16 ms over 0.25 s, up). A ``MutationObserver`` in the page records every change inside
   the figure elements (``--figure``, a CSS selector: bqplot's ``.bqplot`` by default) and a
@@ -20,8 +20,10 @@ Playwright drives Debian's Chromium (``/usr/bin/chromium``). Two figures are mea
   to the last such frame, once the figure has been quiet for ``--quiet`` ms. Moves go
   left and right in turn so the slider stays inside its range.
 
-Prints the median and the 95th percentile (linear interpolation between order
-statistics) and, with ``--json``, writes every number. Nothing here asserts a time.
+The load average of the machine is printed with the figures: on a shared 2-core machine the
+other processes' load slows the kernel, Voila and Chromium alike. Prints the median and the
+95th percentile (linear interpolation between order statistics) and, with ``--json``, writes
+every number. Nothing here asserts a time.
 """
 
 from __future__ import annotations
@@ -36,6 +38,7 @@ import statistics
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from pathlib import Path
 
@@ -126,6 +129,24 @@ def stop(proc: subprocess.Popen) -> None:
             proc.wait(timeout=5)
 
 
+def watch_log(path: Path, needle: str, found: dict, stop_event: threading.Event) -> threading.Thread:
+    """Poll ``path`` every 10 ms; store ``time.monotonic()`` in ``found["t"]`` when ``needle`` first appears."""
+
+    def run():
+        while not stop_event.is_set():
+            try:
+                if needle in path.read_text(errors="replace"):
+                    found["t"] = time.monotonic()
+                    return
+            except OSError:
+                pass
+            time.sleep(0.01)
+
+    t = threading.Thread(target=run, daemon=True)
+    t.start()
+    return t
+
+
 def percentile(values, q: float) -> float:
     """The ``q``-th percentile [same unit] by linear interpolation between order statistics."""
     return float(np.percentile(np.asarray(values, dtype=float), q))
@@ -175,20 +196,30 @@ def measure(
     if exe is None:
         raise RuntimeError("no Chromium at /usr/bin/chromium or on PATH (Debian: apt-get install chromium)")
     with tempfile.TemporaryDirectory() as tmp:
-        log = open(Path(tmp) / "voila.log", "wb")
+        log_path = Path(tmp) / "voila.log"
+        log = open(log_path, "wb")
         port = free_port()
         proc = start_voila(Path(notebook), port, log, {"SYMBOGIE_CACHE_DIR": str(Path(tmp) / "cache")})
         url = f"http://127.0.0.1:{port}/"
+        kernel, done = {}, threading.Event()
+        watch_log(log_path, "Kernel started", kernel, done)
+        load_before = os.getloadavg()
         try:
             with sync_playwright() as p:
                 browser = p.chromium.launch(executable_path=exe, args=CHROMIUM_ARGS)
                 try:
-                    return _run(browser, url, moves, figure, slider, dx, quiet_ms, page_timeout_ms)
+                    out = _run(browser, url, moves, figure, slider, dx, quiet_ms, page_timeout_ms)
                 finally:
                     browser.close()
         finally:
+            done.set()
             stop(proc)
             log.close()
+        t_kernel = kernel.get("t")
+        out["ready_after_kernel_start_s"] = None if t_kernel is None else out.pop("_t_ready") - t_kernel
+        out.pop("_t_ready", None)
+        out["load_average_1min"] = [load_before[0], os.getloadavg()[0]]
+        return out
 
 
 def _run(browser, url, moves, figure, slider, dx, quiet_ms, page_timeout_ms) -> dict:
@@ -201,7 +232,8 @@ def _run(browser, url, moves, figure, slider, dx, quiet_ms, page_timeout_ms) -> 
     handle = page.locator(slider).first
     handle.wait_for(state="visible", timeout=page_timeout_ms)
     page.locator(figure).first.wait_for(state="visible", timeout=page_timeout_ms)
-    ready_s = time.monotonic() - t0
+    t_ready = time.monotonic()
+    ready_s = t_ready - t0
     page.evaluate(f"() => {{ window.__bench.selector = {json.dumps(figure)}; }}")
     settle(page, 0, quiet_ms, need_change=False)  # the first drawing has finished
     latencies, changed = [], []
@@ -218,6 +250,7 @@ def _run(browser, url, moves, figure, slider, dx, quiet_ms, page_timeout_ms) -> 
         "url": url,
         "figure_selector": figure,
         "page_ready_s": ready_s,
+        "_t_ready": t_ready,
         "latency_ms": latencies,
         "frames_per_move": changed,
         "median_ms": statistics.median(latencies),
@@ -238,13 +271,19 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     r = measure(args.notebook, args.moves, args.figure, quiet_ms=args.quiet)
     print(f"notebook            {args.notebook.name}")
-    print(f"page ready          {r['page_ready_s']:.2f} s (from the page request, kernel start included)")
+    print(f"page ready          {r['page_ready_s']:.2f} s from the page request (kernel start included)")
+    if r["ready_after_kernel_start_s"] is not None:
+        print(f"                    {r['ready_after_kernel_start_s']:.2f} s after Voila logged 'Kernel started'")
     print(f"release -> last visual change over {len(r['latency_ms'])} moves:")
     print(f"  median            {r['median_ms']:.0f} ms")
     print(f"  95th percentile   {r['p95_ms']:.0f} ms")
     print(f"  all [ms]          {' '.join(f'{v:.0f}' for v in r['latency_ms'])}")
     print(f"  frames per move   {' '.join(str(v) for v in r['frames_per_move'])}")
     print(f"page errors         {r['page_errors'] or 'none'}; error output: {r['error_output']}")
+    print(
+        f"load average (1 min) {r['load_average_1min'][0]:.1f} before, {r['load_average_1min'][1]:.1f} after "
+        f"on {os.cpu_count()} CPUs (other processes slow every figure down)"
+    )
     if args.json:
         args.json.write_text(json.dumps(r, indent=1) + "\n")
     return 0

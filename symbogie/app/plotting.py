@@ -222,7 +222,8 @@ def plot_poles(ax, study, colorbar: bool = True):
     ax.set_xlabel("Re f_pole [Hz] (oscillation frequency)")
     ax.set_ylabel("Im f_pole [Hz] (decay rate, > 0 decaying)")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize="small")
+    # below the axes: the poles rise from the real axis into every corner of the plot
+    ax.legend(fontsize="small", loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2)
     return ax
 
 
@@ -258,7 +259,7 @@ def plot_peak_tracks(ax, study, band_hz=None):
     ax.set_xlabel("damping scale (x nominal track damping)")
     ax.set_ylabel("peak frequency of |z_i / r0| [Hz]")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize="small")
+    ax.legend(fontsize="small", loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=4)  # below: covers no peak
     return ax
 
 
@@ -397,10 +398,17 @@ def audit_figure(audit: Mapping, frfs: Mapping | None = None):
     -------
     matplotlib.figure.Figure
     """
+    from ..analysis.audit import PARAMETERS
+    from ..model.presets import mazilu_gheti_track
+
+    track = mazilu_gheti_track()
     printed = audit["printed"]
     rows = [("printed parameters", printed["resonances_hz"])]
+    human = {}  # the raw 'support[2].stiffness = 7.02475e+07' of a caller -> 'ballast stiffness k2 = 70.2 MN/m^2'
     for c in audit["candidates"]:
-        rows.append((f"{c['parameter']} = {c['value']:.6g}", c["resonances_hz"]))
+        label = parameter_label(c["parameter"], c["value"], track, PARAMETERS.get(c["parameter"]))
+        human[f"{c['parameter']} = {c['value']:.6g}"] = label
+        rows.append((label, c["resonances_hz"]))
     n_panels = 2 if frfs else 1
     fig = _figure(figsize=(9, 3 + 0.5 * len(rows) + (4 if frfs else 0)), layout="constrained")
     axes = np.atleast_1d(fig.subplots(n_panels, 1, height_ratios=[1 + 0.3 * len(rows), 3][:n_panels]))
@@ -425,12 +433,12 @@ def audit_figure(audit: Mapping, frfs: Mapping | None = None):
                     color=f"C{k % 10}",
                     lw=1.0,
                     ls=["-", "--", ":"][i % 3],
-                    label=f"{name}, wheel {i + 1}",
+                    label=f"{human.get(name, name)}, wheel {i + 1}",
                 )
         _mark(ax, printed["paper_resonances_hz"], "C3", "--", None)
         ax.set_xlabel("frequency f [Hz]")
         ax.set_ylabel(QUANTITIES["wheel"][0])
         ax.set_title("Damped wheel FRFs (nominal damping)")
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize="x-small", ncol=2, loc="lower left")
+        ax.legend(fontsize="x-small", ncol=3, loc="upper center", bbox_to_anchor=(0.5, -0.14))  # below: covers no curve
     return fig

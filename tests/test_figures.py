@@ -1,0 +1,236 @@
+"""Every figure symbogie draws reads cleanly: no text cut off, no legend over the data (issue 10).
+
+Each figure of ``symbogie reproduce`` (symbogie.app.plotting, from the same computations
+reproduce makes, on coarser grids) and the widget figure (symbogie.app.widgets.draw) is
+rendered with Agg. Then
+
+* every visible text (titles, axis labels, tick labels, legend entries, colour-bar label)
+  has its bounding box inside the figure (1 px slack for antialiasing);
+* every legend either lies outside its axes, or contains none of the plotted points of
+  that axes (the vertices of its data lines and the offsets of its scatter collections, in
+  display coordinates). Reference lines spanning the axes (``axvline``/``axhline``, drawn
+  in axes coordinates) are not data points.
+"""
+
+import matplotlib
+
+matplotlib.use("Agg")  # tests only
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+from matplotlib.collections import PathCollection  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.text import Text  # noqa: E402
+
+from symbogie.analysis.audit import candidate_model  # noqa: E402
+from symbogie.analysis.bogie import deflection, frf  # noqa: E402
+from symbogie.analysis.resonance import damping_study, frf_peaks, resonances  # noqa: E402
+from symbogie.app import plotting, widgets  # noqa: E402
+from symbogie.app.reproduce import single_wheel  # noqa: E402
+from symbogie.model import presets  # noqa: E402
+
+SLACK_PX = 1.0
+
+
+def _agg(fig):
+    """A bare matplotlib Figure (as widgets.make_axes makes) gets an Agg canvas to render on."""
+    if not hasattr(fig.canvas, "get_renderer"):
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+        FigureCanvasAgg(fig)
+    return fig
+
+
+def _drawn_texts(fig) -> list:
+    """The Text artists matplotlib actually draws (tick labels beyond the view limits are not)."""
+    _agg(fig)
+    drawn = []
+    original = Text.draw
+
+    def record(self, renderer):
+        drawn.append(self)
+        return original(self, renderer)
+
+    Text.draw = record
+    try:
+        fig.canvas.draw()
+    finally:
+        Text.draw = original
+    return drawn
+
+
+def text_overflows(fig) -> list:
+    """Drawn, non-empty texts whose bounding box leaves the figure: [(text, extents)]."""
+    texts = _drawn_texts(fig)
+    renderer = fig.canvas.get_renderer()
+    box = fig.bbox
+    out = []
+    for t in texts:
+        if not (t.get_visible() and t.get_text().strip()):
+            continue
+        bb = t.get_window_extent(renderer)
+        if (
+            bb.x0 < box.x0 - SLACK_PX
+            or bb.y0 < box.y0 - SLACK_PX
+            or bb.x1 > box.x1 + SLACK_PX
+            or bb.y1 > box.y1 + SLACK_PX
+        ):
+            out.append((t.get_text(), tuple(round(float(v), 1) for v in bb.extents)))
+    return out
+
+
+def _data_points(ax) -> np.ndarray:
+    """Display coordinates of the plotted points of ``ax`` (data lines and scatter offsets)."""
+    pts = []
+    for line in ax.get_lines():
+        if not line.get_visible() or line.get_transform() != ax.transData:
+            continue  # axvline / axhline: blended axes coordinates, a reference line, not data
+        xy = np.column_stack([np.asarray(line.get_xdata(), float), np.asarray(line.get_ydata(), float)])
+        xy = xy[np.all(np.isfinite(xy), axis=1)]
+        if xy.size:
+            pts.append(ax.transData.transform(xy))
+    for coll in ax.collections:
+        if isinstance(coll, PathCollection) and coll.get_visible():
+            off = np.asarray(coll.get_offsets(), float)
+            off = off[np.all(np.isfinite(off), axis=1)] if off.size else off
+            if off.size:
+                pts.append(coll.get_offset_transform().transform(off))
+    if not pts:
+        return np.zeros((0, 2))
+    pts = np.concatenate(pts)
+    inside = ax.bbox
+    keep = (pts[:, 0] >= inside.x0) & (pts[:, 0] <= inside.x1) & (pts[:, 1] >= inside.y0) & (pts[:, 1] <= inside.y1)
+    return pts[keep]
+
+
+def legend_problems(fig) -> list:
+    """Legends inside their axes that cover plotted points: [(axes title, n points covered)]."""
+    _agg(fig).canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    out = []
+    for ax in fig.axes:
+        leg = ax.get_legend()
+        if leg is None or not leg.get_visible():
+            continue
+        lb = leg.get_window_extent(renderer)
+        ab = ax.bbox
+        overlaps = lb.x0 < ab.x1 and lb.x1 > ab.x0 and lb.y0 < ab.y1 and lb.y1 > ab.y0
+        if not overlaps:
+            continue  # outside the axes: covers nothing
+        pts = _data_points(ax)
+        covered = (pts[:, 0] >= lb.x0) & (pts[:, 0] <= lb.x1) & (pts[:, 1] >= lb.y0) & (pts[:, 1] <= lb.y1)
+        if covered.any():
+            out.append((ax.get_title() or ax.get_ylabel(), int(covered.sum())))
+    return out
+
+
+# ----------------------------------------------------------------- the figures, from real computations
+
+
+@pytest.fixture(scope="module")
+def computed():
+    model = presets.mazilu_gheti()
+    f = np.linspace(1.0, 150.0, 745)
+    x = np.linspace(-12.0, 8.0, 201)
+    undamped = model.with_damping_scaled(0.0)
+    res = resonances(model, undamped=True, fmax=200.0, fmin=5.0)
+    r0, r1 = frf(undamped, f), frf(model, f)
+    study = damping_study(model, scales=np.linspace(0.0, 2.0, 11), fmax=200.0, n_freq=800)
+    candidates = [dict(c) for c in widgets.AUDIT_CANDIDATES]
+    audit = {
+        "printed": {
+            "parameters": {},
+            "resonances_hz": [float(v) for v in res.frequency_hz],
+            "paper_resonances_hz": [43.1, 44.2, 44.9],
+            "merged_damped_peak": False,
+        },
+        "candidates": candidates,
+    }
+    audit_frfs = {"printed": r1}
+    for c in candidates:
+        audit_frfs[f"{c['parameter']} = {c['value']:.6g}"] = frf(candidate_model(c["parameter"], c["value"]), f)
+    curves = {
+        "3 wheels, V = 60 m/s": deflection(model, x),
+        "3 wheels, V = 0": deflection(model.with_speed(0.0), x),
+        "single wheel, V = 60 m/s": deflection(single_wheel(model), x),
+    }
+    return dict(
+        model=model, f=f, x=x, res=res, r0=r0, r1=r1, study=study, audit=audit, audit_frfs=audit_frfs, curves=curves
+    )
+
+
+def _reproduce_figures(c):
+    """The figures of symbogie.app.reproduce.run, with the same titles."""
+    return {
+        "fig2_deflection": plotting.deflection_figure(
+            c["x"],
+            c["curves"],
+            c["model"].vehicle.positions,
+            title="Rail deflection under the static loads (paper Fig. 2, printed parameters)",
+        ),
+        "fig3_undamped_frf": plotting.undamped_frf_figure(
+            c["r0"],
+            c["res"].frequency_hz,
+            c["audit"]["printed"]["paper_resonances_hz"],
+            title="Undamped track, V = 60 m/s (paper Fig. 3): computed vs printed resonances",
+        ),
+        "fig4_damped_frf": plotting.damped_frf_figure(
+            c["r1"], frf_peaks(c["f"], c["r1"].wheel), title="Damped track, V = 60 m/s (paper Fig. 4)"
+        ),
+        "root_locus": plotting.root_locus_figure(c["study"]),
+        "audit": plotting.audit_figure(c["audit"], c["audit_frfs"]),
+    }
+
+
+NAMES = ["fig2_deflection", "fig3_undamped_frf", "fig4_damped_frf", "root_locus", "audit"]
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_reproduce_figure_text_inside_the_figure(computed, name):
+    fig = _reproduce_figures(computed)[name]
+    assert text_overflows(fig) == []
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_reproduce_figure_legends_cover_no_data(computed, name):
+    fig = _reproduce_figures(computed)[name]
+    assert legend_problems(fig) == []
+
+
+@pytest.fixture(scope="module")
+def widget_data():
+    d = widgets.update(widgets.State(damping_scale=0.0))
+    trail = [d.poles_hz]
+    for s in (0.3, 1.0):
+        d = widgets.update(widgets.State(damping_scale=s), d)
+        trail.append(d.poles_hz)
+    return d, trail
+
+
+@pytest.mark.parametrize("quantity", ["wheel", "rail", "contact_force"])
+def test_widget_figure_reads_cleanly(widget_data, quantity):
+    d, trail = widget_data
+    d = widgets.update(widgets.State(damping_scale=1.0, quantity=quantity), d)
+    fig, axes = widgets.make_axes()
+    widgets.draw(axes, d, trail)
+    assert text_overflows(fig) == []
+    assert legend_problems(fig) == []
+
+
+# ----------------------------------------------------------------- the checks can fail
+
+
+def test_the_checks_catch_a_cut_off_label_and_a_covering_legend():
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(4, 3))
+    ax = fig.add_axes((0.0, 0.0, 1.0, 1.0))  # no room for tick labels or axis labels
+    ax.plot(np.linspace(0, 1, 50), np.linspace(0, 1, 50), "o", label="points")
+    ax.set_ylabel("a y label with units [m]")
+    ax.legend(loc="center")  # right over the diagonal of points
+    assert any("y label" in text for text, _ in text_overflows(fig))
+    assert legend_problems(fig) and legend_problems(fig)[0][1] > 0
+    ax.get_legend().remove()
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0))  # outside the axes
+    assert legend_problems(fig) == []
+    assert isinstance(ax.get_lines()[0], Line2D)
