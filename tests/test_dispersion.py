@@ -520,3 +520,17 @@ def test_bogie_deflection_near_vcr_against_mpmath(ratio):
     exact = [sum(q * complex(ref.residue_green(model.track, 0.0, ratio * vcr, xi - xj)).real for q, xj in zip(Q, xw))
              for xi in x]
     np.testing.assert_allclose(s.deflection[0], exact, rtol=0, atol=1e-8 * s.static_peak)
+
+
+def test_kernel_evaluated_in_mpmath_matches_the_assembly():
+    """The fallback for tracks of the user's own equations: the generated kernel run with mpmath numbers
+    gives the same P and N as the independent assembly (built-in chains and variants)."""
+    for name in ("one", "paper", "three", "slab"):
+        track = VARIANTS[name]
+        with mp.workdps(40):
+            P, N = precision.polynomials_mp(track, 77.0 + 2.0j, 45.0)
+            Pk, Nk = precision._polynomials_kernel(track, 77.0 + 2.0j, 45.0)
+            assert len(P) == len(Pk) and len(N) == len(Nk), name
+            ratio = Pk[-1] / P[-1]
+            assert max(abs(a * ratio - b) for a, b in zip(P, Pk)) < mp.mpf(10) ** -32 * max(abs(c) for c in Pk)
+            assert max(abs(a * ratio - b) for a, b in zip(N, Nk)) < mp.mpf(10) ** -32 * max(abs(c) for c in Nk)

@@ -29,7 +29,8 @@ recomputed by :func:`refine_roots`: the coefficients of ``P`` and ``N`` are
 evaluated *in mpmath* from the exact inputs (the moving-frame operator of
 :func:`symbogie.numeric.wavenumber.moving_operator` with mpmath numbers, and
 its determinant and rail cofactor by Laplace expansion: independent of the
-generated kernels, and valid for every track variant), the roots by
+generated kernels, and valid for every track variant; for a track of the
+user's own equations, the generated kernel evaluated with mpmath numbers), the roots by
 :func:`mpmath.polyroots` at the number of digits the estimate asks for, the
 residues ``N/P'`` at that precision, and rounded back to double.
 
@@ -248,6 +249,29 @@ def polynomials_mp(track: Track, omega, speed):
     return P, N
 
 
+def _polynomials_kernel(track, omega, speed):
+    """``P``, ``N`` (ascending, mpmath) from the track's generated kernel evaluated with mpmath numbers.
+
+    For tracks that :func:`polynomials_mp` cannot assemble (a
+    :class:`symbogie.model.track.CustomTrack` of the user's own equations):
+    the kernels are plain arithmetic, so mpmath scalars pass through them and
+    every coefficient is computed at mpmath's precision from the exact inputs.
+    """
+    import mpmath as mp
+
+    from .kernels import kernel_for
+
+    kernel = kernel_for(track)
+    P, N, _ = kernel.coefficients(mp.mpc(omega), mp.mpf(speed), *[mp.mpf(v) for v in track.parameter_values()])
+    P = [mp.mpc(c) for c in reversed(list(P))]
+    N = [mp.mpc(c) for c in reversed(list(N))]
+    while len(P) > 1 and P[-1] == 0:
+        P.pop()
+    while len(N) > 1 and N[-1] == 0:
+        N.pop()
+    return P, N
+
+
 def _peval(c, z):
     acc = 0
     for a in reversed(c):
@@ -284,7 +308,7 @@ def _row(track, w, V, old_lam, old_left, dps, complex_omega):
     import mpmath as mp
 
     with mp.workdps(dps):
-        P, N = polynomials_mp(track, w, V)
+        P, N = polynomials_mp(track, w, V) if isinstance(track, Track) else _polynomials_kernel(track, w, V)
         if len(P) - 1 != old_lam.size:
             return None
         dP = _pder(P)
@@ -374,7 +398,7 @@ def refine_roots(
         level only.
     """
     omega = np.atleast_1d(np.asarray(omega))
-    if track.undamped and np.any(omega == 0):
+    if isinstance(track, Track) and track.undamped and np.any(omega == 0):
         v_cr = _critical_near(track, speed)
         if v_cr is not None:
             raise ValueError(
