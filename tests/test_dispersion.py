@@ -17,6 +17,8 @@ import warnings
 import mpmath as mp
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import symbogie
 from symbogie import Mass, Model, Rail, Spring, Track, Vehicle, presets
@@ -534,3 +536,21 @@ def test_kernel_evaluated_in_mpmath_matches_the_assembly():
             ratio = Pk[-1] / P[-1]
             assert max(abs(a * ratio - b) for a, b in zip(P, Pk)) < mp.mpf(10) ** -32 * max(abs(c) for c in Pk)
             assert max(abs(a * ratio - b) for a, b in zip(N, Nk)) < mp.mpf(10) ** -32 * max(abs(c) for c in Nk)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    EI_=st.floats(1e5, 1e9),
+    m=st.floats(10.0, 2000.0),
+    k=st.floats(1e6, 1e10),
+    n_frac=st.floats(-0.95, 3.0),
+    g_frac=st.floats(0.0, 2.0),
+)
+def test_one_layer_critical_speed_over_parameter_scales(EI_, m, k, n_frac, g_frac):
+    """Kenney with axial force and Pasternak shear over five decades of every parameter, to 1e-10:
+    the search grid follows the track's own scales."""
+    base = 2 * math.sqrt(k * EI_)
+    t = Track(Rail(EI_, m, axial_force=n_frac * base), (Spring(k, shear_stiffness=g_frac * base),))
+    c = critical_speeds(t)
+    exact = math.sqrt((base + (n_frac + g_frac) * base) / m)
+    assert len(c) == 1 and abs(c.speed[0] / exact - 1) < 1e-10
