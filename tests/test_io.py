@@ -109,6 +109,8 @@ def test_package_data_file_is_the_paper_preset():
         ("one_layer.toml", "mazilu-gheti-one-layer"),
         ("three_layer.toml", "mazilu-gheti-three-layer"),
         ("two_bogies.toml", "two-bogies"),
+        ("timoshenko.toml", "mazilu-gheti-timoshenko"),
+        ("slab_track.toml", "slab-track"),
     ],
 )
 def test_examples_load_and_match_their_presets(filename, preset):
@@ -122,12 +124,16 @@ def test_examples_load_and_match_their_presets(filename, preset):
 
 
 def test_example_topologies():
-    topo = {f: io.load_model(EXAMPLES / f).track.topology for f in os.listdir(EXAMPLES) if f.endswith(".toml")}
+    topo = {f: io.load_model(EXAMPLES / f).track.topology for f in os.listdir(EXAMPLES)
+            if f.endswith(".toml") and not f.startswith("study_")}  # study_*.toml: parameter studies
     assert topo == {
         "mazilu_gheti.toml": "SMS",
         "one_layer.toml": "S",
         "three_layer.toml": "SMSMS",
         "two_bogies.toml": "SMS",
+        "timoshenko.toml": "SMS",
+        "slab_track.toml": "SMS",
+        **({"bogie_body.toml": "SMS"} if (EXAMPLES / "bogie_body.toml").exists() else {}),
     }
     assert io.load_model(EXAMPLES / "two_bogies.toml").vehicle.n_wheels == 6
 
