@@ -347,12 +347,13 @@ def cmd_frf(args) -> Streamed:
     import numpy as np
 
     from ..analysis.bogie import frf
-    from ..model.validate import check_frequencies_max
+    from ..model.validate import check_frequencies_max, check_roughness_phase
 
     model = _model(args)
     chunks, n_f, fmax = _frequencies(args)
     check_frequencies_max("--freq" if args.freq is not None else "--fmax", fmax)
     frf(model, np.zeros(1))  # the model's own checks (V > 0), up front
+    check_roughness_phase("vehicle.speed", model.speed, fmax, model.vehicle.offsets[-1])
     n = model.vehicle.n_wheels
     rows = _rows_per_chunk(n * n)
     names = ("wheel", "rail", "contact_force")
@@ -395,12 +396,21 @@ def _frf_block(r, names):
 def _positions(args, model):
     import numpy as np
 
-    from ..numeric.receptance import as_positions
-
     if args.x is not None:
-        return as_positions(parse_floats("--x", args.x, "m"), name="--x")
+        return _checked_positions(args.x)
     rear = -model.vehicle.offsets[-1]
     return np.linspace(rear - 8.0, 8.0, 161)
+
+
+def _checked_positions(text):
+    import numpy as np
+
+    from ..model.validate import check_positions_max
+    from ..numeric.receptance import as_positions
+
+    x = as_positions(parse_floats("--x", text, "m"), name="--x")
+    check_positions_max("--x", float(np.max(np.abs(x))))
+    return x
 
 
 def cmd_deflection(args) -> Streamed:
@@ -435,12 +445,12 @@ def cmd_receptance(args) -> Streamed:
     import numpy as np
 
     from ..model.validate import check_frequencies_max
-    from ..numeric.receptance import as_frequencies, as_positions, receptance
+    from ..numeric.receptance import as_frequencies, receptance
 
     model = _model(args)
     f = as_frequencies(_nonnegative("--freq", parse_floats("--freq", args.freq, "Hz"), "Hz"), name="--freq")
     check_frequencies_max("--freq", float(f.max()))
-    x = as_positions(parse_floats("--x", args.x, "m"), name="--x")
+    x = _checked_positions(args.x)
     rows = _rows_per_chunk(x.size)
 
     def results():

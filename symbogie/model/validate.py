@@ -28,6 +28,9 @@ __all__ = [
     "LAYERS_MAX",
     "WHEELBASE_MAX_M",
     "MEMORY_BUDGET_BYTES",
+    "POSITION_MAX_M",
+    "check_positions_max",
+    "check_roughness_phase",
 ]
 
 
@@ -127,6 +130,10 @@ WHEELS_MAX = 32
 LAYERS_MAX = 7
 #: Longest vehicle [m]: distance from the leading to the last wheel.
 WHEELBASE_MAX_M = 1000.0
+#: Farthest receiver from a load [m]: beyond it the phase ``lambda x`` of a travelling wave loses its digits.
+POSITION_MAX_M = 1.0e4
+#: Relative rounding of a phase [rad] that still counts as accurate (the roughness phase ``w a_i / V``).
+PHASE_RTOL = 1e-8
 #: Memory budget [bytes] of one computation's arrays; longer requests are computed in chunks or refused.
 MEMORY_BUDGET_BYTES = 256 * 2**20
 
@@ -136,8 +143,8 @@ MEMORY_BUDGET_BYTES = 256 * 2**20
 FIELD_RANGES = {
     "rail.bending_stiffness": (1e4, 1e9, "N m^2"),
     "rail.mass": (1.0, 1e4, "kg/m"),
-    "rail.shear_stiffness": (1e6, 1e12, "N"),
-    "rail.rotary_inertia": (0.0, 1e3, "kg m"),
+    "rail.shear_stiffness": (1e7, 1e12, "N"),
+    "rail.rotary_inertia": (0.0, 10.0, "kg m"),
     "rail.axial_force": (-1e8, 1e8, "N"),
     "spring.stiffness": (1e5, 1e11, "N/m^2"),
     "spring.damping": (0.0, 1e7, "N s/m^2"),
@@ -221,19 +228,29 @@ def critical_speed(track) -> float:
 
 
 def speed_limit(track) -> float:
-    """Largest ``|V|`` [m/s] the receptance is valid for: ``SPEED_MAX_CRITICAL * v_cr``.
+    """Largest ``|V|`` [m/s] the receptance is valid for: ``2 v_cr``, and the Timoshenko rail's wave speeds.
+
+    ``SPEED_MAX_CRITICAL`` times the critical speed ``v_cr`` (:func:`critical_speed`) and, for a
+    Timoshenko rail, at most the shear and rotation wave speeds ``sqrt(kGA / m1)`` and
+    ``sqrt(EI / rhoI)`` (beyond them the receptance drifts from the mpmath reference by 1e-7).
 
     Parameters
     ----------
     track : Track
-        The track (see :func:`critical_speed`).
+        The track.
 
     Returns
     -------
     float
-        ``2 v_cr`` [m/s].
+        ``min(2 v_cr, sqrt(kGA / m1), sqrt(EI / rhoI))`` [m/s].
     """
-    return SPEED_MAX_CRITICAL * critical_speed(track)
+    limit = SPEED_MAX_CRITICAL * critical_speed(track)
+    rail = getattr(track, "rail", None)
+    if getattr(rail, "kind", None) == "timoshenko":
+        limit = min(limit, math.sqrt(rail.shear_stiffness / rail.mass))
+        if rail.rotary_inertia:
+            limit = min(limit, math.sqrt(rail.bending_stiffness / rail.rotary_inertia))
+    return limit
 
 
 def check_speed(name: str, speed, track) -> float:
@@ -262,8 +279,8 @@ def check_speed(name: str, speed, track) -> float:
     if abs(V) > limit:
         raise ValueError(
             f"{name}: {V!r} m/s is beyond the valid range |V| <= {limit:.6g} m/s "
-            f"(twice the critical speed {critical_speed(track):.6g} m/s of this track, where the receptance "
-            f"is still checked to 1e-10; {_LIMITS_DOC})"
+            f"(twice the critical speed {critical_speed(track):.6g} m/s of this track, at most the wave speeds of "
+            f"a Timoshenko rail; up to there the receptance is checked to 1e-10; {_LIMITS_DOC})"
         )
     return V
 
@@ -402,3 +419,68 @@ def _vehicle_fields(vehicle) -> list:
         for k in ("mass", "pitch_inertia", "secondary_stiffness", "secondary_damping"):
             fields.append((f"vehicle.body.{k}", f"body.{k}", getattr(body, k, None)))
     return fields
+
+
+def check_positions_max(name: str, xmax) -> float:
+    """``xmax`` [m] if at most :data:`POSITION_MAX_M`, else ``ValueError`` naming ``name``.
+
+    Parameters
+    ----------
+    name : str
+        The field or flag (``'x'``, ``'--x'``).
+    xmax : float
+        Largest ``|x|`` requested [m].
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    ValueError
+        If ``xmax > POSITION_MAX_M``.
+    """
+    xmax = check_real(name, xmax)
+    if xmax > POSITION_MAX_M:
+        raise ValueError(
+            f"{name}: |x| = {xmax!r} m is beyond the valid range |x| <= {POSITION_MAX_M:g} m (farther out the "
+            f"phase of a travelling wave, lambda x, loses its digits; {_LIMITS_DOC})"
+        )
+    return xmax
+
+
+def check_roughness_phase(name: str, speed: float, fmax: float, wheelbase: float) -> float:
+    """``speed`` if the roughness phase ``w a_i / V`` of an FRF up to ``fmax`` keeps its digits.
+
+    The phase ``2 pi fmax L / V`` [rad] over the wheelbase ``L`` carries a rounding error of
+    about ``1e-16`` of itself; it must stay below :data:`PHASE_RTOL` rad, so
+    ``V >= 2 pi fmax L 1e-16 / PHASE_RTOL``.
+
+    Parameters
+    ----------
+    name : str
+        The field or flag (``'vehicle.speed'``).
+    speed : float
+        ``V`` [m/s], > 0.
+    fmax : float
+        Highest frequency [Hz].
+    wheelbase : float
+        Distance from the leading to the last wheel [m].
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    ValueError
+        If ``V`` is too slow for the phase to be computed.
+    """
+    phase = 2.0 * math.pi * fmax * wheelbase / speed
+    if phase * 2.2e-16 > PHASE_RTOL:
+        need = 2.0 * math.pi * fmax * wheelbase * 2.2e-16 / PHASE_RTOL
+        raise ValueError(
+            f"{name}: V = {speed!r} m/s is too slow for an FRF up to {fmax:g} Hz over a {wheelbase:g} m wheelbase: "
+            f"the roughness phase w a / V = {phase:.3g} rad loses its digits (needs V >= {need:.3g} m/s; {_LIMITS_DOC})"
+        )
+    return speed

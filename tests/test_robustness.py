@@ -1,0 +1,529 @@
+"""Robustness (issue 13): no input makes symbogie crash, hang or eat the machine.
+
+- Hypothesis fuzz of model files (every key: wrong types, NaN/inf, zero, negative, 1e-300,
+  1e300, huge and empty lists, unicode strings, duplicate tables) and of every flag of the
+  computing subcommands: the outcome is a finite result or one clean line with exit status 2;
+  no other exception escapes, no file is left behind.
+- The five reported cases as regression tests.
+- Memory: the streamed paths on grids 100x longer than their chunk stay within a bound set by
+  one chunk (tracemalloc).
+- The documented ranges are honest: at the edge of each, the fast receptance agrees with the
+  mpmath residue reference (:func:`symbogie.analysis.reference.compare`) to 1e-10 of ``|G(0)|``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import re
+import tracemalloc
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, example, given, settings
+from hypothesis import strategies as st
+
+import symbogie
+from symbogie.app import cli, output
+from symbogie.model import io, presets
+from symbogie.model import validate as v
+
+ROOT = Path(__file__).resolve().parent.parent
+PAPER = presets.mazilu_gheti()
+FUZZ = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+
+
+def run(capsys, *args):
+    rc = cli.main([str(a) for a in args])
+    out, err = capsys.readouterr()
+    return rc, out, err
+
+
+def assert_refusal(rc, out, err, *names):
+    """Exit 2, nothing on stdout, exactly one line ``symbogie: error: ...`` naming every one of ``names``."""
+    assert rc == 2, err
+    assert out == ""
+    assert err.startswith("symbogie: error: ") and err.count("\n") == 1 and err.endswith("\n"), err
+    assert "Traceback" not in err
+    for name in names:
+        assert name in err, (name, err)
+
+
+def all_finite(obj) -> bool:
+    if isinstance(obj, dict):
+        return all(all_finite(x) for x in obj.values())
+    if isinstance(obj, list):
+        return all(all_finite(x) for x in obj)
+    if isinstance(obj, float):
+        return math.isfinite(obj)
+    return True
+
+
+# -- the five reported cases ---------------------------------------------------------------------------
+def model_file(tmp_path, source, old, new):
+    text = (ROOT / "examples" / source).read_text()
+    assert old in text
+    path = tmp_path / "m.toml"
+    path.write_text(text.replace(old, new, 1))
+    return path
+
+
+@pytest.mark.parametrize("source, speed", [("one_layer.toml", "1e300"), ("mazilu_gheti.toml", "1e6")])
+def test_extreme_speed_in_a_model_file_is_refused_with_the_range(capsys, tmp_path, source, speed):
+    """Reported: 1e300 m/s gave an OverflowError traceback, 1e6 m/s 'cannot reshape array of size 0'."""
+    path = model_file(tmp_path, source, "speed = 60.0", f"speed = {speed}")
+    target = tmp_path / "out.json"
+    rc, out, err = run(capsys, "frf", path, "--json", "-o", target)
+    assert_refusal(rc, out, err, "vehicle.speed", f"{float(speed)!r}", "|V| <= 2599.37 m/s", "m.toml")
+    assert sorted(os.listdir(tmp_path)) == ["m.toml"]
+
+
+def test_the_speed_limit_is_where_the_method_still_holds():
+    """Inside the limit the receptance still agrees with mpmath; the issue's 2e4 m/s is beyond it on this track."""
+    from symbogie.analysis.reference import compare
+
+    track = PAPER.track
+    limit = v.speed_limit(track)
+    assert limit == pytest.approx(2 * (4 * 400e6 * 6.42e6 / 60.0**2) ** 0.25, rel=1e-12)  # 2 v_cr, Kenney
+    for x in (-3.0, 0.0, 3.0):
+        assert compare(track, 2000.0, x, speed=limit, dps=30, integral=False)["rel_residue"] < 1e-10
+    with pytest.raises(ValueError, match=r"speed: 20000\.0 m/s is beyond the valid range"):
+        symbogie.receptance(track, [100.0], [0.0], speed=2e4)
+
+
+def test_resonance_search_over_1e9_hz_is_refused_with_the_estimate(capsys):
+    """Reported: traceback, 'Unable to allocate 149. GiB'."""
+    rc, out, err = run(capsys, "resonances", "mazilu-gheti", "--fmax", "1e9")
+    assert_refusal(rc, out, err, "--fmax", "5-1e+09 Hz", "GB of memory", "budget of 256 MiB", "at most")
+    estimate = float(re.search(r"needs about ([0-9.e+]+) GB", err).group(1)) * 1e9
+    assert estimate == pytest.approx(cli.resonance_search_bytes(PAPER, 5.0, 1e9), rel=1e-2)
+    widest = float(re.search(r"at most ([0-9.e+]+) Hz", err).group(1))
+    assert cli.resonance_search_bytes(PAPER, 5.0, 5.0 + 0.99 * widest) <= v.MEMORY_BUDGET_BYTES
+
+
+def test_frf_of_1e8_frequencies_is_refused(capsys, tmp_path):
+    """Reported: traceback, 'Unable to allocate 4.47 GiB'."""
+    rc, out, err = run(capsys, "frf", "mazilu-gheti", "--n", "100000000", "-o", tmp_path / "f.csv", "--csv")
+    assert_refusal(rc, out, err, "--n", "100000000", f"{cli.N_MAX}")
+    assert os.listdir(tmp_path) == []
+
+
+def test_undamped_two_bogie_pole_below_the_axis_is_real_not_round_off(capsys):
+    """Reported as noise: Im f = -1.8e-8 Hz on two bogies, undamped. It is 60 times its error bound, and
+    the mpmath receptance (40 digits, no fast kernel) puts the pole at the same place, so the CLI says so."""
+    import mpmath as mp
+
+    from symbogie.analysis.reference import green_from_roots, reference_roots
+    from symbogie.analysis.resonance import resonances
+    from symbogie.analysis.tolerance import pole_error_hz
+
+    model = io.resolve_model("two-bogies")
+    m0 = model.with_damping_scaled(0.0)
+    poles = resonances(model, undamped=True).poles_hz
+    p = poles[np.argmin(poles.imag)]
+    assert p.imag == pytest.approx(-1.838e-8, rel=1e-3)
+    assert pole_error_hz(m0, [p])[0] < abs(p.imag) / 30
+    # independent: A(f) from the mpmath residue sum on the real axis, one Newton step off the axis
+    x, masses, kH = m0.vehicle.positions, m0.vehicle.masses(), m0.vehicle.contact_stiffness
+    with mp.workdps(30):
+
+        def A(f):
+            w = 2 * mp.pi * f
+            ref = reference_roots(m0.track, w, m0.speed, 30)
+            g = {}
+            out = mp.matrix(len(x), len(x))
+            for i in range(len(x)):
+                for j in range(len(x)):
+                    s = round(x[i] - x[j], 9)
+                    g.setdefault(s, green_from_roots(ref, mp.mpf(s)))
+                    out[i, j] = g[s] + ((1 / mp.mpf(kH) - 1 / (w**2 * masses[i])) if i == j else 0)
+            return out
+
+        f, h = mp.mpf(p.real), mp.mpf(p.real) * mp.mpf("1e-9")
+        e0, ep, em = mp.eig(A(f))[0], mp.eig(A(f + h))[0], mp.eig(A(f - h))[0]
+        steps = []
+        for mu in e0:
+            d = (min(ep, key=lambda e, mu=mu: abs(e - mu)) - min(em, key=lambda e, mu=mu: abs(e - mu))) / (2 * h)
+            steps.append(complex(f - mu / d))
+    best = min(steps, key=lambda q: abs(q - p))
+    assert abs(best - p) < 1e-3 * abs(p.imag)
+    rc, out, err = run(capsys, "resonances", ROOT / "examples" / "two_bogies.toml", "--undamped")
+    assert rc == 0
+    assert re.search(r"note: pole 68\.51845\d*-1\.84e-08i Hz grows .* error bound \d\.\de-10 Hz", out), out
+
+
+def test_poles_on_the_axis_within_their_error_are_zero():
+    """V = 0, undamped: the poles are real; their round-off imaginary parts (1e-16 Hz) become exactly 0."""
+    from symbogie.analysis.resonance import resonances
+    from symbogie.analysis.tolerance import pole_error_hz, zero_within_error
+
+    m = PAPER.with_speed(0.0).with_damping_scaled(0.0)
+    raw = resonances(m, undamped=True).poles_hz
+    err = pole_error_hz(m, raw)
+    assert np.all(err > 1e-12) and np.all(err < 1e-8)  # between round-off and the Newton tolerance
+    assert np.all(np.abs(raw.imag) < err)
+    clean = zero_within_error(m, raw)
+    np.testing.assert_array_equal(clean.imag, 0.0)
+    np.testing.assert_array_equal(clean.real, raw.real)
+    two = io.resolve_model("two-bogies").with_damping_scaled(0.0)  # a pole 60x beyond its bound stays
+    p = resonances(two, undamped=True).poles_hz
+    assert np.count_nonzero(zero_within_error(two, p).imag < 0) == 1
+
+
+# -- public API refusals ----------------------------------------------------------------------------------
+@pytest.mark.parametrize(
+    "call, pattern",
+    [
+        (lambda: symbogie.receptance(PAPER, [2e4], [0.0]), r"frequency_hz: 20000\.0 Hz is beyond .* f <= 10000 Hz"),
+        (lambda: symbogie.receptance(PAPER.track, [50.0], [0.0], speed=1e300), r"speed: 1e\+300 m/s is beyond"),
+        (lambda: symbogie.receptance(PAPER.track, [50.0], [0.0], speed=-1e6), r"speed: -1000000\.0 m/s"),
+        (lambda: v.check_model_ranges(PAPER.with_speed(1e4)), r"vehicle\.speed: 10000\.0 m/s is beyond"),
+        (lambda: v.check_positions_max("x", 1e300), r"x: \|x\| = 1e\+300 m is beyond"),
+        (lambda: v.check_roughness_phase("vehicle.speed", 1e-300, 200.0, 4.35), r"vehicle\.speed: V = 1e-300 m/s"),
+    ],
+)
+def test_public_checks_refuse_with_the_range(call, pattern):
+    with pytest.raises(ValueError, match=pattern):
+        call()
+
+
+# -- fuzz: model files ----------------------------------------------------------------------------------------
+BASE = [
+    ("[rail]", {"bending_stiffness": "6.42e6", "mass": "60.0"}),
+    ("[[support]]", {"kind": '"spring"', "stiffness": "400e6", "damping": "92.95e3"}),
+    ("[[support]]", {"kind": '"mass"', "mass": "129.0"}),
+    ("[[support]]", {"kind": '"spring"', "stiffness": "400e6", "damping": "92.95e3"}),
+    (
+        "[vehicle]",
+        {
+            "speed": "60.0",
+            "wheel_mass": "1000.0",
+            "axle_spacing": "[2.10, 2.25]",
+            "static_load": "100e3",
+            "contact_stiffness": "1.5e9",
+        },
+    ),
+]
+BOGIE = (
+    "[[vehicle.bogie]]",
+    {
+        "wheels": "[0, 1, 2]",
+        "frame_mass": "3000.0",
+        "frame_pitch_inertia": "4000.0",
+        "primary_stiffness": "1.5e6",
+        "primary_damping": "2.0e4",
+    },
+)
+#: every key of a model file, by section index (rail, 3 support layers, vehicle, bogie)
+EXTRA_KEYS = {
+    0: ["kind", "shear_stiffness", "rotary_inertia", "axial_force"],
+    1: ["name", "shear_stiffness"],
+    2: ["name", "bending_stiffness"],
+    3: ["name", "shear_stiffness"],
+    4: [],
+    5: [],
+}
+WEIRD = [
+    "nan", "inf", "-inf", "+nan", "0", "0.0", "-0.0", "-1.0", "-400e6", "1e-300", "1e300", "-1e300",
+    "5e-324", "1.7976931348623157e308", "[]", "[1.0, 2.0]", "[[1.0]]", "[" + ", ".join(["1.0"] * 5000) + "]",
+    '""', '"60"', '"ünïcødé ✓ 🚆"', '"\\u0000"', "true", "{ a = 1 }", "1979-05-27T07:32:00Z", "0x10",
+    "1_000.5", '"timoshenko"', '"spring"', '"mass"', "[0, 0, 1]", "[0, 1, 2, 3]", "12", "2.5e3",
+]  # fmt: skip
+
+
+def render(sections) -> str:
+    lines = []
+    for header, keys in sections:
+        lines.append(header)
+        lines += [f"{k} = {val}" for k, val in keys.items()]
+        lines.append("")
+    return "\n".join(lines)
+
+
+@st.composite
+def mutated_model(draw):
+    sections = [(h, dict(k)) for h, k in BASE]
+    if draw(st.booleans()):
+        sections.append((BOGIE[0], dict(BOGIE[1])))
+    for _ in range(draw(st.integers(1, 3))):
+        kind = draw(st.sampled_from(["value", "value", "value", "delete", "unknown", "duplicate", "layers"]))
+        i = draw(st.integers(0, len(sections) - 1))
+        keys = sections[i][1]
+        if kind == "value":
+            key = draw(st.sampled_from(sorted(keys) + EXTRA_KEYS[i]))
+            keys[key] = draw(st.sampled_from(WEIRD))
+        elif kind == "delete" and keys:
+            del keys[draw(st.sampled_from(sorted(keys)))]
+        elif kind == "unknown":
+            keys[draw(st.sampled_from(["stifness", "Speed", "ü", "mass2"]))] = "1.0"
+        elif kind == "duplicate":
+            sections.insert(i + 1, (sections[i][0] if sections[i][0] != "[[support]]" else "[rail]", dict(keys)))
+        else:  # empty or huge support chain
+            n = draw(st.sampled_from([0, 2, 40, 400]))
+            springs = [("[[support]]", {"kind": '"spring"', "stiffness": "400e6"})]
+            chain = (springs + [("[[support]]", {"kind": '"mass"', "mass": "129.0"})]) * (n // 2) + springs
+            sections = [sections[0]] + (chain if n else []) + [s for s in sections if s[0] != "[[support]]"][1:]
+    return render(sections)
+
+
+GOOD_TEXT = render(BASE)
+
+
+@FUZZ
+@given(text=mutated_model())
+@example(text=GOOD_TEXT)
+@example(text=GOOD_TEXT.replace("speed = 60.0", "speed = 1e300"))
+@example(text=GOOD_TEXT.replace("speed = 60.0", "speed = 1e-300"))
+@example(text=GOOD_TEXT.replace("mass = 60.0", "mass = 1e-300"))
+@example(text=GOOD_TEXT.replace("stiffness = 400e6", "stiffness = 1e300", 1))
+@example(text=GOOD_TEXT.replace("[vehicle]", "[rail]\nmass = 1.0\n[vehicle]"))
+@example(text=GOOD_TEXT.replace("axle_spacing = [2.10, 2.25]", "axle_spacing = [" + ", ".join(["2.0"] * 40) + "]"))
+@example(text=GOOD_TEXT.replace("wheel_mass = 1000.0", 'wheel_mass = "ünïcødé"'))
+def test_fuzzed_model_files_give_a_result_or_one_clean_line(capsys, tmp_path_factory, text):
+    d = tmp_path_factory.mktemp("fuzz")
+    path = d / "m.toml"
+    path.write_text(text, encoding="utf-8")
+    try:  # the loader refuses with ValueError (TypeError for a wrong type), nothing else
+        io.load_model(path)
+    except (ValueError, TypeError) as exc:
+        assert str(exc)
+    target = d / "out.json"
+    rc, out, err = run(capsys, "frf", path, "--freq", "50,70", "--json", "-o", target)
+    if rc == 0:
+        result = json.loads(target.read_text())
+        assert all_finite(result) and len(result["frequency_hz"]) == 2
+        assert sorted(os.listdir(d)) == ["m.toml", "out.json"]
+    else:
+        assert_refusal(rc, out, err)
+        assert re.match(r"symbogie: error: \S+", err)
+        assert sorted(os.listdir(d)) == ["m.toml"]
+
+
+# -- fuzz: flags ---------------------------------------------------------------------------------------------------
+NUMBERS = ["0", "-0", "1", "-1", "2.5", "1e-300", "-1e-300", "1e300", "nan", "inf", "-inf", "abc", "", "ü", "1e4"]
+LISTS = NUMBERS + ["1,2", "1,,2", ",", "-5,10", "0,100,403.7", "1e300,1", "1," * 300 + "1", "1;2", "1 2"]
+FLAGS = {
+    "frf": {"--fmin": NUMBERS, "--fmax": NUMBERS + ["200", "1e9"], "--n": ["1", "2", "0", "-3", "2.5", "x", "400",
+            "100000000", "1e3"], "--freq": LISTS, "--speed": NUMBERS + ["60", "2599", "2600"]},
+    "deflection": {"--x": LISTS + ["1e4", "-1e4", "10001"], "--speed": NUMBERS + ["60", "-60", "1299.685"]},
+    "receptance": {"--freq": LISTS, "--x": LISTS, "--speed": NUMBERS + ["60", "2599"]},
+}  # fmt: skip
+MODELS = ["mazilu-gheti", "mazilu-gheti-one-layer", "two-bogies", "nonexistent", "examples/one_layer.toml"]
+
+
+@st.composite
+def command_line(draw):
+    cmd = draw(st.sampled_from(sorted(FLAGS)))
+    args = [cmd, draw(st.sampled_from(MODELS))]
+    for flag, values in FLAGS[cmd].items():
+        if draw(st.booleans()):
+            args += [flag, draw(st.sampled_from(values))]
+    args += draw(st.sampled_from([[], ["--json"], ["--csv"], ["--json", "--csv"], ["--bogus"]]))
+    return args
+
+
+@FUZZ
+@given(args=command_line())
+@example(args=["frf", "mazilu-gheti", "--fmax", "1e4", "--n", "3"])
+@example(args=["frf", "mazilu-gheti", "--speed", "1e-300", "--freq", "50"])
+@example(args=["deflection", "mazilu-gheti-one-layer", "--speed", "1299.685"])
+@example(args=["deflection", "mazilu-gheti", "--x", "1e4,-1e4", "--json"])
+@example(args=["receptance", "two-bogies", "--freq", "0", "--x", "-1e-300", "--speed", "-0"])
+@example(args=["receptance", "mazilu-gheti", "--speed", "1e-300", "--freq", "1e4", "--csv"])
+def test_fuzzed_flags_give_a_result_or_one_clean_line(capsys, tmp_path_factory, args):
+    d = tmp_path_factory.mktemp("flags")
+    target = d / "out"
+    rc, out, err = run(capsys, *[str(ROOT / a) if a.startswith("examples/") else a for a in args], "-o", target)
+    if rc == 0:
+        text = target.read_text()
+        if "--json" in args:
+            assert all_finite(json.loads(text))
+        else:
+            assert not re.search(r"\b(nan|inf)\b", text, re.I), text[:300]
+        assert os.listdir(d) == ["out"]
+    else:
+        assert_refusal(rc, out, err)
+        assert os.listdir(d) == []
+
+
+@settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(
+    fmin=st.sampled_from(["5", "0", "-1", "1e-300", "60", "abc", "nan"]),
+    fmax=st.sampled_from(["80", "4", "1e9", "1e300", "inf", "2e4"]),
+    speed=st.sampled_from([None, "0", "-60", "1e300", "1e-300"]),
+    undamped=st.booleans(),
+)
+@example(fmin="5", fmax="1e9", speed=None, undamped=True)
+def test_fuzzed_resonance_flags(capsys, fmin, fmax, speed, undamped):
+    args = ["resonances", "mazilu-gheti", "--fmin", fmin, "--fmax", fmax, "--json"]
+    args += (["--speed", speed] if speed else []) + (["--undamped"] if undamped else [])
+    rc, out, err = run(capsys, *args)
+    if rc == 0:
+        assert all_finite(json.loads(out))
+    else:
+        assert_refusal(rc, out, err)
+
+
+# -- the last resort -----------------------------------------------------------------------------------------
+def test_an_unexpected_exception_is_one_line_saying_it_is_a_bug(capsys, monkeypatch, tmp_path):
+    import symbogie.analysis.bogie as bogie
+
+    def boom(*a, **k):
+        raise ZeroDivisionError("injected")
+
+    monkeypatch.setattr(bogie, "deflection", boom)
+    rc, out, err = run(capsys, "deflection", "mazilu-gheti", "-o", tmp_path / "w.csv", "--csv")
+    assert rc == 1 and out == "" and err.count("\n") == 1
+    assert err.startswith(f"symbogie: internal error (a bug in symbogie {symbogie.__version__}")
+    assert "ZeroDivisionError: injected" in err and "report it to the symbogie issue tracker" in err
+    assert "--debug" in err and "Traceback" not in err
+    assert os.listdir(tmp_path) == []
+    rc, out, err = run(capsys, "--debug", "deflection", "mazilu-gheti")
+    assert rc == 1 and "Traceback (most recent call last)" in err and "ZeroDivisionError: injected" in err
+    assert err.splitlines()[-1].startswith("symbogie: internal error")
+
+
+# -- memory: the chunked paths ------------------------------------------------------------------------------------
+def peak_bytes(capsys, *args) -> int:
+    tracemalloc.start()
+    try:
+        rc = cli.main([str(a) for a in args])
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    out, err = capsys.readouterr()
+    assert rc == 0, err
+    return peak
+
+
+@pytest.mark.parametrize(
+    "command",
+    [
+        ["frf", "mazilu-gheti", "--fmin", "1", "--fmax", "300", "--csv"],
+        ["frf", "mazilu-gheti", "--fmin", "1", "--fmax", "300", "--json"],
+        ["frf", "mazilu-gheti", "--fmin", "1", "--fmax", "300"],
+    ],
+    ids=["csv", "json", "table"],
+)
+def test_frf_on_a_grid_100x_the_chunk_stays_within_one_chunk_budget(capsys, monkeypatch, tmp_path, command):
+    chunk = 40
+    monkeypatch.setattr(cli, "CHUNK_ROWS", chunk)
+    monkeypatch.setattr(output, "SPOOL_BYTES", 64 * 1024)  # the JSON buffers spill to disk early
+    cli.main([*command, "--n", "4", "-o", tmp_path / "warm"])  # imports and kernels outside the measurement
+    capsys.readouterr()
+    small = peak_bytes(capsys, *command, "--n", str(chunk), "-o", tmp_path / "small")
+    large = peak_bytes(capsys, *command, "--n", str(100 * chunk), "-o", tmp_path / "large")
+    size = (tmp_path / "large").stat().st_size
+    assert size > 50 * (tmp_path / "small").stat().st_size
+    spools = 4 * output.SPOOL_BYTES if "--json" in command else 0  # one buffer per JSON grid key, then disk
+    print(command[-1], small, large, size)
+    assert large - small < 100_000 + 1.3 * spools, (small, large)  # 100x the rows, not 100x the memory
+    assert large - small < 0.25 * size
+
+
+def test_deflection_and_receptance_stream_too(capsys, monkeypatch, tmp_path):
+    monkeypatch.setattr(cli, "CHUNK_ROWS", 20)
+    monkeypatch.setattr(cli, "CHUNK_ELEMENTS", 40)
+    xs = ",".join(repr(float(x)) for x in np.linspace(-20, 20, 2000))
+    d = json.loads(_out(capsys, tmp_path, "deflection", "mazilu-gheti", "--x", xs, "--json"))
+    np.testing.assert_allclose(d["deflection_m"], symbogie.deflection(PAPER, d["x_m"]), rtol=1e-13, atol=0)
+    fs = ",".join(str(f) for f in range(1, 201))
+    d = json.loads(_out(capsys, tmp_path, "receptance", "mazilu-gheti", "--freq", fs, "--x", "-2,0,2", "--json"))
+    G = symbogie.receptance(PAPER, np.arange(1, 201), [-2, 0, 2])
+    a = np.asarray(d["receptance"])
+    np.testing.assert_allclose(a[..., 0] + 1j * a[..., 1], G, rtol=1e-13, atol=0)
+    peak = peak_bytes(capsys, "deflection", "mazilu-gheti", "--x", xs, "--csv", "-o", tmp_path / "w.csv")
+    assert peak < 2_000_000
+
+
+def _out(capsys, tmp_path, *args):
+    target = tmp_path / "o.json"
+    rc = cli.main([*args, "-o", str(target)])
+    assert rc == 0, capsys.readouterr().err
+    return target.read_text()
+
+
+def test_chunked_grid_is_numpy_linspace():
+    for fmin, fmax, n, rows in [(1.0, 200.0, 400, 7), (20.0, 100.0, 9, 4), (0.0, 1e4, 100001, 8192), (3.0, 4.0, 1, 5)]:
+        got = np.concatenate(list(cli._grid_chunks(fmin, fmax, n, rows)))
+        np.testing.assert_array_equal(got, np.linspace(fmin, fmax, n))
+
+
+def test_streamed_json_is_the_result_dict(capsys, monkeypatch, tmp_path):
+    """Issue 14 round trip: the chunked ``--json`` equals the single encoding of the whole result."""
+    monkeypatch.setattr(cli, "CHUNK_ROWS", 7)
+    d = json.loads(_out(capsys, tmp_path, "frf", "two-bogies", "--fmin", "10", "--fmax", "120", "--n", "50", "--json"))
+    whole = json.loads(
+        json.dumps(output.result_dict(symbogie.frf(io.resolve_model("two-bogies"), np.linspace(10, 120, 50))))
+    )
+    assert d.keys() == {"speed_m_per_s", *whole} and d["speed_m_per_s"] == 60.0
+    for key, value in whole.items():
+        if key in ("wheel", "rail", "contact_force"):  # chunks continue the roots from other anchors: round-off
+            np.testing.assert_allclose(d[key], value, rtol=1e-12, atol=1e-12 * np.max(np.abs(value)))
+        else:
+            assert d[key] == value, key
+    assert np.asarray(d["wheel"]).shape == (50, 6, 2)  # [re, im] pairs, grid as an array
+
+
+def test_one_complex_encoding():
+    assert output.jsonable(1 + 2j) == [1.0, 2.0]
+    assert output.jsonable(np.complex128(3 - 1j)) == [3.0, -1.0]
+    assert output.jsonable(np.array([[1 + 1j, 2]])) == [[[1.0, 1.0], [2.0, 0.0]]]
+    assert output.jsonable({"p": [np.complex64(0.5j)]}) == {"p": [[0.0, 0.5]]}
+    assert output.jsonable(np.arange(3.0)) == [0.0, 1.0, 2.0]
+
+
+# -- the ranges are honest: the edges against the mpmath reference -------------------------------------------------
+def _edge_tracks():
+    base = presets.mazilu_gheti_track()
+
+    def rail(track, **kw):
+        return replace(track, rail=replace(track.rail, **kw))
+
+    def layer(track, i, **kw):
+        s = list(track.support)
+        s[i] = replace(s[i], **kw)
+        return replace(track, support=tuple(s))
+
+    R = v.FIELD_RANGES
+    tim = presets.timoshenko_track()
+    out = {}
+    for end, k in (("low", 0), ("high", 1)):
+        out[f"rail.bending_stiffness {end}"] = rail(base, bending_stiffness=R["rail.bending_stiffness"][k])
+        out[f"rail.mass {end}"] = rail(base, mass=R["rail.mass"][k])
+        out[f"spring.stiffness {end} (pad)"] = layer(base, 0, stiffness=R["spring.stiffness"][k])
+        out[f"spring.stiffness {end} (ballast)"] = layer(base, 2, stiffness=R["spring.stiffness"][k])
+        out[f"spring.damping {end}"] = layer(base, 0, damping=R["spring.damping"][k])
+        out[f"mass.mass {end}"] = layer(base, 1, mass=R["mass.mass"][k])
+        out[f"rail.shear_stiffness {end}"] = rail(tim, shear_stiffness=R["rail.shear_stiffness"][k])
+        out[f"rail.axial_force {end}"] = rail(base, axial_force=R["rail.axial_force"][k])
+    out["rail.rotary_inertia high"] = rail(tim, rotary_inertia=R["rail.rotary_inertia"][1])
+    out["spring.shear_stiffness high"] = layer(base, 0, shear_stiffness=R["spring.shear_stiffness"][1])
+    slab = presets.slab_track()
+    out["mass.bending_stiffness high"] = layer(slab, 1, bending_stiffness=R["mass.bending_stiffness"][1])
+    return out
+
+
+EDGES = _edge_tracks()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", sorted(EDGES))
+def test_receptance_at_the_edges_of_the_ranges_agrees_with_mpmath(name):
+    """Each documented range's edge, at the highest valid frequency and the speed limit: 1e-10 of |G(0)|."""
+    from symbogie.analysis.reference import compare
+
+    track = EDGES[name]
+    limit = v.speed_limit(track)
+    worst = 0.0
+    for V, f in ((0.0, v.FREQUENCY_MAX_HZ), (limit, 2000.0), (limit, v.FREQUENCY_MAX_HZ), (-limit, 1.0)):
+        for x in (-3.0, 0.0, 3.0):
+            try:
+                r = compare(track, f, x, speed=V, dps=30, integral=False)
+            except ArithmeticError:  # the reference's own root finder needs more digits there
+                r = compare(track, f, x, speed=V, dps=50, integral=False)
+            worst = max(worst, r["rel_residue"])
+    assert worst < 1e-10, worst
