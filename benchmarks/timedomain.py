@@ -8,8 +8,8 @@ Usage::
 
 symbogie (``symbogie.timedomain.simulate``) factors the constant track matrix
 ``S = M + gamma dt C + beta dt^2 K`` once and treats the moving contacts as a
-low-rank update per step (one multi-right-hand-side solve, then an
-``n_wheels x n_wheels`` contact problem). The baseline is the straightforward
+low-rank update per step (one solve ``S^-1 b``, the stored columns ``S^-1 e_k`` of
+the rail DOFs under the wheels, then an ``n_wheels x n_wheels`` contact problem). The baseline is the straightforward
 monolithic scheme: track and wheel DOFs in one sparse system whose stiffness
 carries the contact springs ``kH e_i e_i^T`` at the wheels' current positions,
 reassembled and refactorised (``scipy.sparse.linalg.splu``) at every step. Both

@@ -23,10 +23,13 @@ Time integration: HHT-alpha (``alpha = 0``: Newmark average acceleration,
     S\,a_{n+1} = (1-\alpha) f_{n+1} + \alpha f_n - (1-\alpha)(C\tilde v + K\tilde u) - \alpha (C v_n + K u_n),
     \qquad S = M + (1-\alpha)\gamma\,dt\,C + (1-\alpha)\beta\,dt^2 K,
 
-with ``S`` factored once (``scipy.sparse.linalg.splu``). The moving contacts are a
-low-rank coupling solved on the contact DOFs only (a Schur complement, no
-refactorisation): one multi-right-hand-side solve ``S^-1 [b, B_{n+1}]`` per step
-gives ``delta = delta_free - A F`` with the ``n_wheels x n_wheels`` matrix
+with the sparse, banded ``S`` factored once (banded Cholesky, LAPACK ``dpbtrf``;
+``scipy.sparse.linalg.splu`` if it is not positive definite). The moving contacts
+are a low-rank coupling solved on the contact DOFs only (a Schur complement, no
+refactorisation): per step one solve ``S^-1 b``, and ``S^-1 B_{n+1}`` combined from
+the columns ``S^-1 e_k`` of the rail DOFs under the wheels (each solved once, when a
+wheel reaches its node, and kept while the wheel is near). This gives
+``delta = delta_free - A F`` with the ``n_wheels x n_wheels`` matrix
 
 .. math::
 
@@ -447,7 +450,7 @@ def simulate(model: Model, duration: float, dt: float = 1e-4, excitation: Excita
         beta, gamma = (1 + alpha) ** 2 / 4, 0.5 + alpha
     ca = 1.0 - alpha
     S = (Mt + (ca * gamma * dt) * Ct + (ca * beta * dt * dt) * Kt).tocsc()
-    lu = spl.splu(S, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+    factor = _Factor(S)
     Sv = Mv + ca * gamma * dt * Cv + ca * beta * dt * dt * Kv
     Svi = np.linalg.inv(Sv)
     PSviPT = Svi[:nw, :nw]
@@ -499,8 +502,8 @@ def simulate(model: Model, duration: float, dt: float = 1e-4, excitation: Excita
         en["track_stored"][0] = 0.5 * u @ (Kt @ u)
         en["vehicle_stored"][0] = 0.5 * q @ (Kv @ q)
     # ---- time stepping
-    R = np.zeros((mesh.n_dofs, nw + 1), order="F")
-    cols = np.arange(nw)
+    columns = _Columns(factor, mesh.n_dofs, keep=8 * nw + 8)
+    wslot = np.zeros(8 * nw + 8)
     bdt2 = beta * dt * dt
     every = max(n_steps // 100, 1)
     PTQ0 = np.zeros(nv)
@@ -523,22 +526,22 @@ def simulate(model: Model, duration: float, dt: float = 1e-4, excitation: Excita
             b = -(Ct @ vt + Kt @ ut)
             bv = -(Cv @ qvt + Kv @ qt) + PTQ0
         d1, N1 = dofs_all[n + 1], N_all[n + 1]
-        R[:, 0] = b
-        R[d1, cols[:, None] + 1] = N1
-        X_ = lu.solve(R)
-        R[d1, cols[:, None] + 1] = 0.0
-        XB = X_[d1]  # (nw, 4, nw+1): rows of S^-1 [b, B] at the contact DOFs
-        BtX = np.einsum("ik,ikj->ij", N1, XB)  # (nw, nw+1)
+        X0 = factor.solve(b)  # S^-1 b
+        sl = columns.slots(d1)  # S^-1 B from the stored columns S^-1 e_k of the contact DOFs
+        BtX0 = np.einsum("ik,ik->i", N1, X0[d1])
+        BtZ = np.einsum("ik,ikjl,jl->ij", N1, columns.store[d1[:, :, None, None], sl[None, None, :, :]], N1)
         Svi_bv = Svi @ bv
-        w_free = np.einsum("ik,ik->i", N1, ut[d1]) + bdt2 * BtX[:, 0]
+        w_free = np.einsum("ik,ik->i", N1, ut[d1]) + bdt2 * BtX0
         z_free = qt[:nw] + bdt2 * Svi_bv[:nw]
         d_free = z_free - w_free - r[n + 1]
-        A = (ca * bdt2) * (BtX[:, 1:] + PSviPT)
+        A = (ca * bdt2) * (BtZ + PSviPT)
         if contact == "linear":
             F = np.linalg.solve(eye + kH * A, kH * d_free)
         else:
             F = _hertz_newton(A, d_free, CH, np.maximum(d_free - A @ F, 0.0), tol)
-        a = X_[:, 0] + ca * (X_[:, 1:] @ F)
+        wslot[:] = 0.0
+        np.add.at(wslot, sl, (ca * F)[:, None] * N1)
+        a = X0 + columns.store @ wslot
         qa = Svi_bv.copy()
         qa -= ca * (Svi[:, :nw] @ F)
         u_new = ut + bdt2 * a
@@ -584,6 +587,72 @@ def simulate(model: Model, duration: float, dt: float = 1e-4, excitation: Excita
         snapshot_deflection=np.asarray(snaps).reshape(len(snaps), mesh.n_elements + 1),
         energy=en if energy else None,
     )
+
+
+class _Factor:
+    """``S`` factored once: banded Cholesky (LAPACK ``dpbtrf``) when positive definite, else SuperLU."""
+
+    def __init__(self, S):
+        import scipy.sparse.linalg as spl
+        from scipy.linalg import lapack
+
+        coo = S.tocoo()
+        n = S.shape[0]
+        upper = coo.col >= coo.row
+        bw = int(np.max(coo.col[upper] - coo.row[upper]))
+        ab = np.zeros((bw + 1, n))
+        np.add.at(ab, (bw + coo.row[upper] - coo.col[upper], coo.col[upper]), coo.data[upper])
+        cb, info = lapack.dpbtrf(ab)
+        self._lapack = lapack
+        if info == 0:
+            self.kind, self._cb, self._lu = "banded cholesky", cb, None
+        else:  # not positive definite (e.g. a rail near buckling with a large dt): general sparse LU
+            self.kind, self._cb = "superlu", None
+            self._lu = spl.splu(S.tocsc(), permc_spec="MMD_AT_PLUS_A")
+
+    def solve(self, rhs):
+        if self._cb is not None:
+            x, info = self._lapack.dpbtrs(self._cb, rhs)
+            return x
+        return self._lu.solve(rhs)
+
+
+class _Columns:
+    """Columns ``S^-1 e_k`` of the rail DOFs under the wheels, each solved once and kept while a wheel is near.
+
+    A ring buffer of ``keep`` columns (an ``n x keep`` array): a wheel crosses an element in
+    ``h / (V dt)`` steps, and only the two DOFs of each new node need a solve.
+    """
+
+    def __init__(self, factor, n, keep):
+        self.factor = factor
+        self.store = np.zeros((n, keep), order="F")
+        self.slot: dict[int, int] = {}
+        self.owner = [-1] * keep
+        self.next = 0
+        self.solves = 0
+
+    def slots(self, dofs) -> np.ndarray:
+        """Slots of the columns of ``dofs`` (shape kept), solving for the ones not stored yet."""
+        flat = [int(d) for d in np.ravel(dofs)]
+        missing = list(dict.fromkeys(d for d in flat if d not in self.slot))
+        if missing:
+            E = np.zeros((self.store.shape[0], len(missing)), order="F")
+            E[missing, np.arange(len(missing))] = 1.0
+            X = self.factor.solve(E)
+            self.solves += len(missing)
+            for j, d in enumerate(missing):  # overwrite the oldest slot
+                k = self.next
+                self.next = (self.next + 1) % self.store.shape[1]
+                if self.owner[k] >= 0:
+                    del self.slot[self.owner[k]]
+                self.owner[k] = d
+                self.slot[d] = k
+                self.store[:, k] = X[:, j]
+        out = [self.slot.get(d, -1) for d in flat]
+        if any(self.owner[k] != d for k, d in zip(out, flat)):  # pragma: no cover - the buffer holds 2 steps
+            raise RuntimeError("internal: the column buffer is too small for the contact DOFs of one step")
+        return np.array(out).reshape(np.shape(dofs))
 
 
 def _hertz_newton(A, d_free, CH, delta, tol, max_iter=60):
