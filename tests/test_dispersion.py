@@ -554,3 +554,43 @@ def test_one_layer_critical_speed_over_parameter_scales(EI_, m, k, n_frac, g_fra
     c = critical_speeds(t)
     exact = math.sqrt((base + (n_frac + g_frac) * base) / m)
     assert len(c) == 1 and abs(c.speed[0] / exact - 1) < 1e-10
+
+
+def _two_layer_speeds(EI_, m1, k1, m2, k2, q):
+    """Both branches' phase speeds of a rail-pad-sleeper-ballast track from the quadratic (test-side)."""
+    a = m1 * m2
+    b = -(m1 * (k1 + k2) + m2 * (EI_ * q**4 + k1))
+    c = (EI_ * q**4 + k1) * (k1 + k2) - k1**2
+    disc = np.sqrt(b**2 - 4 * a * c)
+    # the smaller root by Vieta (no cancellation at large q)
+    w_hi = (-b + disc) / (2 * a)
+    w_lo = c / (a * w_hi)
+    return np.stack([np.sqrt(w_lo), np.sqrt(w_hi)], axis=-1) / np.asarray(q)[..., None]
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    EI_=st.floats(1e5, 1e9),
+    m1=st.floats(10.0, 200.0),
+    k1=st.floats(1e7, 1e10),
+    m2=st.floats(50.0, 2000.0),
+    k2=st.floats(1e7, 1e10),
+)
+def test_two_layer_critical_speeds_over_parameter_scales(EI_, m1, k1, m2, k2):
+    """Random two-layer tracks: every interior phase-speed minimum from a 20000-point grid of the
+    closed-form branches, refined by golden section, is found, to 1e-10."""
+    t = Track(Rail(EI_, m1), (Spring(k1), Mass(m2), Spring(k2)))
+    c = critical_speeds(t)
+    qs = (k1 / EI_) ** 0.25
+    q = np.logspace(math.log10(qs) - 4, math.log10(qs) + 4, 20001)
+    brute = []
+    cs = _two_layer_speeds(EI_, m1, k1, m2, k2, q)
+    for n in range(2):
+        for i in np.flatnonzero((cs[1:-1, n] < cs[:-2, n]) & (cs[1:-1, n] < cs[2:, n])) + 1:
+            x = _golden(lambda z, n=n: float(_two_layer_speeds(EI_, m1, k1, m2, k2, np.array([z]))[0, n]),
+                        q[i - 1], q[i + 1])
+            brute.append((float(_two_layer_speeds(EI_, m1, k1, m2, k2, np.array([x]))[0, n]), n))
+    brute.sort()
+    assert [n for _, n in brute] == list(c.branch)
+    for (v, _), vs in zip(brute, c.speed):
+        assert abs(vs / v - 1) < 1e-10

@@ -413,7 +413,9 @@ def phase_speed_minima(track: Track):
     spanning every stiffness scale of the track by ``GRID_MARGIN_DECADES``
     decades; each is refined by regula falsi (Illinois) on ``h_n`` in ``log q``,
     with ``dOm/dq`` from Hellmann-Feynman, to about ``1e-15`` in ``log q``
-    (the speed, a minimum value, is then exact to round-off).
+    (the speed, a minimum value, is then exact to round-off), and kept if the
+    phase speed is larger at ``q* (1 +- 1e-3)`` (a sign change of ``h`` from
+    round-off at a flat inflection is not a minimum).
 
     Parameters
     ----------
@@ -435,9 +437,13 @@ def phase_speed_minima(track: Track):
         idx = np.flatnonzero((h[:-1, n] < 0) & (h[1:, n] >= 0))
         for i in idx:
             qs = _refine(track, n, q[i], q[i + 1], h[i, n], h[i + 1, n])
-            hs, om = _tangency(track, np.array([qs]))
+            probe = np.array([qs, qs * (1 - 1e-3), qs * (1 + 1e-3)])
+            hs, om = _tangency(track, probe)
             w = float(om[0, n])
             if abs(hs[0, n]) > 1e-6 * w:  # a kink where sorted branches cross
+                continue
+            c = om[:, n] / probe
+            if not (c[1] > c[0] and c[2] > c[0]):  # round-off sign changes of h at a flat inflection
                 continue
             out.append({"speed": w / qs, "wavenumber": qs, "omega": w, "branch": n})
     out.sort(key=lambda d: d["speed"])
@@ -451,7 +457,12 @@ def _grid(track: Track) -> np.ndarray:
     return np.logspace(lo, hi, int(math.ceil((hi - lo) * GRID_PER_DECADE)) + 1)
 
 
-def phase_speed_shoulders(track: Track, max_slope: float = -0.05):
+#: Shoulders with a log-slope up to this (not only < 0) are kept: round-off makes a flat inflection
+#: (slope ~0, a degenerate tangency) look slightly positive. Minima found by phase_speed_minima are not repeated.
+FLAT_SLOPE = 1e-6
+
+
+def phase_speed_shoulders(track: Track, min_slope: float = -0.5):
     """Near-tangencies: where a branch's phase speed, falling, is flattest (``d ln c / d ln q`` locally largest).
 
     A branch whose phase speed ``c_n = Om_n/q`` has no interior minimum may
@@ -461,16 +472,17 @@ def phase_speed_shoulders(track: Track, max_slope: float = -0.05):
     response stays finite there, but a damped track's deflection peaks near
     such a speed (for the paper's track the sleeper branch has one near
     730 m/s, well below the critical speed of 1378 m/s). Local maxima of
-    ``s_n`` on the grid of :func:`phase_speed_minima` between ``-1`` and
-    ``max_slope`` are refined by golden section in ``log q``.
+    ``s_n`` on the grid of :func:`phase_speed_minima` between ``min_slope``
+    and 0 are refined by golden section in ``log q``.
 
     Parameters
     ----------
     track : Track
         The track (dampings ignored).
-    max_slope : float, optional
-        Only shoulders with ``s_n`` below this [-] (flatter ones are near-minima:
-        a true minimum has ``s_n = 0``). Default -0.05.
+    min_slope : float, optional
+        Only shoulders with ``min_slope < s_n < FLAT_SLOPE`` [-] (a flat branch
+        falls like ``s_n = -1``; a true minimum has a sign change of ``s_n``
+        and is reported by :func:`phase_speed_minima` instead). Default -0.5.
 
     Returns
     -------
@@ -481,6 +493,7 @@ def phase_speed_shoulders(track: Track, max_slope: float = -0.05):
     q = _grid(track)
     h, omega = _tangency(track, q)
     slope = h / omega
+    minima = phase_speed_minima(track)
 
     def s_at(x, n):
         hh, om = _tangency(track, np.array([math.exp(x)]))
@@ -490,7 +503,8 @@ def phase_speed_shoulders(track: Track, max_slope: float = -0.05):
     g = (math.sqrt(5.0) - 1.0) / 2.0
     for n in range(slope.shape[1]):
         s = slope[:, n]
-        idx = np.flatnonzero((s[1:-1] > s[:-2]) & (s[1:-1] >= s[2:]) & (s[1:-1] < 0)) + 1
+        top = (s[1:-1] > s[:-2]) & (s[1:-1] >= s[2:])
+        idx = np.flatnonzero(top & (s[1:-1] < FLAT_SLOPE) & (s[1:-1] > min_slope)) + 1
         for i in idx:
             a, b = math.log(q[i - 1]), math.log(q[i + 1])
             c, d = b - g * (b - a), a + g * (b - a)
@@ -507,7 +521,9 @@ def phase_speed_shoulders(track: Track, max_slope: float = -0.05):
             qs = math.exp(0.5 * (a + b))
             _, om = _tangency(track, np.array([qs]))
             val = s_at(math.log(qs), n)
-            if -1.0 < val < max_slope:
+            if min_slope < val < FLAT_SLOPE and not any(
+                d["branch"] == n and abs(d["wavenumber"] / qs - 1) < 1e-2 for d in minima
+            ):
                 w = float(om[0, n])
                 out.append({"speed": w / qs, "wavenumber": qs, "omega": w, "branch": n, "slope": val})
     out.sort(key=lambda d: d["speed"])
