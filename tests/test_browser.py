@@ -3,11 +3,16 @@
 Voila runs the notebook in a kernel and serves its widgets on 127.0.0.1 (a
 free port); Playwright for Python drives Debian's Chromium
 (``/usr/bin/chromium``, not a Playwright download). The test waits for the
-widgets and the figure, drags the damping slider, and asserts that the
-figure's image changed and that the page shows no error output. It is skipped,
-with the reason, when Chromium, Playwright or Voila is missing.
+widgets and the bqplot figures, drags the damping slider three times with the
+latency measurement of ``benchmarks/browser.py`` running (its numbers are
+checked to exist, not timed: speed is the benchmark's business), and asserts
+that the curves changed, that every text of the figures lies inside them and
+that the page shows no error output. It is skipped, with the reason, when
+Chromium, Playwright or Voila is missing.
 """
 
+import importlib.util
+import math
 import os
 import shutil
 import signal
@@ -124,52 +129,85 @@ def voila_server(tmp_path, _private_cache):
         log.close()
 
 
-def _figure_src(page) -> str:
-    return page.locator(".widget-output img").first.get_attribute("src") or ""
+def _benchmark():
+    """benchmarks/browser.py as a module (its page observer, drag and settle)."""
+    path = Path(__file__).resolve().parent.parent / "benchmarks" / "browser.py"
+    spec = importlib.util.spec_from_file_location("symbogie_browser_benchmark", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+#: Texts of the bqplot figures whose box leaves their SVG (hidden texts have an empty box).
+TEXT_OVERFLOW_JS = """() => {
+  const out = [];
+  for (const fig of document.querySelectorAll('.bqplot')) {
+    const svg = fig.querySelector('svg');
+    if (svg === null) continue;
+    const r = svg.getBoundingClientRect();
+    for (const t of svg.querySelectorAll('text')) {
+      const b = t.getBoundingClientRect();
+      if (!t.textContent.trim() || b.width === 0 || b.height === 0) continue;
+      if (b.left < r.left - 1 || b.right > r.right + 1 || b.top < r.top - 1 || b.bottom > r.bottom + 1)
+        out.push(t.textContent);
+    }
+  }
+  return out;
+}"""
+
+
+#: The longest curve of the figures: an FRF line of 2000 frequencies.
+CURVE_JS = """() => Array.from(document.querySelectorAll('.bqplot path.line'))
+  .map((p) => p.getAttribute('d') || '').reduce((a, b) => (b.length > a.length ? b : a), '')"""
+
+
+def _curve(page) -> str:
+    return page.evaluate(CURVE_JS)
 
 
 @pytest.mark.slow
 def test_dragging_the_damping_slider_redraws_the_figure(voila_server, tmp_path):
     from playwright.sync_api import sync_playwright
 
+    bench = _benchmark()
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=_chromium(), args=CHROMIUM_ARGS, timeout=STEP_TIMEOUT_MS)
         try:
             page = browser.new_page(viewport={"width": 1400, "height": 1200})
             console_errors = []
             page.on("pageerror", lambda exc: console_errors.append(str(exc)))
+            page.add_init_script(f"({bench.OBSERVER_JS})()")
             page.goto(voila_server, timeout=PAGE_TIMEOUT_MS)
 
             handle = page.locator(".widget-slider .noUi-handle").first
             handle.wait_for(state="visible", timeout=PAGE_TIMEOUT_MS)
-            page.locator(".widget-output img").first.wait_for(state="visible", timeout=PAGE_TIMEOUT_MS)
-            before = _figure_src(page)
-            assert before.startswith("data:image/png"), before[:80]
+            page.locator(".bqplot path.line").first.wait_for(state="attached", timeout=PAGE_TIMEOUT_MS)
+            page.wait_for_function(f"({CURVE_JS})().length > 1000", timeout=STEP_TIMEOUT_MS)  # 2000 frequencies
+            before = _curve(page)
             label_before = page.locator("text=damping scale =").first.inner_text(timeout=STEP_TIMEOUT_MS)
+            page.evaluate("() => { window.__bench.selector = '.bqplot'; }")
 
-            # drag the damping handle (the first slider) well to the left: less damping
-            box = handle.bounding_box()
-            assert box is not None
-            x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
-            page.mouse.move(x, y)
-            page.mouse.down()
-            page.mouse.move(x - 150, y, steps=10)
-            page.mouse.up()
+            latencies = []
+            for k in range(3):  # left (less damping), right, left
+                n_frames = page.evaluate("() => window.__bench.frames.length")
+                n_release = page.evaluate("() => window.__bench.release.length")
+                bench.drag(page, handle, -80.0 if k % 2 == 0 else 40.0)
+                frames = bench.settle(page, n_frames, 600.0, timeout_ms=STEP_TIMEOUT_MS)
+                release = page.evaluate(f"() => window.__bench.release[{n_release}]")
+                assert frames, "the figure did not change after a drag"
+                latencies.append(frames[-1] - release)
+            assert len(latencies) == 3 and all(math.isfinite(v) for v in latencies), latencies
 
-            page.wait_for_function(
-                "(old) => { const i = document.querySelector('.widget-output img');"
-                " return i !== null && i.getAttribute('src') !== old; }",
-                arg=before,
-                timeout=STEP_TIMEOUT_MS,
-            )
-            after = _figure_src(page)
-            assert after.startswith("data:image/png") and after != before
+            after = _curve(page)
+            assert after != before
             label_after = page.locator("text=damping scale =").first.inner_text(timeout=STEP_TIMEOUT_MS)
             assert label_after != label_before
+            assert page.evaluate(TEXT_OVERFLOW_JS) == []
 
             text = page.inner_text("body", timeout=STEP_TIMEOUT_MS)
             page.screenshot(path=str(tmp_path / "voila.png"))
             assert "Traceback" not in text and "cannot update" not in text, text[:2000]
+            assert "poles followed" in text or "poles fresh" in text
             assert page.locator("[data-mime-type='application/vnd.jupyter.stderr']").count() == 0
             assert page.locator(".jp-OutputArea-output .ansi-red-fg").count() == 0
             assert not console_errors, console_errors

@@ -91,7 +91,9 @@ def _unit(X: np.ndarray) -> np.ndarray:
     return X / np.linalg.norm(X, axis=1, keepdims=True)
 
 
-def newton(model: Model, p0, branch=None, modes=None, maxit: int = 60, tol: float = STEP_TOL_HZ):
+def newton(
+    model: Model, p0, branch=None, modes=None, maxit: int = 60, tol: float = STEP_TOL_HZ, quadratic: bool = False
+):
     """Poles [Hz] by Newton on eigenvalue branches of ``A``, from starting points ``p0``.
 
     The branch of each start is ``branch[j]`` if given, else the eigenvector with the
@@ -100,6 +102,10 @@ def newton(model: Model, p0, branch=None, modes=None, maxit: int = 60, tol: floa
     overlap. A step longer than 5 Hz is cut to 5 Hz. An iterate has converged when its
     step is below ``tol max(1, |p|)`` and ``|mu_k|`` is below ``1e-6`` of the size of the
     terms of ``A`` (``1/k_H + max_i 1/|w^2 M_i|``, or ``max |mu|``): a zero, not a flat spot.
+    With ``quadratic`` an iterate has also converged when the iteration contracts
+    quadratically and the error left after the last step, estimated as
+    ``|s_k|^3 / |s_(k-1)|^2`` (``s_k`` the Newton steps, error ``e_(k+1) ~ K e_k^2``),
+    is below ``tol max(1, |p|)``: that saves the last, confirming evaluation of ``A``.
 
     Parameters
     ----------
@@ -115,6 +121,8 @@ def newton(model: Model, p0, branch=None, modes=None, maxit: int = 60, tol: floa
         Largest number of Newton steps.
     tol : float
         Relative step tolerance [-] (times ``max(1, |p|)`` Hz).
+    quadratic : bool
+        Accept on the estimated error of a quadratically contracting iteration.
 
     Returns
     -------
@@ -140,6 +148,7 @@ def newton(model: Model, p0, branch=None, modes=None, maxit: int = 60, tol: floa
     done = np.zeros(n, dtype=bool)
     alive = np.ones(n, dtype=bool)
     masses = np.asarray(model.vehicle.masses(), dtype=float)
+    last = np.full(n, np.inf)  # |previous step| [Hz]
     for it in range(maxit):
         idx = np.where(alive & ~done)[0]
         if idx.size == 0:
@@ -167,7 +176,14 @@ def newton(model: Model, p0, branch=None, modes=None, maxit: int = 60, tol: floa
         scale = 1.0 / model.vehicle.contact_stiffness + np.max(1.0 / np.abs(w[:, None] ** 2 * masses[None, :]), axis=1)
         scale = np.maximum(scale, np.max(np.abs(mu), axis=1))
         small = np.abs(mu[rows, kk]) <= 1e-6 * scale
-        done[idx] |= (np.abs(step) < tol * np.maximum(1.0, np.abs(p[idx]))) & ~bad & small
+        limit = tol * np.maximum(1.0, np.abs(p[idx]))
+        done[idx] |= (np.abs(step) < limit) & ~bad & small
+        if quadratic:
+            a, b = np.abs(step), last[idx]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                contracted = np.isfinite(b) & (a < 0.01 * b) & (a**3 < limit * b**2)
+            done[idx] |= contracted & ~bad & ~big
+        last[idx] = np.abs(step)
     return p, x, done & alive
 
 
@@ -320,7 +336,7 @@ def follow_poles(path, start_hz, modes=None, max_depth: int = 8):
         return p.copy(), x
 
     def walk(p0, x0, t0, t1, depth):
-        p1, x1, ok = newton(path(t1), p0, modes=x0)
+        p1, x1, ok = newton(path(t1), p0, modes=x0, quadratic=True)
         if _acceptable(p0, p1, ok):
             return p1, x1
         if depth >= max_depth:

@@ -951,17 +951,16 @@ class _App:
         )
 
     def changed(self, *_) -> None:
-        """Any widget moved: the cheap feedback now, the update through the throttle."""
+        """Any widget moved: enable the spacings in use now, update through the throttle."""
         c = self.controls
         for i, sl in enumerate(c["spacings"]):
             sl.disabled = i >= c["n_wheels"].value - 1
-        scale = damping_slider_to_scale(c["damping"].value)
-        self.html["damping"].value = f"damping scale = <b>{scale:.4g}</b> x nominal"
         self.throttle()
 
     def refresh(self) -> None:
         """Update from the widgets' values and draw; an error is shown in the status line."""
         box, st = self.box, self.state()
+        self.html["damping"].value = f"damping scale = <b>{st.damping_scale:.4g}</b> x nominal"
         t0 = time.perf_counter()
         try:
             data = update(st, box.last)
