@@ -49,6 +49,7 @@ infinite (a double root on the imaginary axis): :func:`refine_roots` raises a
 from __future__ import annotations
 
 import math
+import time
 import warnings
 from dataclasses import replace
 
@@ -59,7 +60,7 @@ from . import roots as _rt
 from .green import Roots, coefficient_arrays
 from .wavenumber import moving_operator, phase_speed_minima
 
-__all__ = ["cancellation_error", "refine_roots", "polynomials_mp", "TOL", "SAFETY", "AT_CRITICAL_RTOL"]
+__all__ = ["cancellation_error", "refine_roots", "polynomials_mp", "stats", "TOL", "SAFETY", "AT_CRITICAL_RTOL"]
 
 #: Target accuracy of ``G`` relative to ``|G(0)|``.
 TOL = 1e-8
@@ -69,6 +70,29 @@ SAFETY = 10.0
 AT_CRITICAL_RTOL = 1e-10
 
 _EPS = np.finfo(float).eps
+
+#: Running totals of :func:`refine_roots` in this process (see :func:`stats`).
+_STATS = {"calls": 0, "frequencies": 0, "refined": 0, "seconds": 0.0}
+
+
+def stats(reset: bool = False) -> dict:
+    """What the high-precision path has cost in this process so far.
+
+    Parameters
+    ----------
+    reset : bool, optional
+        Set the totals back to zero after reading them. Default False.
+
+    Returns
+    -------
+    dict
+        ``calls`` of :func:`refine_roots`, ``frequencies`` screened,
+        ``refined`` (recomputed in mpmath) and ``seconds`` spent recomputing them [s].
+    """
+    out = dict(_STATS)
+    if reset:
+        _STATS.update(calls=0, frequencies=0, refined=0, seconds=0.0)
+    return out
 
 
 def _strip(P: np.ndarray, d: int) -> np.ndarray:
@@ -375,8 +399,9 @@ def refine_roots(
     max_dps : int, optional
         Most digits used. Default 400.
     info : bool, optional
-        Also return a dict ``{"rows", "dps", "estimate", "summation", "g0"}``:
-        the rows recomputed, their digits, and the estimates before.
+        Also return a dict ``{"rows", "dps", "estimate", "summation", "g0", "seconds"}``:
+        the rows recomputed, their digits, the estimates before, and the time
+        spent recomputing [s].
 
     Returns
     -------
@@ -409,9 +434,13 @@ def refine_roots(
     err, summation, g0 = _screened_estimate(track, omega, speed, roots, reach)
     need = ~(err <= tol * g0 / safety)
     rows = np.flatnonzero(need)
-    report = {"rows": rows, "dps": np.zeros(rows.size, int), "estimate": err, "summation": summation, "g0": g0}
+    report = {"rows": rows, "dps": np.zeros(rows.size, int), "estimate": err, "summation": summation, "g0": g0,
+              "seconds": 0.0}
+    _STATS["calls"] += 1
+    _STATS["frequencies"] += int(omega.size)
     if rows.size == 0:
         return (roots, report) if info else roots
+    t0 = time.perf_counter()
     lam, res = roots.lam.copy(), roots.residue.copy()
     left, on_axis = roots.left.copy(), roots.on_axis.copy()
     complex_omega = np.iscomplexobj(omega) and np.any(omega.imag != 0)
@@ -441,4 +470,7 @@ def refine_roots(
                 stacklevel=2,
             )
     new = replace(roots, lam=lam, residue=res, left=left, on_axis=on_axis)
+    report["seconds"] = time.perf_counter() - t0
+    _STATS["refined"] += int(rows.size)
+    _STATS["seconds"] += report["seconds"]
     return (new, report) if info else new
