@@ -308,8 +308,8 @@ def test_profile_from_file_interpolates_and_rejects_bad_files(tmp_path):
     prof = td.Profile.from_file(p)
     np.testing.assert_allclose(prof.irregularity(0, [0.5, 2.0, 5.0, -1.0]), [5e-5, 0.0, -1e-4, 0.0])
     bad = tmp_path / "bad.csv"
-    bad.write_text("0 0\n1 x\n", encoding="utf-8")
-    with pytest.raises(ValueError, match="line 2"):
+    bad.write_text("x y\n0 0\n1 x\n", encoding="utf-8")
+    with pytest.raises(ValueError, match="line 3"):
         td.Profile.from_file(bad)
     with pytest.raises(ValueError, match="profile: cannot read"):
         td.Profile.from_file(tmp_path / "missing.csv")
@@ -486,3 +486,39 @@ def test_cli_simulate_bad_input_is_one_line_naming_the_flag(capsys, args, field)
     assert rc == 2
     assert err.count("\n") == 1 and err.startswith("symbogie: error: ") and field in err
     assert out == ""
+
+
+def test_cli_simulate_profile_and_psd_and_output_file(capsys, tmp_path):
+    prof = tmp_path / "measured.csv"
+    x = np.linspace(-10.0, 40.0, 5001).tolist()
+    prof.write_text("\n".join(f"{a!r},{1e-5 * math.cos(2 * math.pi * a / 0.6)!r}" for a in x), encoding="utf-8")
+    out = tmp_path / "run.json"
+    rc, stdout, err = _cli(capsys, "simulate", "mazilu-gheti", "--duration", "0.01", "--excitation",
+                           f"profile:{prof}", "--json", "--output", str(out))
+    assert rc == 0, err
+    assert stdout == ""
+    d = json.loads(out.read_text(encoding="utf-8"))
+    # the measured cosine is the harmonic roughness of 0.6 m sampled every 0.01 m, interpolated linearly:
+    # chords of a cosine, an error of at most (pi dx / lambda)^2 / 2 = 0.14 % of its amplitude
+    api = td.simulate(presets.mazilu_gheti(), 0.01, excitation=td.Harmonic(0.6, 1e-5))
+    F = np.array(d["contact_force_n"][0])
+    assert np.max(np.abs(F - api.contact_force[:, 0])) < 0.005 * np.max(np.abs(api.contact_force[:, 0] - 1e5))
+    rc, stdout, err = _cli(capsys, "simulate", "mazilu-gheti", "--duration", "0.005", "--excitation",
+                           "psd:a=1e-7,n0=0.05,nmin=0.5,nmax=5,components=50,seed=2")
+    assert rc == 0, err
+    assert "loss of contact" in stdout and len(stdout.strip().splitlines()) == 5
+
+
+def test_a_matrix_that_is_not_positive_definite_falls_back_to_sparse_lu():
+    import scipy.sparse as sp
+
+    from symbogie.timedomain.simulate import _Factor
+
+    S = sp.csr_matrix(np.array([[2.0, 1.0, 0.0], [1.0, -3.0, 1.0], [0.0, 1.0, 4.0]]))
+    f = _Factor(S)
+    assert f.kind == "superlu"
+    b = np.array([1.0, 2.0, 3.0])
+    np.testing.assert_allclose(S @ f.solve(b), b, rtol=1e-14)
+    g = _Factor(sp.csr_matrix(np.array([[4.0, 1.0], [1.0, 3.0]])))
+    assert g.kind == "banded cholesky"
+    np.testing.assert_allclose(g.solve(np.array([1.0, 2.0])), np.linalg.solve([[4, 1], [1, 3]], [1, 2]), rtol=1e-14)

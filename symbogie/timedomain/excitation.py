@@ -188,8 +188,8 @@ class Profile(Excitation):
     def from_file(cls, path) -> Profile:
         """Read a profile from a text file of two columns: distance [m], height [m].
 
-        Comma, semicolon or whitespace separated; lines starting with ``#`` and a
-        non-numeric header line are skipped.
+        Comma, semicolon or whitespace separated; lines starting with ``#`` and one
+        non-numeric header line (the first) are skipped.
 
         Parameters
         ----------
@@ -212,6 +212,7 @@ class Profile(Excitation):
         except OSError as exc:
             raise ValueError(f"profile: cannot read {str(p)!r} ({exc.strerror or exc})") from None
         rows = []
+        first = True
         for k, line in enumerate(text.splitlines(), start=1):
             line = line.strip()
             if not line or line.startswith("#"):
@@ -220,9 +221,11 @@ class Profile(Excitation):
             try:
                 vals = [float(v) for v in parts]
             except ValueError:
-                if not rows:
-                    continue  # a header line
+                if first:
+                    first = False
+                    continue  # one header line
                 raise ValueError(f"profile: {str(p)!r} line {k}: expected two numbers, got {line!r}") from None
+            first = False
             if len(vals) != 2:
                 raise ValueError(f"profile: {str(p)!r} line {k}: expected two numbers, got {line!r}")
             rows.append(vals)
