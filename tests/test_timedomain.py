@@ -144,6 +144,18 @@ def test_moving_constant_loads_reach_the_frequency_domain_deflection():
     np.testing.assert_allclose(res.contact_force[late].mean(axis=0), 100e3, rtol=2e-4)
 
 
+def test_moving_load_deflection_converges_with_the_element_size():
+    model = one_wheel(presets.mazilu_gheti())
+    ref = symbogie.deflection(model, [0.0])[0]
+    errors = []
+    for h in (0.4, 0.2, 0.1):
+        res = td.simulate(model, 0.15, dt=1e-4, element_length=h, **QUICK)
+        errors.append(abs(res.rail_displacement[res.time > 0.1, 0].mean() / ref - 1))
+    # measured 4.4e-3, 6.3e-4, 9e-5: about h^3 (the load between nodes)
+    assert errors[0] / errors[1] > 4 and errors[1] / errors[2] > 4
+    assert errors[2] < 2e-4
+
+
 def test_doubling_the_track_length_changes_the_response_by_under_0_1_percent():
     model = one_wheel(presets.mazilu_gheti()).with_damping_scaled(0.3)
     exc = td.Harmonic(0.6, 1e-6)  # 100 Hz at 60 m/s
