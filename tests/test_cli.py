@@ -509,7 +509,7 @@ BAD_FILES = {
     "malformed": (
         "[vehicle]",
         "[vehicle",
-        r".*bad\.toml: malformed TOML: Expected '\]' at the end of a table declaration \(at line 21, column 9\)",
+        r".*bad\.toml: malformed TOML: Expected '\]' at the end of a table declaration \(at line \d+, column 9\)",
     ),
 }
 

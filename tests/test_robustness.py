@@ -217,15 +217,19 @@ BOGIE = (
         "primary_damping": "2.0e4",
     },
 )
-#: every key of a model file, by section index (rail, 3 support layers, vehicle, bogie)
-EXTRA_KEYS = {
-    0: ["kind", "shear_stiffness", "rotary_inertia", "axial_force"],
-    1: ["name", "shear_stiffness"],
-    2: ["name", "bending_stiffness"],
-    3: ["name", "shear_stiffness"],
-    4: [],
-    5: [],
-}
+
+
+def extra_keys(header: str, keys: dict) -> list:
+    """The optional keys of a section that the base file leaves out (every key gets fuzzed)."""
+    if header == "[rail]":
+        return ["kind", "shear_stiffness", "rotary_inertia", "axial_force"]
+    if header == "[[support]]":
+        return ["name", "shear_stiffness"] if keys.get("kind") == '"spring"' else ["name", "bending_stiffness"]
+    if header == "[vehicle]":
+        return ["bogie", "body"]
+    return []
+
+
 WEIRD = [
     "nan", "inf", "-inf", "+nan", "0", "0.0", "-0.0", "-1.0", "-400e6", "1e-300", "1e300", "-1e300",
     "5e-324", "1.7976931348623157e308", "[]", "[1.0, 2.0]", "[[1.0]]", "[" + ", ".join(["1.0"] * 5000) + "]",
@@ -253,7 +257,7 @@ def mutated_model(draw):
         i = draw(st.integers(0, len(sections) - 1))
         keys = sections[i][1]
         if kind == "value":
-            key = draw(st.sampled_from(sorted(keys) + EXTRA_KEYS[i]))
+            key = draw(st.sampled_from(sorted(keys) + extra_keys(sections[i][0], keys)))
             keys[key] = draw(st.sampled_from(WEIRD))
         elif kind == "delete" and keys:
             del keys[draw(st.sampled_from(sorted(keys)))]

@@ -383,14 +383,16 @@ def cmd_frf(args) -> Streamed:
 
 
 def _frf_block(r, names):
-    """Columns ``frequency_hz, q_1_re, q_1_im, ...`` of one FRF chunk, shape (n_freq, 1 + 2 * 3 * n_wheels)."""
+    """CSV rows ``frequency_hz, q_1_re, q_1_im, ...`` of one FRF chunk, from its one JSON encoding.
+
+    The ``(n_freq, n_wheels, 2)`` arrays of :func:`symbogie.app.output.result_dict` flattened per
+    row give the columns in the header's order (quantity, wheel, real/imaginary part).
+    """
     import numpy as np
 
-    parts = [np.asarray(r.frequency_hz)[:, None]]
-    for q in names:
-        a = np.asarray(getattr(r, q))
-        parts.append(np.stack([a.real, a.imag], axis=-1).reshape(a.shape[0], -1))
-    return np.hstack(parts)
+    d = result_dict(r)
+    f = np.asarray(d["frequency_hz"], dtype=float)
+    return np.hstack([f[:, None]] + [np.asarray(d[q], dtype=float).reshape(f.size, -1) for q in names])
 
 
 def _positions(args, model):
