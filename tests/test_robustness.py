@@ -96,12 +96,34 @@ def test_the_speed_limit_is_where_the_method_still_holds():
 
 def test_resonance_search_over_1e9_hz_is_refused_with_the_estimate(capsys):
     """Reported: traceback, 'Unable to allocate 149. GiB'."""
+    from symbogie.analysis.tolerance import check_resonance_search, resonance_search_bytes
+
     rc, out, err = run(capsys, "resonances", "mazilu-gheti", "--fmax", "1e9")
     assert_refusal(rc, out, err, "--fmax", "5-1e+09 Hz", "GB of memory", "budget of 256 MiB", "at most")
     estimate = float(re.search(r"needs about ([0-9.e+]+) GB", err).group(1)) * 1e9
-    assert estimate == pytest.approx(cli.resonance_search_bytes(PAPER, 5.0, 1e9), rel=1e-2)
+    assert estimate == pytest.approx(resonance_search_bytes(PAPER, 5.0, 1e9), rel=1e-2)
     widest = float(re.search(r"at most ([0-9.e+]+) Hz", err).group(1))
-    assert cli.resonance_search_bytes(PAPER, 5.0, 5.0 + 0.99 * widest) <= v.MEMORY_BUDGET_BYTES
+    assert resonance_search_bytes(PAPER, 5.0, 5.0 + 0.99 * widest) <= v.MEMORY_BUDGET_BYTES
+    with pytest.raises(ValueError, match=r"fmax: a resonance search over 5-1e\+09 Hz \(3 wheels\) needs about"):
+        check_resonance_search(PAPER, 5.0, 1e9)
+
+
+@pytest.mark.parametrize("name, fmax", [("mazilu-gheti", 200.0), ("two-bogies", 120.0)])
+def test_the_resonance_memory_estimate_is_an_upper_bound(name, fmax):
+    """The estimate behind the refusal, against the measured peak of a real search (tracemalloc)."""
+    from symbogie.analysis.resonance import resonances
+    from symbogie.analysis.tolerance import resonance_search_bytes
+
+    model = io.resolve_model(name)
+    resonances(model, undamped=True, fmax=20.0, fmin=5.0)  # kernels and caches outside the measurement
+    tracemalloc.start()
+    try:
+        resonances(model, undamped=True, fmax=fmax, fmin=5.0)
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    estimate = resonance_search_bytes(model, 5.0, fmax)
+    assert peak < estimate < 4 * peak, (peak, estimate)
 
 
 def test_frf_of_1e8_frequencies_is_refused(capsys, tmp_path):

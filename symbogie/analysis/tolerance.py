@@ -13,15 +13,20 @@ most ``eps ||A||`` (the receptance agrees with the mpmath reference to ``RECEPTA
 with ``x_k``, ``y_k`` the right and left eigenvectors of ``mu_k``. An imaginary part smaller than
 ``delta p`` has no certain sign: :func:`zero_within_error` reports it as 0 (a real pole, damping
 ratio 0) instead of a tiny negative value that would read as a growing mode.
+
+The module also bounds what a resonance search may cost: :func:`check_resonance_search` refuses up
+front a band whose real-axis scan would not fit :data:`symbogie.model.validate.MEMORY_BUDGET_BYTES`,
+with the estimate (instead of a ``MemoryError`` deep inside).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from ..model.validate import MEMORY_BUDGET_BYTES, check_frequencies_max, check_memory
 from .bogie import system_matrix
 
-__all__ = ["RECEPTANCE_RTOL", "pole_error_hz", "zero_within_error"]
+__all__ = ["RECEPTANCE_RTOL", "pole_error_hz", "zero_within_error", "resonance_search_bytes", "check_resonance_search"]
 
 #: Relative accuracy of the receptance, and so of ``A`` (measured against the mpmath reference).
 RECEPTANCE_RTOL = 1e-10
@@ -90,3 +95,63 @@ def zero_within_error(model, poles_hz, rtol: float = RECEPTANCE_RTOL) -> np.ndar
     small = np.abs(p.imag) <= err
     p[small] = p[small].real
     return p
+
+
+def resonance_search_bytes(model, fmin: float, fmax: float, df: float | None = None) -> float:
+    """Estimated peak memory [bytes] of :func:`symbogie.analysis.resonance.resonances` over ``fmin..fmax`` [Hz].
+
+    The search scans the real axis at ``df = min(0.05, (fmax - fmin) / 2000)`` Hz (its default);
+    each sample holds the track roots and the ``n x n`` system matrix: about ``1000 + 50 n^2``
+    bytes, doubled for the temporaries (measured with :mod:`tracemalloc`: 1.5 kB per sample for
+    3 wheels, 2.8 kB for 6).
+
+    Parameters
+    ----------
+    model : Model
+        The model (its number of wheels ``n``).
+    fmin, fmax : float
+        The band [Hz].
+    df : float, optional
+        Spacing of the real-axis scan [Hz]; default as the search.
+
+    Returns
+    -------
+    float
+        Bytes.
+    """
+    n = model.vehicle.n_wheels
+    if df is None:
+        df = min(0.05, (fmax - fmin) / 2000.0)
+    return ((fmax - fmin) / df + 1.0) * (1000.0 + 50.0 * n * n) * 2.0
+
+
+def check_resonance_search(model, fmin: float, fmax: float, df: float | None = None, name: str = "fmax") -> None:
+    """Refuse up front a resonance search that would not fit the memory budget, or beyond the valid frequencies.
+
+    Parameters
+    ----------
+    model : Model
+        Track and vehicle.
+    fmin, fmax : float
+        The band [Hz], ``0 < fmin < fmax``.
+    df : float, optional
+        Spacing of the real-axis scan [Hz].
+    name : str, optional
+        The argument or flag named in the message (``'fmax'``, ``'--fmax'``).
+
+    Raises
+    ------
+    ValueError
+        ``"<name>: a resonance search over <fmin>-<fmax> Hz (<n> wheels) needs about <GB> GB of
+        memory, more than the budget of 256 MiB; narrow the band to at most <W> Hz"``, or
+        ``fmax`` beyond :data:`symbogie.model.validate.FREQUENCY_MAX_HZ`.
+    """
+    n = model.vehicle.n_wheels
+    per_hz = resonance_search_bytes(model, 0.0, 100.0, df) / 100.0
+    check_memory(
+        name,
+        resonance_search_bytes(model, fmin, fmax, df),
+        f"a resonance search over {fmin:g}-{fmax:g} Hz ({n} wheels)",
+        hint=f"narrow the band to at most {MEMORY_BUDGET_BYTES / per_hz:.4g} Hz",
+    )
+    check_frequencies_max(name, fmax)

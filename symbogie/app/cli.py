@@ -489,43 +489,10 @@ def _receptance_block(fs, x, G):
     return np.column_stack([F.ravel(), X.ravel(), G.real.ravel(), G.imag.ravel()])
 
 
-def resonance_search_bytes(model, fmin: float, fmax: float) -> float:
-    """Estimated peak memory [bytes] of :func:`symbogie.analysis.resonance.resonances` over ``fmin..fmax`` [Hz].
-
-    The search scans the real axis at ``df = min(0.05, (fmax - fmin) / 2000)`` Hz; each sample
-    holds the track roots and the ``n x n`` system matrix: about ``1000 + 50 n^2`` bytes, doubled
-    for the temporaries (measured with :mod:`tracemalloc`: 1.5 kB per sample for 3 wheels, 2.8 kB for 6).
-
-    Parameters
-    ----------
-    model : Model
-        The model (its number of wheels ``n``).
-    fmin, fmax : float
-        The band [Hz].
-
-    Returns
-    -------
-    float
-        Bytes.
-    """
-    n = model.vehicle.n_wheels
-    df = min(0.05, (fmax - fmin) / 2000.0)
-    return ((fmax - fmin) / df + 1.0) * (1000.0 + 50.0 * n * n) * 2.0
-
-
 def _check_resonance_band(model, fmin: float, fmax: float) -> None:
-    from ..model.validate import MEMORY_BUDGET_BYTES, check_frequencies_max, check_memory
+    from ..analysis.tolerance import check_resonance_search
 
-    n = model.vehicle.n_wheels
-    per_hz = resonance_search_bytes(model, 0.0, 100.0) / 100.0
-    widest = MEMORY_BUDGET_BYTES / per_hz
-    check_memory(
-        "--fmax",
-        resonance_search_bytes(model, fmin, fmax),
-        f"a resonance search over {fmin:g}-{fmax:g} Hz ({n} wheels)",
-        hint=f"narrow the band to at most {widest:.4g} Hz",
-    )
-    check_frequencies_max("--fmax", fmax)
+    check_resonance_search(model, fmin, fmax, name="--fmax")
 
 
 def cmd_resonances(args) -> str:
