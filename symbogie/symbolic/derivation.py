@@ -381,7 +381,9 @@ def _harmonic_rows(chain) -> sp.Matrix:
         e = e.subs(F(t), 0).subs(sp.DiracDelta(x - xi), 0)  # homogeneous part
         for j in range(n):
             e = e.subs(ws[j], amps[j] * phase)
-        e = sp.expand(sp.simplify(e.doit() / phase))
+        e = sp.expand(e.doit() / phase)  # every term carries the same exp(...): it cancels as it is built
+        if e.has(sp.exp):  # pragma: no cover - a user's equations with another exponential
+            e = sp.expand(sp.simplify(e))
         rows.append([sp.expand(e.coeff(amps[j])) for j in range(n)])
     return sp.Matrix(rows)
 
@@ -436,6 +438,31 @@ def operator_matrix(chain, variable: sp.Symbol = lam) -> sp.Matrix:
     return L if variable is lam else L.subs(lam, variable)
 
 
+def _det_poly(L: sp.Matrix) -> sp.Poly:
+    """``det L`` as a polynomial in ``lambda``, by cofactor expansion in a sparse polynomial ring.
+
+    The same determinant as ``L.det()``, but every product is a product of
+    :class:`sympy.Poly` in all the symbols (``lambda``, ``omega``, ``V`` and the
+    parameters, Gaussian rationals), which is much faster than expanding the
+    expression; the result is regrouped by powers of ``lambda``.
+    """
+    gens = sorted(L.free_symbols - {lam}, key=str)
+    ring = [[sp.Poly(e, lam, *gens, domain="QQ_I") for e in row] for row in L.tolist()]
+
+    def det(M):
+        if len(M) == 1:
+            return M[0][0]
+        total = None
+        for j, a in enumerate(M[0]):
+            if a.is_zero:
+                continue
+            term = a * det([row[:j] + row[j + 1 :] for row in M[1:]])
+            total = (term if j % 2 == 0 else -term) if total is None else (total + term if j % 2 == 0 else total - term)
+        return total if total is not None else sp.Poly(0, lam, *gens, domain="QQ_I")
+
+    return sp.Poly(det(ring).as_expr(), lam)
+
+
 def characteristic_polynomial(chain) -> sp.Poly:
     """Step 4: ``P(lambda) = det L(lambda)`` as a polynomial in ``lambda``.
 
@@ -464,7 +491,7 @@ def characteristic_polynomial(chain) -> sp.Poly:
         alternate or end in a spring (the message names ``support[i].kind``).
     """
     L = operator_matrix(chain)
-    return sp.Poly(sp.expand(L.det(method="berkowitz")), lam)
+    return _det_poly(L)
 
 
 def rail_cofactor(chain) -> sp.Poly:
@@ -503,7 +530,7 @@ def rail_cofactor(chain) -> sp.Poly:
         return sp.Poly(sp.Integer(1), lam)
     k = _resolve(chain).load_field
     keep = [i for i in range(L.shape[0]) if i != k]
-    return sp.Poly(sp.expand(L.extract(keep, keep).det(method="berkowitz")), lam)
+    return _det_poly(L.extract(keep, keep))
 
 
 def greens_function(chain) -> sp.Expr:
