@@ -12,6 +12,8 @@ Playwright drives Debian's Chromium (``/usr/bin/chromium``). Two figures are mea
 * **page ready**: from the page request (which starts the kernel: Voila starts one per
   page) to the moment the first slider handle and the figure are visible, and from the
   moment Voila's log says "Kernel started" (the log is polled every 10 ms) to the same.
+  With progressive rendering (``notebooks/voila.json``) the later cells still run then;
+  the moves start once ``--wait-text`` (notebook 03's last output) is on the page.
 * **latency**: the damping slider is dragged like a hand does (mouse down, moves every
   16 ms over 0.25 s, up). A ``MutationObserver`` in the page records every change inside
   the figure elements (``--figure``, a CSS selector: bqplot's ``.bqplot`` by default) and a
@@ -63,6 +65,9 @@ from voila.app import main
 sys.argv = ["voila"] + sys.argv[1:]
 sys.exit(main())
 """
+
+#: Text of notebook 03's last output: the moves start once the whole notebook has run.
+WAIT_TEXT = "update (2000 frequencies + poles)"
 
 #: Installed in the page before any script runs: records mouseup times and figure changes.
 OBSERVER_JS = """
@@ -188,6 +193,7 @@ def measure(
     dx: float = 60.0,
     quiet_ms: float = 600.0,
     page_timeout_ms: float = 120_000.0,
+    wait_text: str | None = WAIT_TEXT,
 ) -> dict:
     """Page-ready time [s] and per-move latencies [ms] of ``notebook`` in Chromium (see module docstring)."""
     from playwright.sync_api import sync_playwright
@@ -208,7 +214,7 @@ def measure(
             with sync_playwright() as p:
                 browser = p.chromium.launch(executable_path=exe, args=CHROMIUM_ARGS)
                 try:
-                    out = _run(browser, url, moves, figure, slider, dx, quiet_ms, page_timeout_ms)
+                    out = _run(browser, url, moves, figure, slider, dx, quiet_ms, page_timeout_ms, wait_text)
                 finally:
                     browser.close()
         finally:
@@ -222,7 +228,7 @@ def measure(
         return out
 
 
-def _run(browser, url, moves, figure, slider, dx, quiet_ms, page_timeout_ms) -> dict:
+def _run(browser, url, moves, figure, slider, dx, quiet_ms, page_timeout_ms, wait_text) -> dict:
     page = browser.new_page(viewport={"width": 1400, "height": 1200})
     errors: list = []
     page.on("pageerror", lambda exc: errors.append(str(exc)))
@@ -234,6 +240,10 @@ def _run(browser, url, moves, figure, slider, dx, quiet_ms, page_timeout_ms) -> 
     page.locator(figure).first.wait_for(state="visible", timeout=page_timeout_ms)
     t_ready = time.monotonic()
     ready_s = t_ready - t0
+    done_s = None
+    if wait_text:  # Voila renders progressively: the later cells may still be running
+        page.get_by_text(wait_text).first.wait_for(state="attached", timeout=page_timeout_ms)
+        done_s = time.monotonic() - t0
     page.evaluate(f"() => {{ window.__bench.selector = {json.dumps(figure)}; }}")
     settle(page, 0, quiet_ms, need_change=False)  # the first drawing has finished
     latencies, changed = [], []
@@ -250,6 +260,7 @@ def _run(browser, url, moves, figure, slider, dx, quiet_ms, page_timeout_ms) -> 
         "url": url,
         "figure_selector": figure,
         "page_ready_s": ready_s,
+        "notebook_done_s": done_s,
         "_t_ready": t_ready,
         "latency_ms": latencies,
         "frames_per_move": changed,
@@ -268,12 +279,15 @@ def main(argv=None) -> int:
     ap.add_argument("--figure", default=".bqplot", help="CSS selector of the figure elements watched")
     ap.add_argument("--quiet", type=float, default=600.0, help="ms without a figure change that ends a move")
     ap.add_argument("--json", type=Path, help="write every number here")
+    ap.add_argument("--wait-text", default=WAIT_TEXT, help="moves start once this text is on the page ('' for none)")
     args = ap.parse_args(argv)
-    r = measure(args.notebook, args.moves, args.figure, quiet_ms=args.quiet)
+    r = measure(args.notebook, args.moves, args.figure, quiet_ms=args.quiet, wait_text=args.wait_text or None)
     print(f"notebook            {args.notebook.name}")
     print(f"page ready          {r['page_ready_s']:.2f} s from the page request (kernel start included)")
     if r["ready_after_kernel_start_s"] is not None:
         print(f"                    {r['ready_after_kernel_start_s']:.2f} s after Voila logged 'Kernel started'")
+    if r["notebook_done_s"] is not None:
+        print(f"whole notebook run  {r['notebook_done_s']:.2f} s from the page request (Voila renders progressively)")
     print(f"release -> last visual change over {len(r['latency_ms'])} moves:")
     print(f"  median            {r['median_ms']:.0f} ms")
     print(f"  95th percentile   {r['p95_ms']:.0f} ms")

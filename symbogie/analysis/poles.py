@@ -20,7 +20,8 @@ with ``X`` the right eigenvectors and ``A'`` a central difference in ``p``.
 
 :func:`follow_poles` walks a path of models ``t -> model(t)``, ``t`` from 0 to 1, and
 bisects any segment where Newton does not converge, where two poles would fall onto one,
-or where a pole jumps farther than half the distance to its nearest neighbour.
+or where a pole jumps farther than half the distance to its nearest neighbour (at most 20 % of
+``|p|``, at least 1 %).
 """
 
 from __future__ import annotations
@@ -282,14 +283,15 @@ def _separation(z: np.ndarray) -> float:
 
 
 def _acceptable(p0: np.ndarray, p1: np.ndarray, ok: np.ndarray) -> bool:
-    """Converged, no two poles fallen onto one, and every move within half the spacing."""
+    """Converged, no two poles fallen onto one, every move within half the spacing (and 20 % of ``|p|``)."""
     if p1.size == 0:
         return True
     if not np.all(ok):
         return False
     if _separation(p1) < MERGE_HZ <= _separation(p0):
         return False
-    limit = 0.5 * max(_separation(p0), 0.01 * float(np.min(np.abs(p0))))
+    size = float(np.min(np.abs(p0)))
+    limit = max(min(0.5 * _separation(p0), 0.2 * size), 0.01 * size)
     return float(np.max(np.abs(p1 - p0))) <= limit
 
 
