@@ -14,13 +14,17 @@ models / wall time of :func:`symbogie.sweep.run`, store writes included:
 - ``1 worker``: ``workers=1``, every chunk in this process (the baseline);
 - ``2 workers``: a ``LocalCluster`` of 2 single-threaded worker processes,
   started before the clock (its start-up is reported on its own line), passed
-  as ``scheduler``;
+  as ``scheduler``, the workers writing the FRFs (``write="workers"``, the
+  default of local workers) or sending them back to be written here
+  (``write="driver"``, the default with a remote scheduler);
 - ``2 workers, cold``: ``workers=2``, cluster start-up included.
 
 Runs are interleaved (1, 2, 1, 2, ...) and the best of ``--repeat`` is kept,
 so that load from other processes hits both alike. The ratio is the figure;
-the issue asks for >= 1.6 on a 2-core machine. Benchmarks are not tests:
-nothing here asserts a time.
+the issue asks for >= 1.6 on a 2-core machine. CPU time per model (this
+process plus the workers) is printed too: it does not depend on the load of
+the machine, and 2 x (serial CPU / parallel CPU) bounds the ratio that 2 idle
+cores can give. Benchmarks are not tests: nothing here asserts a time.
 """
 
 from __future__ import annotations
@@ -55,14 +59,24 @@ def study(n_models: int, n_freq: int = 500, chunk: int = 16):
     })
 
 
-def timed_run(st, tmp: Path, **kw) -> float:
+def _cpu_seconds() -> float:
+    return time.process_time()
+
+
+def timed_run(st, tmp: Path, client=None, **kw) -> tuple:  # noqa: D401
+    """``(wall, cpu)`` [s] of one run; ``cpu`` sums this process and, with a client, its workers."""
     out = tmp / f"run-{time.monotonic_ns()}.zarr"
+    before = sum(client.run(_cpu_seconds).values()) if client is not None else 0.0
+    c = time.process_time()
     t = time.perf_counter()
-    s = sweep.run(st, out=out, **kw)
+    s = sweep.run(st, out=out, scheduler=client, **kw)
     wall = time.perf_counter() - t
+    cpu = time.process_time() - c
+    if client is not None:
+        cpu += sum(client.run(_cpu_seconds).values()) - before
     assert s.complete and s.computed == st.n_chunks and s.failed_models == 0
     shutil.rmtree(out)
-    return wall
+    return wall, cpu
 
 
 def main(argv=None) -> int:
@@ -82,7 +96,7 @@ def main(argv=None) -> int:
           f"{os.environ.get('OPENBLAS_NUM_THREADS')}")
     print(f"study: {st.n_models} models x {st.frequency_hz.size} frequencies x {st.n_wheels} wheels, "
           f"{st.n_chunks} chunks of {st.chunk_size}")
-    serial, parallel = [], []
+    serial, parallel, driver = [], [], []
     with tempfile.TemporaryDirectory() as d:
         tmp = Path(d)
         t = time.perf_counter()
@@ -91,31 +105,39 @@ def main(argv=None) -> int:
         client = Client(cluster)
         startup = time.perf_counter() - t
         try:
-            timed_run(st, tmp, scheduler=client)  # warm the workers (imports, kernels)
+            timed_run(st, tmp, client=client)  # warm the workers (imports, kernels)
             timed_run(st, tmp, workers=1)
             for _ in range(args.repeat):
                 serial.append(timed_run(st, tmp, workers=1))
-                parallel.append(timed_run(st, tmp, scheduler=client))
+                parallel.append(timed_run(st, tmp, client=client, write="workers"))
+                driver.append(timed_run(st, tmp, client=client, write="driver"))
         finally:
             client.close()
             cluster.close()
-        cold = timed_run(st, tmp, workers=2)
+        cold = timed_run(st, tmp, workers=2)[0]
     n = st.n_models
-    r1, r2, rc = n / min(serial), n / min(parallel), n / cold
+    (w1, c1), (w2, c2), (w3, c3) = min(serial), min(parallel), min(driver)
+    r1, r2, r3, rc = n / w1, n / w2, n / w3, n / cold
     rows = [
-        ("1 worker (this process)", r1, 1.0),
-        ("2 workers (LocalCluster, warm)", r2, r2 / r1),
-        ("2 workers (workers=2, start-up included)", rc, rc / r1),
+        ("1 worker (this process)", r1, 1.0, 1e3 * c1 / n),
+        ("2 workers, workers write (LocalCluster)", r2, r2 / r1, 1e3 * c2 / n),
+        ("2 workers, this process writes", r3, r3 / r1, 1e3 * c3 / n),
+        ("2 workers, workers=2 (start-up included)", rc, rc / r1, float("nan")),
     ]
-    print(f"{'configuration':44s} {'models/s':>10s} {'ratio':>7s}")
-    for name, rate, ratio in rows:
-        print(f"{name:44s} {rate:10.1f} {ratio:7.2f}")
+    print(f"{'configuration':44s} {'models/s':>10s} {'ratio':>7s} {'CPU ms/model':>13s}")
+    for name, rate, ratio, cpu in rows:
+        print(f"{name:44s} {rate:10.1f} {ratio:7.2f} {cpu:13.2f}")
+    # On idle cores the 2 workers would run at 2 x (serial CPU / parallel CPU) the serial rate at best:
+    print(f"CPU per model, 1 worker / 2 workers writing: {c1 / c2:.2f} (the ratio on 2 idle cores is at most "
+          f"{2 * c1 / c2:.2f}); load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs")
     print(f"LocalCluster start-up: {startup:.2f} s")
     if args.json:
         Path(args.json).write_text(json.dumps({
             "n_models": n, "n_frequencies": int(st.frequency_hz.size), "chunk_size": st.chunk_size,
             "models_per_s_1_worker": r1, "models_per_s_2_workers": r2, "models_per_s_2_workers_cold": rc,
-            "ratio_2_over_1": r2 / r1, "cluster_startup_s": startup,
+            "ratio_2_over_1": r2 / r1, "models_per_s_2_workers_driver_writes": r3, "cluster_startup_s": startup,
+            "cpu_ms_per_model_1_worker": 1e3 * c1 / n, "cpu_ms_per_model_2_workers": 1e3 * c2 / n,
+            "load_average": os.getloadavg()[0],
         }, indent=1))
     return 0
 

@@ -306,6 +306,10 @@ def test_killed_process_resumes(tmp_path):
 
 # -- a Dask cluster ---------------------------------------------------------------------------------------------
 def test_local_cluster_with_a_killed_worker_equals_serial(tmp_path):
+    """2 workers, one SIGKILLed after the first chunk: every chunk present and equal to a serial run.
+
+    Once with the results sent back and written here, once with the workers writing the FRFs.
+    """
     distributed = pytest.importorskip("distributed")
     study = grid_study(tmp_path, chunk=1, num_f=200, speeds="[" + ", ".join(
         str(v) for v in np.linspace(30.0, 90.0, 6)) + "]")  # 18 chunks
@@ -313,20 +317,22 @@ def test_local_cluster_with_a_killed_worker_equals_serial(tmp_path):
     sweep.run(study, out=serial, workers=1)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0") as cl, \
             distributed.Client(cl) as client:
-        pids = client.run(os.getpid)
-        killed = []
+        for write in ("driver", "workers"):
+            client.wait_for_workers(2, timeout=60)
+            pids = client.run(os.getpid)
+            killed = []
 
-        def kill_one(done, total, rate, eta):
-            if not killed:
-                pid = next(iter(pids.values()))
-                os.kill(pid, signal.SIGKILL)
-                killed.append(pid)
+            def kill_one(done, total, rate, eta, pids=pids, killed=killed):
+                if not killed:
+                    pid = next(iter(pids.values()))
+                    os.kill(pid, signal.SIGKILL)
+                    killed.append(pid)
 
-        out = tmp_path / "cluster.zarr"
-        s = sweep.run(study, out=out, scheduler=client, progress=kill_one)
-    assert killed
-    assert s.complete and s.failed_chunks == () and s.computed == 18
-    assert_same_store(open_store(out), open_store(serial))
+            out = tmp_path / f"cluster-{write}.zarr"
+            s = sweep.run(study, out=out, scheduler=client, progress=kill_one, write=write)
+            assert killed
+            assert s.complete and s.failed_chunks == () and s.computed == 18, write
+            assert_same_store(open_store(out), open_store(serial))
 
 
 # -- command line ---------------------------------------------------------------------------------------------
@@ -464,10 +470,12 @@ def test_cli_without_the_extra_names_it(tmp_path, capsys, monkeypatch):
 
 
 def test_model_file_relative_to_the_study_with_named_layers(tmp_path):
-    text = (ROOT / "examples" / "three_layer.toml").read_text()
-    text = text.replace('kind = "spring"                 # subgrade', 'kind = "spring"\nname = "subgrade"  #', 1)
+    three = presets.three_layer()
+    layers = list(three.support)
+    layers[4] = replace(layers[4], name="subgrade")
+    base = Model(Track(three.rail, tuple(layers)), BASE.vehicle)
     (tmp_path / "models").mkdir()
-    (tmp_path / "models" / "track.toml").write_text(text)
+    symbogie.save_model(base, tmp_path / "models" / "track.toml")
     (tmp_path / "study.toml").write_text(
         'model = "models/track.toml"\n[outputs]\nfrequency_hz = [40.0, 80.0]\nquantities = ["rail"]\n'
         '[[vary]]\nparameter = "subgrade.stiffness"\nvalues = [40e6, 160e6]\n'
@@ -479,7 +487,6 @@ def test_model_file_relative_to_the_study_with_named_layers(tmp_path):
     out = tmp_path / "r.zarr"
     sweep.run(study, out=out, workers=1)
     ds = open_store(out)
-    base = symbogie.load_model(ROOT / "examples" / "three_layer.toml")
     t = base.track
     s = list(t.support)
     s[3] = replace(s[3], mass=300.0)

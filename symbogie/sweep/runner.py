@@ -27,12 +27,13 @@ import math
 import os
 import time
 from dataclasses import dataclass, replace
+from pathlib import Path
 
 from .compute import evaluate
-from .store import open_store, require_zarr
-from .study import Study, load_study, parse_study
+from .store import Store, open_store, require_zarr
+from .study import RESONANCE_QUANTITIES, Study, load_study, parse_study
 
-__all__ = ["run", "RunSummary"]
+__all__ = ["run", "RunSummary", "evaluate_chunk"]
 
 
 @dataclass(frozen=True)
@@ -76,6 +77,43 @@ class RunSummary:
     executor: str
 
 
+_STORES: dict = {}
+
+
+def evaluate_chunk(study: Study, values, out=None, chunk: int = 0) -> dict:
+    """The task of one chunk: evaluate its models; with ``out``, also write its fixed-shape arrays there.
+
+    Parameters
+    ----------
+    study : Study
+        The study (without its samples: the values come in ``values``).
+    values : array_like, shape (n_models, n_parameters)
+        The chunk's parameter values (:meth:`~symbogie.sweep.study.Study.values`).
+    out : str, optional
+        The store, on a file system this process shares with the submitting one: the FRFs,
+        deflections and texts are written here (:meth:`~symbogie.sweep.store.Store.write_data`)
+        and only the resonances and error texts go back.
+    chunk : int
+        The chunk number (with ``out``).
+
+    Returns
+    -------
+    dict
+        The result of :func:`~symbogie.sweep.compute.evaluate`, or with ``out`` its resonance
+        lists, ``error`` texts and ``"written": True``.
+    """
+    result = evaluate(study, values)
+    if out is None:
+        return result
+    key = (out, study.hash)
+    if key not in _STORES:
+        _STORES.clear()
+        _STORES[key] = Store(Path(out), study)
+    _STORES[key].write_data(chunk, result)
+    small = {k: result[k] for k in RESONANCE_QUANTITIES if k in result}
+    return {**small, "error": result["error"], "n": result["n"], "written": True}
+
+
 class _Serial:
     """An executor that runs each call at once, in this process."""
 
@@ -94,7 +132,7 @@ class _Serial:
 
 
 def _executor(scheduler, workers, n_todo):
-    """``(executor, n_slots, label, closers)`` for the requested execution."""
+    """``(executor, slots, label, closers, local)``: ``slots()`` the worker count, ``local`` if we started them."""
     if scheduler is not None:
         try:
             import distributed
@@ -117,27 +155,51 @@ def _executor(scheduler, workers, n_todo):
             closers.append(client.close)
         else:
             raise ValueError(f"scheduler: expected an address, a distributed.Client or a cluster, got {scheduler!r}")
-        n = max(1, sum(w.get("nthreads", 1) for w in client.scheduler_info().get("workers", {}).values()))
-        return client.get_executor(pure=False), n, f"Dask {client.scheduler.address}", closers
+        return client.get_executor(pure=False), _ThreadCount(client), f"Dask {client.scheduler.address}", closers, False
     if workers is None:
         workers = os.cpu_count() or 1
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise ValueError(f"--workers: expected a whole number >= 1, got {workers!r}")
     workers = min(workers, max(n_todo, 1))
     if workers == 1:
-        return _Serial(), 1, "serial", []
+        return _Serial(), lambda: 1, "serial", [], False
     try:
         import logging
 
         from distributed import Client, LocalCluster
     except ImportError:
         pool = cf.ProcessPoolExecutor(max_workers=workers)
-        return pool, workers, f"ProcessPool({workers})", [lambda: pool.shutdown(cancel_futures=True)]
-    cluster = LocalCluster(
-        n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0", silence_logs=logging.ERROR
-    )
+        return pool, lambda: workers, f"ProcessPool({workers})", [lambda: pool.shutdown(cancel_futures=True)], True
+    import dask
+
+    # The nanny's default MALLOC_TRIM_THRESHOLD_ turns off glibc's dynamic mmap threshold, and the
+    # FRF temporaries (~100 kB) then cost a page-fault round trip each; memory is bounded by the chunks.
+    environ = {k: v for k, v in dask.config.get("distributed.nanny.pre-spawn-environ", {}).items()
+               if k != "MALLOC_TRIM_THRESHOLD_"}
+    with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}):
+        cluster = LocalCluster(
+            n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0",
+            silence_logs=logging.ERROR,
+        )
     client = Client(cluster)
-    return client.get_executor(pure=False), workers, f"LocalCluster({workers})", [client.close, cluster.close]
+    closers = [client.close, cluster.close]
+    return client.get_executor(pure=False), lambda: workers, f"LocalCluster({workers})", closers, True
+
+
+class _ThreadCount:
+    """Worker threads of a Dask cluster now (asked at most once a second: clusters scale)."""
+
+    def __init__(self, client):
+        self.client, self.t, self.n = client, -math.inf, 1
+
+    def __call__(self) -> int:
+        if time.monotonic() - self.t > 1.0:
+            try:
+                self.n = max(1, sum(self.client.nthreads().values()))
+            except Exception:  # noqa: BLE001 - keep the last count if the scheduler is busy
+                pass
+            self.t = time.monotonic()
+        return self.n
 
 
 def _as_study(study, base_dir=None) -> Study:
@@ -171,20 +233,23 @@ def _report(progress, done: int, total: int, computed: int, elapsed: float) -> N
         progress(done, total, rate, eta)
 
 
-def _compute(study: Study, store, todo, executor, slots: int, finished) -> list:
-    """Send the chunks ``todo`` out (at most ``2 * slots`` in flight), write each result as it arrives.
+def _compute(study: Study, store, todo, executor, slots, finished, workers_write: bool = False) -> list:
+    """Send the chunks ``todo`` out (at most ``2 * slots()`` in flight), write each result as it arrives.
 
-    Returns the chunks whose task failed (not written). ``finished(chunk)`` is called after each write.
+    With ``workers_write`` the workers write the fixed-shape arrays themselves and this
+    process only the resonances and the completion record. Returns the chunks whose task
+    failed (not recorded). ``finished(chunk)`` is called after each record.
     """
+    target = str(store.path) if workers_write else None
     core = replace(study, samples=None)  # the values travel with each chunk
     queue = collections.deque(todo)
     pending = {}
     failed = []
     try:
         while queue or pending:
-            while queue and len(pending) < 2 * slots:
+            while queue and len(pending) < 2 * slots():
                 c = queue.popleft()
-                pending[executor.submit(evaluate, core, study.values(study.region(c)))] = c
+                pending[executor.submit(evaluate_chunk, core, study.values(study.region(c)), target, c)] = c
             done, _ = cf.wait(list(pending), return_when=cf.FIRST_COMPLETED)
             for fut in done:
                 c = pending.pop(fut)
@@ -193,7 +258,10 @@ def _compute(study: Study, store, todo, executor, slots: int, finished) -> list:
                 except Exception:  # noqa: BLE001 - a lost chunk is retried by a rerun
                     failed.append(c)
                     continue
-                store.write(c, result)
+                if result.get("written"):
+                    store.write_record(c, result)
+                else:
+                    store.write(c, result)
                 del result
                 finished(c)
     finally:
@@ -205,14 +273,14 @@ def _compute(study: Study, store, todo, executor, slots: int, finished) -> list:
 def _start(study: Study, out, scheduler, workers, progress):
     """Open (or check) the store, find the chunks to do, start the workers, then create a missing store.
 
-    Returns ``(store, done, todo, executor, slots, label, closers)``; nothing is created before
+    Returns ``(store, done, todo, (executor, slots, label, closers, local))``; nothing is created before
     the workers are up, and nothing is started when every chunk is done.
     """
     require_zarr()
     store = open_store(out, study)[0] if os.path.exists(os.fspath(out)) else None  # refuses another study's store
     done = store.done() if store is not None else set()
     todo = [c for c in range(study.n_chunks) if c not in done]
-    executor, slots, label, closers = None, 0, "nothing to do", []
+    executor, slots, label, closers, local = None, None, "nothing to do", [], False
     if store is None:
         parent = os.path.dirname(os.fspath(out)) or "."
         if not os.path.isdir(parent):
@@ -222,7 +290,7 @@ def _start(study: Study, out, scheduler, workers, progress):
     if todo:  # connect / start the workers before creating anything
         if hasattr(progress, "step"):
             progress.step(f"starting workers for {len(todo)} chunks ({len(done)} already done)")
-        executor, slots, label, closers = _executor(scheduler, workers, len(todo))
+        executor, slots, label, closers, local = _executor(scheduler, workers, len(todo))
         try:
             if store is None:
                 store = open_store(out, study)[0]
@@ -230,10 +298,10 @@ def _start(study: Study, out, scheduler, workers, progress):
             for close in closers:
                 close()
             raise
-    return store, done, todo, executor, slots, label, closers
+    return store, done, todo, (executor, slots, label, closers, local)
 
 
-def run(study, out, scheduler=None, workers=None, progress=None) -> RunSummary:
+def run(study, out, scheduler=None, workers=None, progress=None, write=None) -> RunSummary:
     """Run a parameter study and write its results to a Zarr store (resumable).
 
     Parameters
@@ -256,6 +324,12 @@ def run(study, out, scheduler=None, workers=None, progress=None) -> RunSummary:
         [models/s] and the remaining time [s]; or an
         :class:`symbogie.app.output.Progress`, whose ``step`` gets the text
         ``"120/400 models, 35.2 models/s, ETA 0:08"``.
+    write : {None, 'driver', 'workers'}
+        Who writes the FRFs and deflections into the store: ``'workers'`` (they must
+        see ``out`` on a shared file system; the default for local workers) or
+        ``'driver'``, this process (the default with ``scheduler``: remote workers
+        may not see ``out``). Resonances and the completion record are always written
+        here.
 
     Returns
     -------
@@ -275,7 +349,10 @@ def run(study, out, scheduler=None, workers=None, progress=None) -> RunSummary:
         raise ValueError("--workers: give either --workers or --scheduler, not both")
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
         raise ValueError(f"--workers: expected a whole number >= 1, got {workers!r}")
-    store, done, todo, executor, slots, label, closers = _start(study, out, scheduler, workers, progress)
+    if write not in (None, "driver", "workers"):
+        raise ValueError(f"--write: expected 'driver' or 'workers', got {write!r}")
+    store, done, todo, (executor, slots, label, closers, local) = _start(study, out, scheduler, workers, progress)
+    workers_write = write == "workers" or (write is None and local)
     t0 = time.monotonic()
     sizes = [math.prod(s.stop - s.start for s in study.region(c)) for c in range(study.n_chunks)]
     counts = {"done": sum(sizes[c] for c in done), "computed": 0}
@@ -288,7 +365,7 @@ def run(study, out, scheduler=None, workers=None, progress=None) -> RunSummary:
     failed_chunks = []
     try:
         if todo:
-            failed_chunks = _compute(study, store, todo, executor, slots, finished)
+            failed_chunks = _compute(study, store, todo, executor, slots, finished, workers_write and label != "serial")
     finally:
         for close in closers:
             try:

@@ -221,31 +221,66 @@ class Store:
         result : dict
             From :func:`symbogie.sweep.compute.evaluate` for that chunk's models.
         """
+        self.write_data(chunk, result)
+        self.write_record(chunk, result)
+
+    def write_data(self, chunk: int, result: dict) -> None:
+        """Write the fixed-shape arrays of one chunk (FRFs, peak deflection, error and warning texts).
+
+        Safe from several processes at once for different chunks (a chunk is its own files);
+        a worker process that shares the file system calls it, the submitting process then
+        calls :meth:`write_record`.
+
+        Parameters
+        ----------
+        chunk : int
+            The chunk number.
+        result : dict
+            From :func:`symbogie.sweep.compute.evaluate` for that chunk's models.
+        """
+        study = self.study
+        region = study.region(chunk)
+        rshape = tuple(s.stop - s.start for s in region)
+        for q in study.quantities:
+            if q in RESONANCE_QUANTITIES:
+                continue
+            a = self.group[VARIABLES[q]]
+            v = np.asarray(result[q])
+            a[region + (slice(None),) * (v.ndim - 1)] = v.reshape(rshape + v.shape[1:])
+        for name in ("error", "warning"):
+            self.group[name][region] = np.array(result[name], dtype=object).reshape(rshape)
+
+    def write_record(self, chunk: int, result: dict) -> None:
+        """Write one chunk's resonances (growing the mode axis if needed), then its completion record.
+
+        Only the submitting process calls it (it may resize arrays).
+
+        Parameters
+        ----------
+        chunk : int
+            The chunk number; its :meth:`write_data` must be done.
+        result : dict
+            The resonance lists and ``error`` texts of the chunk's models.
+        """
         study = self.study
         region = study.region(chunk)
         rshape = tuple(s.stop - s.start for s in region)
         counts = {}
         for q in study.quantities:
+            if q not in RESONANCE_QUANTITIES:
+                continue
             a = self.group[VARIABLES[q]]
-            if q in RESONANCE_QUANTITIES:
-                lists = result[q]
-                top = max((len(v) for v in lists), default=0)
-                counts[q] = top
-                if top > a.shape[-1]:  # more resonances than room: grow the mode axis
-                    a.resize(a.shape[:-1] + (top,))
-                    self._consolidate()
-                width = a.shape[-1]
-                block = np.full((len(lists), width), np.nan)
-                for i, v in enumerate(lists):
-                    block[i, : len(v)] = v
-                a[region + (slice(None),)] = block.reshape(rshape + (width,))
-            elif q in FRF_QUANTITIES:
-                v = np.asarray(result[q])
-                a[region + (slice(None), slice(None))] = v.reshape(rshape + v.shape[1:])
-            else:
-                a[region] = np.asarray(result[q]).reshape(rshape)
-        for name in ("error", "warning"):
-            self.group[name][region] = np.array(result[name], dtype=object).reshape(rshape)
+            lists = result[q]
+            top = max((len(v) for v in lists), default=0)
+            counts[q] = top
+            if top > a.shape[-1]:  # more resonances than room: grow the mode axis
+                a.resize(a.shape[:-1] + (top,))
+                self._consolidate()
+            width = a.shape[-1]
+            block = np.full((len(lists), width), np.nan)
+            for i, v in enumerate(lists):
+                block[i, : len(v)] = v
+            a[region + (slice(None),)] = block.reshape(rshape + (width,))
         failed = sum(1 for e in result["error"] if e)
         row = [1, counts.get("undamped_resonances", 0), counts.get("resonances", 0), failed]
         self.record[chunk : chunk + 1, :] = np.array([row], dtype="int64")

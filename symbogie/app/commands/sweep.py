@@ -1,4 +1,4 @@
-"""``symbogie sweep STUDY.toml --out RESULTS.zarr [--workers N | --scheduler ADDRESS]``: a parameter study.
+"""``symbogie sweep STUDY.toml --out RESULTS.zarr [--workers N | --scheduler ADDRESS] [--write WHO]``: a study.
 
 Runs the study file (format in :mod:`symbogie.sweep.study`) with
 :func:`symbogie.sweep.run` and prints a summary. A rerun with the same
@@ -42,6 +42,12 @@ def add_parser(sub, parents) -> None:
     g = p.add_mutually_exclusive_group()
     g.add_argument("--workers", metavar="N", help="local worker processes (default: the CPU count; 1 = this process)")
     g.add_argument("--scheduler", metavar="ADDRESS", help="a dask.distributed scheduler, e.g. tcp://host:8786")
+    p.add_argument(
+        "--write",
+        choices=("driver", "workers"),
+        help="who writes the FRFs into the store: 'workers' (they must see --out on a shared file system; "
+        "the default for local workers) or 'driver', this process (the default with --scheduler)",
+    )
 
 
 def _workers(text):
@@ -62,7 +68,7 @@ def run(args) -> str:
     Parameters
     ----------
     args : argparse.Namespace
-        ``study``, ``out``, ``workers``, ``scheduler``, ``progress``.
+        ``study``, ``out``, ``workers``, ``scheduler``, ``write``, ``progress``.
 
     Returns
     -------
@@ -89,7 +95,9 @@ def run(args) -> str:
     study = api.load_study(args.study)
     try:
         with Progress(study.n_chunks, args.progress) as bar:
-            summary = api.run(study, out=args.out, scheduler=args.scheduler, workers=workers, progress=bar)
+            summary = api.run(
+                study, out=args.out, scheduler=args.scheduler, workers=workers, progress=bar, write=args.write
+            )
     except ImportError as exc:
         raise ValueError(f"sweep: {exc}") from None
     lines = [
