@@ -151,9 +151,41 @@ def test_moving_load_deflection_converges_with_the_element_size():
     for h in (0.4, 0.2, 0.1):
         res = td.simulate(model, 0.15, dt=1e-4, element_length=h, **QUICK)
         errors.append(abs(res.rail_displacement[res.time > 0.1, 0].mean() / ref - 1))
-    # measured 4.4e-3, 6.3e-4, 9e-5: about h^3 (the load between nodes)
+    # measured 1.3e-3, 7.8e-5, 1.5e-6 (with the clamped-element compliance under the load; 4.4e-3, 6.3e-4,
+    # 9e-5 without it)
     assert errors[0] / errors[1] > 4 and errors[1] / errors[2] > 4
-    assert errors[2] < 2e-4
+    assert errors[2] < 2e-5
+
+
+DYNAMIC_VARIANTS = {
+    # name: (track, tolerance of the moving-load deflection at h = 0.1 m)
+    "timoshenko": (Track(Rail(EI, M1, kind="timoshenko", shear_stiffness=2.5e8, rotary_inertia=0.24),
+                         presets.mazilu_gheti_track().support), 2e-3),  # h^2 on a foundation: 8.6e-4 measured
+    "pasternak+compression": (Track(Rail(EI, M1, axial_force=-1e6), [Spring(400e6, 92.95e3, shear_stiffness=2e6),
+                                                                   Mass(129.0), Spring(400e6, 92.95e3)]), 5e-4),
+    "slab": (Track(Rail(EI, M1), [Spring(400e6, 92.95e3), Mass(1300.0, bending_stiffness=2.2e8),
+                                  Spring(100e6, 2e5)]), 5e-4),
+}
+
+
+@pytest.mark.slow  # the frequency domain generates a kernel per variant (SymPy, ~10 s each)
+@pytest.mark.parametrize("name", sorted(DYNAMIC_VARIANTS))
+def test_moving_load_on_the_variants_matches_the_frequency_domain(name):
+    track, tol = DYNAMIC_VARIANTS[name]
+    model = one_wheel(Model(track, presets.mazilu_gheti().vehicle))
+    res = td.simulate(model, 0.15, **QUICK)
+    w = res.rail_displacement[res.time > 0.1, 0].mean()
+    assert w == pytest.approx(symbogie.deflection(model, [0.0])[0], rel=tol)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", sorted(DYNAMIC_VARIANTS))
+def test_frf_estimate_on_the_variants_matches_the_frequency_domain(name):
+    track, _ = DYNAMIC_VARIANTS[name]
+    model = one_wheel(Model(track, presets.mazilu_gheti().vehicle))
+    f = [50.0, 150.0]
+    est = td.frf_estimate(model, f, settle=0.25, window=0.1, **QUICK)
+    _compare(est, symbogie.frf(model, f), 0.01, 0.01, names=("contact_force", "rail"))  # measured <= 0.5 %
 
 
 def test_doubling_the_track_length_changes_the_response_by_under_0_1_percent():

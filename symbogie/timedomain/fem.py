@@ -229,6 +229,41 @@ class TrackMesh:
         dofs = np.stack([a, a + 1, b, b + 1], axis=-1)
         return dofs, N
 
+    def local_compliance(self, x) -> np.ndarray:
+        """Static deflection [m/N] under a unit load at ``x`` of its element with both ends clamped.
+
+        The shape functions interpolate the rail between the nodes; a point load
+        inside an element adds the local solution of that element clamped at its
+        nodes (static condensation of the element interior). It is computed
+        exactly by splitting the element at the load into two elements of the same
+        kind (Hermite, or Friedman-Kosmatka for a Timoshenko rail, both exact for a
+        statically loaded beam segment) and solving for the load point. For
+        Euler-Bernoulli this is ``a^3 b^3 / (3 EI h^3)`` (``a``, ``b`` the distances
+        to the nodes, negligible at ``h = 0.1 m``); for a Timoshenko rail its shear
+        part ``~ a b / (kGA h)`` is what keeps the deflection under a load between
+        nodes from converging only as ``O(h)`` (the deflection has a kink under a
+        point load when the rail deforms in shear).
+
+        Parameters
+        ----------
+        x : array_like
+            Fixed-frame load positions [m], inside the mesh.
+
+        Returns
+        -------
+        ndarray
+            ``g(x)`` [m/N], >= 0, zero at the nodes.
+        """
+        x = np.atleast_1d(np.asarray(x, dtype=float))
+        xi = (x - self.x0) / self.element_length
+        xi = xi - np.clip(np.floor(xi), 0, self.n_elements - 1)
+        table = self.__dict__.get("_compliance_table")
+        if table is None:
+            grid = np.linspace(0.0, 1.0, 401)
+            table = (grid, np.array([_clamped_compliance(self.track.rail, self.element_length, g) for g in grid]))
+            object.__setattr__(self, "_compliance_table", table)
+        return np.interp(xi, *table)
+
     def rail_deflection(self, u, x) -> np.ndarray:
         """Rail deflection [m] at fixed positions ``x`` from a DOF vector ``u``.
 
@@ -251,6 +286,28 @@ class TrackMesh:
 
 def _phi(rail, h: float) -> float:
     return 12.0 * rail.bending_stiffness / (rail.shear_stiffness * h * h)
+
+
+def _rail_stiffness(rail, length: float) -> np.ndarray:
+    """4 x 4 stiffness of one rail element of the given length (bending, shear, axial force)."""
+    if rail.kind == "timoshenko":
+        R = _field_matrices(length, "timoshenko", _phi(rail, length))
+        shear = R["dN"] - R["psi"]
+        K = rail.bending_stiffness * _integral(R["dpsi"], R["dpsi"], length)
+        K += rail.shear_stiffness * _integral(shear, shear, length)
+    else:
+        R = _field_matrices(length, "hermite")
+        K = rail.bending_stiffness * _integral(R["d2N"], R["d2N"], length)
+    return K + rail.axial_force * _integral(R["dN"], R["dN"], length)
+
+
+def _clamped_compliance(rail, h: float, xi: float) -> float:
+    """Deflection under a unit load at ``xi`` of a rail element of length ``h`` clamped at both nodes."""
+    a, b = xi * h, (1.0 - xi) * h
+    if a <= 1e-9 * h or b <= 1e-9 * h:
+        return 0.0
+    K = _rail_stiffness(rail, a)[2:, 2:] + _rail_stiffness(rail, b)[:2, :2]
+    return float(np.linalg.solve(K, [1.0, 0.0])[0])
 
 
 def _field_matrices(h: float, kind: str, phi: float = 0.0):

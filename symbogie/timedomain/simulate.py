@@ -8,10 +8,14 @@ rail's shape functions there, ``w(x'_i) = N_i(t)^T u`` (the column ``N_i`` of
 ``B(t)``). Its contact compression and force (model notes sec. 1; positive in
 compression, displacements positive downward, ``r`` positive in a dip)::
 
-    delta_i = z_i - N_i^T u - r_i(t),
+    delta_i = z_i - (N_i^T u + g_i F_i) - r_i(t),
     F_i = kH delta_i                                   (linear)
     F_i = C_H max(delta_i, 0)^(3/2)                    (Hertz: F = 0 is loss of contact)
     f = B F,   f_v = P^T (Q0 - F)                      (P picks the wheel coordinates)
+
+where ``g_i`` is the static deflection of the loaded element clamped at its nodes
+(:meth:`~symbogie.timedomain.fem.TrackMesh.local_compliance`, zero at the nodes): the
+rail under the wheel is the interpolation plus the element's own local solution.
 
 Time integration: HHT-alpha (``alpha = 0``: Newmark average acceleration,
 ``beta = 1/4``, ``gamma = 1/2``; ``alpha`` in (0, 1/3]: ``beta = (1 + alpha)^2 / 4``,
@@ -33,7 +37,7 @@ wheel reaches its node, and kept while the wheel is near). This gives
 
 .. math::
 
-    A = (1-\alpha)\beta\,dt^2 \left(B^T S^{-1} B + P S_v^{-1} P^T\right),
+    A = (1-\alpha)\beta\,dt^2 \left(B^T S^{-1} B + P S_v^{-1} P^T\right) + \mathrm{diag}(g),
 
 the discrete counterpart of ``G + H_v`` of model notes sec. 6. Linear contact:
 ``(I + kH A) F = kH delta_free``; Hertz: Newton iterations on
@@ -464,13 +468,14 @@ def simulate(model: Model, duration: float, dt: float = 1e-4, excitation: Excita
     dofs_all, N_all = mesh.rail_shape(X.ravel())
     dofs_all = dofs_all.reshape(n_steps + 1, nw, 4)
     N_all = N_all.reshape(n_steps + 1, nw, 4)
+    g_all = mesh.local_compliance(X.ravel()).reshape(n_steps + 1, nw)  # the element interior under the load
     # ---- static state at t = 0: K u = B Q0, wheels on the rail with F = Q0
     f0 = np.zeros(mesh.n_dofs)
     np.add.at(f0, dofs_all[0], N_all[0] * Q0[:, None])
     u = spl.splu(Kt.tocsc(), permc_spec="MMD_AT_PLUS_A").solve(f0)
     v = np.zeros_like(u)
     a = np.zeros_like(u)
-    w_c = np.einsum("ik,ik->i", N_all[0], u[dofs_all[0]])
+    w_c = np.einsum("ik,ik->i", N_all[0], u[dofs_all[0]]) + g_all[0] * Q0
     if contact == "linear":
         delta0 = Q0 / kH
     else:
@@ -535,6 +540,7 @@ def simulate(model: Model, duration: float, dt: float = 1e-4, excitation: Excita
         z_free = qt[:nw] + bdt2 * Svi_bv[:nw]
         d_free = z_free - w_free - r[n + 1]
         A = (ca * bdt2) * (BtZ + PSviPT)
+        A[np.arange(nw), np.arange(nw)] += g_all[n + 1]
         if contact == "linear":
             F = np.linalg.solve(eye + kH * A, kH * d_free)
         else:
@@ -571,7 +577,7 @@ def simulate(model: Model, duration: float, dt: float = 1e-4, excitation: Excita
             np.add.at(f_prev, d1, N1 * F[:, None])
         out_F[n + 1] = F
         out_z[n + 1] = q[:nw]
-        out_w[n + 1] = np.einsum("ik,ik->i", N1, u[d1])
+        out_w[n + 1] = np.einsum("ik,ik->i", N1, u[d1]) + g_all[n + 1] * F
         if n + 1 in snap_steps:
             snaps.append(u[rail_value].copy())
         if progress is not None and ((n + 1) % every == 0 or n + 1 == n_steps):
