@@ -553,3 +553,28 @@ def test_receptance_at_the_edges_of_the_ranges_agrees_with_mpmath(name):
                 r = compare(track, f, x, speed=V, dps=50, integral=False)
             worst = max(worst, r["rel_residue"])
     assert worst < 1e-10, worst
+
+
+# -- known gaps of the Python API (modules owned elsewhere; the CLI is guarded) --------------------------------------
+@pytest.mark.xfail(
+    reason="analysis.bogie (frf, deflection) and analysis.resonance do not call numeric.receptance.check_limits / "
+    "analysis.tolerance.check_resonance_search yet (reported to the lead)",
+    raises=(OverflowError, ValueError, MemoryError, AssertionError),
+    strict=False,
+)
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda: symbogie.frf(PAPER.with_speed(1e300), [50.0]),
+        lambda: symbogie.deflection(PAPER.with_speed(1e6), [0.0]),
+        lambda: symbogie.frf(PAPER, [2e4]),
+    ],
+    ids=["frf V=1e300", "deflection V=1e6", "frf f=2e4"],
+)
+def test_python_api_refuses_out_of_range_requests_up_front(call):
+    try:
+        call()
+    except ValueError as exc:
+        assert "beyond the valid range" in str(exc)
+    else:
+        raise AssertionError("computed a result outside the documented range instead of refusing")
