@@ -578,3 +578,50 @@ def test_python_api_refuses_out_of_range_requests_up_front(call):
         assert "beyond the valid range" in str(exc)
     else:
         raise AssertionError("computed a result outside the documented range instead of refusing")
+
+
+def _frf_mpmath(model, f, dps=30):
+    """Contact forces dQ/r0 [N/m] at ``f`` [Hz] from the mpmath residue receptance (no fast kernel, no NumPy solve)."""
+    import mpmath as mp
+
+    from symbogie.analysis.reference import green_from_roots, reference_roots
+
+    veh = model.vehicle
+    x, a, masses = veh.positions, veh.offsets, veh.masses()
+    with mp.workdps(dps):
+        w = 2 * mp.pi * mp.mpf(f)
+        ref = reference_roots(model.track, w, model.speed, dps)
+        n = len(x)
+        A = mp.matrix(n, n)
+        for i in range(n):
+            for j in range(n):
+                A[i, j] = green_from_roots(ref, mp.mpf(x[i]) - mp.mpf(x[j]))
+            A[i, i] += 1 / mp.mpf(veh.contact_stiffness) - 1 / (w**2 * mp.mpf(masses[i]))
+        r = mp.matrix([-mp.exp(-1j * w * mp.mpf(ai) / mp.mpf(model.speed)) for ai in a])
+        return np.array([complex(q) for q in mp.lu_solve(A, r)])
+
+
+def _vehicle_edges():
+    R = v.FIELD_RANGES
+    veh = PAPER.vehicle
+    out = {}
+    for end, k in (("low", 0), ("high", 1)):
+        out[f"vehicle.wheel_mass {end}"] = replace(veh, wheel_mass=R["vehicle.wheel_mass"][k])
+        out[f"vehicle.contact_stiffness {end}"] = replace(veh, contact_stiffness=R["vehicle.contact_stiffness"][k])
+        out[f"vehicle.axle_spacing {end}"] = replace(veh, axle_spacing=(R["vehicle.axle_spacing"][k],) * 2)
+    out["speed at the limit"] = replace(veh, speed=v.speed_limit(PAPER.track))
+    return out
+
+
+VEHICLE_EDGES = _vehicle_edges()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", sorted(VEHICLE_EDGES))
+def test_frf_at_the_edges_of_the_vehicle_ranges_agrees_with_mpmath(name):
+    """The coupled FRF at each vehicle range's edge: fast path against A and r built in mpmath, 1e-9 of max |dQ|."""
+    model = replace(PAPER, vehicle=VEHICLE_EDGES[name])
+    for f in (50.0, 2000.0, v.FREQUENCY_MAX_HZ):
+        fast = symbogie.frf(model, [f]).contact_force[0]
+        ref = _frf_mpmath(model, f)
+        assert np.max(np.abs(fast - ref)) < 1e-9 * np.max(np.abs(ref)), (f, fast, ref)
