@@ -494,3 +494,27 @@ def test_model_file_relative_to_the_study_with_named_layers(tmp_path):
     direct = symbogie.frf(Model(Track(t.rail, tuple(s)), base.vehicle), [40.0, 80.0]).rail
     np.testing.assert_array_equal(ds["rail_displacement"].values[1, 0], direct)
     assert ds["subgrade_stiffness"].attrs["long_name"] == "subgrade stiffness"
+
+
+def test_failed_chunk_left_out_then_retried(tmp_path, monkeypatch, capsys):
+    study = grid_study(tmp_path, chunk=1)
+    ref = tmp_path / "ref.zarr"
+    sweep.run(study, out=ref, workers=1)
+    real = runner.evaluate
+
+    def crash_on_second(st, values):
+        if values[0][1] == 60.0 and values[0][0] < 150e6:  # the chunk of (100e6, 60 m/s)
+            raise MemoryError("simulated loss of a worker")
+        return real(st, values)
+
+    monkeypatch.setattr(runner, "evaluate", crash_on_second)
+    out = tmp_path / "r.zarr"
+    s = sweep.run(study, out=out, workers=1)
+    assert s.failed_chunks == (1,) and not s.complete and s.computed == 8
+    rc = cli.main(["sweep", str(study), "--out", str(out), "--workers", "1"])
+    _, err = capsys.readouterr()
+    assert rc == 2 and "1 chunk(s) failed" in err and "rerun" in err
+    monkeypatch.setattr(runner, "evaluate", real)
+    s = sweep.run(study, out=out, workers=1)
+    assert (s.computed, s.skipped, s.complete) == (1, 8, True)
+    assert_same_store(open_store(out), open_store(ref))

@@ -249,7 +249,13 @@ def _compute(study: Study, store, todo, executor, slots, finished, workers_write
         while queue or pending:
             while queue and len(pending) < 2 * slots():
                 c = queue.popleft()
-                pending[executor.submit(evaluate_chunk, core, study.values(study.region(c)), target, c)] = c
+                try:
+                    pending[executor.submit(evaluate_chunk, core, study.values(study.region(c)), target, c)] = c
+                except RuntimeError:  # a broken pool (a worker process died): what is left fails, a rerun retries
+                    failed += [c, *queue]
+                    queue.clear()
+            if not pending:
+                break
             done, _ = cf.wait(list(pending), return_when=cf.FIRST_COMPLETED)
             for fut in done:
                 c = pending.pop(fut)
