@@ -625,3 +625,18 @@ def test_frf_at_the_edges_of_the_vehicle_ranges_agrees_with_mpmath(name):
         fast = symbogie.frf(model, [f]).contact_force[0]
         ref = _frf_mpmath(model, f)
         assert np.max(np.abs(fast - ref)) < 1e-9 * np.max(np.abs(ref)), (f, fast, ref)
+
+
+def test_every_shipped_model_lies_inside_the_ranges():
+    """The ranges refuse nothing the project ships: presets, example files, preset tracks under the paper's bogie."""
+    models = {name: io.resolve_model(name) for name in io.PRESETS}
+    for path in sorted((ROOT / "examples").glob("*.toml")):
+        try:
+            models[path.name] = io.load_model(path)
+        except ValueError:  # not a model file (a study file for `symbogie sweep`)
+            assert "study" in path.read_text() or "[rail]" not in path.read_text(), path
+    for name in ("thompson_track", "one_layer", "three_layer", "timoshenko_track", "slab_track"):
+        models[name] = replace(PAPER, track=getattr(presets, name)())
+    assert len(models) >= 12
+    for name, model in models.items():
+        assert v.check_model_ranges(model) is model, name
