@@ -28,18 +28,13 @@ GENERATED = ("symbogie/numeric/_kernels/",)
 PRIVATE_ALLOWED = {
     ("symbogie.analysis.audit", "symbogie.analysis.resonance._branches"): "pole iteration to get one public home",
     ("symbogie.analysis.audit", "symbogie.analysis.resonance._newton"): "pole iteration to get one public home",
-    ("symbogie.analysis.reference", "symbogie.numeric.receptance._track_and_speed"): "receptance to publish it",
     ("symbogie.app.commands.critical", "symbogie.app.cli._table"): "use symbogie.app.cli.format_table",
     ("symbogie.app.commands.sweep_speed", "symbogie.app.cli._table"): "use symbogie.app.cli.format_table",
     ("symbogie.app.commands.sweep_speed", "symbogie.app.cli._csv"): "use symbogie.app.cli.format_csv",
     ("symbogie.app.commands.sweep_speed", "symbogie.app.cli._count"): "use symbogie.app.cli.parse_count",
     ("symbogie.app.commands.sweep_speed", "symbogie.app.cli._number"): "use symbogie.app.cli.parse_number",
     ("symbogie.model.io", "symbogie.model.vehicle._prefixed"): "vehicle variants in progress: publish it",
-    ("symbogie.numeric.green", "symbogie.numeric.roots._continued_t"): "one Horner in roots (issue 14)",
-    ("symbogie.numeric.green", "symbogie.numeric.roots._derivative_t"): "one Horner in roots (issue 14)",
-    ("symbogie.numeric.green", "symbogie.numeric.roots._horner_t"): "one Horner in roots (issue 14)",
     ("symbogie.numeric.precision", "symbogie.numeric.roots._horner_real"): "one Horner in roots (issue 14)",
-    ("symbogie.symbolic.codegen", "symbogie.symbolic.derivation._resolve"): "derivation to publish it",
 }
 
 #: "module.function" -> why it is still longer than MAX_LINES. Shrink it; never grow it.

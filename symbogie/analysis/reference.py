@@ -548,9 +548,9 @@ def compare(model, frequency_hz, x, speed=None, dps: int = 50, integral: bool = 
     ValueError
         For a bad model, frequency, position or speed (from :func:`symbogie.receptance`).
     """
-    from ..numeric.receptance import _track_and_speed, receptance  # the fast path, imported only here
+    from ..numeric.receptance import receptance, track_and_speed  # the fast path, imported only here
 
-    track, V = _track_and_speed(model, speed)
+    track, V = track_and_speed(model, speed)
     fast = complex(receptance(track, [frequency_hz], [x], speed=V)[0, 0])
     omega = 2 * mp.pi * mp.mpf(frequency_hz)
     with mp.workdps(dps):

@@ -88,10 +88,6 @@ class Roots:
     fallback: np.ndarray | None = None
 
 
-_horner = _rt.horner
-_derivative = _rt.derivative
-_companion_roots = _rt.companion_roots
-_polish = _rt.polish
 
 
 def coefficient_arrays(track: Track, omega: np.ndarray, speed: float):
@@ -147,7 +143,7 @@ def _sides(lam, P, dPw):
     if rows.size:  # d lambda / d eps only where a root is on the axis
         z = lam[rows]
         with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-            drift = 1j * _horner(dPw[rows], z) / _horner(_derivative(P[rows]), z)
+            drift = 1j * _rt.horner(dPw[rows], z) / _rt.horner(_rt.derivative(P[rows]), z)
         left[rows] = np.where(on_axis[rows], drift.real < 0, left[rows])
     return left, on_axis
 
@@ -184,12 +180,12 @@ def _robust(P: np.ndarray, d0: int = 4):
     lam = np.empty((P.shape[0], d), dtype=complex)
     far = np.zeros(lam.shape, dtype=bool)
     if (~split).any():
-        lam[~split] = _polish(P[~split], _companion_roots(P[~split]))
+        lam[~split] = _rt.polish(P[~split], _rt.companion_roots(P[~split]))
     if split.any():
         Ps = P[split]
-        near = _polish(Ps, _companion_roots(Ps[:, -(d0 + 1) :]))
+        near = _rt.polish(Ps, _rt.companion_roots(Ps[:, -(d0 + 1) :]))
         with np.errstate(over="ignore", invalid="ignore"):
-            lam[split] = np.concatenate([near, _companion_roots(Ps[:, : d - d0 + 1])], axis=1)
+            lam[split] = np.concatenate([near, _rt.companion_roots(Ps[:, : d - d0 + 1])], axis=1)
         far[split, d0:] = True
     return lam, far
 
@@ -222,7 +218,7 @@ def _fast(P: np.ndarray, dPw: np.ndarray, omega: np.ndarray, d0: int = 4):
             if idx.size < _rt.MIN_FAST:  # too short a tail to share anchors
                 break
             sel = slice(start, start + idx.size) if in_order else idx  # views when already sorted
-            lam_c, ok = _rt._continued_t(P[sel], dPw[sel], omega[sel], _rt.STRIDE)
+            lam_c, ok = _rt.continued_t(P[sel], dPw[sel], omega[sel], _rt.STRIDE)
             if ok.all():
                 lam[:, idx] = lam_c
             else:
@@ -248,7 +244,7 @@ def _roots_real(track: Track, omega: np.ndarray, speed: float):
     # residues N / P' root-major: NumPy's loops then run over the frequencies
     Pt, Nt = np.ascontiguousarray(P.T), np.ascontiguousarray(N.T)
     with np.errstate(over="ignore", invalid="ignore"):
-        res = _rt._horner_t(Nt, lam) / _rt._horner_t(_rt._derivative_t(Pt), lam)
+        res = _rt.horner_t(Nt, lam) / _rt.horner_t(_rt.derivative_t(Pt), lam)
     if far.any():
         res[far] = 0.0
     return P, dPw, lam.T, res.T, far.T, fallback
@@ -310,7 +306,7 @@ def _continued(track: Track, omega: np.ndarray, speed: float) -> Roots:
         lam[bad], left[bad] = _continued_robust(track, omega[bad], speed, base.lam[bad], base.left[bad])
     P, N, dPw = coefficient_arrays(track, omega, speed)
     P, _ = _strip_leading_zeros(P, dPw)
-    res = _horner(N, lam) / _horner(_derivative(P), lam)
+    res = _rt.horner(N, lam) / _rt.horner(_rt.derivative(P), lam)
     return Roots(omega, speed, lam, res, left, np.zeros_like(left), ~ok)
 
 
@@ -339,7 +335,7 @@ def _track_vertically(track: Track, omega: np.ndarray, speed: float, lam: np.nda
     for k in range(1, VERTICAL_STEPS + 1):
         w = omega.real + 1j * omega.imag * (k / VERTICAL_STEPS)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            slope = -_horner(dPw, cur) / _horner(_derivative(P), cur)
+            slope = -_rt.horner(dPw, cur) / _rt.horner(_rt.derivative(P), cur)
         seed = cur + np.where(np.isfinite(slope), slope, 0.0) * (w - w_prev)[:, None]
         P, _, dPw = coefficient_arrays(track, w, speed)
         P, dPw = _strip_leading_zeros(P, dPw)

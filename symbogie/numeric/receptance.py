@@ -9,7 +9,7 @@ from ..model.validate import check_real
 from ..model.vehicle import Model
 from .green import green, track_roots
 
-__all__ = ["receptance", "as_frequencies", "as_positions", "check_limits"]
+__all__ = ["receptance", "as_frequencies", "as_positions", "check_limits", "track_and_speed"]
 
 
 def as_frequencies(frequency_hz, name: str = "frequency_hz") -> np.ndarray:
@@ -76,7 +76,25 @@ def as_positions(x, name: str = "x") -> np.ndarray:
     return _real_1d(x, name, "[m]", "positions must be finite", nonnegative=False)
 
 
-def _track_and_speed(model, speed):
+def track_and_speed(model, speed):
+    """The track and the speed [m/s] of a Model (its own speed unless ``speed`` is given) or a Track.
+
+    Parameters
+    ----------
+    model : Model or Track or CustomTrack
+        What to compute for.
+    speed : float or None
+        ``V`` [m/s]; required for a track.
+
+    Returns
+    -------
+    track, speed : Track or CustomTrack, float
+
+    Raises
+    ------
+    ValueError
+        For a track without a speed, a non-finite speed, or another type of ``model``.
+    """
     if isinstance(model, Model):
         track = model.track
         speed = model.speed if speed is None else speed
@@ -152,7 +170,7 @@ def receptance(model, frequency_hz, x, speed=None) -> np.ndarray:
     ValueError
         For a bad frequency, position, speed or model, naming it.
     """
-    track, V = _track_and_speed(model, speed)
+    track, V = track_and_speed(model, speed)
     f = as_frequencies(frequency_hz)
     check_limits(track, V, f)
     xs = as_positions(x)

@@ -44,6 +44,12 @@ __all__ = [
     "certified",
     "newton_certified",
     "continued_roots",
+    "continued_t",
+    "horner",
+    "horner_t",
+    "horner_real",
+    "derivative",
+    "derivative_t",
 ]
 
 #: Largest accepted inclusion radius of a root, relative to its modulus. Newton-polished
@@ -85,7 +91,21 @@ def horner(c: np.ndarray, z: np.ndarray) -> np.ndarray:
     return out
 
 
-def _horner_real(c: np.ndarray, z: np.ndarray) -> np.ndarray:
+def horner_real(c: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """Horner for real coefficients ``c`` (n, D+1) at real points ``z`` (n, d): error bounds of the roots.
+
+    Parameters
+    ----------
+    c : float ndarray, shape (n, D + 1)
+        Coefficients, descending powers (e.g. ``|P|``).
+    z : float ndarray, shape (n, d)
+        Points (e.g. ``|lambda|``).
+
+    Returns
+    -------
+    float ndarray, shape (n, d)
+        ``sum_k c_k z^(D - k)``.
+    """
     out = np.empty(z.shape)
     out[...] = c[:, :1]
     for k in range(1, c.shape[1]):
@@ -223,7 +243,7 @@ def rounding_floor(P: np.ndarray, z: np.ndarray, denom: np.ndarray) -> np.ndarra
     ``~ 2 d eps sum |a_k| |z|^k`` (Horner's error bound)."""
     d = z.shape[1]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        return (4 * d * np.finfo(float).eps) * _horner_real(np.abs(P), np.abs(z)) / denom
+        return (4 * d * np.finfo(float).eps) * horner_real(np.abs(P), np.abs(z)) / denom
 
 
 def certified(P: np.ndarray, z: np.ndarray, tol: float = CERT_TOL) -> np.ndarray:
@@ -268,7 +288,7 @@ def _accept(P, z, r, denom, dist, tol, widen=None):
     return np.all(good, axis=1) & disjoint & separated & np.all(np.isfinite(z), axis=1)
 
 
-def _horner_t(c: np.ndarray, z: np.ndarray) -> np.ndarray:
+def horner_t(c: np.ndarray, z: np.ndarray) -> np.ndarray:
     """Horner in root-major layout: coefficients ``c`` (D+1, n), points ``z`` (d, n).
 
     The fast path keeps roots as (d, n) arrays: every NumPy loop then runs
@@ -282,7 +302,19 @@ def _horner_t(c: np.ndarray, z: np.ndarray) -> np.ndarray:
     return out
 
 
-def _derivative_t(c: np.ndarray) -> np.ndarray:
+def derivative_t(c: np.ndarray) -> np.ndarray:
+    """Coefficients of the derivative in root-major layout: ``c`` (D+1, n) -> (D, n), descending.
+
+    Parameters
+    ----------
+    c : ndarray, shape (D + 1, n)
+        Coefficients, descending powers of ``lambda``.
+
+    Returns
+    -------
+    ndarray, shape (D, n)
+        Those of ``dP/dlambda``.
+    """
     D = c.shape[0] - 1
     return c[:-1] * np.arange(D, 0, -1)[:, None]
 
@@ -302,8 +334,8 @@ def _nearest_t(z: np.ndarray) -> np.ndarray:
 def _newton_certified_t(P: np.ndarray, dP: np.ndarray, z: np.ndarray):
     """Root-major core of :func:`newton_certified`: P, dP (D+1, n), (D, n); z (d, n)."""
     d = z.shape[0]
-    pz = _horner_t(P, z)
-    dpz = _horner_t(dP, z)
+    pz = horner_t(P, z)
+    dpz = horner_t(dP, z)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         step = pz / dpz
     a = np.abs(step)  # nan or inf where P' vanished: those rows fail below
@@ -364,7 +396,7 @@ def newton_certified(P: np.ndarray, z: np.ndarray, dP: np.ndarray | None = None)
     ok : bool ndarray, shape (n,)
         Rows certified.
     """
-    dPt = _derivative_t(P.T) if dP is None else dP.T
+    dPt = derivative_t(P.T) if dP is None else dP.T
     znew, ok = _newton_certified_t(np.ascontiguousarray(P.T), np.ascontiguousarray(dPt), np.ascontiguousarray(z.T))
     return znew.T.copy(), ok
 
@@ -373,14 +405,14 @@ def _newton_t(P: np.ndarray, dP: np.ndarray, z: np.ndarray, steps: int) -> np.nd
     z = z.copy()
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         for _ in range(steps):
-            z -= _horner_t(P, z) / _horner_t(dP, z)
+            z -= horner_t(P, z) / horner_t(dP, z)
     return z
 
 
 def newton(P: np.ndarray, z: np.ndarray, steps: int) -> np.ndarray:
     """Plain Newton steps on every root of each row (no safeguard: the certificate judges)."""
     Pt = np.ascontiguousarray(P.T)
-    return _newton_t(Pt, _derivative_t(Pt), np.ascontiguousarray(z.T), steps).T.copy()
+    return _newton_t(Pt, derivative_t(Pt), np.ascontiguousarray(z.T), steps).T.copy()
 
 
 def _seeds(P, dPw, omega, anchor_index, anchor_lam):
@@ -394,7 +426,7 @@ def _seeds(P, dPw, omega, anchor_index, anchor_lam):
     lam_a = np.ascontiguousarray(anchor_lam.T)  # (d, na)
     Pa, Wa = np.ascontiguousarray(P[A].T), np.ascontiguousarray(dPw[A].T)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        slope = -_horner_t(Wa, lam_a) / _horner_t(_derivative_t(Pa), lam_a)
+        slope = -horner_t(Wa, lam_a) / horner_t(derivative_t(Pa), lam_a)
     slope[~np.isfinite(slope)] = 0.0
     if len(A) > 1:
         pos = np.arange(n)
@@ -430,12 +462,31 @@ def continued_roots(P: np.ndarray, dPw: np.ndarray, omega: np.ndarray, stride: i
     ok : bool ndarray, shape (n,)
         Rows that passed :func:`newton_certified`; the others must be recomputed robustly.
     """
-    lam_t, ok = _continued_t(P, dPw, omega, stride, seeds)
+    lam_t, ok = continued_t(P, dPw, omega, stride, seeds)
     return lam_t.T, ok
 
 
-def _continued_t(P, dPw, omega, stride, seeds=None):
-    """:func:`continued_roots` returning the roots root-major, (d, n)."""
+def continued_t(P, dPw, omega, stride, seeds=None):
+    """:func:`continued_roots` returning the roots root-major, (d, n).
+
+    Parameters
+    ----------
+    P, dPw : complex ndarray, shape (n, D + 1)
+        Coefficients of ``P`` and ``dP/domega``, descending, on a sorted real grid.
+    omega : float ndarray, shape (n,)
+        The grid [rad/s].
+    stride : int
+        Frequencies between eigenvalue anchors.
+    seeds : optional
+        Starting roots at the anchors (else companion eigenvalues).
+
+    Returns
+    -------
+    lam : complex ndarray, shape (d, n)
+        Roots [1/m].
+    ok : bool ndarray, shape (n,)
+        Rows the inclusion certificate vouches for.
+    """
     n = P.shape[0]
     if seeds is None:
         A = np.unique(np.r_[np.arange(0, n, stride), n - 1])
@@ -451,7 +502,7 @@ def _continued_t(P, dPw, omega, stride, seeds=None):
     else:
         A = np.zeros(0, int)
     Pt = np.ascontiguousarray(P.T)
-    dPt = _derivative_t(Pt)
+    dPt = derivative_t(Pt)
     z = _newton_t(Pt, dPt, np.ascontiguousarray(seeds.T), NEWTON_STEPS - 1)
     if A.size:
         z[:, A] = anchor_lam.T
@@ -463,3 +514,7 @@ def _continued_t(P, dPw, omega, stride, seeds=None):
         z[:, bad] = z_bad
         ok[bad] = ok_bad
     return z, ok
+
+
+# the names of symbogie 0.1 (used by a module being written in parallel; removed once it switches)
+_horner_real = horner_real

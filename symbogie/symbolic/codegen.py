@@ -22,7 +22,7 @@ from __future__ import annotations
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
-from .derivation import V, _resolve, characteristic_polynomial, lam, omega, rail_cofactor
+from .derivation import V, characteristic_polynomial, lam, omega, rail_cofactor, resolve_chain
 
 __all__ = ["kernel_source"]
 
@@ -84,7 +84,7 @@ def kernel_source(chain, generator_version: str) -> str:
         The module's source. Deterministic: the same chain and generator
         version give the same text.
     """
-    spec = _resolve(chain)
+    spec = resolve_chain(chain)
     topo = spec.signature
     names = ("omega", "V") + tuple(str(p) for p in spec.parameters)
     P = characteristic_polynomial(spec)

@@ -54,6 +54,7 @@ __all__ = [
     "greens_function",
     "VariantSpec",
     "builtin_spec",
+    "resolve_chain",
     "unknowns",
 ]
 
@@ -100,7 +101,24 @@ class VariantSpec:
         return "".join(c[0] for c in split_signature(self.signature)[1])
 
 
-def _resolve(chain) -> VariantSpec:
+def resolve_chain(chain) -> VariantSpec:
+    """The :class:`VariantSpec` of a chain given in any accepted form.
+
+    Parameters
+    ----------
+    chain : Track or CustomTrack or str or VariantSpec
+        A track, a user's variant, a signature (``'SMS'``, ``'T-S-M-S'``) or a spec.
+
+    Returns
+    -------
+    VariantSpec
+        Its fields, equations, parameters and loaded field.
+
+    Raises
+    ------
+    ValueError
+        For anything else (the message names ``chain``) or an invalid signature.
+    """
     if isinstance(chain, VariantSpec):
         return chain
     if isinstance(chain, CustomTrack):
@@ -118,7 +136,7 @@ def _resolve(chain) -> VariantSpec:
 
 def _topology(chain) -> str:
     """The signature of ``chain`` (the kernel key)."""
-    return _resolve(chain).signature
+    return resolve_chain(chain).signature
 
 
 def symbols_for(chain) -> dict[str, sp.Symbol]:
@@ -150,7 +168,7 @@ def symbols_for(chain) -> dict[str, sp.Symbol]:
         If ``chain`` is not a Track, a VariantSpec or a valid signature (the
         message names ``chain``, ``signature`` or ``support[i].kind``).
     """
-    return {str(p): p for p in _resolve(chain).parameters}
+    return {str(p): p for p in resolve_chain(chain).parameters}
 
 
 def _symbols(names) -> dict[str, sp.Symbol]:
@@ -305,7 +323,7 @@ def fixed_frame_equations(chain) -> list[sp.Expr]:
         If ``chain`` is not a Track, a VariantSpec or a valid signature (the
         message names ``chain``, ``signature`` or ``support[i].kind``).
     """
-    spec = _resolve(chain)
+    spec = resolve_chain(chain)
     eqs = list(spec.equations)
     eqs[spec.load_field] -= F(t) * sp.DiracDelta(xp - V * t - xi)
     return [sp.expand(e) for e in eqs]
@@ -327,7 +345,7 @@ def unknowns(chain, frame: str = "moving") -> list[sp.Expr]:
         The applied field functions.
     """
     arg = xp if frame == "fixed" else x
-    return [f(arg, t) for f in _resolve(chain).fields]
+    return [f(arg, t) for f in resolve_chain(chain).fields]
 
 
 def moving_frame_equations(chain) -> list[sp.Expr]:
@@ -358,7 +376,7 @@ def moving_frame_equations(chain) -> list[sp.Expr]:
         alternate or end in a spring (the message names ``support[i].kind``).
     """
     fixed = fixed_frame_equations(chain)
-    u = _resolve(chain).fields
+    u = resolve_chain(chain).fields
     n = len(u)
     out = []
     for e in fixed:
@@ -434,7 +452,7 @@ def operator_matrix(chain, variable: sp.Symbol = lam) -> sp.Matrix:
         ``'M'`` (the message names ``chain``), or the string does not
         alternate or end in a spring (the message names ``support[i].kind``).
     """
-    L = _operator_matrix_cached(_resolve(chain))
+    L = _operator_matrix_cached(resolve_chain(chain))
     return L if variable is lam else L.subs(lam, variable)
 
 
@@ -528,7 +546,7 @@ def rail_cofactor(chain) -> sp.Poly:
     L = operator_matrix(chain)
     if L.shape[0] == 1:
         return sp.Poly(sp.Integer(1), lam)
-    k = _resolve(chain).load_field
+    k = resolve_chain(chain).load_field
     keep = [i for i in range(L.shape[0]) if i != k]
     return _det_poly(L.extract(keep, keep))
 
@@ -658,7 +676,7 @@ def derive(chain) -> Derivation:
         ``'M'`` (the message names ``chain``), or the string does not
         alternate or end in a spring (the message names ``support[i].kind``).
     """
-    spec = _resolve(chain)
+    spec = resolve_chain(chain)
     return Derivation(
         topology=spec.topology,
         signature=spec.signature,
