@@ -322,6 +322,11 @@ def test_fuzzed_model_files_give_a_result_or_one_clean_line(capsys, tmp_path_fac
         result = json.loads(target.read_text())
         assert all_finite(result) and len(result["frequency_hz"]) == 2
         assert sorted(os.listdir(d)) == ["m.toml", "out.json"]
+        model = io.load_model(path)  # accepted: the model is inside every documented range
+        assert v.check_model_ranges(model) is model
+        a = np.asarray(result["contact_force"])
+        api = symbogie.frf(model, [50.0, 70.0]).contact_force
+        np.testing.assert_allclose(a[..., 0] + 1j * a[..., 1], api, rtol=1e-12, atol=0)
     else:
         assert_refusal(rc, out, err)
         assert re.match(r"symbogie: error: \S+", err)
