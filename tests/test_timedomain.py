@@ -212,7 +212,7 @@ def _compare(est, ref, mag_tol, phase_tol, names=("contact_force", "wheel", "rai
 def test_frf_estimate_matches_the_frequency_domain_one_wheel():
     model = one_wheel(presets.mazilu_gheti())
     f = [50.0, 100.0]
-    est = td.frf_estimate(model, f, settle=0.25, window=0.1, **QUICK)
+    est = td.frf_estimate(model, f, settle=0.2, window=0.1, **QUICK)
     _compare(est, symbogie.frf(model, f), 0.01, 0.01)
 
 
@@ -336,13 +336,13 @@ def test_a_dipped_joint_gives_p1_then_p2_at_the_wheel_on_track_frequency():
 # -- excitations --------------------------------------------------------------------------------------------
 def test_random_profile_has_the_variance_of_its_psd():
     A, n0 = 1e-7, 0.05  # S(n) = A / (n0 + n)^2 [m^2/(cycle/m)]
-    prof = td.RandomProfile(lambda n: A / (n0 + n) ** 2, 0.1, 10.0, n_components=500, seed=3)
-    exact = A * (1 / (n0 + 0.1) - 1 / (n0 + 10.0))
+    prof = td.RandomProfile(lambda n: A / (n0 + n) ** 2, 0.1, 5.0, n_components=250, seed=3)
+    exact = A * (1 / (n0 + 0.1) - 1 / (n0 + 5.0))
     assert prof.variance == pytest.approx(exact, rel=3e-3)  # midpoint rule of int S dn, error ~ dn^2 S''/24
-    x = np.linspace(0.0, 1000.0, 50_001)
+    x = np.linspace(0.0, 1000.0, 20_001)  # 4 points per shortest wavelength
     r = prof.irregularity(0, x)
     assert np.mean(r**2) == pytest.approx(prof.variance, rel=0.1)  # sample estimate over 100 longest waves
-    again = td.RandomProfile(lambda n: A / (n0 + n) ** 2, 0.1, 10.0, n_components=500, seed=3)
+    again = td.RandomProfile(lambda n: A / (n0 + n) ** 2, 0.1, 5.0, n_components=250, seed=3)
     np.testing.assert_array_equal(again.irregularity(1, x[:100]), r[:100])
 
 
@@ -375,10 +375,11 @@ def test_wheel_flat_repeats_every_circumference_on_its_wheel_only():
 
 def test_a_wheel_flat_hits_once_per_revolution():
     model = one_wheel(presets.mazilu_gheti(30.0))
-    flat = td.WheelFlat(depth=0.5e-3, length=0.08, wheel=0, wheel_radius=0.46, position=0.5)
-    res = td.simulate(model, 0.23, dt=1e-4, excitation=flat, contact="hertz", **QUICK)
+    R = 0.3  # a small wheel: three revolutions in 0.15 s
+    flat = td.WheelFlat(depth=0.5e-3, length=0.08, wheel=0, wheel_radius=R, position=0.5)
+    res = td.simulate(model, 0.15, dt=1e-4, excitation=flat, contact="hertz", **QUICK)
     F = res.contact_force[:, 0]
-    hits = 0.5 + 2 * math.pi * 0.46 * np.arange(3)  # positions where the flat meets the rail
+    hits = 0.5 + 2 * math.pi * R * np.arange(3)  # positions where the flat meets the rail
     peaks = []
     for xh in hits:
         tk = xh / 30.0
@@ -386,7 +387,7 @@ def test_a_wheel_flat_hits_once_per_revolution():
         assert F[win].max() > 1.3e5  # an impact at each revolution
         peaks.append(res.time[win][np.argmax(F[win])])
     # one impact per revolution: peaks 2 pi R / V apart (to a few time steps)
-    np.testing.assert_allclose(np.diff(peaks), 2 * math.pi * 0.46 / 30.0, atol=5e-4)
+    np.testing.assert_allclose(np.diff(peaks), 2 * math.pi * R / 30.0, atol=5e-4)
     quiet = res.time < hits[0] / 30
     assert np.all(F[quiet] == pytest.approx(1e5, rel=3e-3))  # before the first impact: static load (+ start-up)
 
@@ -436,7 +437,7 @@ def test_a_bogie_and_body_vehicle_matches_the_frequency_domain():
     pytest.importorskip("symbogie.model.vehicle").__dict__.get("Bogie") or pytest.skip("no Bogie in the model")
     model = _bogie_model(body=True)
     f = [20.0, 50.0]
-    est = td.frf_estimate(model, f, settle=0.3, window=0.1, **QUICK)
+    est = td.frf_estimate(model, f, settle=0.2, window=0.1, **QUICK)
     _compare(est, symbogie.frf(model, f), 0.01, 0.01)
 
 
