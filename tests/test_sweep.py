@@ -305,6 +305,7 @@ def test_killed_process_resumes(tmp_path):
 
 
 # -- a Dask cluster ---------------------------------------------------------------------------------------------
+@pytest.mark.slow
 def test_local_cluster_with_a_killed_worker_equals_serial(tmp_path):
     """2 workers, one SIGKILLed after the first chunk: every chunk present and equal to a serial run.
 
@@ -339,10 +340,11 @@ def test_local_cluster_with_a_killed_worker_equals_serial(tmp_path):
 def test_cli_runs_and_resumes(tmp_path, capsys):
     study = grid_study(tmp_path)
     out = tmp_path / "cli.zarr"
-    rc = cli.main(["sweep", str(study), "--out", str(out), "--workers", "1"])
+    rc = cli.main(["sweep", str(study), "--out", str(out), "--workers", "2"])  # a LocalCluster, workers write
     text, err = capsys.readouterr()
     assert rc == 0, err
-    assert "9 models in 6 chunks" in text and "computed 6 chunks" in text and "failed models: 0" in text
+    assert "9 models in 6 chunks" in text and "computed 6 chunks on LocalCluster(2)" in text
+    assert "failed models: 0" in text
     rc = cli.main(["sweep", str(study), "--out", str(out), "--workers", "1"])
     text, err = capsys.readouterr()
     assert rc == 0 and "skipped 6" in text

@@ -12,11 +12,15 @@ Execution (:func:`run`):
   code runs everywhere; only the scheduler differs.
 
 At most two chunks per worker are in flight, so memory is bounded by the chunk
-size whatever the study size. Results come back to this process, which alone
-writes the store (:class:`~symbogie.sweep.store.Store`), chunk by chunk, each
-with its completion record last. A rerun with the same ``out`` skips finished
-chunks; a worker that dies has its chunks recomputed by the scheduler
-(Dask retries a task whose worker was lost).
+size whatever the study size. Local workers write the FRFs, deflections and
+texts of their chunk into the store themselves (``write="workers"``); with a
+remote scheduler the results come back and this process writes them
+(``write="driver"``; choose ``"workers"`` when the workers share the file
+system). The resonances and each chunk's completion record, last, are always
+written by this process (:class:`~symbogie.sweep.store.Store`). A rerun with
+the same ``out`` skips finished chunks; a worker that dies has its chunks
+recomputed by the scheduler (Dask retries a task whose worker was lost); a
+chunk whose task fails anyway is left out and reported, and a rerun computes it.
 """
 
 from __future__ import annotations
@@ -176,7 +180,9 @@ def _executor(scheduler, workers, n_todo):
     # FRF temporaries (~100 kB) then cost a page-fault round trip each; memory is bounded by the chunks.
     environ = {k: v for k, v in dask.config.get("distributed.nanny.pre-spawn-environ", {}).items()
                if k != "MALLOC_TRIM_THRESHOLD_"}
-    with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}):
+    # The statistical profiler samples every worker thread each 10 ms: a cost per second of work, and no
+    # dashboard is started here to show it.
+    with dask.config.set({"distributed.nanny.pre-spawn-environ": environ, "distributed.worker.profile.enabled": False}):
         cluster = LocalCluster(
             n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0",
             silence_logs=logging.ERROR,
