@@ -476,6 +476,28 @@ def test_result_to_dict_csv_npz_and_plot(tmp_path):
     np.testing.assert_allclose(ax.lines[0].get_ydata(), res.contact_force[:, 0] / 1e3)
 
 
+def test_plots_of_the_other_quantities_and_the_animation():
+    model = presets.mazilu_gheti()
+    res = td.simulate(model, 0.004, dt=2e-4, excitation=td.Harmonic(0.6, 1e-5), snapshots=[0.0, 0.002, 0.004],
+                      **QUICK)
+    ax = res.plot(quantity="wheel_displacement")
+    np.testing.assert_allclose(ax.lines[1].get_ydata(), res.wheel_displacement[:, 1] * 1e3)
+    with pytest.raises(ValueError, match="quantity"):
+        res.plot(quantity="speed")
+    assert res.snapshot_deflection.shape == (3, res.snapshot_x.size)
+    # the snapshot at t = 0 is the static line under the three wheels: the frequency domain at V = 0
+    x_rel = res.snapshot_x - res.wheel_position[0, 0]
+    keep = np.abs(x_rel + 2.0) < 8.0
+    static = symbogie.deflection(model.with_speed(0.0), x_rel[keep])
+    assert np.max(np.abs(res.snapshot_deflection[0, keep] - static)) < 1e-4 * np.max(static)
+    anim = res.animate()
+    anim._func(2)  # draw the last frame
+    line = anim._fig.axes[0].lines[0]
+    np.testing.assert_allclose(line.get_ydata(), res.snapshot_deflection[2] * 1e3)
+    with pytest.raises(ValueError, match="snapshots"):
+        td.simulate(model, 0.001, dt=2e-4, **QUICK).animate()
+
+
 def test_progress_callback_is_called_up_to_the_total():
     calls = []
     td.simulate(one_wheel(presets.mazilu_gheti()), 0.01, dt=1e-4, progress=lambda d, n: calls.append((d, n)),

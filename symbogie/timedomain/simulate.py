@@ -245,30 +245,95 @@ class SimulationResult:
         np.savez(path, speed=self.speed, dt=self.dt, element_length=self.element_length, contact=self.contact,
                  track_length=self.track_length, **arrays)
 
-    def plot(self, ax=None):
-        """Draw the contact forces [kN] against time [s] (matplotlib, imported lazily).
+    def plot(self, ax=None, quantity: str = "contact_force"):
+        """Draw a time history per wheel against time [s] (matplotlib, imported lazily).
 
         Parameters
         ----------
         ax : matplotlib.axes.Axes, optional
             Where to draw; a new figure if None.
+        quantity : str, optional
+            ``'contact_force'`` [kN] (default), ``'wheel_displacement'``,
+            ``'rail_displacement'`` or ``'irregularity'`` [mm].
 
         Returns
         -------
         matplotlib.axes.Axes
             The axes drawn on.
+
+        Raises
+        ------
+        ValueError
+            For an unknown ``quantity``.
         """
+        labels = {"contact_force": ("contact force F [kN]", 1e-3), "wheel_displacement": ("wheel z [mm]", 1e3),
+                  "rail_displacement": ("rail under the wheel w [mm]", 1e3), "irregularity": ("irregularity r [mm]",
+                                                                                               1e3)}
+        if quantity not in labels:
+            raise ValueError(f"quantity: expected one of {', '.join(labels)}, got {quantity!r}")
         if ax is None:
             import matplotlib.pyplot as plt
 
             _, ax = plt.subplots(figsize=(7, 3.5))
+        label, scale = labels[quantity]
+        data = getattr(self, quantity)
         for i in range(self.n_wheels):
-            ax.plot(self.time, self.contact_force[:, i] / 1e3, lw=1, label=f"wheel {i + 1}")
+            ax.plot(self.time, data[:, i] * scale, lw=1, label=f"wheel {i + 1}")
         ax.set_xlabel("time t [s]")
-        ax.set_ylabel("contact force F [kN]")
+        ax.set_ylabel(label)
         ax.set_title(f"{self.contact} contact, V = {self.speed:g} m/s")
         ax.legend(loc="best", fontsize="small")
         return ax
+
+    def animate(self, interval: float = 50.0, ax=None):
+        """An animation of the rail deflection snapshots under the passing wheels (for notebooks).
+
+        Needs ``snapshots=`` in :func:`simulate`. Display it in Jupyter with
+        ``IPython.display.HTML(anim.to_jshtml())``.
+
+        Parameters
+        ----------
+        interval : float, optional
+            Delay between frames [ms] (default 50).
+        ax : matplotlib.axes.Axes, optional
+            Where to draw; a new figure if None.
+
+        Returns
+        -------
+        matplotlib.animation.FuncAnimation
+            One frame per snapshot: the deflection [mm] along the track [m] and the wheels.
+
+        Raises
+        ------
+        ValueError
+            If the run stored no snapshots.
+        """
+        if self.snapshot_time.size == 0:
+            raise ValueError("snapshots: this run stored none; pass snapshots=[t, ...] to simulate()")
+        from matplotlib.animation import FuncAnimation
+
+        if ax is None:
+            import matplotlib.pyplot as plt
+
+            _, ax = plt.subplots(figsize=(8, 3))
+        fig = ax.figure
+        w = self.snapshot_deflection * 1e3
+        (line,) = ax.plot(self.snapshot_x, w[0], lw=1.2)
+        (dots,) = ax.plot([], [], "v", ms=8)
+        ax.set_ylim(np.max(w) * 1.15 + 1e-9, np.min(w) - 0.15 * abs(np.max(w)) - 1e-9)  # downward positive: down
+        ax.set_xlabel("track position x' [m]")
+        ax.set_ylabel("rail deflection w [mm]")
+        title = ax.set_title("")
+        steps = np.rint(self.snapshot_time / self.dt).astype(int)
+
+        def frame(k):
+            line.set_ydata(w[k])
+            n = min(steps[k], self.time.size - 1)
+            dots.set_data(self.wheel_position[n], self.rail_displacement[n] * 1e3)
+            title.set_text(f"t = {self.snapshot_time[k]:.4f} s")
+            return line, dots, title
+
+        return FuncAnimation(fig, frame, frames=len(steps), interval=interval, blit=False)
 
 
 def _check_number(name, value, positive=False, nonnegative=False):
