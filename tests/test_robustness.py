@@ -645,3 +645,49 @@ def test_every_shipped_model_lies_inside_the_ranges():
     assert len(models) >= 12
     for name, model in models.items():
         assert v.check_model_ranges(model) is model, name
+
+
+# -- fuzz: the Python functions the ranges guard -----------------------------------------------------------------
+ODD = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.sampled_from([0.0, -0.0, 1e-300, -1e-300, 1e300, 5e-324, 1e4, 2e4, 2599.0, 2600.0]),
+    st.integers(-(10**30), 10**30),
+    st.text(max_size=5),
+    st.none(),
+    st.booleans(),
+    st.complex_numbers(max_magnitude=1e3),
+)
+ARRAYS = st.one_of(ODD, st.lists(ODD, max_size=6), st.lists(st.lists(st.floats(0, 100), max_size=3), max_size=3))
+
+
+@FUZZ
+@given(f=ARRAYS, x=ARRAYS, speed=st.one_of(st.none(), ODD))
+@example(f=[50.0], x=[0.0], speed=1e300)
+@example(f=[2e4], x=[0.0], speed=60.0)
+@example(f=[1e4], x=[-1e4, 1e4], speed=-2599.0)
+def test_fuzzed_receptance_gives_finite_values_or_a_value_error(f, x, speed):
+    try:
+        G = symbogie.receptance(PAPER, f, x, speed=speed)
+    except (ValueError, TypeError) as exc:
+        assert re.match(r"[\w.\[\]-]+: ", str(exc)), exc  # names the field first
+        return
+    assert np.all(np.isfinite(G))
+
+
+DICTS = st.recursive(
+    ODD | st.lists(ODD, max_size=3),
+    lambda inner: st.dictionaries(st.sampled_from(["rail", "support", "vehicle", "kind", "mass", "speed", "x"]), inner)
+    | st.lists(inner, max_size=3),
+    max_leaves=12,
+)
+
+
+@FUZZ
+@given(data=DICTS)
+def test_fuzzed_model_dicts_give_a_model_or_a_value_error(data):
+    try:
+        model = io.model_from_dict(data)
+    except (ValueError, TypeError) as exc:
+        assert str(exc)
+        return
+    assert model.vehicle.n_wheels >= 1

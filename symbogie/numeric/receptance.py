@@ -130,12 +130,14 @@ def check_limits(
     Raises
     ------
     ValueError
-        Naming the field, the value and the valid range.
+        Naming the field, the value and the valid range (or an empty frequency array).
     """
     from ..model.validate import check_frequencies_max, check_speed
 
     check_speed(speed_name, speed, track)
-    if frequency_hz is not None and np.size(frequency_hz):
+    if frequency_hz is not None:
+        if not np.size(frequency_hz):
+            raise ValueError(f"{frequency_name}: expected at least one frequency [Hz], got an empty array")
         check_frequencies_max(frequency_name, float(np.max(frequency_hz)))
 
 
