@@ -264,10 +264,15 @@ def format_csv(header, rows) -> str:
     -------
     str
     """
-    lines = [",".join(header)]
+    import csv
+    import io
+
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")  # quotes a string cell that holds a comma or a quote
+    w.writerow(header)
     for row in rows:
-        lines.append(",".join(v if isinstance(v, str) else repr(float(v)) for v in row))
-    return "\n".join(lines) + "\n"
+        w.writerow([v if isinstance(v, str) else repr(float(v)) for v in row])
+    return buf.getvalue()
 
 
 def format_table(header, rows, fmt="{:.6g}", width: int | None = None) -> str:
