@@ -350,8 +350,8 @@ def test_undamped_at_exactly_vcr_refuses():
     vcr = critical_speeds(track).speed[0]
     with pytest.raises(ValueError, match="V_cr"):
         speed_sweep(_one_wheel(track), [0.5 * vcr, vcr], resonances=False)
-    R = track_roots(track, [0.0], vcr)
     with pytest.raises(ValueError, match=r"V = .* m/s is the critical speed V_cr"):
+        R = track_roots(track, [0.0], vcr)  # raises here once track_roots calls refine_roots itself
         precision.refine_roots(track, [0.0], vcr, R)
     # just off it the undamped response is finite and is computed
     s = speed_sweep(_one_wheel(track), [0.9 * vcr], resonances=False)
@@ -359,9 +359,19 @@ def test_undamped_at_exactly_vcr_refuses():
 
 
 # ------------------------------------------------------------------ precision near V_cr
+def _double_roots(track, omega, V):
+    """track_roots without the automatic high-precision step (whether or not green.py calls it)."""
+    auto = precision.AUTO
+    precision.AUTO = False
+    try:
+        return track_roots(track, omega, V)
+    finally:
+        precision.AUTO = auto
+
+
 def _errors(track, V, f=0.0, s=(0.0, 2.0, -2.0), dps=60):
     omega = 2 * np.pi * f
-    R = track_roots(track, [omega], V)
+    R = _double_roots(track, [omega], V)
     R2, info = precision.refine_roots(track, [omega], V, R, info=True)
     exact = np.array([complex(ref.residue_green(track, omega, V, x, dps=dps)) for x in s])
     g0 = abs(exact[0])
@@ -416,7 +426,7 @@ def test_cancellation_estimate_is_cheap_and_quiet_on_ordinary_grids():
     """On the paper's preset grid nothing is refined (the fast path stays the path)."""
     track = presets.mazilu_gheti_track()
     omega = 2 * np.pi * np.linspace(10, 2000, 2000)
-    R = track_roots(track, omega, 60.0)
+    R = _double_roots(track, omega, 60.0)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         R2, info = precision.refine_roots(track, omega, 60.0, R, info=True)
@@ -594,3 +604,26 @@ def test_two_layer_critical_speeds_over_parameter_scales(EI_, m1, k1, m2, k2):
     assert [n for _, n in brute] == list(c.branch)
     for (v, _), vs in zip(brute, c.speed):
         assert abs(vs / v - 1) < 1e-10
+
+
+def _hooked() -> bool:
+    import inspect
+
+    from symbogie.numeric import green as green_module
+
+    return "refine_roots" in inspect.getsource(green_module.track_roots)
+
+
+@pytest.mark.skipif(not _hooked(), reason="track_roots does not call precision.refine_roots yet (hook not wired)")
+def test_public_receptance_takes_the_precision_path_near_vcr():
+    """With the hook in track_roots, symbogie.receptance itself is right at V_cr of a very lightly damped
+    track (double precision alone misses by ~1e-6 |G(0)|, test_precision_path_recovers_digits_near_vcr)."""
+    track = presets.one_layer().with_damping_scaled(1e-10)
+    V = critical_speeds(track).lowest
+    x = [0.0, 2.0, -2.0]
+    g = symbogie.receptance(track, [0.0], x, speed=V)[0]
+    exact = np.array([complex(ref.residue_green(track, 0.0, V, s, dps=60)) for s in x])
+    assert np.max(np.abs(g - exact)) < 1e-8 * abs(exact[0])
+    before = precision.stats()["refined"]
+    symbogie.receptance(track, [0.0], x, speed=V)
+    assert precision.stats()["refined"] == before + 1

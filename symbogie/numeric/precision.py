@@ -60,8 +60,11 @@ from . import roots as _rt
 from .green import Roots, coefficient_arrays
 from .wavenumber import moving_operator, phase_speed_minima
 
-__all__ = ["cancellation_error", "refine_roots", "polynomials_mp", "stats", "TOL", "SAFETY", "AT_CRITICAL_RTOL"]
+__all__ = ["cancellation_error", "refine_roots", "polynomials_mp", "stats", "AUTO", "TOL", "SAFETY", "AT_CRITICAL_RTOL"]
 
+#: Set to False to switch off the automatic call from :func:`symbogie.numeric.green.track_roots`
+#: (``refine_roots(..., auto=True)``): double precision only, e.g. to show what it loses.
+AUTO = True
 #: Target accuracy of ``G`` relative to ``|G(0)|``.
 TOL = 1e-8
 #: The estimate must be below ``TOL / SAFETY`` for a row to keep its double-precision roots.
@@ -367,6 +370,7 @@ def refine_roots(
     reach: float = 10.0,
     max_dps: int = 400,
     info: bool = False,
+    auto: bool = False,
 ):
     """``roots`` with the rows that double precision cannot carry recomputed in mpmath.
 
@@ -402,6 +406,9 @@ def refine_roots(
         Also return a dict ``{"rows", "dps", "estimate", "summation", "g0", "seconds"}``:
         the rows recomputed, their digits, the estimates before, and the time
         spent recomputing [s].
+    auto : bool, optional
+        True for the automatic call from :func:`symbogie.numeric.green.track_roots`:
+        then nothing is done while :data:`AUTO` is False. Default False.
 
     Returns
     -------
@@ -423,6 +430,8 @@ def refine_roots(
         level only.
     """
     omega = np.atleast_1d(np.asarray(omega))
+    if auto and not AUTO:
+        return (roots, None) if info else roots
     if isinstance(track, Track) and track.undamped and np.any(omega == 0):
         v_cr = _critical_near(track, speed)
         if v_cr is not None:
