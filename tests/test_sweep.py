@@ -520,3 +520,18 @@ def test_failed_chunk_left_out_then_retried(tmp_path, monkeypatch, capsys):
     s = sweep.run(study, out=out, workers=1)
     assert (s.computed, s.skipped, s.complete) == (1, 8, True)
     assert_same_store(open_store(out), open_store(ref))
+
+
+def test_progress_bar_counts_chunks_with_rate_and_eta(tmp_path):
+    from symbogie.app.output import Progress
+
+    study = grid_study(tmp_path)  # 6 chunks
+    out = tmp_path / "p.zarr"
+    with Progress(100, enabled=False) as bar:
+        s = sweep.run(study, out=out, workers=1, progress=bar)
+        assert bar.total == 6 and bar.done == 6 and s.computed == 6
+        assert re.fullmatch(r"9/9 models, [0-9.e+]+ models/s, ETA 0:00", bar.label), bar.label
+    seen = []
+    sweep.run(study, out=tmp_path / "r.zarr", workers=1, progress=lambda *a: seen.append(a))
+    assert [a[:2] for a in seen] == [(2, 9), (3, 9), (5, 9), (6, 9), (8, 9), (9, 9)]
+    assert all(a[2] > 0 and a[3] >= 0 for a in seen) and seen[-1][3] == 0

@@ -253,7 +253,8 @@ def _compute(study: Study, store, todo, executor, slots, finished, workers_write
     failed = []
     try:
         while queue or pending:
-            while queue and len(pending) < 2 * slots():
+            window = 1 if isinstance(executor, _Serial) else 2 * slots()  # in this process: one at a time
+            while queue and len(pending) < window:
                 c = queue.popleft()
                 try:
                     pending[executor.submit(evaluate_chunk, core, study.values(study.region(c)), target, c)] = c
@@ -301,6 +302,8 @@ def _start(study: Study, out, scheduler, workers, progress):
             raise ValueError(f"--out: directory {parent!r} is not writable")
     if todo:  # connect / start the workers before creating anything
         if hasattr(progress, "step"):
+            if isinstance(getattr(progress, "total", None), int):
+                progress.total = len(todo)  # a Progress bar counts the chunks of this run
             progress.step(f"starting workers for {len(todo)} chunks ({len(done)} already done)")
         executor, slots, label, closers, local = _executor(scheduler, workers, len(todo))
         try:
