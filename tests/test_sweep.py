@@ -535,3 +535,16 @@ def test_progress_bar_counts_chunks_with_rate_and_eta(tmp_path):
     sweep.run(study, out=tmp_path / "r.zarr", workers=1, progress=lambda *a: seen.append(a))
     assert [a[:2] for a in seen] == [(2, 9), (3, 9), (5, 9), (6, 9), (8, 9), (9, 9)]
     assert all(a[2] > 0 and a[3] >= 0 for a in seen) and seen[-1][3] == 0
+
+
+def test_the_docs_study_snippets_parse():
+    import tomllib
+
+    text = (ROOT / "docs" / "sweep.md").read_text()
+    blocks = re.findall(r"```toml\n(.*?)```", text, flags=re.S)
+    grid = sweep.parse_study(tomllib.loads(blocks[0]))
+    assert grid.shape == (3, 4) and grid.chunk_size == 4 and grid.dims == ("pad_stiffness", "ballast_stiffness")
+    head = blocks[0].split("[[vary]]")[0]
+    sample = sweep.parse_study(tomllib.loads(head + blocks[1]))
+    assert sample.shape == (10000,) and sample.method == "latin-hypercube"
+    assert np.all(sample.samples[:, 1] >= 20.0) and np.all(sample.samples[:, 1] < 120.0)
