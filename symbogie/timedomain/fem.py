@@ -33,6 +33,7 @@ moving-frame residue form (the time domain is its independent check).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -257,12 +258,7 @@ class TrackMesh:
         x = np.atleast_1d(np.asarray(x, dtype=float))
         xi = (x - self.x0) / self.element_length
         xi = xi - np.clip(np.floor(xi), 0, self.n_elements - 1)
-        table = self.__dict__.get("_compliance_table")
-        if table is None:
-            grid = np.linspace(0.0, 1.0, 401)
-            table = (grid, np.array([_clamped_compliance(self.track.rail, self.element_length, g) for g in grid]))
-            object.__setattr__(self, "_compliance_table", table)
-        return np.interp(xi, *table)
+        return np.interp(xi, *_compliance_table(self.track.rail, self.element_length))
 
     def rail_deflection(self, u, x) -> np.ndarray:
         """Rail deflection [m] at fixed positions ``x`` from a DOF vector ``u``.
@@ -299,6 +295,13 @@ def _rail_stiffness(rail, length: float) -> np.ndarray:
         R = _field_matrices(length, "hermite")
         K = rail.bending_stiffness * _integral(R["d2N"], R["d2N"], length)
     return K + rail.axial_force * _integral(R["dN"], R["dN"], length)
+
+
+@functools.lru_cache(maxsize=32)
+def _compliance_table(rail, h: float):
+    """``(xi, g(xi))`` on 201 points (linear interpolation: relative error ~1e-5 of g)."""
+    grid = np.linspace(0.0, 1.0, 201)
+    return grid, np.array([_clamped_compliance(rail, h, x) for x in grid])
 
 
 def _clamped_compliance(rail, h: float, xi: float) -> float:

@@ -705,23 +705,27 @@ class _Columns:
 
     def slots(self, dofs) -> np.ndarray:
         """Slots of the columns of ``dofs`` (shape kept), solving for the ones not stored yet."""
-        flat = [int(d) for d in np.ravel(dofs)]
-        missing = list(dict.fromkeys(d for d in flat if d not in self.slot))
-        if missing:
-            E = np.zeros((self.store.shape[0], len(missing)), order="F")
-            E[missing, np.arange(len(missing))] = 1.0
-            X = self.factor.solve(E)
-            self.solves += len(missing)
-            for j, d in enumerate(missing):  # overwrite the oldest slot
-                k = self.next
-                self.next = (self.next + 1) % self.store.shape[1]
-                if self.owner[k] >= 0:
-                    del self.slot[self.owner[k]]
-                self.owner[k] = d
-                self.slot[d] = k
-                self.store[:, k] = X[:, j]
-        out = [self.slot.get(d, -1) for d in flat]
-        if any(self.owner[k] != d for k, d in zip(out, flat)):  # pragma: no cover - the buffer holds 2 steps
+        flat = np.asarray(dofs).ravel().tolist()
+        slot = self.slot
+        try:
+            return np.array([slot[d] for d in flat]).reshape(np.shape(dofs))
+        except KeyError:
+            pass
+        missing = list(dict.fromkeys(d for d in flat if d not in slot))
+        E = np.zeros((self.store.shape[0], len(missing)), order="F")
+        E[missing, np.arange(len(missing))] = 1.0
+        X = self.factor.solve(E)
+        self.solves += len(missing)
+        for j, d in enumerate(missing):  # overwrite the oldest slot
+            k = self.next
+            self.next = (self.next + 1) % self.store.shape[1]
+            if self.owner[k] >= 0:
+                del slot[self.owner[k]]
+            self.owner[k] = d
+            slot[d] = k
+            self.store[:, k] = X[:, j]
+        out = [slot.get(d, -1) for d in flat]
+        if any(k < 0 or self.owner[k] != d for k, d in zip(out, flat)):  # pragma: no cover - holds 2 steps
             raise RuntimeError("internal: the column buffer is too small for the contact DOFs of one step")
         return np.array(out).reshape(np.shape(dofs))
 
