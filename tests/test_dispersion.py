@@ -451,7 +451,7 @@ def test_mpmath_polynomials_match_the_reference_assembly():
 
 
 # ------------------------------------------------------------------ command line
-def test_cli_critical(capsys):
+def test_cli_critical(capsys, tmp_path):
     from symbogie.app.cli import main
 
     assert main(["critical", "mazilu-gheti-one-layer", "--json"]) == 0
@@ -460,6 +460,10 @@ def test_cli_critical(capsys):
     assert main(["critical", "mazilu-gheti"]) == 0
     out = capsys.readouterr().out
     assert "1377.82" in out and "any speed" in out.lower()
+    png = tmp_path / "crit.png"
+    assert main(["critical", "mazilu-gheti", "--plot", str(png)]) == 0
+    assert png.read_bytes()[:4] == b"\x89PNG"
+    capsys.readouterr()
     assert main(["critical", "no-such-model"]) == 2
     err = capsys.readouterr().err
     assert err.startswith("symbogie: error:") and err.count("\n") == 1

@@ -1,11 +1,13 @@
-"""``symbogie critical MODEL [--json]``: the critical speeds of the model's track.
+"""``symbogie critical MODEL [--json] [--plot FILE.png]``: the critical speeds of the model's track.
 
 The interior minima of the phase speed of each free-wave branch of the
 undamped track at rest (:func:`symbogie.critical_speeds`, variants notes
 sec. 4): speed [m/s], wavenumber [1/m] and frequency [Hz] of the wave the
 kinematic line ``Om = V q`` touches, and a note when a flat branch (a mass
 layer without bending stiffness) makes the undamped track radiate at any
-speed. ``--json`` prints :meth:`symbogie.CriticalSpeeds.to_dict`.
+speed. ``--json`` prints :meth:`symbogie.CriticalSpeeds.to_dict`; ``--plot``
+draws the dispersion branches with the kinematic lines of the critical speeds
+and the phase speeds (written atomically).
 """
 
 from __future__ import annotations
@@ -38,6 +40,7 @@ def add_parser(sub, parents) -> None:
     )
     p.add_argument("model", metavar="MODEL", help=MODEL_HELP)
     p.add_argument("--json", action="store_true", help="JSON output (full precision)")
+    p.add_argument("--plot", metavar="FILE.png", help="draw the dispersion branches and phase speeds to FILE.png")
 
 
 def run(args) -> str:
@@ -46,7 +49,7 @@ def run(args) -> str:
     Parameters
     ----------
     args : argparse.Namespace
-        ``model``, ``json``, ``progress``.
+        ``model``, ``json``, ``plot``, ``progress``.
 
     Returns
     -------
@@ -56,19 +59,29 @@ def run(args) -> str:
     Raises
     ------
     ValueError
-        For a bad model, or an unstable track (axial force beyond buckling).
+        For a bad model, an unstable track (axial force beyond buckling), or a
+        ``--plot`` path that is not a ``.png`` in an existing directory.
     """
     import json
+    from pathlib import Path
 
     from ...analysis.dispersion import critical_speeds
     from ...model.io import resolve_model
     from ..cli import _table
-    from ..output import Progress, jsonable
+    from ..output import AtomicFiles, Progress, jsonable
 
     model = resolve_model(args.model)
-    with Progress(1, args.progress) as bar:
+    plot = None
+    if getattr(args, "plot", None) is not None:
+        plot = Path(args.plot)
+        if plot.suffix.lower() != ".png" or plot.is_dir():
+            raise ValueError(f"--plot: expected a .png file name, got {args.plot!r}")
+    with Progress(2 if plot else 1, args.progress) as bar:
         bar.step("critical speeds")
         c = critical_speeds(model.track)
+        if plot is not None:
+            bar.step("plot")
+            _draw(model.track, c, plot, AtomicFiles)
     if args.json:
         return json.dumps(jsonable(c.to_dict()), indent=1)
     lines = [f"Critical speeds of the undamped track {c.signature!r} (minima of the phase speed Om_n/q):"]
@@ -90,3 +103,28 @@ def run(args) -> str:
         flat = ", ".join(str(b + 1) for b in c.flat_branches)
         lines.append(f"flat branch(es) {flat}: {c.explanation}")
     return "\n".join(lines) + "\n"
+
+
+def _draw(track, c, plot, AtomicFiles) -> None:
+    """Dispersion with the kinematic lines of the critical speeds, and the phase speeds, to ``plot``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from ...analysis.dispersion import dispersion
+
+    centre = float(np.median(c.wavenumber)) if len(c) else 1.0
+    fig, (a, b) = plt.subplots(1, 2, figsize=(12, 4.5))
+    d = dispersion(track, np.linspace(1e-3 * centre, 2.5 * centre, 500))
+    d.plot(ax=a, speeds=list(c.speed))
+    if len(c):
+        a.plot(c.wavenumber, c.frequency_hz, "o", color="C3")
+    c.plot(ax=b, track=track, wavenumber=np.logspace(np.log10(centre) - 2, np.log10(centre) + 1.5, 600))
+    fig.tight_layout()
+    try:
+        with AtomicFiles(plot.parent if str(plot.parent) else ".", field="--plot", create=False) as files:
+            fig.savefig(files.path(plot.name), format="png", dpi=120)
+    finally:
+        plt.close(fig)
