@@ -548,3 +548,31 @@ def test_the_docs_study_snippets_parse():
     sample = sweep.parse_study(tomllib.loads(head + blocks[1]))
     assert sample.shape == (10000,) and sample.method == "latin-hypercube"
     assert np.all(sample.samples[:, 1] >= 20.0) and np.all(sample.samples[:, 1] < 120.0)
+
+
+def test_plot_of_a_sampled_study(tmp_path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    data = {
+        "model": "mazilu-gheti",
+        "outputs": {"quantities": ["peak_deflection"]},
+        "sample": {"n": 6, "seed": 5, "parameter": [
+            {"name": "ballast.stiffness", "distribution": "uniform", "low": 100e6, "high": 400e6},
+            {"name": "rail.mass", "distribution": "normal", "mean": 60.0, "std": 2.0}]},
+    }
+    out = tmp_path / "s.zarr"
+    sweep.run(sweep.parse_study(data), out=out, workers=1)
+    ds = open_store(out)
+    ax = sweep.plot(out, "peak_deflection", x="ballast.stiffness")
+    xs, ys = ax.lines[0].get_data()
+    np.testing.assert_array_equal(xs, ds["ballast_stiffness"].values)
+    np.testing.assert_array_equal(ys, ds["peak_deflection"].values)
+    ax = sweep.plot(ds, "peak_deflection", x="ballast_stiffness", y="rail.mass")
+    sc = ax.collections[0]
+    np.testing.assert_array_equal(sc.get_offsets()[:, 1], ds["rail_mass"].values)
+    np.testing.assert_array_equal(np.asarray(sc.get_array()), ds["peak_deflection"].values)
+    assert ds["rail_mass"].attrs["distribution"] == "normal"
+    plt.close("all")
