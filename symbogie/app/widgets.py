@@ -522,7 +522,8 @@ def _state_path(a: State, b: State):
 
 def _poles(state: State, model: Model, previous: PlotData | None):
     """(poles, modes, how, note): followed from ``previous`` where that is safe, else a fresh search."""
-    if previous is not None and previous.modes is not None and _followable(previous.state, state):
+    followable = previous is not None and previous.modes is not None and previous.poles_hz.size > 0
+    if followable and _followable(previous.state, state):
         try:  # a few sub-steps at most; a long way round is slower than a fresh search
             p, x = follow_poles(_state_path(previous.state, state), previous.poles_hz, previous.modes, max_depth=3)
         except RuntimeError:
@@ -981,7 +982,7 @@ class _App:
         )
 
 
-def make_app(initial: State | None = None, include_candidates: bool = True, throttle_s: float = 0.04):
+def make_app(initial: State | None = None, include_candidates: bool = True, throttle_s: float = 0.015):
     """The ipywidgets UI of notebook 03: sliders, dropdowns and two bqplot figures.
 
     Parameters
@@ -992,7 +993,9 @@ def make_app(initial: State | None = None, include_candidates: bool = True, thro
         List the audit's candidate sets in the parameter-set dropdown.
     throttle_s : float
         [s] between the end of one update and the start of the next while a slider is
-        dragged (:class:`Throttle`).
+        dragged (:class:`Throttle`): long enough for the kernel to read the slider values
+        that queued up during an update (only the newest is used), short enough to add
+        little to the response after the slider is released.
 
     Returns
     -------
