@@ -491,9 +491,11 @@ def test_plots_of_the_other_quantities_and_the_animation():
     static = symbogie.deflection(model.with_speed(0.0), x_rel[keep])
     assert np.max(np.abs(res.snapshot_deflection[0, keep] - static)) < 1e-4 * np.max(static)
     anim = res.animate()
+    anim._fig.canvas.draw()  # starts the animation (its first frame)
     anim._func(2)  # draw the last frame
     line = anim._fig.axes[0].lines[0]
     np.testing.assert_allclose(line.get_ydata(), res.snapshot_deflection[2] * 1e3)
+    del anim
     with pytest.raises(ValueError, match="snapshots"):
         td.simulate(model, 0.001, dt=2e-4, **QUICK).animate()
 
