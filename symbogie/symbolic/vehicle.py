@@ -24,7 +24,9 @@ up: its generalized force is ``-dQ_i`` on ``z_i``. Lagrange's equations
     \\frac{d}{dt}\\frac{\\partial T}{\\partial \\dot q_k} - \\frac{\\partial T}{\\partial q_k}
     + \\frac{\\partial V}{\\partial q_k} + \\frac{\\partial R}{\\partial \\dot q_k} = Q_k
 
-give ``M q'' + C q' + K q = -B dQ``; with ``exp(i w t)`` the dynamic stiffness
+give ``M q'' + C q' + K q = -B dQ``: ``T`` is quadratic in the velocities with
+constant coefficients and ``V``, ``R`` are quadratic, so ``M``, ``C``, ``K`` are the
+Hessians of ``T``, ``R`` and ``V``; with ``exp(i w t)`` the dynamic stiffness
 ``D(w) = K + i w C - w^2 M`` and the wheel receptance ``H_v = B^T D^{-1} B``
 (wheel ``z = -H_v dQ``; free wheels ``H_v = diag(-1/(w^2 M_i))``, model notes
 sec. 6).
@@ -198,63 +200,60 @@ def derive_vehicle(vehicle: Vehicle) -> VehicleDerivation:
     xs = [sp.Symbol(f"x_{i + 1}", real=True) for i in range(nw)]
     for s_, xv in zip(xs, vehicle.positions):
         params[s_] = sp.Float(xv, 17) if not float(xv).is_integer() else sp.Integer(int(xv))
-    z = [sp.Function(f"z_{i + 1}", real=True)(t) for i in range(nw)]
+    names = [f"z_{{{i + 1}}}" for i in range(nw)]
+    for b in range(len(vehicle.bogies)):
+        names += [f"z_{{b{b + 1}}}", f"\\theta_{{b{b + 1}}}"]
+    if vehicle.body is not None:
+        names += ["z_{c}", "\\theta_{c}"]
+    q = [sp.Symbol(n, real=True) for n in names]  # displacements
+    qd = [sp.Symbol(f"\\dot{{{n}}}", real=True) for n in names]  # velocities
     Mw = [sym(f"M_{i + 1}", m) for i, m in enumerate(vehicle.masses())]
     dQ = tuple(sp.Symbol(f"\\Delta Q_{i + 1}", real=True) for i in range(nw))
-    coords = list(z)
-    T = sum(sp.Rational(1, 2) * m * sp.diff(q, t) ** 2 for m, q in zip(Mw, z))
+    T = sum(sp.Rational(1, 2) * m * qd[i] ** 2 for i, m in enumerate(Mw))
     V = sp.Integer(0)
     R = sp.Integer(0)
-    centres, frame_z = [], []
+    centres = []
     for b, bogie in enumerate(vehicle.bogies):
         n = b + 1
-        zb = sp.Function(f"z_{{b{n}}}", real=True)(t)
-        tb = sp.Function(f"\\theta_{{b{n}}}", real=True)(t)
+        kb, kt = nw + 2 * b, nw + 2 * b + 1
         Mb = sym(f"M_{{b{n}}}", bogie.frame_mass)
         Jb = sym(f"J_{{b{n}}}", bogie.frame_pitch_inertia)
         kp = sym(f"k_{{p{n}}}", bogie.primary_stiffness)
         cp = sym(f"c_{{p{n}}}", bogie.primary_damping)
         xb = sum(xs[i] for i in bogie.wheels) / len(bogie.wheels)
-        coords += [zb, tb]
-        T += sp.Rational(1, 2) * (Mb * sp.diff(zb, t) ** 2 + Jb * sp.diff(tb, t) ** 2)
-        for i in bogie.wheels:
-            stretch = z[i] - (zb + tb * (xs[i] - xb))  # wheel below the frame point above it
-            V += sp.Rational(1, 2) * kp * stretch**2
-            R += sp.Rational(1, 2) * cp * sp.diff(stretch, t) ** 2
+        T += sp.Rational(1, 2) * (Mb * qd[kb] ** 2 + Jb * qd[kt] ** 2)
+        for i in bogie.wheels:  # wheel i below the frame point above it
+            V += sp.Rational(1, 2) * kp * (q[i] - (q[kb] + q[kt] * (xs[i] - xb))) ** 2
+            R += sp.Rational(1, 2) * cp * (qd[i] - (qd[kb] + qd[kt] * (xs[i] - xb))) ** 2
         centres.append(xb)
-        frame_z.append(zb)
     if vehicle.body is not None:
         body = vehicle.body
-        zc = sp.Function("z_c", real=True)(t)
-        tc = sp.Function("\\theta_c", real=True)(t)
+        kc, kt = len(q) - 2, len(q) - 1
         Mc = sym("M_c", body.mass)
         Jc = sym("J_c", body.pitch_inertia)
         ks = sym("k_s", body.secondary_stiffness)
         cs = sym("c_s", body.secondary_damping)
         xc = sum(centres) / len(centres)
-        coords += [zc, tc]
-        T += sp.Rational(1, 2) * (Mc * sp.diff(zc, t) ** 2 + Jc * sp.diff(tc, t) ** 2)
-        for xb, zb in zip(centres, frame_z):
-            stretch = zb - (zc + tc * (xb - xc))
-            V += sp.Rational(1, 2) * ks * stretch**2
-            R += sp.Rational(1, 2) * cs * sp.diff(stretch, t) ** 2
-    # generalized forces: -dQ_i on z_i (virtual work -sum dQ_i dz_i)
-    Q = [-dQ[k] if k < nw else sp.Integer(0) for k in range(len(coords))]
+        T += sp.Rational(1, 2) * (Mc * qd[kc] ** 2 + Jc * qd[kt] ** 2)
+        for b, xb in enumerate(centres):
+            kb = nw + 2 * b
+            V += sp.Rational(1, 2) * ks * (q[kb] - (q[kc] + q[kt] * (xb - xc))) ** 2
+            R += sp.Rational(1, 2) * cs * (qd[kb] - (qd[kc] + qd[kt] * (xb - xc))) ** 2
+    # Lagrange: T = T(qd) with constant coefficients, so d/dt dT/dqd_k = sum_l d2T/dqd_k dqd_l qdd_l,
+    # dT/dq_k = 0, and dV/dq_k, dR/dqd_k are linear: the matrices are the Hessians
+    n = len(q)
+    M = sp.Matrix(n, n, lambda i, j: sp.expand(sp.diff(T, qd[i], qd[j])))
+    C = sp.Matrix(n, n, lambda i, j: sp.expand(sp.diff(R, qd[i], qd[j])))
+    K = sp.Matrix(n, n, lambda i, j: sp.expand(sp.diff(V, q[i], q[j])))
+    # the equations, in functions of t for display
+    funcs = [sp.Function(nm, real=True)(t) for nm in names]
+    Q = [-dQ[k] if k < nw else sp.Integer(0) for k in range(n)]
     eqs = []
-    for q, Qk in zip(coords, Q):
-        qd = sp.diff(q, t)
-        lhs = sp.diff(sp.diff(T, qd), t) - sp.diff(T, q) + sp.diff(V, q) + sp.diff(R, qd)
-        eqs.append(sp.Eq(sp.expand(lhs), Qk))
-    # coefficients of q'', q', q (the equations are linear in them)
-    n = len(coords)
-    acc = sp.symbols(f"a0:{n}")
-    vel = sp.symbols(f"v0:{n}")
-    pos = sp.symbols(f"u0:{n}")
-    rep = {sp.diff(q, t, 2): a for q, a in zip(coords, acc)}
-    rep_v = {sp.diff(q, t): v for q, v in zip(coords, vel)}
-    rep_u = dict(zip(coords, pos))
-    lin = [e.lhs.subs(rep).subs(rep_v).subs(rep_u) for e in eqs]
-    M = sp.Matrix(n, n, lambda i, j: sp.expand(sp.diff(lin[i], acc[j])))
-    C = sp.Matrix(n, n, lambda i, j: sp.expand(sp.diff(lin[i], vel[j])))
-    K = sp.Matrix(n, n, lambda i, j: sp.expand(sp.diff(lin[i], pos[j])))
-    return VehicleDerivation(vehicle, tuple(coords), dQ, params, T, V, R, tuple(eqs), M, C, K)
+    for k in range(n):
+        lhs = sum(
+            M[k, j] * sp.Derivative(funcs[j], (t, 2)) + C[k, j] * sp.Derivative(funcs[j], t) + K[k, j] * funcs[j]
+            for j in range(n)
+            if M[k, j] != 0 or C[k, j] != 0 or K[k, j] != 0
+        )
+        eqs.append(sp.Eq(lhs, Q[k]))
+    return VehicleDerivation(vehicle, tuple(funcs), dQ, params, T, V, R, tuple(eqs), M, C, K)
