@@ -8,6 +8,7 @@ from ..model.track import CustomTrack, Track
 from ..model.validate import check_real
 from ..model.vehicle import Model
 from .green import green, track_roots
+from .results import Receptance
 
 __all__ = ["receptance", "as_frequencies", "as_positions", "check_limits", "track_and_speed"]
 
@@ -164,8 +165,10 @@ def receptance(model, frequency_hz, x, speed=None) -> np.ndarray:
 
     Returns
     -------
-    complex ndarray, shape (n_freq, n_x)
-        Receptance [m/N].
+    Receptance
+        A complex ndarray, shape (n_freq, n_x), of the receptance [m/N] that also carries
+        ``frequency_hz``, ``x`` and ``speed`` and has ``to_dict()`` and ``plot()``
+        (:class:`symbogie.numeric.results.Receptance`).
 
     Raises
     ------
@@ -177,4 +180,4 @@ def receptance(model, frequency_hz, x, speed=None) -> np.ndarray:
     check_limits(track, V, f)
     xs = as_positions(x)
     roots = track_roots(track, 2.0 * np.pi * f, V)
-    return green(roots, xs)
+    return Receptance(green(roots, xs), frequency_hz=f, x=xs, speed=V)

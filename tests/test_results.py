@@ -1,0 +1,70 @@
+"""The family of result objects (issue 14): to_dict() is JSON with one encoding, plot() labels its axes.
+
+The round trip of every result type through ``json`` and the CLI's ``--json`` output of the same
+computation; ``plot()`` returns the axes with labelled axes and units in brackets; results that
+are arrays keep behaving as arrays.
+"""
+
+from __future__ import annotations
+
+import json
+import pickle
+import re
+
+import numpy as np
+import pytest
+
+import symbogie
+from symbogie import presets
+from symbogie.numeric.results import Receptance, jsonable
+
+UNIT = re.compile(r"\[[^\]]+\]")
+
+
+def test_jsonable_encodes_complex_numbers_as_pairs_everywhere():
+    assert jsonable(1 + 2j) == [1.0, 2.0]
+    assert jsonable(np.array([1 + 2j, 3j])) == [[1.0, 2.0], [0.0, 3.0]]
+    assert jsonable({"a": (np.float64(1.5), np.int64(2))}) == {"a": [1.5, 2]}
+
+
+def test_receptance_is_an_array_with_its_grid():
+    f, x = [10.0, 50.0, 300.0], [-1.0, 0.0, 2.0]
+    g = symbogie.receptance(presets.mazilu_gheti(), f, x)
+    assert isinstance(g, Receptance) and isinstance(g, np.ndarray) and g.shape == (3, 3)
+    assert list(g.frequency_hz) == f and list(g.x) == x and g.speed == 60.0
+    plain = np.asarray(g)
+    assert type(plain) is np.ndarray and np.array_equal(plain, g)
+    row, *_ = g  # unpacking
+    assert np.array_equal(row, plain[0])
+    h = pickle.loads(pickle.dumps(g))
+    assert h.speed == 60.0 and np.array_equal(h, g)
+
+
+def test_receptance_to_dict_round_trips_through_json_and_matches_the_cli(tmp_path):
+    from symbogie.app import cli
+
+    g = symbogie.receptance(presets.mazilu_gheti(), [50.0, 500.0], [-2.0, 0.0, 2.0])
+    d = json.loads(json.dumps(g.to_dict()))
+    assert d["units"] == {"receptance": "m/N"} and d["x_m"] == [-2.0, 0.0, 2.0] and d["speed_m_per_s"] == 60.0
+    values = np.array(d["receptance"])
+    np.testing.assert_array_equal(values[..., 0] + 1j * values[..., 1], np.asarray(g))
+    out = tmp_path / "g.json"
+    assert cli.main(["receptance", "mazilu-gheti", "--freq", "50,500", "--x=-2,0,2", "--json", "-o", str(out)]) == 0
+    assert json.loads(out.read_text()) == d  # the CLI writes the same document
+
+
+def test_receptance_plot_labels_axes_with_units():
+    g = symbogie.receptance(presets.mazilu_gheti(), np.linspace(10, 500, 50), [0.0, 2.0])
+    ax = g.plot()
+    assert UNIT.search(ax.get_xlabel()) and UNIT.search(ax.get_ylabel())
+    assert len(ax.get_lines()) == 2
+
+
+@pytest.mark.parametrize("name", ["dispersion", "critical_speeds"])
+def test_speed_results_round_trip_and_plot(name):
+    track = presets.one_layer()
+    res = symbogie.dispersion(track, np.linspace(0.1, 5.0, 20)) if name == "dispersion" else (
+        symbogie.critical_speeds(track))
+    json.dumps(res.to_dict())
+    ax = res.plot()
+    assert UNIT.search(ax.get_xlabel()) and UNIT.search(ax.get_ylabel())
