@@ -61,6 +61,13 @@ class ArrayResult(np.ndarray):
     the unit in the name: ``speed`` -> ``speed_m_per_s``). Slicing keeps the metadata (it
     describes the full grid); arithmetic returns the same class, ``numpy.asarray`` the bare
     array.
+
+    Parameters
+    ----------
+    values : array_like
+        The values.
+    **meta
+        The metadata named in :attr:`META`.
     """
 
     KIND = "values"
@@ -106,6 +113,13 @@ class ArrayResult(np.ndarray):
 
 class Receptance(ArrayResult):
     """The moving-frame rail receptance ``G(x)`` [m/N], shape (n_freq, n_x), with its grid.
+
+    Parameters
+    ----------
+    values : array_like
+        ``G`` [m/N], shape (n_freq, n_x).
+    **meta
+        ``frequency_hz``, ``x``, ``speed`` as below.
 
     Attributes
     ----------
