@@ -17,7 +17,10 @@ models / wall time of :func:`symbogie.sweep.run`, store writes included:
   as ``scheduler``, the workers writing the FRFs (``write="workers"``, the
   default of local workers) or sending them back to be written here
   (``write="driver"``, the default with a remote scheduler);
-- ``2 workers, cold``: ``workers=2``, cluster start-up included.
+- ``2 workers, cold``: ``workers=2``, cluster start-up included;
+
+and the peak memory of a fresh process running a small and an 8 x larger study
+in itself (memory bounded by the chunk size, not the study size).
 
 Runs are interleaved (1, 2, 1, 2, ...) and the best of ``--repeat`` is kept,
 so that load from other processes hits both alike. The ratio is the figure;
@@ -79,6 +82,27 @@ def timed_run(st, tmp: Path, client=None, **kw) -> tuple:  # noqa: D401
     return wall, cpu
 
 
+_MEMORY_CHILD = """
+import resource, sys, tempfile
+sys.path.insert(0, {here!r})
+import sweep as bench
+import symbogie.sweep as sweep
+st = bench.study({n})
+with tempfile.TemporaryDirectory() as d:
+    sweep.run(st, out=d + "/m.zarr", workers=1)
+print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+"""
+
+
+def peak_memory_mb(n_models: int) -> float:
+    """Peak resident memory [MB] of a fresh process running a study of ``n_models`` in this process."""
+    import subprocess
+
+    code = _MEMORY_CHILD.format(here=str(Path(__file__).resolve().parent), n=n_models)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    return int(out.split()[-1]) / 1024.0  # ru_maxrss is in kB on Linux
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--quick", action="store_true", help="96 models instead of 384")
@@ -131,13 +155,17 @@ def main(argv=None) -> int:
     print(f"CPU per model, 1 worker / 2 workers writing: {c1 / c2:.2f} (the ratio on 2 idle cores is at most "
           f"{2 * c1 / c2:.2f}); load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs")
     print(f"LocalCluster start-up: {startup:.2f} s")
+    sizes = (96, 768) if args.quick else (192, 1536)
+    mem = [peak_memory_mb(k) for k in sizes]
+    print(f"peak memory of one process running the study: {sizes[0]} models {mem[0]:.0f} MB, "
+          f"{sizes[1]} models {mem[1]:.0f} MB (chunks of 16: bounded by the chunk, not the study)")
     if args.json:
         Path(args.json).write_text(json.dumps({
             "n_models": n, "n_frequencies": int(st.frequency_hz.size), "chunk_size": st.chunk_size,
             "models_per_s_1_worker": r1, "models_per_s_2_workers": r2, "models_per_s_2_workers_cold": rc,
             "ratio_2_over_1": r2 / r1, "models_per_s_2_workers_driver_writes": r3, "cluster_startup_s": startup,
             "cpu_ms_per_model_1_worker": 1e3 * c1 / n, "cpu_ms_per_model_2_workers": 1e3 * c2 / n,
-            "load_average": os.getloadavg()[0],
+            "load_average": os.getloadavg()[0], "peak_memory_mb": dict(zip(map(str, sizes), mem)),
         }, indent=1))
     return 0
 
