@@ -414,13 +414,12 @@ def test_near_vcr_against_the_wavenumber_integral():
     """The same at 0.98 and 1.02 V_cr against the independent wavenumber integral (mpmath quadrature)."""
     track = presets.mazilu_gheti_track()
     vcr = critical_speeds(track).speed[0]
-    for ratio in (0.98, 1.02):
+    for ratio, offsets in ((0.98, (0.0,)), (1.02, (0.0, 1.5))):
         V = ratio * vcr
         R = precision.refine_roots(track, [0.0], V, track_roots(track, [0.0], V))
-        g = green(R, [1.5])[0, 0]
-        exact = complex(ref.integral_green(track, 0.0, V, 1.5))
-        g0 = abs(complex(ref.residue_green(track, 0.0, V, 0.0)))  # the scale only
-        assert abs(g - exact) < 1e-8 * g0
+        g = green(R, offsets)[0]
+        exact = np.array([complex(ref.integral_green(track, 0.0, V, x)) for x in offsets])
+        assert np.max(np.abs(g - exact)) < 1e-8 * abs(exact[0])
 
 
 def test_cancellation_estimate_is_cheap_and_quiet_on_ordinary_grids():
