@@ -359,6 +359,9 @@ def test_make_app_redraws_when_the_damping_slider_moves():
     frf_fig, pole_fig = app.figures
     lines = next(m for m in frf_fig.marks if len(np.shape(m.y)) == 2 and np.shape(m.y)[1] == 2000)
     np.testing.assert_allclose(lines.y, app.last.magnitude.T, rtol=1e-6)
+    ys = lines.scales["y"]  # whole decades around the data (kept while they fit: only the curves redraw)
+    assert ys.min <= app.last.magnitude.min() and app.last.magnitude.max() <= ys.max
+    assert math.log10(ys.min) == round(math.log10(ys.min)) and math.log10(ys.max) == round(math.log10(ys.max))
     crosses = next(m for m in pole_fig.marks if getattr(m, "marker", None) == "cross")
     np.testing.assert_allclose(crosses.x + 1j * crosses.y, app.last.poles_hz, rtol=1e-6)
     app.controls["quantity"].value = "contact_force"

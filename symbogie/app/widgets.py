@@ -875,12 +875,39 @@ def _live_figures(state: State) -> dict:
 # --------------------------------------------------------------------------- the app: drawing
 
 
+def _log_limits(values, current=None) -> tuple:
+    """Whole-decade limits of a log axis for positive ``values``; ``current`` kept while it still fits.
+
+    Keeping the limits while a slider moves means the browser redraws only the curves, not
+    the axis and every mark on it. The limits change when the data leave them or when they
+    are more than one decade too wide on either side.
+    """
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v) & (v > 0)]
+    if v.size == 0:
+        return current if current is not None else (1.0, 10.0)
+    lo, hi = float(v.min()), float(v.max())
+    if current is not None:
+        clo, chi = current
+        if clo <= lo and hi <= chi and lo < 10.0 * clo and chi < 10.0 * hi:
+            return current
+    return 10.0 ** math.floor(math.log10(lo)), 10.0 ** math.ceil(math.log10(hi))
+
+
 def _draw_live(parts: dict, data: PlotData, trail=()) -> None:
     """Send ``data`` to the bqplot marks of :func:`_live_figures`, each mark in one message."""
     f32 = np.float32
     p = data.poles_hz
+    ys = parts["y_axis"].scale
+    current = (ys.min, ys.max) if ys.min is not None and ys.max is not None else None
+    lo, hi = _log_limits(data.magnitude, current)
+    if (lo, hi) != current:
+        with ys.hold_sync():
+            ys.min, ys.max = float(lo), float(hi)
+    x = data.frequency_hz.astype(f32)
     with parts["lines"].hold_sync():
-        parts["lines"].x = data.frequency_hz.astype(f32)
+        if np.shape(parts["lines"].x) != x.shape or not np.array_equal(parts["lines"].x, x):
+            parts["lines"].x = x  # the grid only changes with the band: not sent again per move
         parts["lines"].y = data.magnitude.T.astype(f32)
     with parts["vlines"].hold_sync():
         parts["vlines"].x = np.repeat(p.real[:, None], 2, axis=1).astype(f32) if p.size else np.zeros((1, 2), f32)
@@ -972,7 +999,7 @@ class _App:
         if data.how == "fresh":
             box.trail = []
         _draw_live(self.parts, data, box.trail)
-        box.trail = (box.trail + [data.poles_hz])[-60:]
+        box.trail = (box.trail + [data.poles_hz])[-30:]
         box.last = data
         note = f" &nbsp;|&nbsp; <span style='color:#a60'>{data.note}</span>" if data.note else ""
         self.html["status"].value = (  # one message for the legend and the status line
