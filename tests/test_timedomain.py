@@ -116,6 +116,23 @@ def test_static_deflection_of_the_variants_against_the_wavenumber_integral(name)
         assert e2 < e1 / 8 or e2 < 1e-8  # converging at high order (h^4 at the nodes)
 
 
+def test_static_deflection_under_a_load_between_nodes_has_the_element_compliance():
+    """Timoshenko: without the clamped-element solution a load between nodes would lose O(h) (~1 %)."""
+    from symbogie.timedomain.fem import assemble
+
+    track, K = VARIANTS["timoshenko"]
+    model = one_wheel(Model(track, presets.mazilu_gheti().vehicle))
+    ref = 100e3 * _wavenumber_static(K)
+    errors = []
+    for h in (0.1, 0.05):
+        w = td.static_deflection(model, [0.0], element_length=h, margin=20.0 + h / 2)[0]  # load at mid-element
+        errors.append(w / ref - 1)
+    # measured 3.0e-3, 7.5e-4: O(h^2) as at a node
+    assert abs(errors[0]) < 5e-3 and errors[0] / errors[1] == pytest.approx(4.0, rel=0.1)
+    g = assemble(track, -0.05, 0.2, 0.1).local_compliance([0.0])[0]  # mid-element of h = 0.1 m
+    assert g * 100e3 / ref > 0.03  # without it the deflection would be 3 % short
+
+
 def test_timoshenko_rail_tends_to_euler_bernoulli():
     eb = one_wheel(Model(Track(Rail(EI, M1), [Spring(400e6)]), presets.mazilu_gheti().vehicle))
     w_eb = td.static_deflection(eb, [0.0])[0]
@@ -408,6 +425,8 @@ def test_a_wheel_flat_hits_once_per_revolution():
         (lambda m: td.RailDip(1e-3, 0.0), "length"),
         (lambda m: td.WheelFlat(1e-3, 5.0), "length"),
         (lambda m: td.RandomProfile(lambda n: n, 2.0, 1.0), "wavenumber_max"),
+        (lambda m: td.simulate(m, 0.01, contact="hertz", hertz=[1e11, 1e11]), "hertz"),
+        (lambda m: td.simulate(m, 0.01, contact="hertz", hertz=-1.0), "hertz"),
     ],
 )
 def test_bad_input_names_the_parameter(call, match):

@@ -235,12 +235,13 @@ class TrackMesh:
 
         The shape functions interpolate the rail between the nodes; a point load
         inside an element adds the local solution of that element clamped at its
-        nodes (static condensation of the element interior). It is computed
-        exactly by splitting the element at the load into two elements of the same
-        kind (Hermite, or Friedman-Kosmatka for a Timoshenko rail, both exact for a
-        statically loaded beam segment) and solving for the load point. For
-        Euler-Bernoulli this is ``a^3 b^3 / (3 EI h^3)`` (``a``, ``b`` the distances
-        to the nodes, negligible at ``h = 0.1 m``); for a Timoshenko rail its shear
+        nodes (static condensation of the element interior, on the pad below with
+        the next layer held). It is computed by splitting the element at the load
+        into two elements of the same kind (Hermite, or Friedman-Kosmatka for a
+        Timoshenko rail, both exact for a statically loaded beam segment) and
+        solving for the load point. Without the pad this is, for Euler-Bernoulli,
+        ``a^3 b^3 / (3 EI h^3)`` (``a``, ``b`` the distances to the nodes,
+        negligible at ``h = 0.1 m``); for a Timoshenko rail its shear
         part ``~ a b / (kGA h)`` is what keeps the deflection under a load between
         nodes from converging only as ``O(h)`` (the deflection has a kink under a
         point load when the rail deforms in shear).
@@ -258,7 +259,7 @@ class TrackMesh:
         x = np.atleast_1d(np.asarray(x, dtype=float))
         xi = (x - self.x0) / self.element_length
         xi = xi - np.clip(np.floor(xi), 0, self.n_elements - 1)
-        return np.interp(xi, *_compliance_table(self.track.rail, self.element_length))
+        return np.interp(xi, *_compliance_table(self.track.rail, self.element_length, self.track.support[0]))
 
     def rail_deflection(self, u, x) -> np.ndarray:
         """Rail deflection [m] at fixed positions ``x`` from a DOF vector ``u``.
@@ -284,8 +285,8 @@ def _phi(rail, h: float) -> float:
     return 12.0 * rail.bending_stiffness / (rail.shear_stiffness * h * h)
 
 
-def _rail_stiffness(rail, length: float) -> np.ndarray:
-    """4 x 4 stiffness of one rail element of the given length (bending, shear, axial force)."""
+def _rail_stiffness(rail, length: float, pad: Spring | None = None) -> np.ndarray:
+    """4 x 4 stiffness of one rail element of the given length (bending, shear, axial force [, the pad below])."""
     if rail.kind == "timoshenko":
         R = _field_matrices(length, "timoshenko", _phi(rail, length))
         shear = R["dN"] - R["psi"]
@@ -294,22 +295,30 @@ def _rail_stiffness(rail, length: float) -> np.ndarray:
     else:
         R = _field_matrices(length, "hermite")
         K = rail.bending_stiffness * _integral(R["d2N"], R["d2N"], length)
-    return K + rail.axial_force * _integral(R["dN"], R["dN"], length)
+    K = K + rail.axial_force * _integral(R["dN"], R["dN"], length)
+    if pad is not None:
+        K = K + pad.stiffness * _integral(R["N"], R["N"], length)
+        K = K + pad.shear_stiffness * _integral(R["dN"], R["dN"], length)
+    return K
 
 
 @functools.lru_cache(maxsize=32)
-def _compliance_table(rail, h: float):
+def _compliance_table(rail, h: float, pad: Spring):
     """``(xi, g(xi))`` on 201 points (linear interpolation: relative error ~1e-5 of g)."""
     grid = np.linspace(0.0, 1.0, 201)
-    return grid, np.array([_clamped_compliance(rail, h, x) for x in grid])
+    return grid, np.array([_clamped_compliance(rail, h, x, pad) for x in grid])
 
 
-def _clamped_compliance(rail, h: float, xi: float) -> float:
-    """Deflection under a unit load at ``xi`` of a rail element of length ``h`` clamped at both nodes."""
+def _clamped_compliance(rail, h: float, xi: float, pad: Spring | None = None) -> float:
+    """Deflection under a unit load at ``xi`` of a rail element of length ``h`` clamped at both nodes.
+
+    The element rests on the first spring layer (``pad``), whose lower end is held
+    at its interpolated position (the layer below carries no load inside the element).
+    """
     a, b = xi * h, (1.0 - xi) * h
     if a <= 1e-9 * h or b <= 1e-9 * h:
         return 0.0
-    K = _rail_stiffness(rail, a)[2:, 2:] + _rail_stiffness(rail, b)[:2, :2]
+    K = _rail_stiffness(rail, a, pad)[2:, 2:] + _rail_stiffness(rail, b, pad)[:2, :2]
     return float(np.linalg.solve(K, [1.0, 0.0])[0])
 
 

@@ -377,7 +377,9 @@ def static_deflection(model: Model, x, element_length: float = 0.1, margin: floa
 
     Solves ``K u = B Q0`` with the wheels at ``x'_i = -a_i`` on a stretch that
     extends ``margin`` beyond the wheels (free ends); implements the static
-    limit of the fixed-frame equations of model notes sec. 1.
+    limit of the fixed-frame equations of model notes sec. 1. At a wheel's own
+    position the clamped-element compliance ``g Q0`` is added
+    (:meth:`~symbogie.timedomain.fem.TrackMesh.local_compliance`).
 
     Parameters
     ----------
@@ -406,7 +408,12 @@ def static_deflection(model: Model, x, element_length: float = 0.1, margin: floa
     dofs, N = mesh.rail_shape(np.asarray(model.vehicle.positions))
     np.add.at(f, dofs, N * np.asarray(model.vehicle.loads())[:, None])
     u = spl.spsolve(mesh.stiffness.tocsc(), f)
-    return mesh.rail_deflection(u, x)
+    w = mesh.rail_deflection(u, x)
+    xw = np.asarray(model.vehicle.positions)
+    g = mesh.local_compliance(xw) * np.asarray(model.vehicle.loads())
+    for i, xi in enumerate(xw):  # under a load between nodes: plus the loaded element's own local solution
+        w[np.abs(x - xi) < 1e-12] += g[i]
+    return w
 
 
 def simulate(model: Model, duration: float, dt: float = 1e-4, excitation: Excitation | None = None,
@@ -503,7 +510,10 @@ def simulate(model: Model, duration: float, dt: float = 1e-4, excitation: Excita
         if hertz is None:
             CH = hertz_constant(kH, Q0) * np.ones(nw)
         else:
-            CH = np.asarray(hertz, dtype=float) * np.ones(nw)
+            try:
+                CH = np.asarray(hertz, dtype=float) * np.ones(nw)
+            except (TypeError, ValueError):
+                CH = np.zeros(0)
             if CH.shape != (nw,) or np.any(~(CH > 0)) or not np.all(np.isfinite(CH)):
                 raise ValueError(f"hertz: expected C_H > 0 [N/m^1.5], one value or one per wheel, got {hertz!r}")
     n_steps = int(round(duration / dt))
