@@ -567,6 +567,8 @@ def test_cli_simulate_json_dip_hertz(capsys):
         (["--excitation", "profile:/no/such/file.csv"], "--excitation"),
         (["--contact", "rigid"], "--contact"),
         (["--length", "3"], "--length"),
+        (["--duration", "1e3", "--dt", "1e-5"], "--duration"),
+        (["--duration", "0.01", "--element", "1e-5"], "--length"),
     ],
 )
 def test_cli_simulate_bad_input_is_one_line_naming_the_flag(capsys, args, field):

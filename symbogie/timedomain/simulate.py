@@ -61,6 +61,10 @@ from .vehicle import vehicle_matrices
 __all__ = ["simulate", "SimulationResult", "frf_estimate", "FRFEstimate", "hertz_constant", "static_deflection"]
 
 CONTACTS = ("linear", "hertz")
+#: Largest run accepted: wheels x time steps (the time histories need ~112 bytes each).
+MAX_WHEEL_STEPS = 5_000_000
+#: Largest mesh accepted (elements of the meshed stretch).
+MAX_ELEMENTS = 200_000
 
 
 def hertz_constant(contact_stiffness, static_load):
@@ -517,8 +521,15 @@ def simulate(model: Model, duration: float, dt: float = 1e-4, excitation: Excita
             if CH.shape != (nw,) or np.any(~(CH > 0)) or not np.all(np.isfinite(CH)):
                 raise ValueError(f"hertz: expected C_H > 0 [N/m^1.5], one value or one per wheel, got {hertz!r}")
     n_steps = int(round(duration / dt))
+    if n_steps * nw > MAX_WHEEL_STEPS:  # the histories take ~112 bytes per wheel and step
+        raise ValueError(f"duration: {duration!r} s in steps of dt = {dt!r} s is {n_steps} steps for {nw} wheel(s), "
+                         f"more than {MAX_WHEEL_STEPS} wheel-steps (~{MAX_WHEEL_STEPS * 112 / 1e9:.1f} GB); "
+                         "split the run or use a larger dt")
     # ---- track and vehicle matrices
     x0, total = _layout(model, duration, length, margin, absorber_length, start)
+    if total / element_length > MAX_ELEMENTS:
+        raise ValueError(f"length: {total:.6g} m of track in elements of {element_length!r} m is more than "
+                         f"{MAX_ELEMENTS} elements; shorten the run or the track, or use longer elements")
     mesh: TrackMesh = assemble(model.track, x0, total, element_length, absorber_length, absorber_damping)
     Mt, Ct, Kt = mesh.mass.tocsr(), mesh.damping.tocsr(), mesh.stiffness.tocsr()
     Mv, Cv, Kv = vehicle_matrices(veh)
