@@ -61,9 +61,9 @@ class RunSummary:
     complete : bool
         True if every chunk is in the store.
     elapsed : float
-        Wall time of this run [s].
+        Wall time of this run's computation [s], from when the workers were up.
     rate : float
-        Models computed per second by this run [1/s] (0 if none).
+        Models computed per second by this run [1/s] (0 if none), over ``elapsed``.
     executor : str
         Where the chunks ran (``'serial'``, ``'LocalCluster(2)'``, ...).
     """
