@@ -17,6 +17,8 @@ models / wall time of :func:`symbogie.sweep.run`, store writes included:
   as ``scheduler``, the workers writing the FRFs (``write="workers"``, the
   default of local workers) or sending them back to be written here
   (``write="driver"``, the default with a remote scheduler);
+- ``ProcessPoolExecutor``: a warm pool of 2 processes passed as ``scheduler``
+  (no Dask), the workers writing;
 - ``2 workers, cold``: ``workers=2``, cluster start-up included;
 
 and the peak memory of a fresh process running a small and an 8 x larger study
@@ -40,6 +42,7 @@ import shutil
 import sys
 import tempfile
 import time
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -66,13 +69,14 @@ def _cpu_seconds() -> float:
     return time.process_time()
 
 
-def timed_run(st, tmp: Path, client=None, **kw) -> tuple:  # noqa: D401
-    """``(wall, cpu)`` [s] of one run; ``cpu`` sums this process and, with a client, its workers."""
+def timed_run(st, tmp: Path, client=None, executor=None, **kw) -> tuple:
+    """``(wall, cpu)`` [s] of one run; ``cpu`` sums this process and, with a client, its workers
+    (with an ``executor`` only this process: a pool's workers are not measured)."""
     out = tmp / f"run-{time.monotonic_ns()}.zarr"
     before = sum(client.run(_cpu_seconds).values()) if client is not None else 0.0
     c = time.process_time()
     t = time.perf_counter()
-    s = sweep.run(st, out=out, scheduler=client, **kw)
+    s = sweep.run(st, out=out, scheduler=client if executor is None else executor, **kw)
     wall = time.perf_counter() - t
     cpu = time.process_time() - c
     if client is not None:
@@ -120,7 +124,7 @@ def main(argv=None) -> int:
           f"{os.environ.get('OPENBLAS_NUM_THREADS')}")
     print(f"study: {st.n_models} models x {st.frequency_hz.size} frequencies x {st.n_wheels} wheels, "
           f"{st.n_chunks} chunks of {st.chunk_size}")
-    serial, parallel, driver = [], [], []
+    serial, parallel, driver, pooled = [], [], [], []
     with tempfile.TemporaryDirectory() as d:
         tmp = Path(d)
         t = time.perf_counter()
@@ -128,6 +132,8 @@ def main(argv=None) -> int:
                                silence_logs=logging.ERROR)
         client = Client(cluster)
         startup = time.perf_counter() - t
+        pool = ProcessPoolExecutor(max_workers=2)
+        timed_run(st, tmp, executor=pool, write="workers")  # start and warm the pool's processes
         try:
             timed_run(st, tmp, client=client)  # warm the workers (imports, kernels)
             timed_run(st, tmp, workers=1)
@@ -135,17 +141,20 @@ def main(argv=None) -> int:
                 serial.append(timed_run(st, tmp, workers=1))
                 parallel.append(timed_run(st, tmp, client=client, write="workers"))
                 driver.append(timed_run(st, tmp, client=client, write="driver"))
+                pooled.append(timed_run(st, tmp, executor=pool, write="workers"))
         finally:
             client.close()
             cluster.close()
+            pool.shutdown()
         cold = timed_run(st, tmp, workers=2)[0]
     n = st.n_models
-    (w1, c1), (w2, c2), (w3, c3) = min(serial), min(parallel), min(driver)
-    r1, r2, r3, rc = n / w1, n / w2, n / w3, n / cold
+    (w1, c1), (w2, c2), (w3, c3), (w4, _) = min(serial), min(parallel), min(driver), min(pooled)
+    r1, r2, r3, r4, rc = n / w1, n / w2, n / w3, n / w4, n / cold
     rows = [
         ("1 worker (this process)", r1, 1.0, 1e3 * c1 / n),
         ("2 workers, workers write (LocalCluster)", r2, r2 / r1, 1e3 * c2 / n),
         ("2 workers, this process writes", r3, r3 / r1, 1e3 * c3 / n),
+        ("2 workers, ProcessPoolExecutor (warm)", r4, r4 / r1, float("nan")),
         ("2 workers, workers=2 (start-up included)", rc, rc / r1, float("nan")),
     ]
     print(f"{'configuration':44s} {'models/s':>10s} {'ratio':>7s} {'CPU ms/model':>13s}")
@@ -164,6 +173,7 @@ def main(argv=None) -> int:
             "n_models": n, "n_frequencies": int(st.frequency_hz.size), "chunk_size": st.chunk_size,
             "models_per_s_1_worker": r1, "models_per_s_2_workers": r2, "models_per_s_2_workers_cold": rc,
             "ratio_2_over_1": r2 / r1, "models_per_s_2_workers_driver_writes": r3, "cluster_startup_s": startup,
+            "models_per_s_process_pool_2": r4, "ratio_process_pool_2_over_1": r4 / r1,
             "cpu_ms_per_model_1_worker": 1e3 * c1 / n, "cpu_ms_per_model_2_workers": 1e3 * c2 / n,
             "load_average": os.getloadavg()[0], "peak_memory_mb": dict(zip(map(str, sizes), mem)),
         }, indent=1))

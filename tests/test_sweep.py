@@ -460,6 +460,12 @@ def test_process_pool_without_distributed_equals_serial(tmp_path, monkeypatch):
     s = sweep.run(study, out=out, workers=2)
     assert s.executor == "ProcessPool(2)" and s.complete
     assert_same_store(open_store(out), open_store(serial))
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(max_workers=2) as pool:  # an executor of the caller's, left open
+        s = sweep.run(study, out=tmp_path / "own.zarr", scheduler=pool, write="workers")
+        assert s.executor == "ProcessPoolExecutor(2)" and pool.submit(int, "7").result() == 7
+    assert_same_store(open_store(tmp_path / "own.zarr"), open_store(serial))
 
 
 def test_cli_without_the_extra_names_it(tmp_path, capsys, monkeypatch):

@@ -9,7 +9,8 @@ Execution (:func:`run`):
 - ``scheduler="tcp://host:8786"`` (or a :class:`distributed.Client`, or a
   cluster object such as a ``dask_jobqueue.SLURMCluster`` or a
   ``dask_kubernetes`` cluster): the chunks go to that Dask cluster. The same
-  code runs everywhere; only the scheduler differs.
+  code runs everywhere; only the scheduler differs. Any
+  :class:`concurrent.futures.Executor` works too (a process pool of the caller's).
 
 At most two chunks per worker are in flight, so memory is bounded by the chunk
 size whatever the study size. Local workers write the FRFs, deflections and
@@ -137,6 +138,9 @@ class _Serial:
 
 def _executor(scheduler, workers, n_todo):
     """``(executor, slots, label, closers, local)``: ``slots()`` the worker count, ``local`` if we started them."""
+    if isinstance(scheduler, cf.Executor):  # a pool of the caller's (process pool, MPI pool, ...)
+        n = getattr(scheduler, "_max_workers", None) or os.cpu_count() or 1
+        return scheduler, lambda: n, f"{type(scheduler).__name__}({n})", [], False
     if scheduler is not None:
         try:
             import distributed
@@ -327,9 +331,10 @@ def run(study, out, scheduler=None, workers=None, progress=None, write=None) -> 
         The result store (a directory, e.g. ``results.zarr``). Missing: created.
         Holding this study: finished chunks are skipped. Holding another study:
         refused (``ValueError``).
-    scheduler : str or distributed.Client or cluster, optional
-        A Dask scheduler address (``'tcp://host:8786'``), a client, or a cluster
-        object (LocalCluster, dask-jobqueue, Kubernetes). Default: local workers.
+    scheduler : str or distributed.Client or cluster or concurrent.futures.Executor, optional
+        A Dask scheduler address (``'tcp://host:8786'``), a client, a cluster
+        object (LocalCluster, dask-jobqueue, Kubernetes), or an executor of the
+        caller's (e.g. a ``ProcessPoolExecutor``; left open). Default: local workers.
     workers : int, optional
         Local worker processes when ``scheduler`` is None (default: the CPU
         count; 1 runs in this process).
