@@ -585,6 +585,7 @@ def simulate(model: Model, duration: float, dt: float = 1e-4, excitation: Excita
         if np.any(~np.isfinite(st)) or np.any(st < 0) or np.any(st > duration + 1e-12):
             raise ValueError(f"snapshots: times must lie in [0, duration = {duration!r}] s, got {snapshots!r}")
         snap_steps = sorted(set(int(round(s / dt)) for s in st))
+    snap_set = set(snap_steps)
     rail_value = np.arange(0, mesh.n_dofs, 2 * mesh.n_fields)
     snaps = [u[rail_value].copy()] if 0 in snap_steps else []
     if energy:
@@ -664,7 +665,7 @@ def simulate(model: Model, duration: float, dt: float = 1e-4, excitation: Excita
         out_F[n + 1] = F
         out_z[n + 1] = q[:nw]
         out_w[n + 1] = np.einsum("ik,ik->i", N1, u[d1]) + g_all[n + 1] * F
-        if n + 1 in snap_steps:
+        if n + 1 in snap_set:
             snaps.append(u[rail_value].copy())
         if progress is not None and ((n + 1) % every == 0 or n + 1 == n_steps):
             progress(n + 1, n_steps)
