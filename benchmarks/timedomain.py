@@ -4,7 +4,7 @@ Usage::
 
     .venv/bin/python benchmarks/timedomain.py            # the case: 3 wheels, 100 m, h = 0.1 m, dt = 1e-4
     .venv/bin/python benchmarks/timedomain.py --quick    # shorter runs
-    .venv/bin/python benchmarks/timedomain.py --json out.json
+    .venv/bin/python benchmarks/timedomain.py --json out.json --plot growth.png
 
 symbogie (``symbogie.timedomain.simulate``) factors the constant track matrix
 ``S = M + gamma dt C + beta dt^2 K`` once and treats the moving contacts as a
@@ -59,26 +59,28 @@ def naive(model, duration, dt, excitation, element_length, margin=10.0, absorber
 
     def contact(k):
         dofs, N = mesh.rail_shape(X[k])
+        # the contact spring in series with the loaded element's clamped compliance g (as symbogie)
+        k_eff = 1.0 / (1.0 / kH + mesh.local_compliance(X[k]))
         E = np.zeros((n, nw))
         for i in range(nw):
             E[dofs[i], i] = -N[i]
             E[nt + i, i] = 1.0
         Es = sp.csr_matrix(E)
-        Kc = (Es @ Es.T) * kH
+        Kc = Es @ sp.diags(k_eff) @ Es.T
         f = np.zeros(n)
         f[nt:] = Q0
-        f += E @ (kH * r[k])
-        return Kc, f, E
+        f += E @ (k_eff * r[k])
+        return Kc, f, E, k_eff
 
-    Kc, f, E = contact(0)
+    Kc, f, E, k_eff = contact(0)
     Kfull = (K0 + Kc).tocsc()
     q = spl.spsolve(Kfull, f)  # static state (linear contact)
     v = np.zeros(n)
     a = np.zeros(n)
     F = np.zeros((steps + 1, nw))
-    F[0] = kH * (E.T @ q - r[0])
+    F[0] = k_eff * (E.T @ q - r[0])
     for k in range(steps):
-        Kc, f, E = contact(k + 1)
+        Kc, f, E, k_eff = contact(k + 1)
         K = K0 + Kc
         S = (M + gamma * dt * C + beta * dt * dt * K).tocsc()
         ut = q + dt * v + dt * dt * (0.5 - beta) * a
@@ -86,7 +88,7 @@ def naive(model, duration, dt, excitation, element_length, margin=10.0, absorber
         a = spl.splu(S).solve(f - C @ vt - K @ ut)
         q = ut + beta * dt * dt * a
         v = vt + gamma * dt * a
-        F[k + 1] = kH * (E.T @ q - r[k + 1])
+        F[k + 1] = k_eff * (E.T @ q - r[k + 1])
     return F
 
 
@@ -94,6 +96,7 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--quick", action="store_true", help="shorter runs")
     p.add_argument("--json", metavar="FILE", help="write the figures as JSON")
+    p.add_argument("--plot", metavar="FILE", help="draw the cost per step against the number of elements (PNG)")
     args = p.parse_args(argv)
 
     from symbogie.model import presets
@@ -140,6 +143,23 @@ def main(argv=None):
                        "microseconds_per_step_element": el / 200 / n_el * 1e6})
         print(f"  growth: {r.track_length:6.1f} m, {n_el:5d} elements: {el / 200 * 1e6:8.1f} us/step, "
               f"{el / 200 / n_el * 1e6:6.3f} us/(step element)")
+    if args.plot:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots(figsize=(5, 3.5))
+        n_el = [g["elements"] for g in growth]
+        ax.loglog(n_el, [g["seconds_per_step"] * 1e6 for g in growth], "o-", label="symbogie")
+        ref = growth[0]["seconds_per_step"] * 1e6 / n_el[0]
+        ax.loglog(n_el, [ref * n for n in n_el], "k--", lw=0.8, label="linear in elements")
+        ax.set_xlabel("elements")
+        ax.set_ylabel("time per step [us]")
+        ax.set_title("time-domain cost per step (3 wheels)")
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(args.plot, dpi=120)
     if args.json:
         with open(args.json, "w", encoding="utf-8") as fh:
             figures = {"duration_s": duration, "steps": steps, "symbogie_s": fast,
