@@ -7,6 +7,7 @@ linear algebra at 30 digits on the same track receptances; energy balances (powe
 track, power dissipated by the suspension).
 """
 
+import functools
 import json
 import subprocess
 import sys
@@ -152,10 +153,15 @@ def test_heavy_frame_and_body_give_each_wheel_a_spring_to_ground():
 
 
 # ---------------------------------------------------------------- mpmath linear algebra
+@functools.cache
+def _sympy_matrices(vehicle):
+    sv = pytest.importorskip("symbogie.symbolic.vehicle")
+    return sv.derive_vehicle(vehicle).numeric_matrices()
+
+
 def _mp_coupled(model, f, dps=30):
     """dQ, rail and wheel per unit roughness: mpmath LU on SymPy's M, C, K and the package's G."""
-    sv = pytest.importorskip("symbogie.symbolic.vehicle")
-    Ms, Cs, Ks = sv.derive_vehicle(model.vehicle).numeric_matrices()
+    Ms, Cs, Ks = _sympy_matrices(model.vehicle)
     G = receptance_matrix(model, 2 * np.pi * f)[0]
     nw, nc = model.vehicle.n_wheels, len(Ms)
     with mp.workdps(dps):
@@ -441,3 +447,27 @@ def test_cli_resonances_prints_the_mode_labels(capsys):
     out, err = capsys.readouterr()
     assert rc == 0, err
     assert "mode" in out and "body bounce" in out and "frame 1 pitch" in out
+
+
+def test_argument_principle_counts_coupled_poles_not_the_vehicle_in_the_air():
+    """det A alone winds by (coupled poles) - (modes of the vehicle in the air, poles of H_v); pole_count corrects.
+
+    Undamped preset, rectangle 0.3-20 Hz x -0.5..2 Hz: the coupled poles are body bounce and pitch and
+    four frame modes (6, found by resonances); the vehicle in the air (every wheel free) has 8 modes
+    there, the eigenvalues of M^-1 K above the rigid-body ones, computed here independently.
+    """
+    from symbogie.analysis.resonance import _A, pole_count
+
+    m = presets.mazilu_gheti_bogie_body().without_damping()
+    M, _, K = matrices(m.vehicle)
+    f_air = np.sqrt(np.abs(np.linalg.eigvals(np.linalg.solve(M, K)))) / (2 * np.pi)
+    n_air = int(np.sum((f_air > 0.3) & (f_air < 20.0)))
+    r = resonances(m, fmin=0.3, fmax=20.0, im_max=2.0)
+    assert n_air == 8 and r.frequency_hz.size == 6
+    assert pole_count(m, 0.3, 20.0, 2.0) == 6
+    corners = [0.3 - 0.5j, 20.0 - 0.5j, 20.0 + 2.0j, 0.3 + 2.0j, 0.3 - 0.5j]
+    z = np.concatenate([a + (b - a) * np.linspace(0, 1, 3000, endpoint=False) for a, b in zip(corners, corners[1:])])
+    sign = np.linalg.slogdet(_A(m, np.append(z, z[0])))[0]
+    steps = np.angle(sign[1:] / sign[:-1])
+    assert np.max(np.abs(steps)) < np.pi / 4  # the phase is resolved: no step can alias
+    assert round(np.sum(steps) / (2 * np.pi)) == 6 - n_air
