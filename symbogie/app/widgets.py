@@ -768,6 +768,8 @@ class Throttle:
 
 #: Line colours of wheels 1-4 (matplotlib's C0-C3, as in :func:`draw`).
 COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728")
+#: [s] the sliders rest before the table of poles and peaks under the figures is rewritten.
+TEXT_DEBOUNCE_S = 0.25
 #: Most wheels the app's slider offers.
 APP_MAX_WHEELS = 4
 
@@ -855,7 +857,10 @@ def _live_figures(state: State) -> dict:
     axis0 = bq.Lines(
         x=[0.0, 1.0], y=[0.0, 0.0], scales={"x": bq.LinearScale(min=0.0, max=1.0), "y": pys}, colors=["#444"]
     )
-    trail = bq.Scatter(x=[], y=[], scales={"x": pxs, "y": pys}, colors=["#bbbbbb"], default_size=10)
+    trail = bq.Lines(  # one SVG path per pole: far cheaper to redraw than a marker per earlier position
+        x=np.zeros((1, 2), np.float32), y=np.zeros((1, 2), np.float32), scales={"x": pxs, "y": pys},
+        colors=["#aaaaaa"], stroke_width=2, visible=False,
+    )  # fmt: skip
     poles = bq.Scatter(x=[], y=[], scales={"x": pxs, "y": pys}, marker="cross", colors=["#000000"], default_size=90)
     pole_fig = bq.Figure(
         marks=[axis0, trail, poles],
@@ -928,9 +933,10 @@ def _draw_live(parts: dict, data: PlotData, trail=()) -> None:
     with pys.hold_sync():
         pys.min, pys.max = float(ylo), float(yhi)
     earlier = [np.asarray(t) for t in trail if np.shape(t) == p.shape]
-    pts = np.concatenate(earlier) if earlier else np.zeros(0, complex)
+    paths = np.stack(earlier + [p], axis=1) if earlier and p.size else np.zeros((1, 2), complex)  # (pole, time)
     with parts["trail"].hold_sync():
-        parts["trail"].x, parts["trail"].y = pts.real.astype(f32), pts.imag.astype(f32)
+        parts["trail"].x, parts["trail"].y = paths.real.astype(f32), paths.imag.astype(f32)
+        parts["trail"].visible = bool(earlier and p.size)
     with parts["poles"].hold_sync():
         parts["poles"].x, parts["poles"].y = p.real.astype(f32), p.imag.astype(f32)
 
@@ -963,6 +969,7 @@ class _App:
     def __init__(self, box, state: State, sets: dict, controls: dict, parts: dict, html: dict, throttle_s: float):
         self.box, self.base, self.sets, self.controls, self.parts, self.html = box, state, sets, controls, parts, html
         self.throttle = Throttle(self.refresh, throttle_s)
+        self._text_timer = None
 
     def state(self) -> State:
         c, n = self.controls, self.controls["n_wheels"].value
@@ -993,7 +1000,7 @@ class _App:
         try:
             data = update(st, box.last)
         except (ValueError, RuntimeError) as exc:  # shown, not raised inside a callback
-            self.html["status"].value = f"<span style='color:#a00'>cannot update: {exc}</span>"
+            self._show_text(f"<span style='color:#a00'>cannot update: {exc}</span>", 0.0)
             return
         t1 = time.perf_counter()
         if data.how == "fresh":
@@ -1002,11 +1009,33 @@ class _App:
         box.trail = (box.trail + [data.poles_hz])[-30:]
         box.last = data
         note = f" &nbsp;|&nbsp; <span style='color:#a60'>{data.note}</span>" if data.note else ""
-        self.html["status"].value = (  # one message for the legend and the status line
+        text = (  # one message for the legend and the status line
             _legend_html(data)
             + f"<div style='color:#555'>poles {data.how}; update {1e3 * (t1 - t0):.0f} ms, "
             + f"figure data sent in {1e3 * (time.perf_counter() - t1):.0f} ms{note}</div>"
         )
+        self._show_text(text, TEXT_DEBOUNCE_S)
+
+    def _show_text(self, text: str, delay: float) -> None:
+        """The table of poles and peaks under the figures, once the slider has rested ``delay`` [s].
+
+        Numbers that change on every move of a drag cannot be read anyway, and re-laying
+        out the page for them takes the browser time the figures need. Without an event
+        loop (tests, plain Python) the text is set at once.
+        """
+        if self._text_timer is not None:
+            self._text_timer.cancel()
+            self._text_timer = None
+        later = Throttle._loop_call_later() if delay > 0 else None
+
+        def show():
+            self._text_timer = None
+            self.html["status"].value = text
+
+        if later is None:
+            show()
+        else:
+            self._text_timer = later(delay, show)
 
 
 def make_app(initial: State | None = None, include_candidates: bool = True, throttle_s: float = 0.015):
