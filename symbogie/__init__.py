@@ -20,7 +20,7 @@ from .analysis.resonance import DampingStudy, Resonances, damping_study, resonan
 from .model import presets
 from .model.io import load_model, save_model
 from .model.track import Mass, Rail, Spring, Track
-from .model.vehicle import Model, Vehicle
+from .model.vehicle import Body, Bogie, Model, Vehicle
 from .numeric.receptance import receptance
 
 __version__ = "0.2.0"
@@ -29,6 +29,8 @@ _compat.install()
 __getattr__ = _compat.module_getattr
 
 __all__ = [
+    "Body",
+    "Bogie",
     "CriticalSpeeds",
     "Dispersion",
     "FRF",

@@ -7,6 +7,18 @@ dataclasses.
 from . import presets
 from .io import load_model, save_model
 from .track import Mass, Rail, Spring, Track
-from .vehicle import Model, Vehicle
+from .vehicle import Body, Bogie, Model, Vehicle
 
-__all__ = ["Mass", "Model", "Rail", "Spring", "Track", "Vehicle", "load_model", "presets", "save_model"]
+__all__ = [
+    "Body",
+    "Bogie",
+    "Mass",
+    "Model",
+    "Rail",
+    "Spring",
+    "Track",
+    "Vehicle",
+    "load_model",
+    "presets",
+    "save_model",
+]

@@ -610,7 +610,8 @@ def resolve_model(name_or_path) -> Model:
     ----------
     name_or_path : str or os.PathLike
         A TOML model file, or one of ``mazilu-gheti``, ``mazilu-gheti-one-layer``,
-        ``mazilu-gheti-three-layer``, ``two-bogies``. An existing file wins over
+        ``mazilu-gheti-three-layer``, ``two-bogies``, ``mazilu-gheti-bogie-body``, ...
+        (:data:`PRESETS`). An existing file wins over
         a preset of the same name.
 
     Returns
