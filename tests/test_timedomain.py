@@ -237,7 +237,7 @@ def test_frf_estimate_matches_the_frequency_domain_one_wheel():
 def test_frf_estimate_matches_the_frequency_domain_paper_preset():
     model = presets.mazilu_gheti()
     f = [20.0, 50.0, 68.5, 100.0, 200.0]
-    est = td.frf_estimate(model, f, settle=0.3, **QUICK)
+    est = td.frf_estimate(model, f, settle=0.35, **QUICK)  # 68.5 Hz: the coupled mode decays slowly (0.6 % at 0.3 s)
     _compare(est, symbogie.frf(model, f), 0.01, 0.01)
 
 
