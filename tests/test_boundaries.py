@@ -92,8 +92,9 @@ def test_each_floor_imports_only_downward(path):
         if src_floor is None:  # a package apart: up to its ceiling
             assert dst_floor is not None and dst_floor <= APART[src_top], f"{module} imports {target}"
             continue
-        if dst_floor is None:
-            raise AssertionError(f"{module} imports {target}: the packages apart are imported by nobody")
+        if dst_floor is None:  # the packages apart are imported by nobody but the application floor
+            assert src_floor == FLOORS["app"], f"{module} imports {target}: only symbogie.app may"
+            continue
         if not top_level and any(target == m or target.startswith(m + ".") for m in LAZY_UP):
             continue
         assert dst_floor <= src_floor, f"{module} (floor {src_floor}) imports {target} (floor {dst_floor})"

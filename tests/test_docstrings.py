@@ -42,6 +42,7 @@ MODULES = [
     "symbogie.model.presets",
     "symbogie.symbolic.derivation",
     "symbogie.symbolic.codegen",
+    "symbogie.symbolic.custom",
     "symbogie.analysis.resonance",
     "symbogie.numeric.vehicle",
     "symbogie.symbolic.vehicle",

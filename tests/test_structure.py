@@ -41,8 +41,6 @@ PRIVATE_ALLOWED = {
 LONG_ALLOWED = {
     "symbogie.analysis.audit.scan": "audit: split along its steps (issue 14)",
     "symbogie.numeric.precision.refine_roots": "new module in progress (precision path)",
-    "symbogie.sweep.runner.run": "new module in progress (sweeps on Dask)",
-    "symbogie.sweep.study.parse_study": "new module in progress (study files)",
     "symbogie.timedomain.fem.assemble": "new module in progress (time domain)",
     "symbogie.timedomain.simulate.simulate": "new module in progress (time domain)",
 }

@@ -190,7 +190,7 @@ def custom_track(equations, fields, parameters: dict, load_field: int = 0, dampi
         Index of the field that carries the moving point load. Default 0.
     damping : sequence of sympy.Symbol, optional
         The parameters that :meth:`CustomTrack.with_damping_scaled` scales
-        (the damping study, ``undamped=True``).
+        (the damping study, ``undamped=True``); each in its own unit [as declared].
     name : str, optional
         A label for messages and plots.
 
