@@ -50,6 +50,16 @@ Method (all frequencies in Hz, ``p = w / 2 pi``):
    shows each mode of the printed set, while the FRF to one travelling
    roughness can merge them into one peak: that is what
    :func:`damping_study` reports (``peak_frequency_hz``).
+
+Vehicles with bogie frames and a car body (variants notes sec. 3): ``diag(-1/(w^2 M_i))``
+becomes the wheel receptance ``H_v(w)``, ``A = G + I/k_H + H_v``. The Newton convergence
+scale uses ``|H_v,ii|`` instead of ``1/|w^2 M_i|``; the vehicle's modes with the wheels held
+(zeros of ``det(K_rr + i w C_rr - w^2 M_rr)``) are added as seeds; the argument principle is
+applied to ``det A det D_c`` (``D_c`` the vehicle's dynamic stiffness over the sprung wheels,
+frames and body), because ``det A`` alone also has poles, the modes of the vehicle in the air.
+Every pole is labelled by its modal participation (:func:`mode_participation`,
+:func:`mode_label`): the shares of the vehicle's kinetic energy, ``'body bounce'``,
+``'frame 1 pitch'``, ``'wheel 2 on track (P2-type)'``.
 """
 
 from __future__ import annotations
