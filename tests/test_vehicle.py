@@ -471,3 +471,14 @@ def test_argument_principle_counts_coupled_poles_not_the_vehicle_in_the_air():
     steps = np.angle(sign[1:] / sign[:-1])
     assert np.max(np.abs(steps)) < np.pi / 4  # the phase is resolved: no step can alias
     assert round(np.sum(steps) / (2 * np.pi)) == 6 - n_air
+
+
+def test_result_fields_stay_backward_compatible_and_free_wheels_are_p2_type():
+    from symbogie.analysis.resonance import Resonances
+
+    old = Resonances(np.zeros(0), np.zeros(0, complex), np.zeros(0), [], 0, True, (5.0, 200.0, 20.0))
+    assert old.labels == [] and old.participation == []
+    r = resonances(PAPER, fmax=120.0)
+    assert len(r.labels) == len(r.participation) == r.frequency_hz.size == 3
+    assert all(lab.endswith("on track (P2-type)") for lab in r.labels)
+    assert all(set(d) == {"wheel 1", "wheel 2", "wheel 3"} for d in r.participation)
