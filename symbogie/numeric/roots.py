@@ -81,14 +81,33 @@ NEWTON_STEPS = 3
 EXTRA_ITERATIONS = 5
 
 
-def horner(c: np.ndarray, z: np.ndarray) -> np.ndarray:
-    """Evaluate polynomials with descending coefficients ``c`` (n, d+1) at ``z`` (n, m)."""
-    out = np.empty(z.shape, dtype=complex)
-    out[...] = c[:, :1]
-    for k in range(1, c.shape[1]):
+def _horner(coefficients, z: np.ndarray, dtype) -> np.ndarray:
+    """The one Horner loop: ``coefficients`` iterates over the coefficient slices, leading first."""
+    it = iter(coefficients)
+    out = np.empty(z.shape, dtype=dtype)
+    out[...] = next(it)
+    for ck in it:
         out *= z
-        out += c[:, k : k + 1]
+        out += ck
     return out
+
+
+def horner(c: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """Evaluate polynomials with descending coefficients ``c`` (n, d+1) at ``z`` (n, m).
+
+    Parameters
+    ----------
+    c : complex ndarray, shape (n, D + 1)
+        One polynomial per row, descending powers of ``lambda``.
+    z : complex ndarray, shape (n, m)
+        Points, ``m`` per row.
+
+    Returns
+    -------
+    complex ndarray, shape (n, m)
+        ``P_i(z_ij)``.
+    """
+    return _horner((c[:, k : k + 1] for k in range(c.shape[1])), z, complex)
 
 
 def horner_real(c: np.ndarray, z: np.ndarray) -> np.ndarray:
@@ -106,16 +125,22 @@ def horner_real(c: np.ndarray, z: np.ndarray) -> np.ndarray:
     float ndarray, shape (n, d)
         ``sum_k c_k z^(D - k)``.
     """
-    out = np.empty(z.shape)
-    out[...] = c[:, :1]
-    for k in range(1, c.shape[1]):
-        out *= z
-        out += c[:, k : k + 1]
-    return out
+    return _horner((c[:, k : k + 1] for k in range(c.shape[1])), z, float)
 
 
 def derivative(c: np.ndarray) -> np.ndarray:
-    """Coefficients of the derivative of each row of ``c`` (descending)."""
+    """Coefficients of the derivative: ``c`` (n, D+1) -> (n, D), descending powers.
+
+    Parameters
+    ----------
+    c : ndarray, shape (n, D + 1)
+        Coefficients, descending powers of ``lambda``.
+
+    Returns
+    -------
+    ndarray, shape (n, D)
+        Those of ``dP/dlambda``.
+    """
     d = c.shape[1] - 1
     return c[:, :-1] * np.arange(d, 0, -1)
 
@@ -293,13 +318,20 @@ def horner_t(c: np.ndarray, z: np.ndarray) -> np.ndarray:
 
     The fast path keeps roots as (d, n) arrays: every NumPy loop then runs
     over the n frequencies instead of the handful of roots.
+
+    Parameters
+    ----------
+    c : complex ndarray, shape (D + 1, n)
+        Coefficients, descending powers, one column per frequency.
+    z : complex ndarray, shape (d, n)
+        Points (roots), one column per frequency.
+
+    Returns
+    -------
+    complex ndarray, shape (d, n)
+        The polynomials at the points.
     """
-    out = np.empty(z.shape, dtype=complex)
-    out[...] = c[0]
-    for k in range(1, c.shape[0]):
-        out *= z
-        out += c[k]
-    return out
+    return _horner(c, z, complex)
 
 
 def derivative_t(c: np.ndarray) -> np.ndarray:
