@@ -148,7 +148,7 @@ def cancellation_error(track: Track, omega, speed: float, roots: Roots, reach: f
     dN = _rt.derivative(N) if N.shape[1] > 1 else np.zeros((N.shape[0], 1), complex)
     with np.errstate(all="ignore"):
         rho = np.abs(z)
-        size = _rt._horner_real(np.abs(P), rho)  # sum |a_k| |lambda|^k
+        size = _rt.horner_real(np.abs(P), rho)  # sum |a_k| |lambda|^k
         p1 = _rt.horner(dP, z)
         kappa = size / np.abs(p1)
         dlam = _EPS * kappa
