@@ -568,6 +568,8 @@ def test_cli_simulate_json_dip_hertz(capsys):
         (["--contact", "rigid"], "--contact"),
         (["--length", "3"], "--length"),
         (["--duration", "1e3", "--dt", "1e-5"], "--duration"),
+        (["--excitation", "harmonic:wavelength=0.5,amplitude=1e300"], "--excitation"),
+        (["--excitation", "psd:a=1e-7,n0=0.05,nmin=0.1,nmax=10,components=1e9"], "--excitation"),
         (["--duration", "0.01", "--element", "1e-5"], "--length"),
     ],
 )
@@ -612,3 +614,33 @@ def test_a_matrix_that_is_not_positive_definite_falls_back_to_sparse_lu():
     g = _Factor(sp.csr_matrix(np.array([[4.0, 1.0], [1.0, 3.0]])))
     assert g.kind == "banded cholesky"
     np.testing.assert_allclose(g.solve(np.array([1.0, 2.0])), np.linalg.solve([[4, 1], [1, 3]], [1, 2]), rtol=1e-14)
+
+
+def test_cli_simulate_excitation_fuzz_gives_a_result_or_one_clean_line(capsys):
+    from hypothesis import example, given, settings
+    from hypothesis import strategies as st
+
+    keys = ["wavelength", "amplitude", "phase", "depth", "length", "position", "shape", "wheel", "radius", "a",
+            "n0", "nmin", "nmax", "components", "seed", "bogus"]
+    values = st.one_of(st.sampled_from(["0", "-1", "nan", "inf", "1e300", "1e-300", "x", "", "joint", "2.5", "0.5",
+                                        "1e-4", "3"]), st.floats(allow_nan=True, allow_infinity=True).map(repr))
+    pair = st.tuples(st.sampled_from(keys), values).map(lambda kv: f"{kv[0]}={kv[1]}")
+    spec = st.tuples(st.sampled_from(["harmonic", "dip", "joint", "flat", "psd", "profile", "HARMONIC", "nope", ""]),
+                     st.lists(pair, max_size=5)).map(lambda t: t[0] + ":" + ",".join(t[1]))
+
+    @settings(max_examples=40, deadline=None)
+    @given(spec)
+    @example("harmonic:wavelength=0.5,amplitude=1e-5")
+    @example("dip:depth=1e-3,length=0.5,position=0.0,shape=joint")
+    @example("psd:a=1e300,n0=0,nmin=1e-300,nmax=1e300")
+    @example("harmonic:wavelength=1e-300,amplitude=1e-4")
+    def run(text):
+        rc, out, err = _cli(capsys, "simulate", "mazilu-gheti", "--duration", "0.0005", "--dt", "1e-4",
+                            "--excitation", text, "--length", "45", "--json")
+        if rc == 0:
+            d = json.loads(out)
+            assert np.all(np.isfinite(d["contact_force_n"])) and err == ""
+        else:
+            assert rc == 2 and out == "" and err.count("\n") == 1 and err.startswith("symbogie: error: --excitation")
+
+    run()

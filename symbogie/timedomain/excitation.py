@@ -271,7 +271,7 @@ class RandomProfile(Excitation):
     wavenumber_min, wavenumber_max : float
         Band [cycle/m], 0 < min < max (wavelengths ``1/n``).
     n_components : int, optional
-        Number of cosines (default 400).
+        Number of cosines, 1 to 100000 (default 400).
     seed : int, optional
         Seed of the phases (reproducible profiles).
     """
@@ -283,16 +283,18 @@ class RandomProfile(Excitation):
         hi = _finite("wavenumber_max", wavenumber_max, positive=True)
         if hi <= lo:
             raise ValueError(f"wavenumber_max: must be > wavenumber_min ({lo!r} cycle/m), got {hi!r}")
-        if isinstance(n_components, bool) or not isinstance(n_components, int) or n_components < 1:
-            raise ValueError(f"n_components: expected a whole number >= 1, got {n_components!r}")
+        if isinstance(n_components, bool) or not isinstance(n_components, int) or not 1 <= n_components <= 100_000:
+            raise ValueError(f"n_components: expected a whole number from 1 to 100000, got {n_components!r}")
         dn = (hi - lo) / n_components
         n = lo + dn * (np.arange(n_components) + 0.5)
-        S = np.asarray(psd(n), dtype=float) * np.ones_like(n)
-        if not np.all(np.isfinite(S)) or np.any(S < 0):
+        with np.errstate(all="ignore"):
+            S = np.asarray(psd(n), dtype=float) * np.ones_like(n)
+            amplitude = np.sqrt(2.0 * S * dn)
+        if not np.all(np.isfinite(S)) or np.any(S < 0) or not np.all(np.isfinite(amplitude)):
             raise ValueError("psd: S(n) must be finite and >= 0 over the band")
         rng = np.random.default_rng(seed)
         self.wavenumber = n
-        self.amplitude = np.sqrt(2.0 * S * dn)
+        self.amplitude = amplitude
         self.phase = rng.uniform(0.0, 2.0 * np.pi, n.size)
         self.band = (lo, hi)
         self.seed = seed

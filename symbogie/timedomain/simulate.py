@@ -65,6 +65,8 @@ CONTACTS = ("linear", "hertz")
 MAX_WHEEL_STEPS = 5_000_000
 #: Largest mesh accepted (elements of the meshed stretch).
 MAX_ELEMENTS = 200_000
+#: Largest irregularity accepted [m].
+MAX_IRREGULARITY = 0.1
 
 
 def hertz_constant(contact_stiffness, static_load):
@@ -350,7 +352,7 @@ def _check_number(name, value, positive=False, nonnegative=False):
     return v
 
 
-def _require_free_or_supported(model: Model) -> None:
+def _require_model(model: Model) -> None:
     if not isinstance(model, Model):
         raise ValueError(f"model: expected a Model, got {model!r}")
 
@@ -483,7 +485,7 @@ def simulate(model: Model, duration: float, dt: float = 1e-4, excitation: Excita
     """
     import scipy.sparse.linalg as spl
 
-    _require_free_or_supported(model)
+    _require_model(model)
     duration = _check_number("duration", duration, positive=True)
     dt = _check_number("dt", dt, positive=True)
     if dt > duration:
@@ -551,6 +553,9 @@ def simulate(model: Model, duration: float, dt: float = 1e-4, excitation: Excita
     r = np.column_stack([np.asarray(excitation.irregularity(i, X[:, i]), dtype=float) for i in range(nw)])
     if r.shape != X.shape or not np.all(np.isfinite(r)):
         raise ValueError("excitation: the irregularity must be finite at every contact point")
+    if np.max(np.abs(r)) >= MAX_IRREGULARITY:
+        raise ValueError(f"excitation: the irregularity reaches {np.max(np.abs(r)):.3g} m; it must stay below "
+                         f"{MAX_IRREGULARITY:g} m (a rail defect, not a landscape)")
     dofs_all, N_all = mesh.rail_shape(X.ravel())
     dofs_all = dofs_all.reshape(n_steps + 1, nw, 4)
     N_all = N_all.reshape(n_steps + 1, nw, 4)
@@ -669,6 +674,9 @@ def simulate(model: Model, duration: float, dt: float = 1e-4, excitation: Excita
             snaps.append(u[rail_value].copy())
         if progress is not None and ((n + 1) % every == 0 or n + 1 == n_steps):
             progress(n + 1, n_steps)
+    if not (np.all(np.isfinite(out_F)) and np.all(np.isfinite(out_z)) and np.all(np.isfinite(out_w))):
+        raise ValueError("dt: the response is not finite; the irregularity is too rough for the time step or the "
+                         "track is unstable (a rail compressed beyond buckling?)")
     if energy:
         en["track_stored"] -= en["track_stored"][0]
         en["vehicle_stored"] -= en["vehicle_stored"][0]

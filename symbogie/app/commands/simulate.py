@@ -215,7 +215,8 @@ def run(args) -> str:
         except ValueError as exc:
             msg = str(exc)
             for field, flag in (("length", "--length"), ("element_length", "--element"), ("dt", "--dt"),
-                                ("duration", "--duration"), ("contact", "--contact")):
+                                ("duration", "--duration"), ("contact", "--contact"),
+                                ("excitation", "--excitation")):
                 if msg.startswith(field + ":"):
                     msg = flag + msg[len(field):]
                     break
