@@ -914,10 +914,14 @@ def _draw_live(parts: dict, data: PlotData, trail=()) -> None:
         if np.shape(parts["lines"].x) != x.shape or not np.array_equal(parts["lines"].x, x):
             parts["lines"].x = x  # the grid only changes with the band: not sent again per move
         parts["lines"].y = data.magnitude.T.astype(f32)
-    with parts["vlines"].hold_sync():
-        parts["vlines"].x = np.repeat(p.real[:, None], 2, axis=1).astype(f32) if p.size else np.zeros((1, 2), f32)
-        parts["vlines"].y = np.tile(np.array([0.0, 1.0], f32), (max(p.size, 1), 1))
-        parts["vlines"].visible = bool(p.size)
+    vx = np.repeat(p.real[:, None], 2, axis=1).astype(f32) if p.size else np.zeros((1, 2), f32)
+    old = np.asarray(parts["vlines"].x)
+    if old.shape != vx.shape or np.max(np.abs(old - vx)) > 0.02:  # < 0.02 Hz: below a pixel, not re-sent
+        with parts["vlines"].hold_sync():
+            parts["vlines"].x = vx
+            if np.shape(parts["vlines"].y) != vx.shape:
+                parts["vlines"].y = np.tile(np.array([0.0, 1.0], f32), (vx.shape[0], 1))
+            parts["vlines"].visible = bool(p.size)
     fp = [np.asarray(v, dtype=float) for v in data.peaks_hz]
     yp = [np.interp(v, data.frequency_hz, data.magnitude[:, i]) for i, v in enumerate(fp)]
     with parts["peaks"].hold_sync():  # one mark for all wheels: colours repeat per point, in wheel order
