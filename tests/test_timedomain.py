@@ -547,6 +547,19 @@ def test_cli_simulate_csv_matches_the_api(capsys):
     np.testing.assert_allclose([float(r[1]) for r in rows[1:]], api.contact_force[:, 0], rtol=1e-12)
 
 
+def test_cli_simulate_plot_png(capsys, tmp_path):
+    png = tmp_path / "forces.png"
+    rc, out, err = _cli(capsys, "simulate", "mazilu-gheti", "--duration", "0.002", "--plot", str(png))
+    assert rc == 0, err
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and "max F [kN]" in out
+    rc, out, err = _cli(capsys, "simulate", "mazilu-gheti", "--duration", "0.002", "--plot", str(tmp_path / "f.pdf"))
+    assert rc == 2 and "--plot" in err
+    rc, out, err = _cli(capsys, "simulate", "mazilu-gheti", "--duration", "0.002", "--plot", str(tmp_path / "g.png"),
+                        "--output", str(tmp_path / "missing" / "out.txt"))
+    assert rc == 2 and "--output" in err  # refused before anything is drawn
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["forces.png"]
+
+
 def test_cli_simulate_json_dip_hertz(capsys):
     rc, out, err = _cli(capsys, "simulate", "mazilu-gheti", "--duration", "0.03", "--excitation",
                         "dip:depth=2e-3,length=0.5,position=0.5", "--contact", "hertz", "--json")

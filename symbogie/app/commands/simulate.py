@@ -2,7 +2,8 @@
 
 Runs :func:`symbogie.timedomain.simulate` and prints a summary table (peak and
 minimum contact force per wheel, loss of contact), or the full time histories
-with ``--csv`` / ``--json``. Excitations (``--excitation``)::
+with ``--csv`` / ``--json``; ``--plot FILE.png`` also draws the contact forces.
+Excitations (``--excitation``)::
 
     harmonic:wavelength=0.6,amplitude=1e-5[,phase=0]
     dip:depth=1e-3,length=0.5[,position=5][,shape=cosine|joint]
@@ -68,6 +69,7 @@ def add_parser(sub, parents):
     p.add_argument("--speed", metavar="V", help="override the model's speed V [m/s]")
     p.add_argument("--excitation", metavar="SPEC", help=_EXCITATION_HELP)
     p.add_argument("--contact", default="linear", metavar="LAW", help="linear (kH, default) or hertz")
+    p.add_argument("--plot", metavar="FILE.png", help="also draw the contact forces [kN] against time [s] (PNG)")
 
 
 def _number(flag: str, text, positive=False) -> float:
@@ -185,8 +187,10 @@ def run(args) -> str:
     ValueError
         For bad input, naming the flag.
     """
+    from pathlib import Path
+
     from ...model.io import resolve_model
-    from ..output import Progress
+    from ..output import AtomicFiles, Progress
 
     simulate = _timedomain().simulate
     model = resolve_model(args.model)
@@ -201,6 +205,16 @@ def run(args) -> str:
     if args.contact not in ("linear", "hertz"):
         raise ValueError(f"--contact: expected linear or hertz, got {args.contact!r}")
     excitation = parse_excitation(args.excitation, model.vehicle.n_wheels)
+    plot = None
+    if getattr(args, "plot", None) is not None:
+        plot = Path(args.plot)
+        if plot.suffix.lower() != ".png":
+            raise ValueError(f"--plot: expected a .png file name, got {args.plot!r}")
+        if plot.is_dir():
+            raise ValueError(f"--plot: is a directory: {args.plot!r}")
+        output = getattr(args, "output", None)
+        if output is not None and (Path(output).is_dir() or not Path(output).resolve().parent.is_dir()):
+            raise ValueError(f"--output: cannot write {output!r} (a directory, or its folder does not exist)")
     with Progress(100, args.progress) as bar:
         state = {"done": 0}
 
@@ -221,6 +235,18 @@ def run(args) -> str:
                     msg = flag + msg[len(field):]
                     break
             raise ValueError(msg) from None
+    if plot is not None:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig = res.plot().figure
+        try:
+            with AtomicFiles(plot.parent if str(plot.parent) else ".", field="--plot", create=False) as files:
+                fig.savefig(files.path(plot.name), format="png", dpi=120)
+        finally:
+            plt.close(fig)
     if args.json:
         out = res.to_dict()
         out["excitation"] = excitation.describe()
