@@ -68,3 +68,55 @@ def test_speed_results_round_trip_and_plot(name):
     json.dumps(res.to_dict())
     ax = res.plot()
     assert UNIT.search(ax.get_xlabel()) and UNIT.search(ax.get_ylabel())
+
+
+def _cli_json(tmp_path, *args):
+    from symbogie.app import cli
+
+    out = tmp_path / "out.json"
+    assert cli.main([*args, "--json", "-o", str(out)]) == 0
+    return json.loads(out.read_text())
+
+
+def test_frf_to_dict_equals_the_cli_json_and_unpacks(tmp_path):
+    m = presets.mazilu_gheti()
+    f = np.linspace(10.0, 200.0, 7)
+    r = symbogie.frf(m, f)
+    d = json.loads(json.dumps(r.to_dict()))
+    assert d == _cli_json(tmp_path, "frf", "mazilu-gheti", "--fmin", "10", "--fmax", "200", "--n", "7")
+    a = np.asarray(d["contact_force"])
+    np.testing.assert_array_equal(a[..., 0] + 1j * a[..., 1], r.contact_force)
+    freq, force, wheel, rail = r
+    assert force is r.contact_force and freq is r.frequency_hz
+    ax = r.plot(quantity="wheel")
+    assert UNIT.search(ax.get_xlabel()) and UNIT.search(ax.get_ylabel()) and len(ax.get_lines()) == 3
+
+
+def test_resonances_to_dict_equals_the_cli_json_and_plots(tmp_path):
+    m = presets.mazilu_gheti()
+    res = symbogie.resonances(m, fmin=5.0, fmax=200.0)
+    d = json.loads(json.dumps(res.to_dict()))
+    cli = _cli_json(tmp_path, "resonances", "mazilu-gheti", "--undamped")
+    np.testing.assert_allclose(cli["frequency_hz"], d["frequency_hz"], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(cli["poles_hz"], d["poles_hz"], rtol=0, atol=1e-9)
+    ax = res.plot()
+    assert UNIT.search(ax.get_xlabel()) and UNIT.search(ax.get_ylabel())
+
+
+def test_deflection_is_an_array_with_its_wheels():
+    m = presets.mazilu_gheti()
+    w = symbogie.deflection(m, [-6.0, -2.1, 0.0, 3.0])
+    assert isinstance(w, np.ndarray) and w.shape == (4,) and w.speed == 60.0
+    assert list(w.wheel_positions) == list(m.vehicle.positions)
+    d = json.loads(json.dumps(w.to_dict()))
+    assert d["deflection"] == np.asarray(w).tolist() and d["units"] == {"deflection": "m"}
+    ax = w.plot()
+    assert UNIT.search(ax.get_xlabel()) and UNIT.search(ax.get_ylabel())
+
+
+def test_damping_study_writes_its_grid_as_an_array_and_plots_the_root_locus():
+    ds = symbogie.damping_study(presets.mazilu_gheti(), [0.0, 0.5, 1.0], fmin=20.0, fmax=120.0, n_freq=50)
+    d = json.loads(json.dumps(ds.to_dict()))
+    assert d["frequency_hz"] == pytest.approx(list(np.asarray(ds.frequency_hz)), abs=0) and len(d["frequency_hz"]) == 50
+    ax = ds.plot()
+    assert UNIT.search(ax.get_xlabel()) and UNIT.search(ax.get_ylabel())

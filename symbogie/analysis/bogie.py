@@ -33,9 +33,19 @@ import numpy as np
 from ..model.vehicle import Model
 from ..numeric.green import green, track_roots
 from ..numeric.receptance import as_frequencies, as_positions
+from ..numeric.results import ArrayResult, jsonable
 from ..numeric.vehicle import wheel_receptance
 
-__all__ = ["FRF", "frf", "deflection", "system_matrix", "receptance_matrix", "vehicle_receptance"]
+__all__ = [
+    "FRF",
+    "Deflection",
+    "frf",
+    "deflection",
+    "system_matrix",
+    "receptance_matrix",
+    "vehicle_receptance",
+    "roughness_phase",
+]
 
 
 @dataclass(frozen=True)
@@ -52,17 +62,132 @@ class FRF:
         ``z_i / r0`` [m/m], wheel displacement, positive downward.
     rail : complex ndarray, shape (n_freq, n_wheels)
         ``w_i / r0`` [m/m], rail displacement under wheel ``i``.
+    speed : float or None
+        ``V`` [m/s] of the vehicle (None when not known).
     """
 
     frequency_hz: np.ndarray
     contact_force: np.ndarray
     wheel: np.ndarray
     rail: np.ndarray
+    speed: float | None = None
 
     @property
     def n_wheels(self) -> int:
         """Number of wheels (columns of each response array)."""
         return self.contact_force.shape[1]
+
+    #: Units of the fields, also written in ``to_dict()["units"]``.
+    UNITS = {"frequency_hz": "Hz", "wheel": "m/m", "rail": "m/m", "contact_force": "N/m"}
+
+    def __iter__(self):
+        """``f, contact_force, wheel, rail = frf(...)``: the fields in that order."""
+        return iter((self.frequency_hz, self.contact_force, self.wheel, self.rail))
+
+    def to_dict(self) -> dict:
+        """JSON-ready (the same document as the CLI's ``frf --json``): complex as ``[re, im]``.
+
+        Returns
+        -------
+        dict
+            ``n_wheels``, ``units``, ``speed_m_per_s``, ``frequency_hz`` (the grid as an array), ``wheel``,
+            ``rail``, ``contact_force`` (each ``(n_freq, n_wheels, 2)``).
+        """
+        out = {"n_wheels": int(self.n_wheels), "units": dict(self.UNITS)}
+        if self.speed is not None:
+            out["speed_m_per_s"] = float(self.speed)
+        for key in self.UNITS:
+            out[key] = jsonable(getattr(self, key))
+        return out
+
+    def plot(self, ax=None, quantity: str = "contact_force"):
+        """Magnitude of one response against frequency, one line per wheel.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Where to draw; a new figure's axes by default.
+        quantity : str, optional
+            ``'contact_force'`` [N/m] (default), ``'wheel'`` or ``'rail'`` [m/m].
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+            With labelled axes and units.
+
+        Raises
+        ------
+        ValueError
+            For an unknown ``quantity``.
+        """
+        if quantity not in ("contact_force", "wheel", "rail"):
+            raise ValueError(f"quantity: expected 'contact_force', 'wheel' or 'rail', got {quantity!r}")
+        if ax is None:
+            import matplotlib.pyplot as plt
+
+            ax = plt.figure().add_subplot()
+        names = {"contact_force": "contact force |dQ/r0|", "wheel": "wheel |z/r0|", "rail": "rail |w/r0|"}
+        values = np.abs(getattr(self, quantity))
+        for i in range(self.n_wheels):
+            ax.semilogy(self.frequency_hz, values[:, i], label=f"wheel {i + 1}")
+        ax.set_xlabel("frequency f [Hz]")
+        ax.set_ylabel(f"{names[quantity]} [{self.UNITS[quantity]}]")
+        ax.legend(loc="best", fontsize="small")
+        return ax
+
+
+class Deflection(ArrayResult):
+    """The dead-load rail deflection [m] at positions ``x``, with the wheels that cause it.
+
+    Parameters
+    ----------
+    values : array_like
+        Deflection [m], shape (n_x,), positive downward.
+    **meta
+        ``x``, ``wheel_positions``, ``static_load``, ``speed`` as below.
+
+    Attributes
+    ----------
+    x : ndarray, shape (n_x,)
+        Positions [m] relative to the leading wheel, positive ahead.
+    wheel_positions : ndarray, shape (n_wheels,)
+        ``x_i = -a_i`` [m].
+    static_load : ndarray, shape (n_wheels,)
+        ``Q0_i`` [N].
+    speed : float
+        ``V`` [m/s].
+    """
+
+    KIND = "deflection"
+    UNIT = "m"
+    META = ("x", "wheel_positions", "static_load", "speed")
+    META_KEYS = {"x": "x_m", "wheel_positions": "wheel_positions_m", "static_load": "static_load_n",
+                 "speed": "speed_m_per_s"}
+
+    def plot(self, ax=None):
+        """The deflection against position, downward drawn down, the wheels marked.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Where to draw; a new figure's axes by default.
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+            With labelled axes and units.
+        """
+        if ax is None:
+            import matplotlib.pyplot as plt
+
+            ax = plt.figure().add_subplot()
+        ax.plot(self.x, 1e3 * np.asarray(self), label=f"V = {float(self.speed):g} m/s")
+        for xw in np.atleast_1d(self.wheel_positions):
+            ax.axvline(float(xw), color="0.6", lw=0.8, ls=":")
+        ax.invert_yaxis()
+        ax.set_xlabel("position x [m] (ahead of the leading wheel > 0)")
+        ax.set_ylabel("rail deflection w [mm] (down)")
+        return ax
 
 
 def _offsets(model: Model):
@@ -193,7 +318,23 @@ def _add_vehicle(model: Model, omega: np.ndarray, A: np.ndarray) -> None:
 
 
 def roughness_phase(model: Model, omega) -> np.ndarray:
-    """``r_i / r0 = exp(-i w a_i / V)``, shape (n, n_wheels): the roughness seen by each wheel."""
+    """``r_i / r0 = exp(-i w a_i / V)``, shape (n, n_wheels): the roughness seen by each wheel.
+
+    Harmonic roughness ``r(x') = r0 exp(i w x' / V)`` under wheel ``i`` at ``x'_i = V t - a_i``
+    (model notes sec. 3; the phase is zero at the leading wheel).
+
+    Parameters
+    ----------
+    model : Model
+        The wheel offsets ``a_i`` [m] and the speed ``V`` [m/s] (> 0).
+    omega : array_like
+        Circular frequencies ``w`` [rad/s].
+
+    Returns
+    -------
+    complex ndarray, shape (n, n_wheels)
+        ``exp(-i w a_i / V)``.
+    """
     a = np.asarray(model.vehicle.offsets)
     return np.exp(-1j * np.atleast_1d(omega)[:, None] * a[None, :] / model.speed)
 
@@ -270,7 +411,7 @@ def frf(model: Model, frequency_hz) -> FRF:
         dQ[idx] = q
         rail[idx] = np.matmul(A, q[:, :, None])[:, :, 0]
         wheel[idx] = q / (w[:, None] ** 2 * M[None, :])
-    return FRF(f, dQ, wheel, rail)
+    return FRF(f, dQ, wheel, rail, speed=float(model.speed))
 
 
 #: Frequencies per block in :func:`frf` (bounds the (n, n_wheels, n_wheels) temporaries).
@@ -321,8 +462,10 @@ def deflection(model: Model, x) -> np.ndarray:
 
     Returns
     -------
-    ndarray, shape (n_x,)
-        Deflection [m], positive downward. Real up to round-off; returned real.
+    Deflection
+        A real ndarray, shape (n_x,), of the deflection [m], positive downward (real up to
+        round-off), that also carries ``x``, ``wheel_positions``, ``static_load`` and
+        ``speed`` and has ``to_dict()`` and ``plot()``.
     """
     if not isinstance(model, Model):
         raise ValueError(f"model: expected a Model, got {model!r}")
@@ -331,4 +474,4 @@ def deflection(model: Model, x) -> np.ndarray:
     Q = np.asarray(model.vehicle.loads())
     roots = track_roots(model.track, np.array([0.0]), model.speed)
     g = green(roots, (xs[:, None] - xw[None, :]).ravel())[0].reshape(xs.size, xw.size)
-    return (g @ Q).real
+    return Deflection((g @ Q).real, x=xs, wheel_positions=xw, static_load=Q, speed=float(model.speed))

@@ -831,6 +831,37 @@ class Resonances:
             "participation": [{k: float(x) for k, x in d.items()} for d in self.participation],
         }
 
+    def plot(self, ax=None):
+        """The poles in the complex frequency plane, each with its mode label.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Where to draw; a new figure's axes by default.
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+            With labelled axes and units.
+        """
+        if ax is None:
+            import matplotlib.pyplot as plt
+
+            ax = plt.figure().add_subplot()
+        p = np.atleast_1d(self.poles_hz)
+        ax.plot(p.real, p.imag, "o", label="resonances")
+        for i, pole in enumerate(p):
+            if i < len(self.labels):
+                ax.annotate(self.labels[i], (pole.real, pole.imag), textcoords="offset points", xytext=(4, 4),
+                            fontsize="x-small")
+        sup = [s["pole_hz"] for s in self.suppressed]
+        if sup:
+            ax.plot(np.real(sup), np.imag(sup), "x", color="0.5", label="suppressed")
+        ax.set_xlabel("Re p [Hz]")
+        ax.set_ylabel("Im p [Hz] (decay rate)")
+        ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize="small")
+        return ax
+
 
 def resonances(
     model: Model,
@@ -921,13 +952,46 @@ class DampingStudy:
     frequency_hz: np.ndarray
 
     def to_dict(self) -> dict:
-        """JSON-ready: complex poles as ``[re, im]`` [Hz]; the FRF grid as ``[fmin, fmax, n]``."""
+        """JSON-ready: complex poles as ``[re, im]`` [Hz]; the FRF grid as an array [Hz].
+
+        Returns
+        -------
+        dict
+            ``units``, ``scales``, ``poles_hz``, ``peak_frequency_hz``, ``frequency_hz``.
+        """
         return {
+            "units": {"scales": "-", "poles_hz": "Hz", "peak_frequency_hz": "Hz", "frequency_hz": "Hz"},
             "scales": [float(s) for s in self.scales],
             "poles_hz": [[[float(p.real), float(p.imag)] for p in row] for row in self.poles_hz],
             "peak_frequency_hz": [[[float(v) for v in w] for w in row] for row in self.peak_frequency_hz],
-            "frequency_hz": [float(self.frequency_hz[0]), float(self.frequency_hz[-1]), int(self.frequency_hz.size)],
+            "frequency_hz": [float(f) for f in self.frequency_hz],
         }
+
+    def plot(self, ax=None):
+        """The root locus: every pole's path in the complex plane as the damping grows.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Where to draw; a new figure's axes by default.
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+            With labelled axes and units.
+        """
+        if ax is None:
+            import matplotlib.pyplot as plt
+
+            ax = plt.figure().add_subplot()
+        for k in range(self.poles_hz.shape[1]):
+            path = self.poles_hz[:, k]
+            ax.plot(path.real, path.imag, marker=".", label=f"pole {k + 1}")
+        ax.set_xlabel("Re p [Hz]")
+        ax.set_ylabel("Im p [Hz] (decay rate)")
+        ax.set_title(f"damping scaled {self.scales[0]:g}..{self.scales[-1]:g} x nominal")
+        ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize="small")
+        return ax
 
 
 def _track_poles(model: Model, scales: np.ndarray, start: np.ndarray, modes: list) -> np.ndarray:
