@@ -96,6 +96,47 @@ SHARE = 0.01
 IM_BELOW = 0.5
 
 
+def _old_positional(*names):
+    """Accept the 0.1 positional order of the band arguments after the regular ones, with a warning.
+
+    symbogie 0.1 took ``resonances(model, undamped, fmax, fmin)`` and
+    ``damping_study(model, scales, fmax, n_freq, fmin)``; 0.2 has one order, ``fmin`` before
+    ``fmax``, as keywords. Extra positional arguments are mapped to ``names`` (the old order) and
+    a ``DeprecationWarning`` says so.
+    """
+
+    def wrap(fn):
+        import functools
+        import inspect
+
+        n_regular = sum(
+            1 for q in inspect.signature(fn).parameters.values() if q.kind is q.POSITIONAL_OR_KEYWORD
+        )
+
+        @functools.wraps(fn)
+        def call(*args, **kwargs):
+            if len(args) > n_regular:
+                extra = args[n_regular:]
+                if len(extra) > len(names):
+                    raise TypeError(f"{fn.__name__}() takes at most {n_regular + len(names)} positional arguments")
+                warnings.warn(
+                    f"{fn.__name__}: positional {', '.join(names[: len(extra)])} are deprecated (0.1 order); "
+                    "pass fmin=..., fmax=... by keyword",
+                    DeprecationWarning,
+                    stacklevel=2,
+                )
+                for name, value in zip(names, extra):
+                    if name in kwargs:
+                        raise TypeError(f"{fn.__name__}() got multiple values for argument {name!r}")
+                    kwargs[name] = value
+                args = args[:n_regular]
+            return fn(*args, **kwargs)
+
+        return call
+
+    return wrap
+
+
 def _check_model(model) -> Model:
     if not isinstance(model, Model):
         raise ValueError(f"model: expected a Model, got {model!r}")
@@ -863,12 +904,13 @@ class Resonances:
         return ax
 
 
+@_old_positional("fmax", "fmin")
 def resonances(
     model: Model,
     undamped: bool = True,
-    fmax: float = 200.0,
-    fmin: float = 5.0,
     *,
+    fmin: float = 5.0,
+    fmax: float = 200.0,
     im_max: float | None = None,
     df: float | None = None,
     check: bool = True,
@@ -1015,8 +1057,9 @@ def _track_poles(model: Model, scales: np.ndarray, start: np.ndarray, modes: lis
     return out
 
 
+@_old_positional("fmax", "n_freq", "fmin")
 def damping_study(
-    model: Model, scales=None, fmax: float = 200.0, n_freq: int = 2000, fmin: float = 5.0
+    model: Model, scales=None, *, fmin: float = 5.0, fmax: float = 200.0, n_freq: int = 2000
 ) -> DampingStudy:
     """Poles and damped FRF peaks as every track damping is scaled from 0 to 2x nominal.
 
