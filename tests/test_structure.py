@@ -39,7 +39,6 @@ PRIVATE_ALLOWED = {
 
 #: "module.function" -> why it is still longer than MAX_LINES. Shrink it; never grow it.
 LONG_ALLOWED = {
-    "symbogie.analysis.audit.scan": "audit: split along its steps (issue 14)",
     "symbogie.numeric.precision.refine_roots": "new module in progress (precision path)",
     "symbogie.timedomain.fem.assemble": "new module in progress (time domain)",
     "symbogie.timedomain.simulate.simulate": "new module in progress (time domain)",

@@ -310,9 +310,45 @@ def scan(parameter: str, base: Model | None = None) -> dict:
     model = mazilu_gheti() if base is None else base
     q0 = _value(model, parameter)
     lo, hi = RANGES.get(parameter, DEFAULT_RANGE)
+    und = model.with_damping_scaled(0.0)
+    mults, poles, modes = _path(model, und, parameter, q0, lo, hi)
+    dev = np.array([_dev_poles(p) for p in poles])
+    mid = np.array([np.sort(p.real)[1] for p in poles])
+    minima = []
+    for i in range(1, len(mults) - 1):
+        if not (dev[i] <= dev[i - 1] and dev[i] < dev[i + 1]) or dev[i] > 5.0:
+            continue
+
+        def at(logm, i=i):
+            pc, _ = _follow([candidate_model(parameter, q0 * math.exp(logm), und)], poles[i], modes[i])
+            return _dev_poles(pc[0])
+
+        best = _golden(at, math.log(mults[i - 1]), math.log(mults[i + 1]))
+        interval = None
+        if at(best) <= TOLERANCE_HZ:
+            interval = sorted(
+                float(q0 * math.exp(_edge(at, best, math.log(m_out)))) for m_out in (mults[i - 1], mults[i + 1])
+            )
+        minima.append(_verify(model, parameter, float(q0 * math.exp(best)), interval))
+    return {
+        "parameter": parameter,
+        "symbol": PARAMETERS.get(parameter, parameter),
+        "printed_value": float(q0),
+        "range": [float(q0 * lo), float(q0 * hi)],
+        "followed": [float(q0 * mults.min()), float(q0 * mults.max())],
+        "minima": minima,
+        "middle_hz": [float(np.nanmin(mid)), float(np.nanmax(mid))],
+    }
+
+
+def _path(model: Model, und: Model, parameter: str, q0: float, lo: float, hi: float):
+    """The three undamped poles followed from the printed value down to ``lo q0`` and up to ``hi q0``.
+
+    Returns the multipliers (ascending), the poles and the eigenvectors along the path, as far as
+    the poles could be followed.
+    """
     r0, x0 = _start(model)
     r0_poles = r0.poles_hz.real.astype(complex)
-    und = model.with_damping_scaled(0.0)
     mults, poles, modes = [], [], []
     for end in (lo, hi):
         n = max(2, int(math.ceil(abs(math.log10(end)) * POINTS_PER_DECADE)) + 1)
@@ -324,62 +360,40 @@ def scan(parameter: str, base: Model | None = None) -> dict:
         mults += list(mult[sl])
         poles += list(path[sl])
         modes += list(px[sl])
-    mults = np.array(mults)
-    dev = np.array([_dev_poles(p) for p in poles])
-    mid = np.array([np.sort(p.real)[1] for p in poles])
-    minima = []
+    return np.array(mults), poles, modes
+
+
+def _golden(f, a: float, b: float, tol: float = 1e-6) -> float:
+    """The minimiser of ``f`` on ``[a, b]`` by golden-section search (to ``tol`` in the argument)."""
     inv = (math.sqrt(5.0) - 1.0) / 2.0
-    for i in range(1, len(mults) - 1):
-        if not (dev[i] <= dev[i - 1] and dev[i] < dev[i + 1]) or dev[i] > 5.0:
-            continue
+    c, d = b - inv * (b - a), a + inv * (b - a)
+    fc, fd = f(c), f(d)
+    while b - a > tol:
+        if fc < fd:
+            b, d, fd = d, c, fc
+            c = b - inv * (b - a)
+            fc = f(c)
+        else:
+            a, c, fc = c, d, fd
+            d = a + inv * (b - a)
+            fd = f(d)
+    return 0.5 * (a + b)
 
-        def at(logm, i=i):
-            pc, _ = _follow([candidate_model(parameter, q0 * math.exp(logm), und)], poles[i], modes[i])
-            return _dev_poles(pc[0])
 
-        a, b = math.log(mults[i - 1]), math.log(mults[i + 1])
-        c, d = b - inv * (b - a), a + inv * (b - a)
-        fc, fd = at(c), at(d)
-        while b - a > 1e-6:
-            if fc < fd:
-                b, d, fd = d, c, fc
-                c = b - inv * (b - a)
-                fc = at(c)
-            else:
-                a, c, fc = c, d, fd
-                d = a + inv * (b - a)
-                fd = at(d)
-        best = 0.5 * (a + b)
-        value = float(q0 * math.exp(best))
-        interval = None
-        if at(best) <= TOLERANCE_HZ:
-            interval = [
-                float(q0 * math.exp(_edge(at, best, math.log(m_out)))) for m_out in (mults[i - 1], mults[i + 1])
-            ]
-            interval.sort()
-        cand = candidate_model(parameter, value, model)
-        # independent search from scratch (below VERIFY_FMAX_HZ; the printed band is 43..45 Hz)
-        res_hz = [float(v) for v in resonances(cand, fmax=VERIFY_FMAX_HZ, check=False).frequency_hz]
-        deviation = _deviation(res_hz)
-        ok = deviation <= TOLERANCE_HZ
-        minima.append(
-            {
-                "value": value,
-                "deviation_hz": deviation,
-                "interval": interval,
-                "resonances_hz": res_hz,
-                "matches": bool(ok),
-                "merged_damped_peak": bool(_merged(cand, _band(res_hz))) if ok else None,
-            }
-        )
+def _verify(model: Model, parameter: str, value: float, interval) -> dict:
+    """A minimum of the scan checked by an independent resonance search from scratch at ``value``."""
+    cand = candidate_model(parameter, value, model)
+    # independent search from scratch (below VERIFY_FMAX_HZ; the printed band is 43..45 Hz)
+    res_hz = [float(v) for v in resonances(cand, fmax=VERIFY_FMAX_HZ, check=False).frequency_hz]
+    deviation = _deviation(res_hz)
+    ok = deviation <= TOLERANCE_HZ
     return {
-        "parameter": parameter,
-        "symbol": PARAMETERS.get(parameter, parameter),
-        "printed_value": float(q0),
-        "range": [float(q0 * lo), float(q0 * hi)],
-        "followed": [float(q0 * mults.min()), float(q0 * mults.max())],
-        "minima": minima,
-        "middle_hz": [float(np.nanmin(mid)), float(np.nanmax(mid))],
+        "value": value,
+        "deviation_hz": deviation,
+        "interval": interval,
+        "resonances_hz": res_hz,
+        "matches": bool(ok),
+        "merged_damped_peak": bool(_merged(cand, _band(res_hz))) if ok else None,
     }
 
 
