@@ -828,6 +828,15 @@ def _controls(state: State, sets: dict) -> dict:
     }
 
 
+def _round_ticks(lo: float, hi: float) -> np.ndarray:
+    """Tick positions [Hz] at round numbers (1, 2 or 5 times a power of ten) inside ``[lo, hi]``, at most 10."""
+    for step in (10.0 ** k * m for k in range(-3, 6) for m in (1.0, 2.0, 5.0)):
+        ticks = np.arange(math.ceil(lo / step) * step, hi + 1e-9 * step, step)
+        if ticks.size <= 10:
+            return ticks
+    return np.array([lo, hi])
+
+
 def _live_figures(state: State) -> dict:
     """The two bqplot figures and their marks (drawn in the browser; :func:`_draw_live` fills them)."""
     import bqplot as bq
@@ -848,7 +857,7 @@ def _live_figures(state: State) -> dict:
     frf_fig = bq.Figure(
         marks=[vlines, lines, peaks],
         axes=[
-            bq.Axis(scale=xs, label="frequency f [Hz]", num_ticks=8),
+            bq.Axis(scale=xs, label="frequency f [Hz]", tick_values=_round_ticks(state.fmin, state.fmax)),
             bq.Axis(scale=ys, orientation="vertical", label="", tick_format=".3~g", label_offset="70px"),
         ],
         fig_margin=margin, animation_duration=0, layout=W.Layout(width="640px", height="380px"),
