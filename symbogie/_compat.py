@@ -14,6 +14,7 @@ import importlib
 import importlib.abc
 import importlib.util
 import sys
+import types
 import warnings
 
 __all__ = ["MOVED", "install"]
@@ -40,12 +41,39 @@ MOVED = {
 }
 
 
+class _CallableModule(types.ModuleType):
+    """The old module ``symbogie.receptance`` whose name is also the function ``symbogie.receptance``.
+
+    Importing a submodule sets it as an attribute of its package, which would replace the
+    function; this stand-in forwards attribute access to the module and calls to the function,
+    so both keep working.
+    """
+
+    def __init__(self, name: str, target) -> None:
+        super().__init__(name, target.__doc__)
+        self.__dict__["_target"] = target
+
+    def __getattr__(self, name):
+        return getattr(self.__dict__["_target"], name)
+
+    def __call__(self, *args, **kwargs):
+        target = self.__dict__["_target"]
+        return getattr(target, self.__name__.rsplit(".", 1)[1])(*args, **kwargs)
+
+
+#: Old module paths whose last part is also a function of the package's face.
+_ALSO_FUNCTIONS = {"symbogie.receptance"}
+
+
 class _Loader(importlib.abc.Loader):
     def __init__(self, new: str) -> None:
         self.new = new
 
     def create_module(self, spec):
-        return importlib.import_module(self.new)
+        module = importlib.import_module(self.new)
+        if spec.name in _ALSO_FUNCTIONS:
+            return _CallableModule(spec.name, module)
+        return module
 
     def exec_module(self, module) -> None:  # already executed by import_module
         return None

@@ -145,6 +145,10 @@ def test_old_module_paths_still_work_with_a_deprecation_warning():
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             mod = importlib.import_module(old)
-        assert mod is importlib.import_module(new), old
+        if old == "symbogie.receptance":  # also the function symbogie.receptance: a callable stand-in
+            assert mod.receptance is importlib.import_module(new).receptance and symbogie.receptance is mod
+            assert callable(symbogie.receptance)
+        else:
+            assert mod is importlib.import_module(new), old
         assert any(issubclass(w.category, DeprecationWarning) and new in str(w.message) for w in caught), old
     assert symbogie.bogie.frf is symbogie.frf

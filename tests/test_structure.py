@@ -26,8 +26,6 @@ GENERATED = ("symbogie/numeric/_kernels/",)
 
 #: (module, imported or accessed private name) -> why it is still there. Shrink it; never grow it.
 PRIVATE_ALLOWED = {
-    ("symbogie.analysis.audit", "symbogie.analysis.resonance._branches"): "pole iteration to get one public home",
-    ("symbogie.analysis.audit", "symbogie.analysis.resonance._newton"): "pole iteration to get one public home",
     ("symbogie.app.commands.critical", "symbogie.app.cli._table"): "use symbogie.app.cli.format_table",
     ("symbogie.app.commands.sweep_speed", "symbogie.app.cli._table"): "use symbogie.app.cli.format_table",
     ("symbogie.app.commands.sweep_speed", "symbogie.app.cli._csv"): "use symbogie.app.cli.format_csv",

@@ -44,7 +44,8 @@ from ..model.presets import mazilu_gheti
 from ..model.track import Mass, Spring
 from ..model.vehicle import Model
 from .bogie import frf
-from .resonance import _branches, _newton, frf_peaks, resonances
+from .poles import eigen_branches, newton
+from .resonance import frf_peaks, resonances
 
 __all__ = [
     "PAPER_RESONANCES_HZ",
@@ -173,7 +174,7 @@ def candidate_model(parameter: str, value: float, base: Model | None = None) -> 
 def _follow(models, start: np.ndarray, modes: np.ndarray, tol: float = 1e-9):
     """Resonance frequencies ``Re p`` (n_models, 3) and modes followed through ``models`` from ``start``.
 
-    Real-axis Newton first (:func:`symbogie.analysis.resonance._newton` with ``real_only``:
+    Real-axis Newton first (:func:`symbogie.analysis.poles.newton` with ``real_only``:
     the undamped poles usually lie within ~1e-6 Hz of the real axis), complex
     Newton where that fails; only ``Re p`` is used, and the final values are
     recomputed by a full complex search. NaN once Newton fails."""
@@ -183,12 +184,12 @@ def _follow(models, start: np.ndarray, modes: np.ndarray, tol: float = 1e-9):
     prev = None
     for i, m in enumerate(models):
         guess = p if prev is None else p + (p - prev)
-        _, _, X = _branches(m, guess)
+        _, _, X = eigen_branches(m, guess)
         Xn = X / np.linalg.norm(X, axis=1, keepdims=True)
         k = np.argmax(np.abs(np.einsum("ni,nik->nk", x.conj(), Xn)), axis=1)
-        new, xn, ok = _newton(m, guess, k, maxit=30, tol=tol, real_only=True)
+        new, xn, ok = newton(m, guess, branch=k, maxit=30, tol=tol, real_only=True)
         if not ok.all():  # a pole too far from the real axis for the real-axis shortcut: go complex
-            new, xn, ok = _newton(m, guess, k, maxit=30, tol=tol)
+            new, xn, ok = newton(m, guess, branch=k, maxit=30, tol=tol)
         jump = np.abs(new - guess) > 1.0 + 0.1 * np.abs(p)  # Newton wandered off to another pole
         if not ok.all() or jump.any() or len(set(np.round(new, 6))) < new.size:
             break
@@ -201,7 +202,7 @@ def _start(model: Model):
     """Undamped resonances of ``model`` and their mode vectors (right eigenvectors of ``A``)."""
     und = model.with_damping_scaled(0.0)
     r = resonances(und)
-    mu, _, X = _branches(und, r.poles_hz)
+    mu, _, X = eigen_branches(und, r.poles_hz)
     k = np.argmin(np.abs(mu), axis=1)
     return r, X[np.arange(len(k)), :, k] / np.linalg.norm(X[np.arange(len(k)), :, k], axis=1, keepdims=True)
 

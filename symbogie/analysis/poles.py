@@ -32,6 +32,7 @@ import numbers
 import numpy as np
 
 from ..model.vehicle import Model
+from ..numeric.vehicle import wheel_receptance
 from .bogie import system_matrix
 
 __all__ = [
@@ -44,9 +45,9 @@ __all__ = [
     "follow_poles",
 ]
 
-#: Newton stops when the step is below this [Hz] (as :data:`symbogie.analysis.resonance.STEP_TOL_HZ`).
+#: Newton stops when the step is below this [Hz] (the brief asks for 1e-4 Hz).
 STEP_TOL_HZ = 1e-9
-#: Poles closer than this [Hz] count as one (as :data:`symbogie.analysis.resonance.MERGE_HZ`).
+#: Poles closer than this [Hz] are one cluster (reported with multiplicity).
 MERGE_HZ = 1e-6
 
 
@@ -92,8 +93,34 @@ def _unit(X: np.ndarray) -> np.ndarray:
     return X / np.linalg.norm(X, axis=1, keepdims=True)
 
 
+def _choose_branch(it, branch, modes, idx, steps, x, Xn):
+    """The branch each iterate follows: given, else the shortest step, then by eigenvector overlap."""
+    if it == 0 and branch is not None:
+        return np.asarray(branch, dtype=int)[idx]
+    if it == 0 and modes is None:
+        return np.argmin(np.where(np.isfinite(steps), np.abs(steps), np.inf), axis=1)
+    return np.argmax(np.abs(np.einsum("ni,nik->nk", x[idx].conj(), Xn)), axis=1)  # eigenvector overlap
+
+
+def _term_scale(model: Model, w: np.ndarray, masses: np.ndarray, mu: np.ndarray) -> np.ndarray:
+    """The size of the terms that make up ``A`` at ``w``: ``1/k_H + max |H_v,ii|`` (or ``max |mu|``)."""
+    if model.vehicle.has_suspension:  # the size of the vehicle's wheel receptance H_v (variants notes sec. 3)
+        hv = wheel_receptance(model.vehicle, w)
+        scale = 1.0 / model.vehicle.contact_stiffness + np.max(np.abs(np.diagonal(hv, axis1=1, axis2=2)), axis=1)
+    else:  # free wheels: H_v = diag(-1/(w^2 M_i))
+        scale = 1.0 / model.vehicle.contact_stiffness + np.max(1.0 / np.abs(w[:, None] ** 2 * masses[None, :]), axis=1)
+    return np.maximum(scale, np.max(np.abs(mu), axis=1))
+
+
 def newton(
-    model: Model, p0, branch=None, modes=None, maxit: int = 60, tol: float = STEP_TOL_HZ, quadratic: bool = False
+    model: Model,
+    p0,
+    branch=None,
+    modes=None,
+    maxit: int = 60,
+    tol: float = STEP_TOL_HZ,
+    quadratic: bool = False,
+    real_only: bool = False,
 ):
     """Poles [Hz] by Newton on eigenvalue branches of ``A``, from starting points ``p0``.
 
@@ -104,9 +131,8 @@ def newton(
     step is below ``tol max(1, |p|)`` and ``|mu_k|`` is below ``1e-6`` of the size of the
     terms of ``A`` (``1/k_H + max_i 1/|w^2 M_i|``, or ``max |mu|``): a zero, not a flat spot.
     With ``quadratic`` an iterate has also converged when the iteration contracts
-    quadratically and the error left after the last step, estimated as
-    ``|s_k|^3 / |s_(k-1)|^2`` (``s_k`` the Newton steps, error ``e_(k+1) ~ K e_k^2``),
-    is below ``tol max(1, |p|)``: that saves the last, confirming evaluation of ``A``.
+    quadratically and the error left, ``|s_k|^3 / |s_(k-1)|^2`` (``s_k`` the steps), is
+    below ``tol max(1, |p|)``: that saves the last, confirming evaluation of ``A``.
 
     Parameters
     ----------
@@ -124,6 +150,9 @@ def newton(
         Relative step tolerance [-] (times ``max(1, |p|)`` Hz).
     quadratic : bool
         Accept on the estimated error of a quadratically contracting iteration.
+    real_only : bool
+        Keep the iterate real (the real part of each step): ``Re p`` up to ``O((Im p)^2)``,
+        exact to round-off for nearly undamped poles, without complex continuation.
 
     Returns
     -------
@@ -145,6 +174,8 @@ def newton(
         raise ValueError(f"branch: expected {n} branch indices, got shape {np.shape(branch)}")
     if modes is not None and np.shape(modes) != (n, nw):
         raise ValueError(f"modes: expected shape {(n, nw)}, got {np.shape(modes)}")
+    if real_only:
+        p = p.real.astype(complex)
     x = np.zeros((n, nw), dtype=complex) if modes is None else np.asarray(modes, dtype=complex).copy()
     done = np.zeros(n, dtype=bool)
     alive = np.ones(n, dtype=bool)
@@ -159,23 +190,18 @@ def newton(
         rows = np.arange(idx.size)
         with np.errstate(divide="ignore", invalid="ignore"):
             steps = mu / dmu
-        if it == 0 and branch is not None:
-            kk = np.asarray(branch, dtype=int)[idx]
-        elif it == 0 and modes is None:
-            kk = np.argmin(np.where(np.isfinite(steps), np.abs(steps), np.inf), axis=1)
-        else:  # follow the branch by eigenvector overlap
-            kk = np.argmax(np.abs(np.einsum("ni,nik->nk", x[idx].conj(), Xn)), axis=1)
+        kk = _choose_branch(it, branch, modes, idx, steps, x, Xn)
         step = steps[rows, kk]
         x[idx] = Xn[rows, :, kk]
         bad = ~np.isfinite(step)
         alive[idx[bad]] = False
         step = np.where(bad, 0.0, step)
+        if real_only:
+            step = step.real.astype(complex)
         big = np.abs(step) > 5.0
         step = np.where(big, step / np.abs(np.where(big, step, 1.0)) * 5.0, step)
         p[idx] -= step
-        w = 2 * np.pi * p[idx]
-        scale = 1.0 / model.vehicle.contact_stiffness + np.max(1.0 / np.abs(w[:, None] ** 2 * masses[None, :]), axis=1)
-        scale = np.maximum(scale, np.max(np.abs(mu), axis=1))
+        scale = _term_scale(model, 2 * np.pi * p[idx], masses, mu)
         small = np.abs(mu[rows, kk]) <= 1e-6 * scale
         limit = tol * np.maximum(1.0, np.abs(p[idx]))
         done[idx] |= (np.abs(step) < limit) & ~bad & small

@@ -71,8 +71,9 @@ import numpy as np
 
 from ..model.validate import check_positive
 from ..model.vehicle import Model
-from ..numeric.vehicle import coupled_coordinates, dynamic_stiffness, vehicle_response, wheel_receptance
+from ..numeric.vehicle import coupled_coordinates, dynamic_stiffness, vehicle_response
 from .bogie import frf, system_matrix
+from .poles import MERGE_HZ, eigen_branches, newton
 
 __all__ = [
     "Resonances",
@@ -86,10 +87,6 @@ __all__ = [
     "mode_label",
 ]
 
-#: Poles closer than this [Hz] are one cluster (reported with multiplicity).
-MERGE_HZ = 1e-6
-#: Newton stops when the step is below this [Hz] (the brief asks for 1e-4 Hz).
-STEP_TOL_HZ = 1e-9
 #: Poles closer than this fraction of their half-width ``Im p`` share one peak (a double resonance).
 SHARE = 0.01
 #: The search rectangle reaches this far below the real axis [Hz] (no poles there: passive system).
@@ -157,87 +154,9 @@ def _A(model: Model, p) -> np.ndarray:
     return system_matrix(model, 2.0 * np.pi * np.asarray(p, dtype=complex))
 
 
-def _branches(model: Model, p: np.ndarray):
-    """Eigenvalues ``mu`` (n, nw), their derivatives ``dmu/dp`` [per Hz] and right eigenvectors."""
-    p = np.asarray(p, dtype=complex)
-    h = 1e-6 * np.maximum(np.abs(p), 1.0)
-    A_all = _A(model, np.concatenate([p, p + h, p - h]))
-    n = p.size
-    A, Ap, Am = A_all[:n], A_all[n : 2 * n], A_all[2 * n :]
-    dA = (Ap - Am) / (2.0 * h[:, None, None])
-    mu, X = np.linalg.eig(A)
-    Xi = np.linalg.inv(X)
-    dmu = np.einsum("nki,nij,njk->nk", Xi, dA, X)
-    return mu, dmu, X
-
-
-def _newton(
-    model: Model, p0: np.ndarray, branch: np.ndarray, maxit: int = 60, tol: float = STEP_TOL_HZ, real_only: bool = False
-):
-    """Newton on the eigenvalue branches ``branch`` starting at ``p0`` (both (n,)).
-
-    With ``real_only`` the iterate stays on the real axis (only the real part of
-    each step is taken): it converges to ``f`` with ``Re(mu / mu') = 0``, which
-    is ``Re p`` up to ``O(|mu''/mu'| (Im p)^2)``; for nearly undamped poles
-    (``Im p`` ~ 1e-7 Hz) that is exact to round-off, and it avoids the costlier
-    continuation of the receptance to complex frequencies.
-
-    Returns poles (n,) [Hz], eigenvectors (n, nw) and a convergence flag (n,).
-    """
-    p = np.asarray(p0, dtype=complex).copy()
-    if real_only:
-        p = p.real.astype(complex)
-    n = p.size
-    nw = model.vehicle.n_wheels
-    x = np.zeros((n, nw), dtype=complex)
-    done = np.zeros(n, dtype=bool)
-    alive = np.ones(n, dtype=bool)
-    k = np.asarray(branch, dtype=int).copy()
-    masses = np.asarray(model.vehicle.masses(), dtype=float)
-    sprung = model.vehicle.has_suspension
-    first = True
-    for _ in range(maxit):
-        idx = np.where(alive & ~done)[0]
-        if idx.size == 0:
-            break
-        mu, dmu, X = _branches(model, p[idx])
-        Xn = X / np.linalg.norm(X, axis=1, keepdims=True)
-        if first:
-            kk = k[idx]
-        else:  # follow the branch by eigenvector overlap
-            kk = np.argmax(np.abs(np.einsum("ni,nik->nk", x[idx].conj(), Xn)), axis=1)
-        rows = np.arange(idx.size)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            step = mu[rows, kk] / dmu[rows, kk]
-        x[idx] = Xn[rows, :, kk]
-        bad = ~np.isfinite(step)
-        alive[idx[bad]] = False
-        step = np.where(bad, 0.0, step)
-        if real_only:
-            step = step.real.astype(complex)
-        # damp wild steps (keep the iterate within a few Hz of where it was)
-        big = np.abs(step) > 5.0
-        step = np.where(big, step / np.abs(np.where(big, step, 1.0)) * 5.0, step)
-        p[idx] -= step
-        # a true zero, not a flat spot: |mu| small against the size of the terms that make up A
-        w = 2 * np.pi * p[idx]
-        if sprung:  # the size of the vehicle's wheel receptance H_v (variants notes sec. 3)
-            hv = wheel_receptance(model.vehicle, w)
-            scale = 1.0 / model.vehicle.contact_stiffness + np.max(np.abs(np.diagonal(hv, axis1=1, axis2=2)), axis=1)
-        else:  # free wheels: H_v = diag(-1/(w^2 M_i))
-            scale = 1.0 / model.vehicle.contact_stiffness + np.max(
-                1.0 / np.abs(w[:, None] ** 2 * masses[None, :]), axis=1
-            )
-        scale = np.maximum(scale, np.max(np.abs(mu), axis=1))
-        small = np.abs(mu[rows, kk]) <= 1e-6 * scale
-        done[idx] |= (np.abs(step) < tol * np.maximum(1.0, np.abs(p[idx]))) & ~bad & small
-        first = False
-    return p, x, done & alive
-
-
 def _steps_at(model: Model, p: np.ndarray):
     """Newton steps ``mu_k / mu_k'`` [Hz] of every branch at ``p``: shape (n, nw)."""
-    mu, dmu, _ = _branches(model, p)
+    mu, dmu, _ = eigen_branches(model, p)
     with np.errstate(divide="ignore", invalid="ignore"):
         s = mu / dmu
     return np.where(np.isfinite(s), s, np.inf)
@@ -396,7 +315,7 @@ def _refine_seeds(model, seeds, branches, found, modes, fmin, fmax, im_max, step
     for _round in range(4):
         if seeds_arr.size == 0:
             break
-        p, x, ok = _newton(model, seeds_arr, br_arr)
+        p, x, ok = newton(model, seeds_arr, branch=br_arr)
         inside = ok & (p.real >= fmin) & (p.real <= fmax) & (p.imag >= -IM_BELOW) & (p.imag <= im_max)
         new = []
         for pi, xi in zip(p[inside], x[inside]):
@@ -1046,10 +965,10 @@ def _track_poles(model: Model, scales: np.ndarray, start: np.ndarray, modes: lis
     for i in range(1, scales.size):
         m = model.with_damping_scaled(float(scales[i]))
         guess = p + (p - prev_p) if i > 1 else p  # linear extrapolation along the path
-        mu, dmu, X = _branches(m, guess)
+        mu, dmu, X = eigen_branches(m, guess)
         Xn = X / np.linalg.norm(X, axis=1, keepdims=True)
         k = np.argmax(np.abs(np.einsum("ni,nik->nk", x.conj(), Xn)), axis=1)
-        new, xn, ok = _newton(m, guess, k)
+        new, xn, ok = newton(m, guess, branch=k)
         new = np.where(ok, new, np.nan)
         prev_p, p = p, new
         x = np.where(ok[:, None], xn, x)
