@@ -505,6 +505,11 @@ def test_one_complex_encoding():
     assert output.jsonable(np.array([[1 + 1j, 2]])) == [[[1.0, 1.0], [2.0, 0.0]]]
     assert output.jsonable({"p": [np.complex64(0.5j)]}) == {"p": [[0.0, 0.5]]}
     assert output.jsonable(np.arange(3.0)) == [0.0, 1.0, 2.0]
+    from symbogie.numeric import results
+
+    sample = {"g": symbogie.receptance(PAPER, [10.0, 20.0], [0.0]), "p": [1j, np.float32(2)], "n": None}
+    assert output.jsonable(sample) == results.jsonable(sample)  # one encoder, below the app floor
+    assert output.result_dict(symbogie.frf(PAPER, [50.0])) == symbogie.frf(PAPER, [50.0]).to_dict()
 
 
 # -- the ranges are honest: the edges against the mpmath reference -------------------------------------------------

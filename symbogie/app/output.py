@@ -239,6 +239,8 @@ def jsonable(obj):
 
     Arrays become (nested) lists, NumPy scalars Python numbers, and every complex number the pair
     ``[re, im]``, so a complex array of shape ``S`` becomes nested lists of shape ``S + (2,)``.
+    The implementation is :func:`symbogie.numeric.results.jsonable` (below the app floor, so that
+    the result objects' ``to_dict()`` use the same one); this name is the application's entry.
 
     Parameters
     ----------
@@ -250,21 +252,9 @@ def jsonable(obj):
     object
         The same structure made of JSON types.
     """
-    import numpy as np
+    from ..numeric.results import jsonable as encode
 
-    if isinstance(obj, dict):
-        return {str(k): jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        if np.iscomplexobj(obj):
-            return np.stack([obj.real, obj.imag], axis=-1).tolist()
-        return obj.tolist()
-    if isinstance(obj, complex | np.complexfloating):
-        return [float(obj.real), float(obj.imag)]
-    if isinstance(obj, np.generic):
-        return obj.item()
-    return obj
+    return encode(obj)
 
 
 #: Units of the FRF's quantities, as written by :func:`result_dict`.
@@ -274,10 +264,10 @@ FRF_UNITS = {"frequency_hz": "Hz", "wheel": "m/m", "rail": "m/m", "contact_force
 def result_dict(result) -> dict:
     """The JSON-ready dict of an analysis result: ``result.to_dict()`` through :func:`jsonable`.
 
-    The single conversion the command line uses for its JSON and CSV. A
-    :class:`symbogie.analysis.bogie.FRF` (which has no ``to_dict`` yet) gives
-    ``{"n_wheels", "units", "frequency_hz", "wheel", "rail", "contact_force"}``, the grid as an
-    array and each response as an ``(n_freq, n_wheels, 2)`` array of ``[re, im]`` pairs.
+    The single conversion the command line uses for its JSON and CSV. An FRF-like object
+    without ``to_dict`` gives ``{"n_wheels", "units", "frequency_hz", "wheel", "rail",
+    "contact_force"}``, the grid as an array and each response as an ``(n_freq, n_wheels, 2)``
+    array of ``[re, im]`` pairs (the layout of :meth:`symbogie.analysis.bogie.FRF.to_dict`).
 
     Parameters
     ----------
