@@ -277,7 +277,10 @@ def track_roots(track: Track, omega, speed: float, *, continue_from_real: bool =
     left, on_axis = _sides(lam, P, dPw)
     left = np.where(far, lam.real < 0, left)
     on_axis &= ~far
-    return Roots(omega, speed, lam, res, left, on_axis, fallback)
+    roots = Roots(omega, speed, lam, res, left, on_axis, fallback)
+    from .precision import refine_roots  # near a critical speed: mpmath for the rows double precision cannot carry
+
+    return refine_roots(track, omega, speed, roots, auto=True)
 
 
 def _match(prev: np.ndarray, new: np.ndarray):
