@@ -178,21 +178,24 @@ def test_undamped_two_bogie_pole_below_the_axis_is_real_not_round_off(capsys):
 
 
 def test_poles_on_the_axis_within_their_error_are_zero():
-    """V = 0, undamped: the poles are real; their round-off imaginary parts (1e-16 Hz) become exactly 0."""
+    """V = 0, undamped: the poles are real; round-off imaginary parts (1e-16 Hz, either sign) become exactly 0."""
     from symbogie.analysis.resonance import resonances
     from symbogie.analysis.tolerance import pole_error_hz, zero_within_error
 
     m = PAPER.with_speed(0.0).with_damping_scaled(0.0)
-    raw = resonances(m, undamped=True).poles_hz
-    err = pole_error_hz(m, raw)
+    res = resonances(m, undamped=True)
+    np.testing.assert_array_equal(res.poles_hz.imag, 0.0)  # resonances() reports them through zero_within_error
+    np.testing.assert_array_equal(res.damping_ratio, 0.0)
+    err = pole_error_hz(m, res.poles_hz)
     assert np.all(err > 1e-12) and np.all(err < 1e-8)  # between round-off and the Newton tolerance
-    assert np.all(np.abs(raw.imag) < err)
-    clean = zero_within_error(m, raw)
-    np.testing.assert_array_equal(clean.imag, 0.0)
-    np.testing.assert_array_equal(clean.real, raw.real)
-    two = io.resolve_model("two-bogies").with_damping_scaled(0.0)  # a pole 60x beyond its bound stays
-    p = resonances(two, undamped=True).poles_hz
-    assert np.count_nonzero(zero_within_error(two, p).imag < 0) == 1
+    noisy = res.poles_hz.real + 1j * np.array([-1.3e-16, 2.9e-18, -7.2e-16])  # as the search gave them before
+    clean = zero_within_error(m, noisy)
+    np.testing.assert_array_equal(clean, res.poles_hz.real)
+    above = res.poles_hz.real + 1j * 10 * err  # ten times the bound: kept as they are
+    np.testing.assert_array_equal(zero_within_error(m, above), above)
+    two = io.resolve_model("two-bogies")  # the growing pole, 60x beyond its bound, stays
+    r2 = resonances(two, undamped=True)
+    assert np.count_nonzero(r2.poles_hz.imag < 0) == 1 and np.count_nonzero(r2.damping_ratio < 0) == 1
 
 
 # -- public API refusals ----------------------------------------------------------------------------------

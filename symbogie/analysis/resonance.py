@@ -868,9 +868,12 @@ def resonances(
         df = check_positive("df", df)
     m = model.without_damping() if undamped else model
     im_max = _default_im_max(m, fmax) if im_max is None else check_positive("im_max", im_max)
+    from .tolerance import check_resonance_search, zero_within_error  # issue 13 (analysis.tolerance)
+
+    check_resonance_search(m, fmin, fmax, df)  # the memory budget and the valid band, up front
     poles, pmodes, f, gain, count = _find_poles(m, fmin, fmax, im_max, df, check)
     shows, reasons = _shows_as_peak(m, poles)
-    kept = poles[shows]
+    kept = zero_within_error(m, poles[shows])  # an Im below the pole's error bound is 0, not a sign
     labels, parts = _labels(m, poles, pmodes)
     sup = [
         {"pole_hz": complex(p), "reason": r, "label": lab}
