@@ -206,6 +206,8 @@ def test_poles_on_the_axis_within_their_error_are_zero():
         (lambda: symbogie.receptance(PAPER.track, [50.0], [0.0], speed=1e300), r"speed: 1e\+300 m/s is beyond"),
         (lambda: symbogie.receptance(PAPER.track, [50.0], [0.0], speed=-1e6), r"speed: -1000000\.0 m/s"),
         (lambda: v.check_model_ranges(PAPER.with_speed(1e4)), r"vehicle\.speed: 10000\.0 m/s is beyond"),
+        (lambda: symbogie.resonances(PAPER, fmin=5.0, fmax=1e9), r"fmax: a resonance search over 5-1e\+09 Hz"),
+        (lambda: symbogie.resonances(PAPER, fmin=5.0, fmax=2e4, df=1.0), r"fmax: 20000\.0 Hz is beyond"),
         (lambda: v.check_positions_max("x", 1e300), r"x: \|x\| = 1e\+300 m is beyond"),
         (lambda: v.check_roughness_phase("vehicle.speed", 1e-300, 200.0, 4.35), r"vehicle\.speed: V = 1e-300 m/s"),
     ],
@@ -570,8 +572,7 @@ def test_receptance_at_the_edges_of_the_ranges_agrees_with_mpmath(name):
 
 # -- known gaps of the Python API (modules owned elsewhere; the CLI is guarded) --------------------------------------
 @pytest.mark.xfail(
-    reason="analysis.bogie (frf, deflection) and analysis.resonance do not call numeric.receptance.check_limits / "
-    "analysis.tolerance.check_resonance_search yet (reported to the lead)",
+    reason="analysis.bogie (frf, deflection) does not call numeric.receptance.check_limits yet (reported to the lead)",
     raises=(OverflowError, ValueError, MemoryError, AssertionError),
     strict=False,
 )

@@ -32,7 +32,6 @@ PRIVATE_ALLOWED = {
     ("symbogie.app.commands.sweep_speed", "symbogie.app.cli._count"): "use symbogie.app.cli.parse_count",
     ("symbogie.app.commands.sweep_speed", "symbogie.app.cli._number"): "use symbogie.app.cli.parse_number",
     ("symbogie.model.io", "symbogie.model.vehicle._prefixed"): "vehicle variants in progress: publish it",
-    ("symbogie.numeric.precision", "symbogie.numeric.roots._horner_real"): "one Horner in roots (issue 14)",
 }
 
 #: "module.function" -> why it is still longer than MAX_LINES. Shrink it; never grow it.
