@@ -546,7 +546,3 @@ def continued_t(P, dPw, omega, stride, seeds=None):
         z[:, bad] = z_bad
         ok[bad] = ok_bad
     return z, ok
-
-
-# the names of symbogie 0.1 (used by a module being written in parallel; removed once it switches)
-_horner_real = horner_real
