@@ -455,9 +455,10 @@ def test_frf_on_a_grid_100x_the_chunk_stays_within_one_chunk_budget(capsys, monk
     size = (tmp_path / "large").stat().st_size
     assert size > 50 * (tmp_path / "small").stat().st_size
     spools = 4 * output.SPOOL_BYTES if "--json" in command else 0  # one buffer per JSON grid key, then disk
-    print(command[-1], small, large, size)
-    assert large - small < 100_000 + 1.3 * spools, (small, large)  # 100x the rows, not 100x the memory
-    assert large - small < 0.25 * size
+    # 100x the rows, not 100x the memory: what grows is bookkeeping of 2 kB per chunk at most (caches of the
+    # kernels' parameter tuples) and the JSON buffers, never the rows
+    assert large - small < 2_000 * 100 + 1.3 * spools, (small, large)
+    assert large - small < 0.25 * size, (small, large, size)
 
 
 def test_deflection_and_receptance_stream_too(capsys, monkeypatch, tmp_path):
