@@ -571,12 +571,7 @@ def test_receptance_at_the_edges_of_the_ranges_agrees_with_mpmath(name):
     assert worst < 1e-10, worst
 
 
-# -- known gaps of the Python API (modules owned elsewhere; the CLI is guarded) --------------------------------------
-@pytest.mark.xfail(
-    reason="analysis.bogie (frf, deflection) does not call numeric.receptance.check_limits yet (reported to the lead)",
-    raises=(OverflowError, ValueError, MemoryError, AssertionError),
-    strict=False,
-)
+# -- the Python API refuses out-of-range requests up front, as the CLI does ------------------------------------------
 @pytest.mark.parametrize(
     "call",
     [

@@ -32,7 +32,7 @@ import numpy as np
 
 from ..model.vehicle import Model
 from ..numeric.green import green, track_roots
-from ..numeric.receptance import as_frequencies, as_positions
+from ..numeric.receptance import as_frequencies, as_positions, check_limits
 from ..numeric.results import ArrayResult, jsonable
 from ..numeric.vehicle import wheel_receptance
 
@@ -376,6 +376,7 @@ def frf(model: Model, frequency_hz) -> FRF:
     """
     _require_moving(model)
     f = as_frequencies(frequency_hz)
+    check_limits(model.track, model.speed, f, speed_name="vehicle.speed")  # the documented valid range, up front
     omega = 2.0 * np.pi * f
     n_w = model.vehicle.n_wheels
     dQ = np.zeros((f.size, n_w), dtype=complex)
@@ -470,6 +471,7 @@ def deflection(model: Model, x) -> np.ndarray:
     if not isinstance(model, Model):
         raise ValueError(f"model: expected a Model, got {model!r}")
     xs = as_positions(x)
+    check_limits(model.track, model.speed, None, speed_name="vehicle.speed")  # the documented valid range
     xw = np.asarray(model.vehicle.positions)
     Q = np.asarray(model.vehicle.loads())
     roots = track_roots(model.track, np.array([0.0]), model.speed)
