@@ -26,11 +26,6 @@ GENERATED = ("symbogie/numeric/_kernels/",)
 
 #: (module, imported or accessed private name) -> why it is still there. Shrink it; never grow it.
 PRIVATE_ALLOWED = {
-    ("symbogie.app.commands.critical", "symbogie.app.cli._table"): "use symbogie.app.cli.format_table",
-    ("symbogie.app.commands.sweep_speed", "symbogie.app.cli._table"): "use symbogie.app.cli.format_table",
-    ("symbogie.app.commands.sweep_speed", "symbogie.app.cli._csv"): "use symbogie.app.cli.format_csv",
-    ("symbogie.app.commands.sweep_speed", "symbogie.app.cli._count"): "use symbogie.app.cli.parse_count",
-    ("symbogie.app.commands.sweep_speed", "symbogie.app.cli._number"): "use symbogie.app.cli.parse_number",
     ("symbogie.model.io", "symbogie.model.vehicle._prefixed"): "vehicle variants in progress: publish it",
 }
 

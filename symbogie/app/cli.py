@@ -185,8 +185,6 @@ def parse_count(field: str, text: str) -> int:
     return n
 
 
-_number = parse_number  # kept for the subcommand modules that import these names
-_count = parse_count
 
 
 def _model(args):
@@ -303,8 +301,6 @@ def format_table(header, rows, fmt="{:.6g}", width: int | None = None) -> str:
     return "\n".join(lines) + "\n"
 
 
-_csv = format_csv  # kept for the subcommand modules that import these names
-_table = format_table
 
 #: Column width of the tables printed chunk by chunk.
 TABLE_WIDTH = 12
@@ -565,7 +561,8 @@ def cmd_derive(args) -> str:
     L = d.operator.subs(lam, D)
     values = ", ".join(f"{s} = {v:g}" for s, v in zip(model.track.parameter_symbols(), model.track.parameter_values()))
     lines = [
-        f"Support chain {d.topology!r} (S spring, M mass, from the rail down); parameters {values}",
+        f"Support chain {d.topology!r} (S spring, M mass, from the rail down), variant {d.signature!r}; "
+        f"parameters {values}",
         "Harmonic moving-frame operators L(D; omega, V), D = d/dx, fields ~ exp(i omega t):",
     ]
     for i in range(L.rows):

@@ -67,7 +67,7 @@ def run(args) -> str:
 
     from ...analysis.dispersion import critical_speeds
     from ...model.io import resolve_model
-    from ..cli import _table
+    from ..cli import format_table as _table
     from ..output import AtomicFiles, Progress, jsonable
 
     model = resolve_model(args.model)

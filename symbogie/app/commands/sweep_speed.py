@@ -53,7 +53,8 @@ def add_parser(sub, parents) -> None:
 def _speeds(args):
     import numpy as np
 
-    from ..cli import _count, _number
+    from ..cli import parse_count as _count
+    from ..cli import parse_number as _number
 
     vmin = _number("--vmin", args.vmin)
     vmax = _number("--vmax", args.vmax)
@@ -88,7 +89,9 @@ def run(args) -> str:
 
     from ...analysis.dispersion import speed_sweep
     from ...model.io import resolve_model
-    from ..cli import _csv, _number, _table
+    from ..cli import format_csv as _csv
+    from ..cli import format_table as _table
+    from ..cli import parse_number as _number
     from ..output import AtomicFiles, Progress, jsonable
 
     model = resolve_model(args.model)
