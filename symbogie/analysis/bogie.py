@@ -33,7 +33,7 @@ import numpy as np
 from ..model.vehicle import Model
 from ..numeric.green import green, track_roots
 from ..numeric.receptance import as_frequencies, as_positions, check_limits
-from ..numeric.results import ArrayResult, jsonable
+from ..numeric.results import ArrayResult, axes, jsonable
 from ..numeric.vehicle import wheel_receptance
 
 __all__ = [
@@ -122,10 +122,7 @@ class FRF:
         """
         if quantity not in ("contact_force", "wheel", "rail"):
             raise ValueError(f"quantity: expected 'contact_force', 'wheel' or 'rail', got {quantity!r}")
-        if ax is None:
-            import matplotlib.pyplot as plt
-
-            ax = plt.figure().add_subplot()
+        ax = axes(ax)
         names = {"contact_force": "contact force |dQ/r0|", "wheel": "wheel |z/r0|", "rail": "rail |w/r0|"}
         values = np.abs(getattr(self, quantity))
         for i in range(self.n_wheels):
@@ -177,10 +174,7 @@ class Deflection(ArrayResult):
         matplotlib.axes.Axes
             With labelled axes and units.
         """
-        if ax is None:
-            import matplotlib.pyplot as plt
-
-            ax = plt.figure().add_subplot()
+        ax = axes(ax)
         ax.plot(self.x, 1e3 * np.asarray(self), label=f"V = {float(self.speed):g} m/s")
         for xw in np.atleast_1d(self.wheel_positions):
             ax.axvline(float(xw), color="0.6", lw=0.8, ls=":")

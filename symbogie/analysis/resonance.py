@@ -71,6 +71,7 @@ import numpy as np
 
 from ..model.validate import check_positive
 from ..model.vehicle import Model
+from ..numeric.results import axes
 from ..numeric.vehicle import coupled_coordinates, dynamic_stiffness, vehicle_response
 from .bogie import frf, system_matrix
 from .poles import MERGE_HZ, eigen_branches, newton
@@ -804,10 +805,7 @@ class Resonances:
         matplotlib.axes.Axes
             With labelled axes and units.
         """
-        if ax is None:
-            import matplotlib.pyplot as plt
-
-            ax = plt.figure().add_subplot()
+        ax = axes(ax)
         p = np.atleast_1d(self.poles_hz)
         ax.plot(p.real, p.imag, "o", label="resonances")
         for i, pole in enumerate(p):
@@ -944,10 +942,7 @@ class DampingStudy:
         matplotlib.axes.Axes
             With labelled axes and units.
         """
-        if ax is None:
-            import matplotlib.pyplot as plt
-
-            ax = plt.figure().add_subplot()
+        ax = axes(ax)
         for k in range(self.poles_hz.shape[1]):
             path = self.poles_hz[:, k]
             ax.plot(path.real, path.imag, marker=".", label=f"pole {k + 1}")

@@ -18,7 +18,27 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["jsonable", "ArrayResult", "Receptance"]
+__all__ = ["jsonable", "axes", "ArrayResult", "Receptance"]
+
+
+def axes(ax=None):
+    """``ax``, or the axes of a new matplotlib figure (matplotlib is imported only here).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        ``ax`` or a new figure's axes.
+    """
+    if ax is None:
+        import matplotlib.pyplot as plt
+
+        ax = plt.figure().add_subplot()
+    return ax
 
 
 def jsonable(obj):
@@ -149,10 +169,7 @@ class Receptance(ArrayResult):
         matplotlib.axes.Axes
             With labelled axes and units.
         """
-        if ax is None:
-            import matplotlib.pyplot as plt
-
-            ax = plt.figure().add_subplot()
+        ax = axes(ax)
         g = np.abs(np.asarray(self))
         f = np.asarray(self.frequency_hz, dtype=float)
         for j, xj in enumerate(np.atleast_1d(self.x)):
