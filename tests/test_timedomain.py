@@ -657,3 +657,20 @@ def test_cli_simulate_excitation_fuzz_gives_a_result_or_one_clean_line(capsys):
             assert rc == 2 and out == "" and err.count("\n") == 1 and err.startswith("symbogie: error: --excitation")
 
     run()
+
+
+def test_cli_simulate_roughness_and_out_dir_as_the_issue_names_them(tmp_path):
+    """``symbogie simulate MODEL --roughness ... --duration ... --out DIR``: CSV, JSON and PNG, all or nothing."""
+    import json
+
+    from symbogie.app import cli
+
+    out = tmp_path / "run"
+    assert cli.main(["simulate", "mazilu-gheti-one-layer", "--duration", "0.02", "--roughness",
+                     "dip:depth=0.0005,length=0.3", "--out", str(out)]) == 0
+    assert sorted(p.name for p in out.iterdir()) == ["contact_force.png", "simulation.csv", "simulation.json"]
+    data = json.loads((out / "simulation.json").read_text())
+    assert data["excitation"] and len((out / "simulation.csv").read_text().splitlines()) > 10
+    bad = tmp_path / "bad"
+    assert cli.main(["simulate", "mazilu-gheti-one-layer", "--duration", "-1", "--out", str(bad)]) == 2
+    assert not bad.exists()

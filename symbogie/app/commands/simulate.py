@@ -67,9 +67,14 @@ def add_parser(sub, parents):
     p.add_argument("--element", default="0.1", metavar="H", help="rail element length [m] (default 0.1)")
     p.add_argument("--length", metavar="L", help="meshed track length [m] (default: the path plus 2 x 20 m)")
     p.add_argument("--speed", metavar="V", help="override the model's speed V [m/s]")
-    p.add_argument("--excitation", metavar="SPEC", help=_EXCITATION_HELP)
+    p.add_argument("--excitation", "--roughness", dest="excitation", metavar="SPEC", help=_EXCITATION_HELP)
     p.add_argument("--contact", default="linear", metavar="LAW", help="linear (kH, default) or hertz")
     p.add_argument("--plot", metavar="FILE.png", help="also draw the contact forces [kN] against time [s] (PNG)")
+    p.add_argument(
+        "--out",
+        metavar="DIR",
+        help="write simulation.csv, simulation.json and contact_force.png into DIR (created; all or nothing)",
+    )
 
 
 def _number(flag: str, text, positive=False) -> float:
@@ -169,6 +174,27 @@ def parse_excitation(spec: str | None, n_wheels: int = 1):
         raise ValueError(msg if msg.startswith(flag) else f"{flag}: {kind}: {msg}") from None
 
 
+def _write_dir(directory, res, excitation) -> None:
+    """``--out DIR``: the CSV, the JSON and the contact-force figure, written all or nothing."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ..output import AtomicFiles
+
+    data = res.to_dict()
+    data["excitation"] = excitation.describe()
+    fig = res.plot().figure
+    try:
+        with AtomicFiles(directory, field="--out") as files:
+            files.write_text("simulation.csv", res.to_csv())
+            files.write_text("simulation.json", json.dumps(data, indent=1) + "\n")
+            fig.savefig(files.path("contact_force.png"), format="png", dpi=120)
+    finally:
+        plt.close(fig)
+
+
 def run(args) -> str:
     """Run the simulation described by the parsed arguments and return the text for stdout.
 
@@ -247,6 +273,8 @@ def run(args) -> str:
                 fig.savefig(files.path(plot.name), format="png", dpi=120)
         finally:
             plt.close(fig)
+    if getattr(args, "out", None) is not None:
+        _write_dir(Path(args.out), res, excitation)
     if args.json:
         out = res.to_dict()
         out["excitation"] = excitation.describe()
