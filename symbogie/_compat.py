@@ -68,15 +68,20 @@ _ALSO_FUNCTIONS = {"symbogie.receptance"}
 class _Loader(importlib.abc.Loader):
     def __init__(self, new: str) -> None:
         self.new = new
+        self.spec = None
 
     def create_module(self, spec):
         module = importlib.import_module(self.new)
         if spec.name in _ALSO_FUNCTIONS:
             return _CallableModule(spec.name, module)
+        self.spec = module.__spec__
         return module
 
-    def exec_module(self, module) -> None:  # already executed by import_module
-        return None
+    def exec_module(self, module) -> None:
+        # already executed by import_module; the import system has just set the alias's spec on the
+        # real module: give it back its own (its lazy relative imports resolve through it)
+        if self.spec is not None:
+            module.__spec__ = self.spec
 
 
 class _Finder(importlib.abc.MetaPathFinder):
@@ -98,9 +103,16 @@ class _Finder(importlib.abc.MetaPathFinder):
 
 
 def install() -> None:
-    """Put the finder on ``sys.meta_path`` (once)."""
+    """Put the finder on ``sys.meta_path`` (once), and the stand-in of ``symbogie.receptance`` in ``sys.modules``.
+
+    The stand-in is registered up front: importing it through the finder would make the package
+    attribute ``symbogie.receptance`` (the function) the module.
+    """
     if not any(isinstance(f, _Finder) for f in sys.meta_path):
         sys.meta_path.append(_Finder())
+    for old in _ALSO_FUNCTIONS:
+        if old not in sys.modules:
+            sys.modules[old] = _CallableModule(old, importlib.import_module(MOVED[old]))
 
 
 def module_getattr(name: str):

@@ -141,14 +141,18 @@ def test_old_module_paths_still_work_with_a_deprecation_warning():
     from symbogie._compat import MOVED
 
     for old, new in MOVED.items():
+        if old == "symbogie.receptance":  # registered up front (also the name of a function): not re-imported
+            mod = importlib.import_module(old)
+            assert mod.receptance is importlib.import_module(new).receptance, old
+            continue
         sys.modules.pop(old, None)
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             mod = importlib.import_module(old)
-        if old == "symbogie.receptance":  # also the function symbogie.receptance: a callable stand-in
-            assert mod.receptance is importlib.import_module(new).receptance and symbogie.receptance is mod
-            assert callable(symbogie.receptance)
-        else:
-            assert mod is importlib.import_module(new), old
+        assert mod is importlib.import_module(new), old
+        assert mod.__spec__.name == new, old  # the real module keeps its own spec
         assert any(issubclass(w.category, DeprecationWarning) and new in str(w.message) for w in caught), old
     assert symbogie.bogie.frf is symbogie.frf
+    from symbogie.numeric.receptance import receptance
+
+    assert symbogie.receptance is receptance  # the function, not the old module's stand-in
