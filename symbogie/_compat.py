@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import importlib
 import importlib.abc
+import importlib.machinery
 import importlib.util
 import sys
 import types
@@ -52,6 +53,7 @@ class _CallableModule(types.ModuleType):
     def __init__(self, name: str, target) -> None:
         super().__init__(name, target.__doc__)
         self.__dict__["_target"] = target
+        self.__dict__["__spec__"] = importlib.machinery.ModuleSpec(name, None)
 
     def __getattr__(self, name):
         return getattr(self.__dict__["_target"], name)
