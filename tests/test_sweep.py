@@ -340,10 +340,10 @@ def test_local_cluster_with_a_killed_worker_equals_serial(tmp_path):
 def test_cli_runs_and_resumes(tmp_path, capsys):
     study = grid_study(tmp_path)
     out = tmp_path / "cli.zarr"
-    rc = cli.main(["sweep", str(study), "--out", str(out), "--workers", "2"])  # a LocalCluster, workers write
+    rc = cli.main(["sweep", str(study), "--out", str(out), "--workers", "2"])  # a process pool, workers write
     text, err = capsys.readouterr()
     assert rc == 0, err
-    assert "9 models in 6 chunks" in text and "computed 6 chunks on LocalCluster(2)" in text
+    assert "9 models in 6 chunks" in text and "computed 6 chunks on ProcessPool(2)" in text
     assert "failed models: 0" in text
     rc = cli.main(["sweep", str(study), "--out", str(out), "--workers", "1"])
     text, err = capsys.readouterr()
@@ -582,3 +582,14 @@ def test_plot_of_a_sampled_study(tmp_path):
     np.testing.assert_array_equal(np.asarray(sc.get_array()), ds["peak_deflection"].values)
     assert ds["rail_mass"].attrs["distribution"] == "normal"
     plt.close("all")
+
+
+@pytest.mark.slow
+def test_local_cluster_on_request_equals_the_process_pool(tmp_path):
+    pytest.importorskip("distributed")
+    study = grid_study(tmp_path)
+    a, b = tmp_path / "pool.zarr", tmp_path / "cluster.zarr"
+    sa = sweep.run(study, out=a, workers=2)
+    sb = sweep.run(study, out=b, workers=2, scheduler="local-cluster")
+    assert sa.complete and sb.complete
+    assert_same_store(open_store(a), open_store(b))

@@ -4,8 +4,10 @@ Execution (:func:`run`):
 
 - ``workers=1``: every chunk in this process, one after the other;
 - default / ``workers=N``: ``N`` local worker processes (default: the CPU
-  count), a :class:`dask.distributed.LocalCluster` when ``distributed`` is
-  installed, else a :class:`concurrent.futures.ProcessPoolExecutor`;
+  count) in a :class:`concurrent.futures.ProcessPoolExecutor` (no cluster needed; on this 2-core
+  machine 1.7x the single-process rate, where a LocalCluster's scheduling costs reach only
+  1.1-1.3x); ``scheduler="local-cluster"`` starts a :class:`dask.distributed.LocalCluster` of
+  ``N`` workers instead (its dashboard, the Dask tooling);
 - ``scheduler="tcp://host:8786"`` (or a :class:`distributed.Client`, or a
   cluster object such as a ``dask_jobqueue.SLURMCluster`` or a
   ``dask_kubernetes`` cluster): the chunks go to that Dask cluster. The same
@@ -141,7 +143,7 @@ def _executor(scheduler, workers, n_todo):
     if isinstance(scheduler, cf.Executor):  # a pool of the caller's (process pool, MPI pool, ...)
         n = getattr(scheduler, "_max_workers", None) or os.cpu_count() or 1
         return scheduler, lambda: n, f"{type(scheduler).__name__}({n})", [], False
-    if scheduler is not None:
+    if scheduler is not None and scheduler != "local-cluster":
         try:
             import distributed
         except ImportError:
@@ -171,14 +173,13 @@ def _executor(scheduler, workers, n_todo):
     workers = min(workers, max(n_todo, 1))
     if workers == 1:
         return _Serial(), lambda: 1, "serial", [], False
-    try:
-        import logging
-
-        from distributed import Client, LocalCluster
-    except ImportError:
+    if scheduler != "local-cluster":  # local worker processes: a plain process pool (the fastest here)
         pool = cf.ProcessPoolExecutor(max_workers=workers)
         return pool, lambda: workers, f"ProcessPool({workers})", [lambda: pool.shutdown(cancel_futures=True)], True
+    import logging
+
     import dask
+    from distributed import Client, LocalCluster
 
     # The nanny's default MALLOC_TRIM_THRESHOLD_ turns off glibc's dynamic mmap threshold, and the
     # FRF temporaries (~100 kB) then cost a page-fault round trip each; memory is bounded by the chunks.
@@ -334,10 +335,11 @@ def run(study, out, scheduler=None, workers=None, progress=None, write=None) -> 
     scheduler : str or distributed.Client or cluster or concurrent.futures.Executor, optional
         A Dask scheduler address (``'tcp://host:8786'``), a client, a cluster
         object (LocalCluster, dask-jobqueue, Kubernetes), or an executor of the
-        caller's (e.g. a ``ProcessPoolExecutor``; left open). Default: local workers.
+        caller's (e.g. a ``ProcessPoolExecutor``; left open); ``'local-cluster'`` for a
+        ``LocalCluster`` of ``workers`` started here. Default: local worker processes.
     workers : int, optional
-        Local worker processes when ``scheduler`` is None (default: the CPU
-        count; 1 runs in this process).
+        Local worker processes when ``scheduler`` is None or ``'local-cluster'`` (default: the
+        CPU count; 1 runs in this process).
     progress : callable or object with ``step(label)``, optional
         Called after every finished chunk: ``progress(done, total, rate, eta)``
         with models done (including skipped ones) and in total, the rate
@@ -365,7 +367,7 @@ def run(study, out, scheduler=None, workers=None, progress=None, write=None) -> 
         Without the optional extra ``sweep`` (the message names it).
     """
     study = _as_study(study)
-    if scheduler is not None and workers is not None:
+    if scheduler is not None and scheduler != "local-cluster" and workers is not None:
         raise ValueError("--workers: give either --workers or --scheduler, not both")
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
         raise ValueError(f"--workers: expected a whole number >= 1, got {workers!r}")

@@ -41,7 +41,11 @@ def add_parser(sub, parents) -> None:
     p.add_argument("--out", required=True, metavar="RESULTS.zarr", help="the result store (created if missing)")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--workers", metavar="N", help="local worker processes (default: the CPU count; 1 = this process)")
-    g.add_argument("--scheduler", metavar="ADDRESS", help="a dask.distributed scheduler, e.g. tcp://host:8786")
+    g.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="a dask.distributed scheduler, e.g. tcp://host:8786, or local-cluster (a LocalCluster started here)",
+    )
     p.add_argument(
         "--write",
         choices=("driver", "workers"),
