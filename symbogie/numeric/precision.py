@@ -175,19 +175,25 @@ def _screened_estimate(track: Track, omega, speed, roots: Roots, reach: float):
     """:func:`cancellation_error` on the rows a cheap screen (root separation, residue sum) flags; 0 elsewhere."""
     lam, res = roots.lam, roots.residue
     n, d = lam.shape
-    used = np.isfinite(lam) & (res != 0) & np.isfinite(res)
+    # root-major and contiguous (the fast path's roots are (d, n) underneath): every loop runs over n
+    L, R = np.ascontiguousarray(lam.T), np.ascontiguousarray(res.T)
+    used = np.isfinite(L) & (R != 0) & np.isfinite(R)
     with np.errstate(all="ignore"):
-        re, im = lam.real, lam.imag
-        d2 = (re[:, :, None] - re[:, None, :]) ** 2 + (im[:, :, None] - im[:, None, :]) ** 2
-        d2[:, np.arange(d), np.arange(d)] = np.inf
-        size2 = re**2 + im**2
-        close = (np.where(used, d2.min(axis=2) / size2, np.inf) < SCREEN_SEP**2).any(axis=1)
-        r = np.where(used, np.abs(res), 0.0)
-        g0 = np.abs(np.where(roots.left & used, res, 0.0).sum(axis=1))
-        rsum = r.sum(axis=1)
+        size2 = L.real**2 + L.imag**2
+        nearest = np.full(L.shape, np.inf)  # squared distance to the nearest other root
+        for i in range(d):
+            for j in range(i + 1, d):
+                diff = L[i] - L[j]
+                d2 = diff.real**2 + diff.imag**2
+                np.minimum(nearest[i], d2, out=nearest[i])
+                np.minimum(nearest[j], d2, out=nearest[j])
+        close = (np.where(used, nearest / size2, np.inf) < SCREEN_SEP**2).any(axis=0)
+        r = np.where(used, np.abs(R), 0.0)
+        g0 = np.abs(np.where(roots.left.T & used, R, 0.0).sum(axis=0))
+        rsum = r.sum(axis=0)
         flagged = close | ~(rsum <= SCREEN_SUM * g0)
     err = np.zeros(n)
-    summation = _EPS * (rsum + reach * (r * np.sqrt(np.where(used, size2, 0.0))).sum(axis=1))
+    summation = _EPS * (rsum + reach * (r * np.sqrt(np.where(used, size2, 0.0))).sum(axis=0))
     rows = np.flatnonzero(flagged)
     if rows.size:
         sub = replace(roots, omega=np.asarray(roots.omega)[rows], lam=lam[rows], residue=res[rows],
