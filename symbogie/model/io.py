@@ -76,6 +76,7 @@ __all__ = [
     "dumps",
     "loads",
     "resolve_model",
+    "read_text_file",
     "PRESETS",
 ]
 
@@ -533,21 +534,43 @@ def load_model(path) -> Model:
         message names the path), or a key or value is wrong (the message names
         the dotted field, the value and the path).
     """
+    p, text = read_text_file(path, "model")
+    return loads(text, source=str(p))
+
+
+def read_text_file(path, kind: str) -> tuple[Path, str]:
+    """The UTF-8 text of a ``kind`` file (``'model'``, ``'study'``), or a ValueError naming the path.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+    kind : str
+        What the file is, for the messages (``'<path>: no such model file'``).
+
+    Returns
+    -------
+    path, text : pathlib.Path, str
+
+    Raises
+    ------
+    ValueError
+        If ``path`` is not a path, or the file is missing, a directory, unreadable or not UTF-8.
+    """
     try:
         p = Path(os.fspath(path))
     except TypeError:
         raise ValueError(f"path: expected a file path, got {path!r}") from None
     try:
-        text = p.read_bytes().decode("utf-8")
+        return p, p.read_bytes().decode("utf-8")
     except FileNotFoundError:
-        raise ValueError(f"{p}: no such model file") from None
+        raise ValueError(f"{p}: no such {kind} file") from None
     except IsADirectoryError:
-        raise ValueError(f"{p}: is a directory, not a model file") from None
+        raise ValueError(f"{p}: is a directory, not a {kind} file") from None
     except UnicodeDecodeError as exc:
         raise ValueError(f"{p}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
     except OSError as exc:
-        raise ValueError(f"{p}: cannot read model file ({exc.strerror})") from None
-    return loads(text, source=str(p))
+        raise ValueError(f"{p}: cannot read {kind} file ({exc.strerror})") from None
 
 
 def write_text_atomic(path, text: str) -> None:

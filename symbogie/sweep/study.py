@@ -73,7 +73,7 @@ from statistics import NormalDist
 
 import numpy as np
 
-from ..model.io import resolve_model
+from ..model.io import read_text_file, resolve_model
 from ..model.vehicle import Model
 from .parameters import Parameter, apply_parameters, resolve_parameter
 
@@ -527,17 +527,7 @@ def load_study(path) -> Study:
         If the file is missing or not valid TOML (naming the path), or any key
         or value is wrong (naming the field, the value and the path).
     """
-    p = Path(os.fspath(path))
-    try:
-        text = p.read_bytes().decode("utf-8")
-    except FileNotFoundError:
-        raise ValueError(f"STUDY: no such study file: {str(p)!r}") from None
-    except IsADirectoryError:
-        raise ValueError(f"STUDY: is a directory, not a study file: {str(p)!r}") from None
-    except UnicodeDecodeError as exc:
-        raise ValueError(f"STUDY: {str(p)!r} is not UTF-8 text ({exc.reason} at byte {exc.start})") from None
-    except OSError as exc:
-        raise ValueError(f"STUDY: cannot read {str(p)!r} ({exc.strerror})") from None
+    p, text = read_text_file(path, "study")
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
