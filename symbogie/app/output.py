@@ -23,7 +23,6 @@ __all__ = [
     "open_output",
     "write_json_chunks",
     "write_csv_chunks",
-    "FRF_UNITS",
     "SPOOL_BYTES",
 ]
 
@@ -258,21 +257,18 @@ def jsonable(obj):
 
 
 #: Units of the FRF's quantities, as written by :func:`result_dict`.
-FRF_UNITS = {"frequency_hz": "Hz", "wheel": "m/m", "rail": "m/m", "contact_force": "N/m"}
 
 
 def result_dict(result) -> dict:
     """The JSON-ready dict of an analysis result: ``result.to_dict()`` through :func:`jsonable`.
 
-    The single conversion the command line uses for its JSON and CSV. An FRF-like object
-    without ``to_dict`` gives ``{"n_wheels", "units", "frequency_hz", "wheel", "rail",
-    "contact_force"}``, the grid as an array and each response as an ``(n_freq, n_wheels, 2)``
-    array of ``[re, im]`` pairs (the layout of :meth:`symbogie.analysis.bogie.FRF.to_dict`).
+    The single conversion the command line uses for its JSON and CSV: every result of the
+    family (``FRF``, ``Resonances``, ``DampingStudy``, the array results, ...) has ``to_dict()``.
 
     Parameters
     ----------
     result : object
-        A result with ``to_dict()`` (``Resonances``, ``DampingStudy``, ...) or an ``FRF``.
+        A result with ``to_dict()``.
 
     Returns
     -------
@@ -282,15 +278,10 @@ def result_dict(result) -> dict:
     Raises
     ------
     TypeError
-        For an object that is neither.
+        For an object without ``to_dict()``.
     """
     if hasattr(result, "to_dict"):
         return jsonable(result.to_dict())
-    if all(hasattr(result, k) for k in FRF_UNITS):
-        out = {"n_wheels": int(result.contact_force.shape[1]), "units": dict(FRF_UNITS)}
-        for key in FRF_UNITS:
-            out[key] = jsonable(getattr(result, key))
-        return out
     raise TypeError(f"result: expected an analysis result with to_dict(), got {type(result).__name__}")
 
 

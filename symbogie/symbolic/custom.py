@@ -117,9 +117,7 @@ def custom_spec(equations, fields, parameters, load_field: int = 0) -> VariantSp
                 raise ValueError(f"equations[{i}]: {app} is not one of the fields {[str(f) for f in fns]}")
             if app.args != (xp, t):
                 raise ValueError(f"equations[{i}]: field {app} must be applied to (x', t), got {app.args}")
-    source = sp.srepr(sp.Tuple(sp.Tuple(*eqs), sp.Tuple(*[f(xp, t) for f in fns]), sp.Tuple(*params),
-                               sp.Integer(load_field)))
-    spec = _spec(source)
+    spec = _spec(_source(eqs, fns, params, load_field))
     L = operator_matrix(spec)
     bad = L.free_symbols - set(params) - {lam, omega, _V}
     if bad:
@@ -134,6 +132,12 @@ def custom_spec(equations, fields, parameters, load_field: int = 0) -> VariantSp
             f"{P.degree()}); the residue form needs deg N < deg P"
         )
     return spec
+
+
+def _source(equations, fields, parameters, load_field: int) -> str:
+    """The SymPy ``srepr`` that stands for a variant: its signature is a hash of it, a new process rebuilds it."""
+    return sp.srepr(sp.Tuple(sp.Tuple(*equations), sp.Tuple(*[f(xp, t) for f in fields]), sp.Tuple(*parameters),
+                             sp.Integer(load_field)))
 
 
 @cache
@@ -213,8 +217,7 @@ def custom_track(equations, fields, parameters: dict, load_field: int = 0, dampi
     for d in damping:
         if d not in parameters:
             raise ValueError(f"damping: {d} is not one of the parameters")
-    source = sp.srepr(sp.Tuple(sp.Tuple(*spec.equations), sp.Tuple(*[f(xp, t) for f in spec.fields]),
-                               sp.Tuple(*spec.parameters), sp.Integer(spec.load_field)))
+    source = _source(spec.equations, spec.fields, spec.parameters, spec.load_field)
     return CustomTrack(
         name=name,
         signature=spec.signature,
