@@ -42,7 +42,7 @@ from ..model.track import Track
 from ..model.validate import check_positive
 from ..model.vehicle import Model
 from ..numeric import wavenumber as _wn
-from ..numeric.receptance import as_positions
+from ..numeric.receptance import as_positions, as_real_1d
 from .bogie import deflection
 from .resonance import resonances as _resonances
 
@@ -193,16 +193,7 @@ class Dispersion:
 
 
 def _as_wavenumbers(wavenumber) -> np.ndarray:
-    try:
-        q = np.atleast_1d(np.asarray(wavenumber, dtype=float))
-    except (TypeError, ValueError):
-        raise ValueError(f"wavenumber: expected real numbers [1/m], got {wavenumber!r}") from None
-    if q.ndim != 1:
-        raise ValueError(f"wavenumber: expected a 1-D array [1/m], got shape {q.shape}")
-    bad = ~np.isfinite(q)
-    if bad.any():
-        raise ValueError(f"wavenumber: must be finite [1/m], got {q[bad][0]!r}")
-    return q
+    return as_real_1d(wavenumber, "wavenumber", "[1/m]", "wavenumbers must be finite")
 
 
 def dispersion(track, wavenumber) -> Dispersion:

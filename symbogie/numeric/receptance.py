@@ -10,7 +10,7 @@ from ..model.vehicle import Model
 from .green import green, track_roots
 from .results import Receptance
 
-__all__ = ["receptance", "as_frequencies", "as_positions", "check_limits", "track_and_speed"]
+__all__ = ["receptance", "as_frequencies", "as_positions", "as_real_1d", "check_limits", "track_and_speed"]
 
 
 def as_frequencies(frequency_hz, name: str = "frequency_hz") -> np.ndarray:
@@ -34,11 +34,37 @@ def as_frequencies(frequency_hz, name: str = "frequency_hz") -> np.ndarray:
         If the input is not real, not 1-D, or has a non-finite or negative
         entry; the message names ``name`` and the offending value.
     """
-    return _real_1d(frequency_hz, name, "[Hz]", "frequencies must be finite and >= 0", nonnegative=True)
+    return as_real_1d(frequency_hz, name, "[Hz]", "frequencies must be finite and >= 0", nonnegative=True)
 
 
-def _real_1d(value, name: str, unit: str, rule: str, nonnegative: bool) -> np.ndarray:
-    """A finite real 1-D float array from ``value``, or ValueError naming ``name`` and the bad entry."""
+def as_real_1d(value, name: str, unit: str, rule: str, nonnegative: bool = False) -> np.ndarray:
+    """A finite real 1-D float array from ``value``, or ValueError naming ``name`` and the bad entry.
+
+    The one validator behind :func:`as_frequencies`, :func:`as_positions` and the other grids
+    (wavenumbers, speeds).
+
+    Parameters
+    ----------
+    value : array_like
+        Scalar or 1-D.
+    name : str
+        The field, for the messages.
+    unit : str
+        Its unit in brackets (``'[Hz]'``), for the messages.
+    rule : str
+        What a bad entry breaks (``'frequencies must be finite and >= 0'``).
+    nonnegative : bool, optional
+        Also refuse negative entries. Default False.
+
+    Returns
+    -------
+    float ndarray, shape (n,)
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not real, not 1-D, or has a non-finite (or negative) entry.
+    """
     try:
         a = np.atleast_1d(np.asarray(value, dtype=float))
     except (TypeError, ValueError):
@@ -74,7 +100,7 @@ def as_positions(x, name: str = "x") -> np.ndarray:
         If the input is not real, not 1-D, or has a non-finite entry; the
         message names ``name`` and the offending value.
     """
-    return _real_1d(x, name, "[m]", "positions must be finite", nonnegative=False)
+    return as_real_1d(x, name, "[m]", "positions must be finite", nonnegative=False)
 
 
 def track_and_speed(model, speed):
