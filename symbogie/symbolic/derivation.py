@@ -134,11 +134,6 @@ def resolve_chain(chain) -> VariantSpec:
     raise ValueError(f"chain: expected a Track or a topology string like 'SMS', got {chain!r}")
 
 
-def _topology(chain) -> str:
-    """The signature of ``chain`` (the kernel key)."""
-    return resolve_chain(chain).signature
-
-
 def symbols_for(chain) -> dict[str, sp.Symbol]:
     """The physical-parameter symbols of a chain, keyed by name (``EI``, ``m1``, ``k1`` ...).
 
