@@ -633,7 +633,10 @@ def _resonances_over(model: Model, v: np.ndarray, fmin: float, fmax: float, n_wo
     import multiprocessing as mp
 
     out: list = [None] * v.size
-    with cf.ProcessPoolExecutor(max_workers=n_workers, mp_context=mp.get_context("fork")) as pool:
+    from ..numeric.parallel import single_threaded  # each process has a CPU: no threads inside
+
+    with cf.ProcessPoolExecutor(max_workers=n_workers, mp_context=mp.get_context("fork"),
+                                initializer=single_threaded) as pool:
         parts = {pool.submit(_resonances_at, model, v[k::n_workers], fmin, fmax): k for k in range(n_workers)}
         for fut in cf.as_completed(parts):
             k = parts[fut]

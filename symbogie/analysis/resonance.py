@@ -71,6 +71,7 @@ import numpy as np
 
 from ..model.validate import MEMORY_BUDGET_BYTES, check_positive
 from ..model.vehicle import Model, check_model
+from ..numeric.parallel import MAX_THREADS, map_pieces, pieces
 from ..numeric.peaks import local_maxima
 from ..numeric.results import Poles, axes
 from ..numeric.vehicle import coupled_coordinates, dynamic_stiffness, vehicle_response
@@ -195,13 +196,21 @@ def _scan_bytes(n_wheels: int) -> float:
     return 1000.0 + 80.0 * n_wheels * n_wheels
 
 
+def _budget_rows(n_wheels: int) -> int:
+    """Frequencies of one piece of a sigma_min scan: its share of the memory budget (one per thread)."""
+    return max(64, int(MEMORY_BUDGET_BYTES / (8 * MAX_THREADS * _scan_bytes(n_wheels))))
+
+
 def _smin_at(model: Model, p, normalise: bool = False) -> np.ndarray:
-    """``sigma_min(A(2 pi p))`` (or over ``sigma_max``) at frequencies ``p`` [Hz], in chunks within the budget."""
+    """``sigma_min(A(2 pi p))`` (or over ``sigma_max``) at frequencies ``p`` [Hz], in pieces within the budget.
+
+    A large scan is split (:func:`symbogie.numeric.parallel.pieces`, by its size alone) and
+    the pieces run on up to two threads: the values are the same with one thread or two.
+    """
     p = np.asarray(p)
-    chunk = max(64, int(MEMORY_BUDGET_BYTES / (8 * _scan_bytes(model.vehicle.n_wheels))))
-    if p.size <= chunk:
-        return _smin(_A(model, p), normalise)
-    return np.concatenate([_smin(_A(model, p[i : i + chunk]), normalise) for i in range(0, p.size, chunk)])
+    nw = model.vehicle.n_wheels
+    parts = pieces(p.size, _budget_rows(nw), nw * nw)
+    return np.concatenate(map_pieces(lambda s: _smin(_A(model, p[s]), normalise), parts))
 
 
 def _local_min_1d(y: np.ndarray) -> np.ndarray:
@@ -289,10 +298,11 @@ def pole_count(model: Model, fmin: float, fmax: float, im_max: float, im_min: fl
     check_model(model)
     corners = [complex(fmin, im_min), complex(fmax, im_min), complex(fmax, im_max), complex(fmin, im_max)]
     _, coords = coupled_coordinates(model.vehicle)
-    chunk = max(64, int(MEMORY_BUDGET_BYTES / (8 * _scan_bytes(model.vehicle.n_wheels)))) // 3
+    nw = model.vehicle.n_wheels
+    rows = max(1, _budget_rows(nw) // 3)  # A at z, z + h and z - h
 
     def sign_rate(z):
-        parts = [_sign_and_rate(model, z[i : i + chunk], coords) for i in range(0, z.size, chunk)]
+        parts = map_pieces(lambda s: _sign_and_rate(model, z[s], coords), pieces(z.size, rows, 3 * nw * nw))
         return np.concatenate([q[0] for q in parts]), np.concatenate([q[1] for q in parts])
 
     total = sum(_edge_phase(sign_rate, a, b, _edge_samples(model, abs(b - a)))
@@ -670,10 +680,54 @@ def frf_peaks(frequency_hz, values) -> list:
     return out
 
 
+def _peak_windows(centre: np.ndarray, half: np.ndarray, n_local: int):
+    """Real-axis samples [Hz] of the peak test, shared by windows that overlap.
+
+    Pole ``k`` is sampled over ``centre_k +- half_k`` at a spacing of at most
+    ``2 half_k / (n_local - 1)``. A set of overlapping windows (a cluster of nearly
+    equal poles) is sampled once, on a grid over their union no coarser than the
+    finest window's own spacing, when that takes fewer points than sampling each
+    window apart (a window then holds ``n_local - 1`` or more of them). Returns the
+    list of sample arrays (one per group) and, for each pole, its group and the
+    slice of that group's samples inside its window. A window alone keeps the
+    points ``centre + half * linspace(-1, 1, n_local)``.
+    """
+    lo, hi, h = centre - half, centre + half, 2.0 * half / (n_local - 1)
+    groups: list[list[int]] = []
+    span: list[list[float]] = []  # [left, right, spacing, points] of each group
+    for k in np.argsort(lo, kind="stable"):
+        if groups and lo[k] <= span[-1][1]:
+            g_lo, g_hi, g_h, g_n = span[-1]
+            m_hi, m_h = max(g_hi, hi[k]), min(g_h, h[k])
+            m_n = int(np.ceil((m_hi - g_lo) / m_h - 1e-9)) + 1
+            if m_n <= g_n + n_local:
+                groups[-1].append(int(k))
+                span[-1] = [g_lo, m_hi, m_h, m_n]
+                continue
+        groups.append([int(k)])
+        span.append([lo[k], hi[k], h[k], n_local])
+    t = np.linspace(-1.0, 1.0, n_local)
+    grids, where = [], [None] * centre.size
+    for gi, (members, (g_lo, g_hi, _, g_n)) in enumerate(zip(groups, span)):
+        if len(members) == 1:
+            k = members[0]
+            grids.append(centre[k] + half[k] * t)
+            where[k] = (gi, slice(0, n_local))
+            continue
+        f = np.linspace(g_lo, g_hi, g_n)
+        grids.append(f)
+        for k in members:  # every sample inside the window (the union's spacing is at most the window's own)
+            a = int(np.searchsorted(f, lo[k] - 1e-12 * abs(lo[k]), "left"))
+            b = int(np.searchsorted(f, hi[k] + 1e-12 * abs(hi[k]), "right"))
+            where[k] = (gi, slice(a, b))
+    return grids, where
+
+
 def _shows_as_peak(model: Model, poles: np.ndarray, n_local: int = 201):
     """For each pole: does it show as a peak of the gain ``1/sigma_min(A)`` on the real axis?
 
-    The gain is sampled on ``n_local`` points over ``Re p +- (2 |Im p| + MERGE_HZ)``;
+    The gain is sampled over ``Re p +- (2 |Im p| + MERGE_HZ)`` at the spacing of ``n_local``
+    points or finer (overlapping windows share one grid, :func:`_peak_windows`);
     the pole shows if one of the local maxima there has this pole as its
     nearest (or a pole coincident with it within ``MERGE_HZ``). Returns
     ``(shows, reasons)``.
@@ -681,18 +735,21 @@ def _shows_as_peak(model: Model, poles: np.ndarray, n_local: int = 201):
     if poles.size == 0:
         return np.zeros(0, dtype=bool), []
     half = 2.0 * np.abs(poles.imag) + MERGE_HZ
-    t = np.linspace(-1.0, 1.0, n_local)
-    F = poles.real[:, None] + half[:, None] * t[None, :]
-    F = np.where(F > 0, F, np.nan)
-    ok_f = np.isfinite(F)
+    grids, where = _peak_windows(poles.real, half, n_local)
+    F = np.concatenate(grids)
+    ok_f = F > 0
     gain = np.full(F.shape, np.nan)
     uniq, inverse = np.unique(F[ok_f], return_inverse=True)  # equal poles (a cluster's repeats) share samples
     gain[ok_f] = 1.0 / _smin_at(model, uniq)[inverse.ravel()]
+    starts = np.cumsum([0] + [g.size for g in grids])
     shows = np.zeros(poles.size, dtype=bool)
     merged_with: list = [None] * poles.size
     for k in range(poles.size):
-        i = local_maxima(np.nan_to_num(gain[k], nan=-np.inf))
-        for fp in F[k, i]:
+        gi, sl = where[k]
+        fk = F[starts[gi] : starts[gi + 1]][sl]
+        gk = gain[starts[gi] : starts[gi + 1]][sl]
+        i = local_maxima(np.nan_to_num(gk, nan=-np.inf))
+        for fp in fk[i]:
             d = np.abs(poles - fp)
             j = int(np.argmin(d))
             if abs(poles[j] - poles[k]) <= MERGE_HZ + SHARE * abs(poles[j].imag):

@@ -37,6 +37,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from ..model.validate import InputTypeError
+from ..numeric.parallel import single_threaded
 from .compute import evaluate
 from .store import Store, open_store, require_zarr
 from .study import RESONANCE_QUANTITIES, Study, load_study, parse_study
@@ -177,7 +178,7 @@ def _executor(scheduler, workers, n_todo):
     if workers == 1:
         return _Serial(), lambda: 1, "serial", [], False
     if scheduler != "local-cluster":  # local worker processes: a plain process pool (the fastest here)
-        pool = cf.ProcessPoolExecutor(max_workers=workers)
+        pool = cf.ProcessPoolExecutor(max_workers=workers, initializer=single_threaded)  # a CPU each
         return pool, lambda: workers, f"ProcessPool({workers})", [lambda: pool.shutdown(cancel_futures=True)], True
     import logging
 

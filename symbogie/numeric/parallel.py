@@ -1,0 +1,83 @@
+"""Threads for large batches of small dense matrices (the 48-wheel resonance search).
+
+NumPy's batched LAPACK calls (``svd``, ``eig``, ``solve``, ``slogdet``) release the GIL,
+so two threads decompose two halves of a batch of ``48 x 48`` matrices at once. The split
+is fixed by the size of the work alone (:func:`pieces`), never by the number of threads
+that run it: every matrix is built and decomposed with the same neighbours whatever
+:data:`THREADS` is, and the results are bit-identical with one thread or two.
+
+Processes that already use every CPU (the forked workers of a speed sweep or of a
+parameter study) set :data:`THREADS` to 1 (:func:`single_threaded`).
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+
+__all__ = ["THREADS", "MAX_THREADS", "MIN_ELEMENTS", "pieces", "map_pieces", "thread_count", "single_threaded"]
+
+#: Threads for a split batch: ``None`` is one per CPU, at most :data:`MAX_THREADS`.
+THREADS: int | None = None
+#: The most threads a batch is split over; each piece gets this share of a memory budget.
+MAX_THREADS = 2
+#: A batch of fewer matrix elements than this (rows x n x n) is one piece: splitting a small
+#: batch costs more in thread start-up than it saves.
+MIN_ELEMENTS = 200_000
+
+
+def thread_count() -> int:
+    """The threads :func:`map_pieces` uses now: :data:`THREADS`, or one per CPU up to :data:`MAX_THREADS`."""
+    if THREADS is not None:
+        return max(1, int(THREADS))
+    return max(1, min(MAX_THREADS, os.cpu_count() or 1))
+
+
+def single_threaded() -> None:
+    """Run every later batch in the calling thread (for worker processes that share the CPUs)."""
+    global THREADS
+    THREADS = 1
+
+
+def pieces(n_rows: int, max_rows: int, elements_per_row: int) -> list[slice]:
+    """Split ``n_rows`` into equal slices of at most ``max_rows``, and into at least
+    :data:`MAX_THREADS` when the batch has :data:`MIN_ELEMENTS` or more elements.
+
+    The split depends on the sizes only, so the pieces (and every value computed from
+    them) are the same whatever the number of threads that run them.
+
+    Parameters
+    ----------
+    n_rows : int
+        Rows of the batch (frequencies).
+    max_rows : int
+        Largest piece (rows within a piece's share of the memory budget), >= 1.
+    elements_per_row : int
+        Matrix elements per row (``n_wheels ** 2``).
+
+    Returns
+    -------
+    list of slice
+        Consecutive slices covering ``range(n_rows)``; one slice when ``n_rows <= 1``.
+    """
+    if n_rows <= 1:
+        return [slice(0, n_rows)]
+    k = -(-n_rows // max(1, int(max_rows)))
+    if n_rows * elements_per_row >= MIN_ELEMENTS:
+        k = max(k, MAX_THREADS)
+    k = min(k, n_rows)
+    size = -(-n_rows // k)
+    return [slice(i, min(i + size, n_rows)) for i in range(0, n_rows, size)]
+
+
+def map_pieces(fn: Callable[[slice], object], slices: list[slice]) -> list:
+    """``[fn(s) for s in slices]``, over :func:`thread_count` threads when there are several slices.
+
+    The threads live only for the call, so a process forked later has none left over.
+    """
+    threads = min(thread_count(), len(slices))
+    if threads <= 1:
+        return [fn(s) for s in slices]
+    with ThreadPoolExecutor(threads) as pool:
+        return list(pool.map(fn, slices))

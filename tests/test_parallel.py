@@ -1,0 +1,173 @@
+"""Threads for batches of matrices (symbogie.numeric.parallel) and the peak test's shared windows.
+
+The split of a batch is fixed by its size alone, so one thread and two give the same
+numbers to the last bit; the shared windows of the peak test sample every pole's window at
+least as finely as the pole's own ``n_local`` points would, and decide as sampling each window
+apart does.
+"""
+
+from __future__ import annotations
+
+import threading
+import warnings
+
+import numpy as np
+import pytest
+from hypothesis import example, given, settings
+from hypothesis import strategies as st
+
+from symbogie.analysis import dispersion, resonance
+from symbogie.analysis.resonance import MERGE_HZ, SHARE, _peak_windows, _shows_as_peak, _smin_at, resonances
+from symbogie.model import presets
+from symbogie.model.vehicle import Model, Vehicle
+from symbogie.numeric import parallel
+from symbogie.numeric.peaks import local_maxima
+
+
+def _train(n_wheels: int) -> Model:
+    """Four-axle cars (as benchmarks/run.py): bogie wheelbase 2.5 m, bogie centres 17.5 m, cars 25 m."""
+    pattern = [2.5, 15.0, 2.5, 5.0]
+    p = presets.mazilu_gheti(60.0)
+    v = p.vehicle
+    spacing = tuple(pattern[i % 4] for i in range(n_wheels - 1))
+    return Model(p.track, Vehicle(60.0, v.wheel_mass, spacing, v.static_load, v.contact_stiffness))
+
+
+# ------------------------------------------------------------------ pieces and threads
+@given(n=st.integers(0, 5000), max_rows=st.integers(1, 700), per_row=st.integers(1, 3000))
+@example(n=1, max_rows=1, per_row=10**6)
+@example(n=3901, max_rows=90, per_row=2304)  # the 48-wheel real-axis scan
+@example(n=2, max_rows=1000, per_row=10**6)
+@settings(max_examples=200, deadline=None)
+def test_pieces_cover_the_rows_in_order_within_the_limit(n, max_rows, per_row):
+    s = parallel.pieces(n, max_rows, per_row)
+    covered = np.concatenate([np.arange(n)[x] for x in s]) if s else np.zeros(0, int)
+    assert np.array_equal(covered, np.arange(n))
+    sizes = [x.stop - x.start for x in s]
+    assert all(size >= 1 for size in sizes) or n == 0
+    if n > 1:
+        assert max(sizes) <= max(max_rows, 1)
+        assert max(sizes) - min(sizes) <= -(-n // len(s))  # equal pieces, a shorter last one
+    if n >= 2 and n * per_row >= parallel.MIN_ELEMENTS:
+        assert len(s) >= parallel.MAX_THREADS
+    if n * per_row < parallel.MIN_ELEMENTS and n <= max_rows:
+        assert len(s) == 1
+
+
+def test_map_pieces_runs_the_pieces_at_once_on_two_threads(monkeypatch):
+    """Two pieces meet at a barrier: run one after the other, the first would wait forever."""
+    monkeypatch.setattr(parallel, "THREADS", 2)
+    barrier = threading.Barrier(2, timeout=10)
+
+    def fn(s):
+        barrier.wait()
+        return threading.get_ident(), s.start
+
+    out = parallel.map_pieces(fn, [slice(0, 1), slice(1, 2)])
+    assert [o[1] for o in out] == [0, 1]  # in order
+    assert out[0][0] != out[1][0]
+
+
+def test_one_thread_runs_in_the_caller(monkeypatch):
+    monkeypatch.setattr(parallel, "THREADS", 1)
+    me = threading.get_ident()
+    assert parallel.map_pieces(lambda s: threading.get_ident(), [slice(0, 1), slice(1, 2)]) == [me, me]
+    monkeypatch.setattr(parallel, "THREADS", None)
+    assert 1 <= parallel.thread_count() <= parallel.MAX_THREADS
+
+
+def test_scan_and_search_are_bit_identical_on_one_thread_and_two(monkeypatch):
+    """A 12-wheel train (large enough to be split): sigma_min on 3901 frequencies and the whole
+    resonance search give the same numbers to the last bit with one thread and with two."""
+    model = _train(12).without_damping()
+    f = np.linspace(5.0, 200.0, 3901)
+    out = {}
+    for threads in (1, 2):
+        monkeypatch.setattr(parallel, "THREADS", threads)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            out[threads] = (_smin_at(model, f), resonances(_train(12)))
+    assert np.array_equal(out[1][0], out[2][0])
+    assert np.array_equal(out[1][1].poles_hz, out[2][1].poles_hz)
+    assert out[1][1].count == out[2][1].count == out[1][1].poles_hz.size
+
+
+def _threads_seen(model, speeds, fmin, fmax):
+    return [parallel.thread_count()] * len(speeds)
+
+
+def test_speed_sweep_processes_run_single_threaded(monkeypatch):
+    """The forked processes of a speed sweep already use every CPU: inside them batches are not split."""
+    pytest.importorskip("multiprocessing").get_context("fork")
+    monkeypatch.setattr(parallel, "THREADS", None)
+    monkeypatch.setattr(dispersion, "_resonances_at", _threads_seen)
+    seen = dispersion._resonances_over(presets.mazilu_gheti(), np.arange(4.0), 5.0, 200.0, 2)
+    assert seen == [1, 1, 1, 1]
+    assert parallel.THREADS is None  # the parent is untouched
+
+
+# ------------------------------------------------------------------ the peak test's windows
+def _windows_apart(model, poles, n_local=201):
+    """The peak test with every window sampled apart on its own n_local points (the definition)."""
+    half = 2.0 * np.abs(poles.imag) + MERGE_HZ
+    t = np.linspace(-1.0, 1.0, n_local)
+    shows = np.zeros(poles.size, dtype=bool)
+    for k, p in enumerate(poles):
+        F = p.real + half[k] * t
+        gain = np.where(F > 0, 1.0 / np.where(F > 0, _smin_at(model, np.abs(F)), 1.0), -np.inf)
+        for fp in F[local_maxima(gain)]:
+            j = int(np.argmin(np.abs(poles - fp)))
+            if abs(poles[j] - p) <= MERGE_HZ + SHARE * abs(poles[j].imag):
+                shows[k] = True
+                break
+    return shows
+
+
+@given(
+    centre=st.lists(st.floats(5.0, 6.0), min_size=1, max_size=12),
+    half=st.lists(st.floats(1e-7, 0.3), min_size=12, max_size=12),
+    n_local=st.integers(3, 301),
+)
+@example(centre=[69.35491425, 69.35491425 + 3e-9, 69.3549142], half=[1e-6] * 12, n_local=201)
+@example(centre=[5.0, 5.1], half=[0.3, 1e-7] + [0.1] * 10, n_local=201)  # a narrow window inside a wide one
+@settings(max_examples=150, deadline=None)
+def test_shared_windows_sample_each_window_at_least_as_finely(centre, half, n_local):
+    c = np.array(centre)
+    h = np.array(half[: c.size])
+    grids, where = _peak_windows(c, h, n_local)
+    assert sum(g.size for g in grids) <= c.size * n_local  # never more points than apart
+    for k in range(c.size):
+        gi, sl = where[k]
+        f = grids[gi][sl]
+        step = 2 * h[k] / (n_local - 1)  # the window's own spacing
+        tol = 1e-12 * abs(c[k]) + 1e-15
+        assert f.size >= n_local - 1  # a grid not aligned with this window: one point fewer at most
+        assert f[0] >= c[k] - h[k] - tol and f[-1] <= c[k] + h[k] + tol  # inside the window
+        assert f[0] - (c[k] - h[k]) <= step + tol and (c[k] + h[k]) - f[-1] <= step + tol  # up to its ends
+        assert np.all(np.diff(f) <= step * (1 + 1e-9) + 4 * np.spacing(c[k]))  # no coarser than its own points
+        if len([w for w in where if w[0] == gi]) == 1:  # a window alone: its own points, exactly
+            assert np.array_equal(f, c[k] + h[k] * np.linspace(-1.0, 1.0, n_local))
+
+
+CASES = {
+    "6 wheels, undamped": (lambda: _train(6).without_damping(), 5.0, 200.0, None, 0),
+    "12 wheels, undamped": (lambda: _train(12).without_damping(), 5.0, 200.0, None, 0),
+    "paper bogie, damping x 1.5 (merged)": (lambda: presets.mazilu_gheti().with_damping_scaled(1.5), 5.0, 200.0,
+                                            None, 2),
+    "paper bogie, undamped, radiation": (lambda: presets.mazilu_gheti().without_damping(), 100.0, 200.0, 60.0, 3),
+}
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_shared_windows_decide_as_windows_sampled_apart(case):
+    """The peak test on shared windows keeps and suppresses the same poles as sampling every
+    window apart: clusters of nearly coincident poles (6- and 12-wheel trains), the paper bogie's
+    three poles merged by damping into one peak, and radiation poles far from the axis."""
+    make, fmin, fmax, im_max, n_suppressed = CASES[case]
+    m = make()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        poles = resonance._find_poles(m, fmin, fmax, im_max or resonance._default_im_max(m, fmax))[0]
+    shows, _ = _shows_as_peak(m, poles)
+    assert np.array_equal(shows, _windows_apart(m, poles))
+    assert int(np.sum(~shows)) >= n_suppressed and shows.size > 0
