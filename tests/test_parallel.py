@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import threading
 import warnings
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pytest
@@ -171,3 +172,58 @@ def test_shared_windows_decide_as_windows_sampled_apart(case):
     shows, _ = _shows_as_peak(m, poles)
     assert np.array_equal(shows, _windows_apart(m, poles))
     assert int(np.sum(~shows)) >= n_suppressed and shows.size > 0
+
+
+# ------------------------------------------------------------------ the BLAS's own threads
+def _blas_threads():
+    from threadpoolctl import threadpool_info
+
+    return [d["num_threads"] for d in threadpool_info() if d["user_api"] == "blas"]
+
+
+def test_blas_runs_on_one_thread_inside_a_search_and_gets_its_threads_back():
+    """Inside (nested too) the BLAS has one thread; afterwards its own count again, also after two
+    threads were inside at once (the last to leave restores it, not the first)."""
+    pytest.importorskip("threadpoolctl")
+    before = _blas_threads()
+    assert before  # NumPy's BLAS is seen
+    barrier = threading.Barrier(2, timeout=10)
+    depth = []
+
+    def inner(_):
+        with parallel.blas_single_thread():
+            barrier.wait()  # both inside at once
+            depth.append(parallel._BLAS_DEPTH)
+            barrier.wait()
+
+    with parallel.blas_single_thread():
+        with parallel.blas_single_thread():
+            assert all(n == 1 for n in _blas_threads())
+        assert all(n == 1 for n in _blas_threads())
+    assert _blas_threads() == before
+    with ThreadPoolExecutor(2) as pool:
+        list(pool.map(inner, range(2)))
+    assert depth == [2, 2] and parallel._BLAS_DEPTH == 0 and parallel._BLAS_LIMIT is None
+    assert _blas_threads() == before
+
+    @parallel.with_blas_single_thread
+    def search():
+        return _blas_threads()
+
+    assert search() == [1] * len(before) and _blas_threads() == before
+
+
+def test_without_threadpoolctl_the_limit_is_a_no_op(monkeypatch):
+    import builtins
+
+    real_import = builtins.__import__
+
+    def no_threadpoolctl(name, *args, **kwargs):
+        if name == "threadpoolctl":
+            raise ImportError("no threadpoolctl")
+        return real_import(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", no_threadpoolctl)
+    with parallel.blas_single_thread():
+        assert parallel._BLAS_LIMIT is None
+    assert parallel._BLAS_DEPTH == 0

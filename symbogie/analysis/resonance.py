@@ -71,7 +71,7 @@ import numpy as np
 
 from ..model.validate import MEMORY_BUDGET_BYTES, check_positive
 from ..model.vehicle import Model, check_model
-from ..numeric.parallel import MAX_THREADS, map_pieces, pieces
+from ..numeric.parallel import MAX_THREADS, map_pieces, pieces, with_blas_single_thread
 from ..numeric.peaks import local_maxima
 from ..numeric.results import Poles, axes
 from ..numeric.vehicle import coupled_coordinates, dynamic_stiffness, vehicle_response
@@ -241,6 +241,7 @@ def _edge_samples(model: Model, length: float) -> int:
     return int(min(201, max(COUNT_MIN_SAMPLES, np.ceil(length / COUNT_SPACING_HZ) + 1)))
 
 
+@with_blas_single_thread
 def pole_count(model: Model, fmin: float, fmax: float, im_max: float, im_min: float = -IM_BELOW) -> int:
     """Number of zeros of ``det A`` (poles, with multiplicity) in a rectangle, by the argument principle.
 
@@ -615,6 +616,7 @@ def _clusters(model: Model, found, modes):
     return out[order], [out_modes[i] for i in order]
 
 
+@with_blas_single_thread
 def coupled_poles(model: Model, fmin: float = 5.0, fmax: float = 200.0, im_max: float | None = None) -> Poles:
     """Poles of the coupled bogie-track system [Hz] in the search rectangle.
 
@@ -977,6 +979,7 @@ class Resonances:
 
 
 @_old_positional("fmax", "fmin")
+@with_blas_single_thread
 def resonances(
     model: Model,
     undamped: bool = True,
@@ -1130,6 +1133,7 @@ def _continued(m_prev: Model, m: Model, prev_poles, prev_modes, velocity, fmin, 
     return _clusters(m, list(p), list(x))
 
 
+@with_blas_single_thread
 def resonances_over_speeds(
     model: Model,
     speeds,
@@ -1320,6 +1324,7 @@ def _track_poles(model: Model, scales: np.ndarray, start: np.ndarray, modes: lis
 
 
 @_old_positional("fmax", "n_freq", "fmin")
+@with_blas_single_thread
 def damping_study(
     model: Model, scales=None, *, fmin: float = 5.0, fmax: float = 200.0, n_freq: int = 2000
 ) -> DampingStudy:

@@ -8,15 +8,35 @@ that run it: every matrix is built and decomposed with the same neighbours whate
 
 Processes that already use every CPU (the forked workers of a speed sweep or of a
 parameter study) set :data:`THREADS` to 1 (:func:`single_threaded`).
+
+OpenBLAS runs some of LAPACK's routines (``eig``: the Hessenberg reduction) on its own
+pool of threads even for ``48 x 48`` matrices. That doubles the CPU time for no gain in
+wall time on a quiet machine, and under load its spinning threads made a batch of 160
+eigendecompositions 6x slower (1.43 s against 0.25 s with one BLAS thread). A search
+therefore runs inside :func:`blas_single_thread`, which limits the BLAS to one thread
+for its duration (with ``threadpoolctl``) and gives the threads back afterwards.
 """
 
 from __future__ import annotations
 
+import contextlib
+import functools
 import os
+import threading
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 
-__all__ = ["THREADS", "MAX_THREADS", "MIN_ELEMENTS", "pieces", "map_pieces", "thread_count", "single_threaded"]
+__all__ = [
+    "THREADS",
+    "MAX_THREADS",
+    "MIN_ELEMENTS",
+    "pieces",
+    "map_pieces",
+    "thread_count",
+    "single_threaded",
+    "blas_single_thread",
+    "with_blas_single_thread",
+]
 
 #: Threads for a split batch: ``None`` is one per CPU, at most :data:`MAX_THREADS`.
 THREADS: int | None = None
@@ -81,3 +101,55 @@ def map_pieces(fn: Callable[[slice], object], slices: list[slice]) -> list:
         return [fn(s) for s in slices]
     with ThreadPoolExecutor(threads) as pool:
         return list(pool.map(fn, slices))
+
+
+_BLAS_LOCK = threading.Lock()
+_BLAS_DEPTH = 0
+_BLAS_LIMIT = None
+
+
+def _enter_blas_limit() -> None:
+    global _BLAS_DEPTH, _BLAS_LIMIT
+    with _BLAS_LOCK:
+        _BLAS_DEPTH += 1
+        if _BLAS_DEPTH == 1:
+            try:
+                from threadpoolctl import threadpool_limits
+            except ImportError:  # without threadpoolctl the BLAS keeps its threads
+                _BLAS_LIMIT = None
+            else:
+                _BLAS_LIMIT = threadpool_limits(limits=1, user_api="blas")
+
+
+def _exit_blas_limit() -> None:
+    global _BLAS_DEPTH, _BLAS_LIMIT
+    with _BLAS_LOCK:
+        _BLAS_DEPTH -= 1
+        if _BLAS_DEPTH == 0 and _BLAS_LIMIT is not None:
+            _BLAS_LIMIT.restore_original_limits()
+            _BLAS_LIMIT = None
+
+
+@contextlib.contextmanager
+def blas_single_thread():
+    """Limit the BLAS (OpenBLAS, MKL, ...) to one thread while the block runs.
+
+    Nested and concurrent uses share one limit: it is set when the first enters
+    and the BLAS's own thread count is restored when the last leaves.
+    """
+    _enter_blas_limit()
+    try:
+        yield
+    finally:
+        _exit_blas_limit()
+
+
+def with_blas_single_thread(fn: Callable) -> Callable:
+    """Decorator: run ``fn`` inside :func:`blas_single_thread`."""
+
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        with blas_single_thread():
+            return fn(*args, **kwargs)
+
+    return wrapper
