@@ -4,6 +4,8 @@ Usage::
 
     .venv/bin/python benchmarks/speed.py            # the 200-speed sweep, new path and the per-speed path
     .venv/bin/python benchmarks/speed.py --train    # also resonances() of the 48-wheel train
+                                                     # (default threads against one, interleaved)
+    .venv/bin/python benchmarks/speed.py --train-only --repeat 5
     .venv/bin/python benchmarks/speed.py --baseline e80b5e1 --repeat 3 [--train]
                                                      # against the code of an earlier commit, interleaved
 
@@ -127,15 +129,55 @@ def _same(x: list, y: list) -> str:
     return "yes" if d == 0 else f"to {d:.1e} Hz"
 
 
+def train_search(t48, repeat: int) -> None:
+    """``resonances(t48)`` with the default threads and on one thread, interleaved ``repeat`` times each."""
+    from symbogie.numeric import parallel
+
+    saved = parallel.THREADS
+    times: dict = {None: [], 1: []}
+    cpu: dict = {None: [], 1: []}
+    out: dict = {}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        resonances(t48)  # caches outside the measurement
+        try:
+            for _ in range(repeat):
+                for threads in (None, 1):
+                    parallel.THREADS = threads
+                    c = time.process_time()
+                    out[threads], t, st = timed(lambda: resonances(t48))
+                    times[threads].append(t)
+                    cpu[threads].append(time.process_time() - c)
+        finally:
+            parallel.THREADS = saved
+    r = out[None]
+    equal = np.array_equal(r.poles_hz, out[1].poles_hz) and r.count == out[1].count
+    med = float(np.median(times[None]))
+    print(f"48-wheel train, resonances() default 5-200 Hz: {r.poles_hz.size} poles, count {r.count}, "
+          f"fallback {st['refined']} frequencies; load {os.getloadavg()[0]:.2f}")
+    print(f"  default ({parallel.thread_count()} threads) best {min(times[None]):.2f} s, median {med:.2f} s, "
+          f"CPU {np.median(cpu[None]):.2f} s   (target < 2 s: {'met' if med < 2 else 'MISSED'})")
+    print(f"  one thread                best {min(times[1]):.2f} s, median {np.median(times[1]):.2f} s, "
+          f"CPU {np.median(cpu[1]):.2f} s   ratio {np.median(times[1]) / med:.2f}x   equal: {equal}")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=200, help="number of speeds (default 200)")
     ap.add_argument("--train", action="store_true", help="also resonances() of the 48-wheel train")
+    ap.add_argument("--train-only", action="store_true", help="only the 48-wheel search")
     ap.add_argument("--baseline", metavar="REV", help="time against the symbogie of git commit REV (fresh processes)")
-    ap.add_argument("--repeat", type=int, default=3, help="runs of each side with --baseline (default 3)")
+    ap.add_argument("--repeat", type=int, default=3,
+                    help="runs of each side with --baseline, and of the 48-wheel search (default 3)")
     args = ap.parse_args(argv)
     if args.baseline:
         against_baseline(args.baseline, args.repeat, ["sweep"] + (["train"] if args.train else []))
+        return 0
+    if args.train_only:
+        sys.path.insert(0, str(Path(__file__).parent))
+        from run import train
+
+        train_search(train(48), args.repeat)
         return 0
     model = presets.mazilu_gheti()
     vcr = symbogie.critical_speeds(model.track).speed[0]
@@ -170,12 +212,7 @@ def main(argv=None) -> int:
         sys.path.insert(0, str(Path(__file__).parent))
         from run import train
 
-        t48 = train(48)
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            r, t, st = timed(lambda: resonances(t48))
-        print(f"48-wheel train, resonances() default 5-200 Hz: {t:.2f} s, {r.poles_hz.size} poles, count {r.count}"
-              f" (target < 2 s: {'met' if t < 2 else 'MISSED'}); fallback {st['refined']} frequencies")
+        train_search(train(48), args.repeat)
     return 0
 
 
