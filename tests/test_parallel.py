@@ -227,3 +227,70 @@ def test_without_threadpoolctl_the_limit_is_a_no_op(monkeypatch):
     with parallel.blas_single_thread():
         assert parallel._BLAS_LIMIT is None
     assert parallel._BLAS_DEPTH == 0
+
+
+# ------------------------------------------------------------------ a task beside the search
+def test_background_task_runs_on_its_own_thread_and_gives_its_result(monkeypatch):
+    monkeypatch.setattr(parallel, "THREADS", 2)
+    me = threading.get_ident()
+
+    def task(x):
+        return x + 1, threading.get_ident(), parallel.thread_count()
+
+    with parallel.background(task, 41) as t:
+        value, where, inner_threads = t.result()
+    assert value == 42 and where != me
+    assert inner_threads == 1  # the task's own batches are not split again
+    assert parallel.thread_count() == 2  # the caller's are
+    with parallel.background(task, 1, large=False) as t:  # a small task runs in the caller
+        assert t.result()[1] == me
+    monkeypatch.setattr(parallel, "THREADS", 1)
+    with parallel.background(task, 1) as t:  # no thread to spare
+        assert t.result()[1] == me
+
+
+def test_background_task_raises_in_the_caller_and_is_joined_on_leaving(monkeypatch):
+    monkeypatch.setattr(parallel, "THREADS", 2)
+    started, finished = threading.Event(), threading.Event()
+
+    def fails():
+        raise ArithmeticError("boundary through a pole")
+
+    with parallel.background(fails) as t:
+        with pytest.raises(ArithmeticError, match="boundary through a pole"):
+            t.result()
+
+    def slow():
+        started.set()
+        finished.wait(0.2)
+        finished.set()
+
+    before = set(threading.enumerate())
+    with pytest.raises(KeyError):
+        with parallel.background(slow):
+            started.wait(10)
+            raise KeyError("the search failed")  # leaving the block waits for the task
+    assert finished.is_set()
+    assert set(threading.enumerate()) <= before  # the task's thread has ended
+
+
+def test_count_beside_the_scan_gives_the_same_count_and_warns_the_same(monkeypatch):
+    """The 12-wheel train: the count on its own thread is the count in the caller, and a count that
+    fails (a boundary through a pole) is still reported as a warning, not an error."""
+    model = _train(12)
+    counts = {}
+    for threads in (1, 2):
+        monkeypatch.setattr(parallel, "THREADS", threads)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            counts[threads] = resonances(model).count
+    assert counts[1] == counts[2] == 12
+
+    def boundary_through_a_pole(*args):
+        raise ArithmeticError("pole_count: det A is singular on the boundary")
+
+    monkeypatch.setattr(resonance, "_piecewise_count", boundary_through_a_pole)
+    monkeypatch.setattr(parallel, "THREADS", 2)
+    with pytest.warns(RuntimeWarning, match="singular on the boundary"):
+        r = resonances(model)
+    assert r.count is None and r.poles_hz.size == 12

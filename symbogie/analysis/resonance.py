@@ -71,7 +71,7 @@ import numpy as np
 
 from ..model.validate import MEMORY_BUDGET_BYTES, check_positive
 from ..model.vehicle import Model, check_model
-from ..numeric.parallel import MAX_THREADS, map_pieces, pieces, with_blas_single_thread
+from ..numeric.parallel import IN_FLIGHT, MIN_ELEMENTS, background, map_pieces, pieces, with_blas_single_thread
 from ..numeric.peaks import local_maxima
 from ..numeric.results import Poles, axes
 from ..numeric.vehicle import coupled_coordinates, dynamic_stiffness, vehicle_response
@@ -197,8 +197,8 @@ def _scan_bytes(n_wheels: int) -> float:
 
 
 def _budget_rows(n_wheels: int) -> int:
-    """Frequencies of one piece of a sigma_min scan: its share of the memory budget (one per thread)."""
-    return max(64, int(MEMORY_BUDGET_BYTES / (8 * MAX_THREADS * _scan_bytes(n_wheels))))
+    """Frequencies of one piece of a sigma_min scan: its share of the memory budget (one per piece in flight)."""
+    return max(64, int(MEMORY_BUDGET_BYTES / (8 * IN_FLIGHT * _scan_bytes(n_wheels))))
 
 
 def _smin_at(model: Model, p, normalise: bool = False) -> np.ndarray:
@@ -509,8 +509,16 @@ def _find_poles(model: Model, fmin: float, fmax: float, im_max: float, df: float
     """All poles in the search rectangle, with multiplicity; returns (poles, modes, grid, gain, count)."""
     f = _scan_grid(fmin, fmax, df)
     step = f[1] - f[0]
-    g_real = _smin_at(model, f)
     cuts = _cut_on_frequencies(model, f) if check else []
+    # the count needs neither the scan nor the poles: on a second thread it runs beside them
+    large = f.size * model.vehicle.n_wheels**2 >= MIN_ELEMENTS
+    with background(_piecewise_count, model, f, fmin, fmax, im_max, cuts, large=large and check) as counting:
+        return _search(model, f, step, cuts, counting, fmin, fmax, im_max, check)
+
+
+def _search(model: Model, f, step, cuts, counting, fmin, fmax, im_max, check):
+    """:func:`_find_poles` from the real-axis grid ``f`` on; ``counting`` gives the argument principle's count."""
+    g_real = _smin_at(model, f)
     seeds, branches = [], []
     # near-axis candidates: every branch with a short Newton step at a local minimum
     i_min = _local_min_1d(g_real)
@@ -544,7 +552,7 @@ def _find_poles(model: Model, fmin: float, fmax: float, im_max: float, df: float
             break
         if count is None:
             try:
-                count = _piecewise_count(model, f, fmin, fmax, im_max, cuts)
+                count = counting.result()
             except ArithmeticError as exc:  # boundary through a pole: report, do not fail
                 warnings.warn(str(exc), RuntimeWarning, stacklevel=3)
                 break

@@ -24,7 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..model.validate import MEMORY_BUDGET_BYTES, check_frequencies_max, check_memory
-from ..numeric.parallel import MAX_THREADS
+from ..numeric.parallel import IN_FLIGHT
 from .bogie import system_matrix
 
 __all__ = ["RECEPTANCE_RTOL", "pole_error_hz", "zero_within_error", "resonance_search_bytes", "check_resonance_search"]
@@ -102,8 +102,9 @@ def resonance_search_bytes(model, fmin: float, fmax: float, df: float | None = N
     """Estimated peak memory [bytes] of :func:`symbogie.analysis.resonance.resonances` over ``fmin..fmax`` [Hz].
 
     The search scans the real axis at ``df = min(0.05, (fmax - fmin) / 2000)`` Hz (its default),
-    in pieces of at most ``MEMORY_BUDGET_BYTES / (16 (1000 + 80 n^2))`` frequencies (at least 64),
-    two at a time (:mod:`symbogie.numeric.parallel`); each sample of a piece holds
+    in pieces of at most ``MEMORY_BUDGET_BYTES / (24 (1000 + 80 n^2))`` frequencies (at least 64),
+    three at a time (two of the scan and one of the count beside it, :mod:`symbogie.numeric.parallel`);
+    each sample of a piece holds
     the track roots and the ``n x n`` system matrix: about
     ``1000 + 50 n^2`` bytes, doubled for the temporaries (measured with :mod:`tracemalloc`: 1.5 kB
     per sample for 3 wheels, 2.8 kB for 6), and the whole scan keeps about 48 bytes per
@@ -128,9 +129,9 @@ def resonance_search_bytes(model, fmin: float, fmax: float, df: float | None = N
         df = min(0.05, (fmax - fmin) / 2000.0)
     n_f = (fmax - fmin) / df + 1.0
     per = (1000.0 + 50.0 * n * n) * 2.0
-    piece = max(64.0, MEMORY_BUDGET_BYTES / (8.0 * MAX_THREADS * (1000.0 + 80.0 * n * n)))  # as resonance's scans
+    piece = max(64.0, MEMORY_BUDGET_BYTES / (8.0 * IN_FLIGHT * (1000.0 + 80.0 * n * n)))  # as resonance's scans
     # the scan's result (sigma_min per frequency, 8 bytes, and the grid) is whole; A is built in pieces
-    return n_f * 48.0 + min(n_f, MAX_THREADS * piece) * per
+    return n_f * 48.0 + min(n_f, IN_FLIGHT * piece) * per
 
 
 def check_resonance_search(model, fmin: float, fmax: float, df: float | None = None, name: str = "fmax") -> None:

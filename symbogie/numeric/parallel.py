@@ -36,19 +36,30 @@ __all__ = [
     "single_threaded",
     "blas_single_thread",
     "with_blas_single_thread",
+    "background",
+    "IN_FLIGHT",
 ]
 
 #: Threads for a split batch: ``None`` is one per CPU, at most :data:`MAX_THREADS`.
 THREADS: int | None = None
 #: The most threads a batch is split over; each piece gets this share of a memory budget.
 MAX_THREADS = 2
+#: Pieces a search holds at once: :data:`MAX_THREADS` of a split batch and one of a task run
+#: beside it (:func:`background`); each piece gets this share of a memory budget.
+IN_FLIGHT = MAX_THREADS + 1
 #: A batch of fewer matrix elements than this (rows x n x n) is one piece: splitting a small
 #: batch costs more in thread start-up than it saves.
 MIN_ELEMENTS = 200_000
 
 
+_LOCAL = threading.local()
+
+
 def thread_count() -> int:
-    """The threads :func:`map_pieces` uses now: :data:`THREADS`, or one per CPU up to :data:`MAX_THREADS`."""
+    """The threads :func:`map_pieces` uses now: :data:`THREADS`, or one per CPU up to :data:`MAX_THREADS`
+    (one inside a task run by :func:`background`)."""
+    if getattr(_LOCAL, "serial", False):
+        return 1
     if THREADS is not None:
         return max(1, int(THREADS))
     return max(1, min(MAX_THREADS, os.cpu_count() or 1))
@@ -153,3 +164,77 @@ def with_blas_single_thread(fn: Callable) -> Callable:
             return fn(*args, **kwargs)
 
     return wrapper
+
+
+class _Done:
+    """A task run in the calling thread when its result is asked for, with the interface of :class:`_Task`."""
+
+    def __init__(self, fn: Callable, args: tuple):
+        self._fn, self._args = fn, args
+
+    def result(self):
+        return self._fn(*self._args)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
+
+
+class _Task:
+    """A task on its own thread; :meth:`result` waits for it (and raises what it raised).
+
+    As a context manager the thread is joined on leaving, whether or not the result was used.
+    """
+
+    def __init__(self, fn: Callable, args: tuple):
+        self._pool = ThreadPoolExecutor(1)
+        self._future = self._pool.submit(_serially, fn, args)
+
+    def result(self):
+        return self._future.result()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self._pool.shutdown(wait=True)
+        return False
+
+
+def _serially(fn: Callable, args: tuple):
+    _LOCAL.serial = True  # the task's own batches are not split again: its thread is the second CPU's
+    try:
+        with blas_single_thread():
+            return fn(*args)
+    finally:
+        _LOCAL.serial = False
+
+
+def background(fn: Callable, *args, large: bool = True):
+    """Start ``fn(*args)`` on a thread of its own when there are threads to spare and the task is ``large``.
+
+    Use as a context manager: ``with background(f, x) as task: ... task.result() ...``.
+    ``result()`` gives ``fn``'s value (or raises its exception); without spare threads
+    ``fn`` runs in the caller when ``result()`` is called. Leaving the block joins the
+    thread. Inside the task, batches are not split over further threads
+    (:func:`thread_count` is 1 there).
+
+    Parameters
+    ----------
+    fn : callable
+        The task.
+    *args
+        Its arguments.
+    large : bool
+        Worth a thread (a small task runs in the caller).
+
+    Returns
+    -------
+    object
+        A context manager with ``result()``.
+    """
+    if not large or thread_count() < 2:
+        return _Done(fn, args)
+    return _Task(fn, args)
