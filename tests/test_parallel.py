@@ -294,3 +294,26 @@ def test_count_beside_the_scan_gives_the_same_count_and_warns_the_same(monkeypat
     with pytest.warns(RuntimeWarning, match="singular on the boundary"):
         r = resonances(model)
     assert r.count is None and r.poles_hz.size == 12
+
+
+@pytest.mark.slow
+def test_the_memory_estimate_bounds_the_48_wheel_search_on_two_threads(monkeypatch):
+    """Three pieces in flight (two of the scan, one of the count): the peak traced by tracemalloc over
+    every thread stays below the estimate behind the up-front refusal."""
+    import tracemalloc
+
+    from symbogie.analysis.tolerance import resonance_search_bytes
+
+    monkeypatch.setattr(parallel, "THREADS", 2)
+    model = _train(48)
+    resonances(_train(12))  # kernels and caches outside the measurement
+    tracemalloc.start()
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            resonances(model)
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    estimate = resonance_search_bytes(model, 5.0, 200.0)
+    assert peak < estimate < 4 * peak, (peak, estimate)
