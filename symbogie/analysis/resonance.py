@@ -71,7 +71,15 @@ import numpy as np
 
 from ..model.validate import MEMORY_BUDGET_BYTES, check_positive
 from ..model.vehicle import Model, check_model
-from ..numeric.parallel import IN_FLIGHT, MIN_ELEMENTS, background, map_pieces, pieces, with_blas_single_thread
+from ..numeric.parallel import (
+    IN_FLIGHT,
+    MIN_ELEMENTS,
+    background,
+    map_pieces,
+    map_tasks,
+    pieces,
+    with_blas_single_thread,
+)
 from ..numeric.peaks import local_maxima
 from ..numeric.results import Poles, axes
 from ..numeric.vehicle import coupled_coordinates, dynamic_stiffness, vehicle_response
@@ -578,6 +586,14 @@ def _search(model: Model, f, step, cuts, counting, fmin, fmax, im_max, check):
     return poles, pmodes, f, g_real, count
 
 
+def _square_count(model: Model, c: complex, r: float):
+    """Poles in the square ``c +- r`` [Hz] by the argument principle, or None if its boundary meets one."""
+    try:
+        return pole_count(model, c.real - r, c.real + r, c.imag + r, c.imag - r)
+    except ArithmeticError:
+        return None
+
+
 def _clusters(model: Model, found, modes):
     """Merge poles closer than MERGE_HZ; repeat each cluster by its multiplicity."""
     if not found:
@@ -595,23 +611,31 @@ def _clusters(model: Model, found, modes):
             groups.append([i])
     centres = np.array([np.mean([found[j] for j in g]) for g in groups])
     steps = np.abs(_steps_at(model, centres))
-    out, out_modes = [], []
+    # multiplicity of a cluster by the argument principle on a small square around it; the squares
+    # are independent, so they are counted at once (on two threads when there are)
+    squares = {}
     for gi, (g, c, row) in enumerate(zip(groups, centres, steps)):
-        near_branches = int(np.sum(row < 1e-3))
-        mult = len(g)
-        if len(g) > 1 or near_branches > 1:
-            # multiplicity of the cluster by the argument principle on a small square around it
-            spread = max(abs(found[j] - c) for j in g)
-            r = max(10 * MERGE_HZ, 3 * spread)
+        if len(g) > 1 or int(np.sum(row < 1e-3)) > 1:
+            r = max(10 * MERGE_HZ, 3 * max(abs(found[j] - c) for j in g))
             # other clusters inside the same square are distinct poles already found: the count is shared
             others = sum(
                 1
                 for k, c2 in enumerate(centres)
                 if k != gi and abs(c2.real - c.real) <= r and abs(c2.imag - c.imag) <= r
             )
-            try:
-                mult = max(1, pole_count(model, c.real - r, c.real + r, c.imag + r, c.imag - r) - others)
-            except ArithmeticError:
+            squares[gi] = (c, r, others)
+    nw = model.vehicle.n_wheels
+    counted = map_tasks(lambda sq: _square_count(model, sq[0], sq[1]), list(squares.values()),
+                        large=4 * _edge_samples(model, 0.0) * 3 * nw * nw >= MIN_ELEMENTS)
+    counts = dict(zip(squares, counted))
+    out, out_modes = [], []
+    for gi, (g, c, row) in enumerate(zip(groups, centres, steps)):
+        mult = len(g)
+        if gi in squares:
+            others = squares[gi][2]
+            if counts[gi] is not None:
+                mult = max(1, counts[gi] - others)
+            else:  # the square's boundary passes through a pole: the near null space instead
                 mult = max(len(g), int(np.sum(row < MERGE_HZ)) - others)
         for j in g[:mult]:
             out.append(found[j])
