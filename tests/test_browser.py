@@ -1,14 +1,19 @@
 """End to end in a real browser: notebooks 03 and 05 served by Voila, driven by headless Chromium.
 
 Voila runs the notebook in a kernel and serves its widgets on 127.0.0.1 (a
-free port); Playwright for Python drives Debian's Chromium
+free port) from ``notebooks/``, so with ``notebooks/voila.json``: pre-heated
+kernels, the notebook run in a kernel of the pool before the page is requested
+(here the page is requested as soon as Voila has launched the pool's kernel, so it
+waits for that run); Playwright for Python drives Debian's Chromium
 (``/usr/bin/chromium``, not a Playwright download).
 
 * Notebook 03: the test waits for the widgets and the bqplot figures, drags the damping
   slider three times with the latency measurement of ``benchmarks/browser.py`` running (its
   numbers are checked to exist, not timed: speed is the benchmark's business), and asserts
   that the curves changed, that every text of the figures lies inside them and that the
-  page shows no error output.
+  page shows no error output. Voila's log must show that the page got a pre-heated kernel
+  (voila.json is in effect), and a second page, opened after the drags, gets the kernel the
+  pool was refilled with and draws the figure too.
 * Notebook 05: the test drags the speed slider (description "V") of the kinematic-line
   figure, with the same observer, and asserts that the figure (a matplotlib PNG in an
   ``Output`` widget) changed and that the page shows no error output.
@@ -18,6 +23,7 @@ They are skipped, with the reason, when Chromium, Playwright or Voila is missing
 
 import contextlib
 import importlib.util
+import json
 import math
 import os
 import shutil
@@ -100,6 +106,25 @@ def _wait_for_server(port: int, proc: subprocess.Popen, timeout: float) -> None:
     raise TimeoutError(f"voila did not listen on 127.0.0.1:{port} within {timeout} s")
 
 
+def _preheats() -> bool:
+    """Whether notebooks/voila.json asks Voila for pre-heated kernels."""
+    path = NOTEBOOKS / "voila.json"
+    conf = json.loads(path.read_text()) if path.exists() else {}
+    return bool(conf.get("VoilaConfiguration", {}).get("preheat_kernel", False))
+
+
+def _wait_for_pool(log: Path, proc: subprocess.Popen, timeout: float) -> None:
+    """Until Voila has launched the pool's kernel: a page requested before would get a fresh kernel."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if proc.poll() is not None:
+            raise RuntimeError(f"voila exited early with status {proc.returncode}")
+        if "Kernel pool of" in log.read_text(errors="replace"):
+            return
+        time.sleep(0.1)
+    raise TimeoutError(f"voila did not start its pool's kernel within {timeout} s")
+
+
 @contextlib.contextmanager
 def _serve(notebook: Path, tmp_path: Path, cache: Path):
     """Voila serving ``notebook`` on a free port of 127.0.0.1: yields the page's URL."""
@@ -126,6 +151,8 @@ def _serve(notebook: Path, tmp_path: Path, cache: Path):
     url = f"http://127.0.0.1:{port}/"
     try:
         _wait_for_server(port, proc, SERVER_TIMEOUT)
+        if _preheats():
+            _wait_for_pool(tmp_path / f"voila-{notebook.stem}.log", proc, SERVER_TIMEOUT)
         yield url
     finally:
         if proc.poll() is None:
@@ -204,8 +231,8 @@ def test_dragging_the_damping_slider_redraws_the_figure(voila_server, tmp_path):
             handle.wait_for(state="visible", timeout=PAGE_TIMEOUT_MS)
             page.locator(".bqplot path.line").first.wait_for(state="attached", timeout=PAGE_TIMEOUT_MS)
             page.wait_for_function(f"({CURVE_JS})().length > 1000", timeout=STEP_TIMEOUT_MS)  # 2000 frequencies
-            # the moves start once the whole notebook has run (Voila renders progressively: the
-            # kernel would handle the drags only after the later cells) and the first drawing is over
+            # the moves start once the whole notebook has run (the kernel would handle the drags only
+            # after the later cells) and the first drawing is over
             page.get_by_text(bench.WAIT_TEXT).first.wait_for(state="attached", timeout=PAGE_TIMEOUT_MS)
             page.evaluate("() => { window.__bench.selector = '.bqplot'; }")
             bench.settle(page, 0, 600.0, timeout_ms=STEP_TIMEOUT_MS, need_change=False)
@@ -235,8 +262,21 @@ def test_dragging_the_damping_slider_redraws_the_figure(voila_server, tmp_path):
             page.screenshot(path=str(tmp_path / "voila.png"))
             assert "poles followed" in text or "poles fresh" in text
             _no_error_output(page, console_errors)
+
+            # a second student: the kernel the pool was refilled with (its notebook has run or is running)
+            second = browser.new_page(viewport={"width": 1400, "height": 1200})
+            second_errors = []
+            second.on("pageerror", lambda exc: second_errors.append(str(exc)))
+            second.goto(voila_server, timeout=PAGE_TIMEOUT_MS)
+            second.locator(".widget-slider .noUi-handle").first.wait_for(state="visible", timeout=PAGE_TIMEOUT_MS)
+            second.wait_for_function(f"({CURVE_JS})().length > 1000", timeout=PAGE_TIMEOUT_MS)
+            second.get_by_text(bench.WAIT_TEXT).first.wait_for(state="attached", timeout=PAGE_TIMEOUT_MS)
+            _no_error_output(second, second_errors)
         finally:
             browser.close()
+    log = (tmp_path / f"voila-{NOTEBOOK.stem}.log").read_text(errors="replace")
+    used = bench.PREHEATED.findall(log)
+    assert len(used) == 2 and used[0] != used[1], f"each page should get its own pre-heated kernel: {used}"
 
 
 def _no_error_output(page, console_errors) -> None:
