@@ -91,6 +91,16 @@ def test_scan_and_search_are_bit_identical_on_one_thread_and_two(monkeypatch):
     assert np.array_equal(out[1][0], out[2][0])
     assert np.array_equal(out[1][1].poles_hz, out[2][1].poles_hz)
     assert out[1][1].count == out[2][1].count == out[1][1].poles_hz.size
+    # Newton's eigendecompositions: 40 points of the 48-wheel train are split in two
+    from symbogie.analysis.poles import eigen_branches
+
+    m48, p = _train(48).without_damping(), np.linspace(69.3, 70.8, 40) + 1e-3j
+    assert len(parallel.pieces(p.size, p.size, 3 * 48 * 48)) == 2
+    branches = {}
+    for threads in (1, 2):
+        monkeypatch.setattr(parallel, "THREADS", threads)
+        branches[threads] = eigen_branches(m48, p)
+    assert all(np.array_equal(a, b) for a, b in zip(branches[1], branches[2]))
 
 
 def _threads_seen(model, speeds, fmin, fmax):

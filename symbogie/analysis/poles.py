@@ -32,7 +32,7 @@ import numbers
 import numpy as np
 
 from ..model.vehicle import Model, check_model
-from ..numeric.parallel import with_blas_single_thread
+from ..numeric.parallel import map_pieces, pieces, with_blas_single_thread
 from ..numeric.vehicle import wheel_receptance
 from .bogie import system_matrix
 
@@ -81,7 +81,13 @@ def eigen_branches(model: Model, p_hz):
         mu, dmu, X = eigen_branches(model, uniq)
         inverse = inverse.ravel()
         return mu[inverse], dmu[inverse], X[inverse]
-    # not split over threads: two halves on two threads measured no faster than one batch
+    nw = model.vehicle.n_wheels
+    parts = map_pieces(lambda s: _branches(model, p[s]), pieces(p.size, p.size, 3 * nw * nw))
+    return tuple(np.concatenate([q[i] for q in parts]) for i in range(3))
+
+
+def _branches(model: Model, p: np.ndarray):
+    """:func:`eigen_branches` at distinct points ``p`` [Hz] (one piece of a batch)."""
     h = 1e-6 * np.maximum(np.abs(p), 1.0)
     A_all = system_matrix(model, 2.0 * np.pi * np.concatenate([p, p + h, p - h]))
     n = p.size
