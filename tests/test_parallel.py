@@ -328,20 +328,3 @@ def test_the_memory_estimate_bounds_the_48_wheel_search_on_two_threads(monkeypat
     estimate = resonance_search_bytes(model, 5.0, 200.0)
     assert peak < estimate < 4 * peak, (peak, estimate)
 
-
-def test_map_tasks_keeps_the_order_runs_unsplit_and_raises_in_the_caller(monkeypatch):
-    monkeypatch.setattr(parallel, "THREADS", 2)
-    barrier = threading.Barrier(2, timeout=10)
-
-    def task(x):
-        barrier.wait()  # two at once, or this waits forever
-        return x * x, parallel.thread_count()
-
-    assert parallel.map_tasks(task, [3, 4]) == [(9, 1), (16, 1)]
-    assert parallel.map_tasks(lambda x: x + 1, [1, 2, 3], large=False) == [2, 3, 4]
-
-    def fails(x):
-        raise ArithmeticError(f"task {x}")
-
-    with pytest.raises(ArithmeticError, match="task"):
-        parallel.map_tasks(fails, [1, 2])

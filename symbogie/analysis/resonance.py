@@ -76,7 +76,6 @@ from ..numeric.parallel import (
     MIN_ELEMENTS,
     background,
     map_pieces,
-    map_tasks,
     pieces,
     with_blas_single_thread,
 )
@@ -518,15 +517,16 @@ def _find_poles(model: Model, fmin: float, fmax: float, im_max: float, df: float
     f = _scan_grid(fmin, fmax, df)
     step = f[1] - f[0]
     cuts = _cut_on_frequencies(model, f) if check else []
-    # the count needs neither the scan nor the poles: on a second thread it runs beside them
+    g_real = _smin_at(model, f)  # on two threads
+    # the count needs neither the scan nor the poles: on a second thread it runs beside Newton (whose
+    # eigendecompositions leave the interpreter free; beside the scan it starved the scan's threads)
     large = f.size * model.vehicle.n_wheels**2 >= MIN_ELEMENTS
     with background(_piecewise_count, model, f, fmin, fmax, im_max, cuts, large=large and check) as counting:
-        return _search(model, f, step, cuts, counting, fmin, fmax, im_max, check)
+        return _search(model, f, g_real, step, cuts, counting, fmin, fmax, im_max, check)
 
 
-def _search(model: Model, f, step, cuts, counting, fmin, fmax, im_max, check):
-    """:func:`_find_poles` from the real-axis grid ``f`` on; ``counting`` gives the argument principle's count."""
-    g_real = _smin_at(model, f)
+def _search(model: Model, f, g_real, step, cuts, counting, fmin, fmax, im_max, check):
+    """:func:`_find_poles` from the real-axis scan ``g_real`` on ``f``; ``counting`` gives the count."""
     seeds, branches = [], []
     # near-axis candidates: every branch with a short Newton step at a local minimum
     i_min = _local_min_1d(g_real)
@@ -611,8 +611,8 @@ def _clusters(model: Model, found, modes):
             groups.append([i])
     centres = np.array([np.mean([found[j] for j in g]) for g in groups])
     steps = np.abs(_steps_at(model, centres))
-    # multiplicity of a cluster by the argument principle on a small square around it; the squares
-    # are independent, so they are counted at once (on two threads when there are)
+    # multiplicity of a cluster by the argument principle on a small square around it (the squares
+    # are not counted on two threads: building A off the real axis holds the interpreter, no faster)
     squares = {}
     for gi, (g, c, row) in enumerate(zip(groups, centres, steps)):
         if len(g) > 1 or int(np.sum(row < 1e-3)) > 1:
@@ -624,10 +624,7 @@ def _clusters(model: Model, found, modes):
                 if k != gi and abs(c2.real - c.real) <= r and abs(c2.imag - c.imag) <= r
             )
             squares[gi] = (c, r, others)
-    nw = model.vehicle.n_wheels
-    counted = map_tasks(lambda sq: _square_count(model, sq[0], sq[1]), list(squares.values()),
-                        large=4 * _edge_samples(model, 0.0) * 3 * nw * nw >= MIN_ELEMENTS)
-    counts = dict(zip(squares, counted))
+    counts = {gi: _square_count(model, c, r) for gi, (c, r, _) in squares.items()}
     out, out_modes = [], []
     for gi, (g, c, row) in enumerate(zip(groups, centres, steps)):
         mult = len(g)

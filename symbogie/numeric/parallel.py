@@ -37,7 +37,6 @@ __all__ = [
     "blas_single_thread",
     "with_blas_single_thread",
     "background",
-    "map_tasks",
     "IN_FLIGHT",
 ]
 
@@ -240,29 +239,3 @@ def background(fn: Callable, *args, large: bool = True):
         return _Done(fn, args)
     return _Task(fn, args)
 
-
-def map_tasks(fn: Callable, items: list, large: bool = True) -> list:
-    """``[fn(x) for x in items]``, the items shared among :func:`thread_count` threads when ``large``.
-
-    Each task runs as in :func:`background`: its own batches unsplit. The order of the
-    results is the order of ``items``; an exception of a task is raised in the caller.
-
-    Parameters
-    ----------
-    fn : callable
-        The task, called with one item.
-    items : list
-        Its arguments.
-    large : bool
-        Worth threads (else all run in the caller).
-
-    Returns
-    -------
-    list
-        ``fn(x)`` for each item.
-    """
-    threads = min(thread_count(), len(items)) if large else 1
-    if threads <= 1:
-        return [fn(x) for x in items]
-    with ThreadPoolExecutor(threads) as pool:
-        return list(pool.map(lambda x: _serially(fn, (x,)), items))
