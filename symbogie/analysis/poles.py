@@ -122,6 +122,7 @@ def _term_scale(model: Model, w: np.ndarray, masses: np.ndarray, mu: np.ndarray)
     return np.maximum(scale, np.max(np.abs(mu), axis=1))
 
 
+@with_blas_single_thread
 def newton(model: Model, p0, branch=None, modes=None, maxit: int = 60, tol: float = STEP_TOL_HZ,
            quadratic: bool = False, real_only: bool = False, box=None, patience: int | None = None):
     """Poles [Hz] by Newton on eigenvalue branches of ``A``, from starting points ``p0``.
@@ -362,6 +363,7 @@ def _acceptable(p0: np.ndarray, p1: np.ndarray, ok: np.ndarray) -> bool:
     return bool(np.all(np.abs(p1 - p0) <= limit))
 
 
+@with_blas_single_thread
 def follow_poles(
     path, start_hz, modes=None, max_depth: int = 8, patience: int | None = None, velocity_hz=None,
     real_only: bool = False,
