@@ -171,7 +171,8 @@ def main(argv=None) -> int:
                     help="runs of each side with --baseline, and of the 48-wheel search (default 3)")
     args = ap.parse_args(argv)
     if args.baseline:
-        against_baseline(args.baseline, args.repeat, ["sweep"] + (["train"] if args.train else []))
+        what = ["train"] if args.train_only else ["sweep"] + (["train"] if args.train else [])
+        against_baseline(args.baseline, args.repeat, what)
         return 0
     if args.train_only:
         sys.path.insert(0, str(Path(__file__).parent))
