@@ -27,10 +27,8 @@ import json
 import math
 import os
 import shutil
-import signal
 import socket
 import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -51,21 +49,6 @@ CHROMIUM_ARGS = [
 SERVER_TIMEOUT = 90.0  # [s] until Voila answers
 PAGE_TIMEOUT_MS = 120_000  # the page waits for the kernel to run the whole notebook
 STEP_TIMEOUT_MS = 30_000
-
-
-#: Runs Voila with kernel messages polled in 1 s slices (tools/nbclient_slices.py): the asynchronous
-#: ``get_msg`` of jupyter_client can miss a reply that has arrived when widget comm
-#: traffic is going on, and then waits for its whole timeout (jupyter/nbclient#312;
-#: Voila's executor waits without a timeout, so the page would never finish).
-VOILA_LAUNCHER = f"""
-import sys
-sys.path.insert(0, {str(Path(__file__).resolve().parent.parent / "tools")!r})
-import nbclient_slices
-nbclient_slices.install()
-from voila.app import main
-sys.argv = ["voila"] + sys.argv[1:]
-sys.exit(main())
-"""
 
 
 def _chromium() -> str | None:
@@ -90,20 +73,6 @@ def _free_port() -> int:
     with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
-
-
-def _wait_for_server(port: int, proc: subprocess.Popen, timeout: float) -> None:
-    """Until the port accepts connections (a page request would already run the notebook)."""
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if proc.poll() is not None:
-            raise RuntimeError(f"voila exited early with status {proc.returncode}")
-        try:
-            with socket.create_connection(("127.0.0.1", port), timeout=1.0):
-                return
-        except OSError:
-            time.sleep(0.3)
-    raise TimeoutError(f"voila did not listen on 127.0.0.1:{port} within {timeout} s")
 
 
 def _preheats() -> bool:
@@ -131,37 +100,16 @@ def _serve(notebook: Path, tmp_path: Path, cache: Path):
     _requirements()
     port = _free_port()
     log = open(tmp_path / f"voila-{notebook.stem}.log", "wb")
-    env = {**os.environ, "SYMBOGIE_CACHE_DIR": str(cache)}
-    env.pop("MPLBACKEND", None)
-    proc = subprocess.Popen(
-        [
-            sys.executable,
-            "-c",
-            VOILA_LAUNCHER,
-            str(notebook),
-            "--no-browser",
-            f"--port={port}",
-            "--Voila.ip=127.0.0.1",
-        ],
-        stdout=log,
-        stderr=subprocess.STDOUT,
-        cwd=str(notebook.parent),
-        env=env,
-    )
+    env = {"SYMBOGIE_CACHE_DIR": str(cache)}  # on top of os.environ, without MPLBACKEND (start_voila)
+    bench = _benchmark()  # its launcher: Voila with kernel messages polled in 1 s slices (tools/nbclient_slices.py)
+    proc = bench.start_voila(notebook, port, log, env=env)  # returns once the port answers (or raises)
     url = f"http://127.0.0.1:{port}/"
     try:
-        _wait_for_server(port, proc, SERVER_TIMEOUT)
         if _preheats():
             _wait_for_pool(tmp_path / f"voila-{notebook.stem}.log", proc, SERVER_TIMEOUT)
         yield url
     finally:
-        if proc.poll() is None:
-            proc.send_signal(signal.SIGTERM)  # by its pid; voila shuts down the kernels it started
-            try:
-                proc.wait(timeout=20)
-            except subprocess.TimeoutExpired:
-                proc.kill()
-                proc.wait(timeout=5)
+        bench.stop(proc)  # by its pid; voila shuts down the kernels it started
         log.close()
 
 

@@ -16,22 +16,13 @@ import numpy as np
 import pytest
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
+from test_resonance import _train  # the four-axle cars of benchmarks/run.py
 
 from symbogie.analysis import dispersion, resonance
 from symbogie.analysis.resonance import MERGE_HZ, SHARE, _peak_windows, _shows_as_peak, _smin_at, resonances
 from symbogie.model import presets
-from symbogie.model.vehicle import Model, Vehicle
 from symbogie.numeric import parallel
 from symbogie.numeric.peaks import local_maxima
-
-
-def _train(n_wheels: int) -> Model:
-    """Four-axle cars (as benchmarks/run.py): bogie wheelbase 2.5 m, bogie centres 17.5 m, cars 25 m."""
-    pattern = [2.5, 15.0, 2.5, 5.0]
-    p = presets.mazilu_gheti(60.0)
-    v = p.vehicle
-    spacing = tuple(pattern[i % 4] for i in range(n_wheels - 1))
-    return Model(p.track, Vehicle(60.0, v.wheel_mass, spacing, v.static_load, v.contact_stiffness))
 
 
 # ------------------------------------------------------------------ pieces and threads
