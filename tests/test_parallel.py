@@ -319,3 +319,30 @@ def test_the_memory_estimate_bounds_the_48_wheel_search_on_two_threads(monkeypat
     estimate = resonance_search_bytes(model, 5.0, 200.0)
     assert peak < estimate < 4 * peak, (peak, estimate)
 
+
+
+def test_the_mpmath_fallback_gives_the_same_rows_from_two_threads_at_once():
+    """Rows recomputed in mpmath (a lightly damped track at its critical speed) from two threads at
+    once equal the rows computed one after the other, and mpmath's precision is left as it was.
+    (mpmath's working precision is one for the process, so precision._MPMATH_LOCK lets one thread
+    refine at a time; a race would need many long refined rows in both threads, which this
+    case does not have: it guards the results, not the lock's timing.)"""
+    import mpmath as mp
+
+    from symbogie.analysis.dispersion import critical_speeds
+    from symbogie.numeric import precision
+    from symbogie.numeric.green import track_roots
+
+    track = presets.one_layer().with_damping_scaled(1e-10)
+    V = critical_speeds(track).lowest
+    omegas = [np.linspace(0.0, 2.0, 5), np.linspace(0.1, 2.1, 5)]
+    before = precision.stats()["refined"]
+    serial = [track_roots(track, w, V) for w in omegas]
+    assert precision.stats()["refined"] > before  # the fallback ran
+    dps = mp.mp.dps
+    for _ in range(3):
+        with ThreadPoolExecutor(2) as pool:
+            both = list(pool.map(lambda w: track_roots(track, w, V), omegas))
+        for a, b in zip(serial, both):
+            assert np.array_equal(a.lam, b.lam) and np.array_equal(a.residue, b.residue)
+    assert mp.mp.dps == dps

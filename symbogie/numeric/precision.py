@@ -49,6 +49,7 @@ infinite (a double root on the imaginary axis): :func:`refine_roots` raises a
 from __future__ import annotations
 
 import math
+import threading
 import time
 import warnings
 from dataclasses import replace
@@ -76,6 +77,9 @@ _EPS = np.finfo(float).eps
 
 #: Running totals of :func:`refine_roots` in this process (see :func:`stats`).
 _STATS = {"calls": 0, "frequencies": 0, "refined": 0, "seconds": 0.0}
+#: Held while rows are recomputed in mpmath: ``mp.workdps`` sets the precision of the whole process,
+#: so two threads refining at once (the pieces of a split scan) would change each other's digits.
+_MPMATH_LOCK = threading.Lock()
 
 
 def stats(reset: bool = False) -> dict:
@@ -92,9 +96,10 @@ def stats(reset: bool = False) -> dict:
         ``calls`` of :func:`refine_roots`, ``frequencies`` screened,
         ``refined`` (recomputed in mpmath) and ``seconds`` spent recomputing them [s].
     """
-    out = dict(_STATS)
-    if reset:
-        _STATS.update(calls=0, frequencies=0, refined=0, seconds=0.0)
+    with _MPMATH_LOCK:
+        out = dict(_STATS)
+        if reset:
+            _STATS.update(calls=0, frequencies=0, refined=0, seconds=0.0)
     return out
 
 
@@ -489,15 +494,17 @@ def refine_roots(
     rows = np.flatnonzero(need)
     report = {"rows": rows, "dps": np.zeros(rows.size, int), "estimate": err, "summation": summation, "g0": g0,
               "seconds": 0.0}
-    _STATS["calls"] += 1
-    _STATS["frequencies"] += int(omega.size)
+    with _MPMATH_LOCK:
+        _STATS["calls"] += 1
+        _STATS["frequencies"] += int(omega.size)
     if rows.size == 0:
         return (roots, report) if info else roots
-    t0 = time.perf_counter()
-    lam, res, left, on_axis = _refine_rows(track, omega, speed, roots, rows, err, g0, report, tol, safety, reach,
-                                           max_dps)
+    with _MPMATH_LOCK:  # mpmath's working precision is one for the process: one thread at a time
+        t0 = time.perf_counter()
+        lam, res, left, on_axis = _refine_rows(track, omega, speed, roots, rows, err, g0, report, tol, safety,
+                                               reach, max_dps)
+        report["seconds"] = time.perf_counter() - t0
+        _STATS["refined"] += int(rows.size)
+        _STATS["seconds"] += report["seconds"]
     new = replace(roots, lam=lam, residue=res, left=left, on_axis=on_axis)
-    report["seconds"] = time.perf_counter() - t0
-    _STATS["refined"] += int(rows.size)
-    _STATS["seconds"] += report["seconds"]
     return (new, report) if info else new
