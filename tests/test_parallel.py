@@ -346,3 +346,32 @@ def test_the_mpmath_fallback_gives_the_same_rows_from_two_threads_at_once():
         for a, b in zip(serial, both):
             assert np.array_equal(a.lam, b.lam) and np.array_equal(a.residue, b.residue)
     assert mp.mp.dps == dps
+
+
+def test_a_new_kernel_asked_for_by_two_threads_at_once_is_generated_once(monkeypatch, tmp_path):
+    """The pieces of a split scan may both be the first to need a chain's kernel."""
+    from symbogie.numeric import kernels
+    from symbogie.symbolic import codegen
+
+    monkeypatch.setenv("SYMBOGIE_CACHE_DIR", str(tmp_path))
+    kernels.get_kernel.cache_clear()
+    calls = []
+    real = codegen.kernel_source
+
+    def counted(chain, version):
+        calls.append(chain)
+        return real(chain, version)
+
+    monkeypatch.setattr(codegen, "kernel_source", counted)
+    barrier = threading.Barrier(2, timeout=30)
+
+    def ask(_):
+        barrier.wait()
+        return kernels.get_kernel("EB-S-MB-S")
+
+    try:
+        with ThreadPoolExecutor(2) as pool:
+            a, b = pool.map(ask, range(2))
+    finally:
+        kernels.get_kernel.cache_clear()
+    assert a is b and calls == ["EB-S-MB-S"]

@@ -21,6 +21,7 @@ import importlib
 import importlib.util
 import os
 import tempfile
+import threading
 from functools import cache
 from pathlib import Path
 from types import ModuleType
@@ -77,7 +78,11 @@ def _write_atomic(path: Path, text: str) -> None:
         raise
 
 
-@cache
+#: Held while a kernel is looked up, loaded or generated: the pieces of a split scan run on two
+#: threads, and both may ask for a kernel that is not loaded yet (generated once, not twice).
+_KERNEL_LOCK = threading.RLock()
+
+
 def get_kernel(topology: str, source: str | None = None) -> ModuleType:
     """The kernel module for a signature such as ``'SMS'`` or ``'T-S-M-S'``.
 
@@ -103,6 +108,13 @@ def get_kernel(topology: str, source: str | None = None) -> ModuleType:
     ValueError
         If a user's kernel is not cached and no ``source`` is given.
     """
+    with _KERNEL_LOCK:
+        return _kernel(topology, source)
+
+
+@cache
+def _kernel(topology: str, source: str | None) -> ModuleType:
+    """:func:`get_kernel`, cached (called under its lock)."""
     if topology in BUILTIN:
         return importlib.import_module(f"symbogie.numeric._kernels.{BUILTIN[topology]}")
     key = cache_key(topology)
@@ -124,6 +136,9 @@ def get_kernel(topology: str, source: str | None = None) -> ModuleType:
 
     _write_atomic(path, kernel_source(chain, GENERATOR_VERSION))
     return _load_file(path, name)
+
+
+get_kernel.cache_clear = _kernel.cache_clear  # as with functools.cache
 
 
 def kernel_for(track) -> ModuleType:
