@@ -22,12 +22,9 @@ They are skipped, with the reason, when Chromium, Playwright or Voila is missing
 """
 
 import contextlib
+import functools
 import importlib.util
-import json
 import math
-import os
-import shutil
-import socket
 import subprocess
 import time
 from pathlib import Path
@@ -38,26 +35,13 @@ CHROMIUM = "/usr/bin/chromium"
 NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"
 NOTEBOOK = NOTEBOOKS / "03_resonances_merge.ipynb"
 SPEED_NOTEBOOK = NOTEBOOKS / "05_speed.ipynb"
-CHROMIUM_ARGS = [
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-]
 SERVER_TIMEOUT = 90.0  # [s] until Voila answers
 PAGE_TIMEOUT_MS = 120_000  # the page waits for the kernel to run the whole notebook
 STEP_TIMEOUT_MS = 30_000
 
 
-def _chromium() -> str | None:
-    """Debian's Chromium: /usr/bin/chromium, else ``chromium`` on PATH."""
-    return CHROMIUM if os.path.exists(CHROMIUM) else shutil.which("chromium")
-
-
 def _requirements():
-    if _chromium() is None:
+    if _benchmark().chromium() is None:
         pytest.skip(f"no Chromium at {CHROMIUM} or on PATH (Debian: apt-get install chromium); browser test not run")
     try:
         import playwright.sync_api  # noqa: F401
@@ -67,19 +51,6 @@ def _requirements():
         import voila  # noqa: F401
     except ImportError:
         pytest.skip("Voila is not installed (pip install voila); browser test not run")
-
-
-def _free_port() -> int:
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def _preheats() -> bool:
-    """Whether notebooks/voila.json asks Voila for pre-heated kernels."""
-    path = NOTEBOOKS / "voila.json"
-    conf = json.loads(path.read_text()) if path.exists() else {}
-    return bool(conf.get("VoilaConfiguration", {}).get("preheat_kernel", False))
 
 
 def _wait_for_pool(log: Path, proc: subprocess.Popen, timeout: float) -> None:
@@ -98,14 +69,14 @@ def _wait_for_pool(log: Path, proc: subprocess.Popen, timeout: float) -> None:
 def _serve(notebook: Path, tmp_path: Path, cache: Path):
     """Voila serving ``notebook`` on a free port of 127.0.0.1: yields the page's URL."""
     _requirements()
-    port = _free_port()
+    bench = _benchmark()  # its launcher: Voila with kernel messages polled in 1 s slices (tools/nbclient_slices.py)
+    port = bench.free_port()
     log = open(tmp_path / f"voila-{notebook.stem}.log", "wb")
     env = {"SYMBOGIE_CACHE_DIR": str(cache)}  # on top of os.environ, without MPLBACKEND (start_voila)
-    bench = _benchmark()  # its launcher: Voila with kernel messages polled in 1 s slices (tools/nbclient_slices.py)
     proc = bench.start_voila(notebook, port, log, env=env)  # returns once the port answers (or raises)
     url = f"http://127.0.0.1:{port}/"
     try:
-        if _preheats():
+        if bench.preheats(notebook, "shipped"):
             _wait_for_pool(tmp_path / f"voila-{notebook.stem}.log", proc, SERVER_TIMEOUT)
         yield url
     finally:
@@ -125,6 +96,32 @@ def speed_server(tmp_path, _private_cache):
         yield url
 
 
+@contextlib.contextmanager
+def _browser(bench):
+    """Headless Chromium (the benchmark's binary and flags), closed on leaving."""
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=bench.chromium(), args=bench.CHROMIUM_ARGS,
+                                    timeout=STEP_TIMEOUT_MS)
+        try:
+            yield browser
+        finally:
+            browser.close()
+
+
+def _open(browser, bench, url: str, observe: bool = True):
+    """A page of ``url`` (with the benchmark's page observer): returns the page and its JavaScript errors."""
+    page = browser.new_page(viewport={"width": 1400, "height": 1200})
+    errors: list = []
+    page.on("pageerror", lambda exc: errors.append(str(exc)))
+    if observe:
+        page.add_init_script(f"({bench.OBSERVER_JS})()")
+    page.goto(url, timeout=PAGE_TIMEOUT_MS)
+    return page, errors
+
+
+@functools.cache
 def _benchmark():
     """benchmarks/browser.py as a module (its page observer, drag and settle)."""
     path = Path(__file__).resolve().parent.parent / "benchmarks" / "browser.py"
@@ -163,65 +160,52 @@ def _curve(page) -> str:
 
 @pytest.mark.slow
 def test_dragging_the_damping_slider_redraws_the_figure(voila_server, tmp_path):
-    from playwright.sync_api import sync_playwright
-
     bench = _benchmark()
-    with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=_chromium(), args=CHROMIUM_ARGS, timeout=STEP_TIMEOUT_MS)
-        try:
-            page = browser.new_page(viewport={"width": 1400, "height": 1200})
-            console_errors = []
-            page.on("pageerror", lambda exc: console_errors.append(str(exc)))
-            page.add_init_script(f"({bench.OBSERVER_JS})()")
-            page.goto(voila_server, timeout=PAGE_TIMEOUT_MS)
+    with _browser(bench) as browser:
+        page, console_errors = _open(browser, bench, voila_server)
 
-            handle = page.locator(".widget-slider .noUi-handle").first
-            handle.wait_for(state="visible", timeout=PAGE_TIMEOUT_MS)
-            page.locator(".bqplot path.line").first.wait_for(state="attached", timeout=PAGE_TIMEOUT_MS)
-            page.wait_for_function(f"({CURVE_JS})().length > 1000", timeout=STEP_TIMEOUT_MS)  # 2000 frequencies
-            # the moves start once the whole notebook has run (the kernel would handle the drags only
-            # after the later cells) and the first drawing is over
-            page.get_by_text(bench.WAIT_TEXT).first.wait_for(state="attached", timeout=PAGE_TIMEOUT_MS)
-            page.evaluate("() => { window.__bench.selector = '.bqplot'; }")
-            bench.settle(page, 0, 600.0, timeout_ms=STEP_TIMEOUT_MS, need_change=False)
-            before = _curve(page)
-            label_before = page.locator("text=damping scale =").first.inner_text(timeout=STEP_TIMEOUT_MS)
+        handle = page.locator(".widget-slider .noUi-handle").first
+        handle.wait_for(state="visible", timeout=PAGE_TIMEOUT_MS)
+        page.locator(".bqplot path.line").first.wait_for(state="attached", timeout=PAGE_TIMEOUT_MS)
+        page.wait_for_function(f"({CURVE_JS})().length > 1000", timeout=STEP_TIMEOUT_MS)  # 2000 frequencies
+        # the moves start once the whole notebook has run (the kernel would handle the drags only
+        # after the later cells) and the first drawing is over
+        page.get_by_text(bench.WAIT_TEXT).first.wait_for(state="attached", timeout=PAGE_TIMEOUT_MS)
+        page.evaluate("() => { window.__bench.selector = '.bqplot'; }")
+        bench.settle(page, 0, 600.0, timeout_ms=STEP_TIMEOUT_MS, need_change=False)
+        before = _curve(page)
+        label_before = page.locator("text=damping scale =").first.inner_text(timeout=STEP_TIMEOUT_MS)
 
-            latencies = []
-            for k in range(3):  # left (less damping), right, left
-                n_frames = page.evaluate("() => window.__bench.frames.length")
-                n_release = page.evaluate("() => window.__bench.release.length")
-                bench.drag(page, handle, -80.0 if k % 2 == 0 else 40.0)
-                frames = bench.settle(page, n_frames, 600.0, timeout_ms=STEP_TIMEOUT_MS)
-                release = page.evaluate(f"() => window.__bench.release[{n_release}]")
-                assert frames, "the figure did not change after a drag"
-                assert release is not None, "the page recorded no mouseup: the latency was not measured"
-                latencies.append(frames[-1] - release)
-            # the measurement ran: one latency per drag, from the release to a later frame
-            assert len(latencies) == 3 and all(math.isfinite(v) and v > 0 for v in latencies), latencies
+        latencies = []
+        for k in range(3):  # left (less damping), right, left
+            n_frames = page.evaluate("() => window.__bench.frames.length")
+            n_release = page.evaluate("() => window.__bench.release.length")
+            bench.drag(page, handle, -80.0 if k % 2 == 0 else 40.0)
+            frames = bench.settle(page, n_frames, 600.0, timeout_ms=STEP_TIMEOUT_MS)
+            release = page.evaluate(f"() => window.__bench.release[{n_release}]")
+            assert frames, "the figure did not change after a drag"
+            assert release is not None, "the page recorded no mouseup: the latency was not measured"
+            latencies.append(frames[-1] - release)
+        # the measurement ran: one latency per drag, from the release to a later frame
+        assert len(latencies) == 3 and all(math.isfinite(v) and v > 0 for v in latencies), latencies
 
-            after = _curve(page)
-            assert after != before
-            label_after = page.locator("text=damping scale =").first.inner_text(timeout=STEP_TIMEOUT_MS)
-            assert label_after != label_before
-            assert page.evaluate(TEXT_OVERFLOW_JS) == []
+        after = _curve(page)
+        assert after != before
+        label_after = page.locator("text=damping scale =").first.inner_text(timeout=STEP_TIMEOUT_MS)
+        assert label_after != label_before
+        assert page.evaluate(TEXT_OVERFLOW_JS) == []
 
-            text = page.inner_text("body", timeout=STEP_TIMEOUT_MS)
-            page.screenshot(path=str(tmp_path / "voila.png"))
-            assert "poles followed" in text or "poles fresh" in text
-            _no_error_output(page, console_errors)
+        text = page.inner_text("body", timeout=STEP_TIMEOUT_MS)
+        page.screenshot(path=str(tmp_path / "voila.png"))
+        assert "poles followed" in text or "poles fresh" in text
+        _no_error_output(page, console_errors)
 
-            # a second student: the kernel the pool was refilled with (its notebook has run or is running)
-            second = browser.new_page(viewport={"width": 1400, "height": 1200})
-            second_errors = []
-            second.on("pageerror", lambda exc: second_errors.append(str(exc)))
-            second.goto(voila_server, timeout=PAGE_TIMEOUT_MS)
-            second.locator(".widget-slider .noUi-handle").first.wait_for(state="visible", timeout=PAGE_TIMEOUT_MS)
-            second.wait_for_function(f"({CURVE_JS})().length > 1000", timeout=PAGE_TIMEOUT_MS)
-            second.get_by_text(bench.WAIT_TEXT).first.wait_for(state="attached", timeout=PAGE_TIMEOUT_MS)
-            _no_error_output(second, second_errors)
-        finally:
-            browser.close()
+        # a second student: the kernel the pool was refilled with (its notebook has run or is running)
+        second, second_errors = _open(browser, bench, voila_server, observe=False)
+        second.locator(".widget-slider .noUi-handle").first.wait_for(state="visible", timeout=PAGE_TIMEOUT_MS)
+        second.wait_for_function(f"({CURVE_JS})().length > 1000", timeout=PAGE_TIMEOUT_MS)
+        second.get_by_text(bench.WAIT_TEXT).first.wait_for(state="attached", timeout=PAGE_TIMEOUT_MS)
+        _no_error_output(second, second_errors)
     log = (tmp_path / f"voila-{NOTEBOOK.stem}.log").read_text(errors="replace")
     used = bench.PREHEATED.findall(log)
     assert len(used) == 2 and used[0] != used[1], f"each page should get its own pre-heated kernel: {used}"
@@ -243,41 +227,31 @@ SPEED_FIGURE_JS = """() => { const img = document.querySelector('.widget-output 
 
 @pytest.mark.slow
 def test_dragging_the_speed_slider_of_notebook_05_redraws_its_figure(speed_server, tmp_path):
-    from playwright.sync_api import sync_playwright
-
     bench = _benchmark()
-    with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=_chromium(), args=CHROMIUM_ARGS, timeout=STEP_TIMEOUT_MS)
-        try:
-            page = browser.new_page(viewport={"width": 1400, "height": 1200})
-            console_errors = []
-            page.on("pageerror", lambda exc: console_errors.append(str(exc)))
-            page.add_init_script(f"({bench.OBSERVER_JS})()")
-            page.goto(speed_server, timeout=PAGE_TIMEOUT_MS)
+    with _browser(bench) as browser:
+        page, console_errors = _open(browser, bench, speed_server)
 
-            slider = page.locator(".widget-slider").filter(has_text="V [m/s]").first
-            handle = slider.locator(".noUi-handle").first
-            handle.wait_for(state="visible", timeout=PAGE_TIMEOUT_MS)
-            page.wait_for_function(f"({SPEED_FIGURE_JS})().startsWith('data:image/png')", timeout=PAGE_TIMEOUT_MS)
-            before = page.evaluate(SPEED_FIGURE_JS)
-            readout_before = slider.locator(".widget-readout").first.inner_text(timeout=STEP_TIMEOUT_MS)
-            page.evaluate("() => { window.__bench.selector = '.widget-output'; }")
+        slider = page.locator(".widget-slider").filter(has_text="V [m/s]").first
+        handle = slider.locator(".noUi-handle").first
+        handle.wait_for(state="visible", timeout=PAGE_TIMEOUT_MS)
+        page.wait_for_function(f"({SPEED_FIGURE_JS})().startsWith('data:image/png')", timeout=PAGE_TIMEOUT_MS)
+        before = page.evaluate(SPEED_FIGURE_JS)
+        readout_before = slider.locator(".widget-readout").first.inner_text(timeout=STEP_TIMEOUT_MS)
+        page.evaluate("() => { window.__bench.selector = '.widget-output'; }")
 
-            n_frames = page.evaluate("() => window.__bench.frames.length")
-            n_release = page.evaluate("() => window.__bench.release.length")
-            bench.drag(page, handle, 80.0)  # faster: the bow wave and the amplification move
-            page.wait_for_function(
-                f"({SPEED_FIGURE_JS})() !== {before!r} && ({SPEED_FIGURE_JS})().startsWith('data:image/png')",
-                timeout=PAGE_TIMEOUT_MS,
-            )
-            frames = bench.settle(page, n_frames, 600.0, timeout_ms=STEP_TIMEOUT_MS)
-            release = page.evaluate(f"() => window.__bench.release[{n_release}]")
-            assert frames and release is not None and frames[-1] > release  # the latency was measured
+        n_frames = page.evaluate("() => window.__bench.frames.length")
+        n_release = page.evaluate("() => window.__bench.release.length")
+        bench.drag(page, handle, 80.0)  # faster: the bow wave and the amplification move
+        page.wait_for_function(
+            f"({SPEED_FIGURE_JS})() !== {before!r} && ({SPEED_FIGURE_JS})().startsWith('data:image/png')",
+            timeout=PAGE_TIMEOUT_MS,
+        )
+        frames = bench.settle(page, n_frames, 600.0, timeout_ms=STEP_TIMEOUT_MS)
+        release = page.evaluate(f"() => window.__bench.release[{n_release}]")
+        assert frames and release is not None and frames[-1] > release  # the latency was measured
 
-            readout_after = slider.locator(".widget-readout").first.inner_text(timeout=STEP_TIMEOUT_MS)
-            assert readout_after != readout_before
-            assert float(readout_after) > float(readout_before)
-            page.screenshot(path=str(tmp_path / "voila-05.png"))
-            _no_error_output(page, console_errors)
-        finally:
-            browser.close()
+        readout_after = slider.locator(".widget-readout").first.inner_text(timeout=STEP_TIMEOUT_MS)
+        assert readout_after != readout_before
+        assert float(readout_after) > float(readout_before)
+        page.screenshot(path=str(tmp_path / "voila-05.png"))
+        _no_error_output(page, console_errors)
