@@ -111,6 +111,7 @@ def test_package_data_file_is_the_paper_preset():
         ("two_bogies.toml", "two-bogies"),
         ("timoshenko.toml", "mazilu-gheti-timoshenko"),
         ("slab_track.toml", "slab-track"),
+        ("ballasted_sleepers.toml", "ballasted-sleepers"),
     ],
 )
 def test_examples_load_and_match_their_presets(filename, preset):

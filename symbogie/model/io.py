@@ -10,6 +10,9 @@ nearest valid key suggested)::
     # shear_stiffness = 2.5e8       # kGA [N]     (timoshenko only)
     # rotary_inertia = 0.24         # rhoI [kg m] (timoshenko only)
     # axial_force = -1.0e6          # N [N], tension positive (optional, default 0)
+    # loss_factor = 0.02            # eta [-], rail damping (optional, default 0; discrete supports only)
+    # [track]                       # optional
+    # spacing = 0.6                 # d [m]: the chain below is a discrete support every d (values per support)
     [[support]]                     # layers from the rail downward
     kind = "spring"
     name = "pad"                    # optional label used in messages, plots, the audit
@@ -42,6 +45,10 @@ nearest valid key suggested)::
     pitch_inertia = 1.9e6           # J_c [kg m^2] about the body centre
     secondary_stiffness = 0.55e6    # k_s [N/m] per bogie
     secondary_damping = 3.0e4       # c_s [N s/m] per bogie (optional, default 0)
+
+With ``[track] spacing`` the support values are per support: a spring's ``stiffness`` [N/m]
+and ``damping`` [N s/m], a mass layer's ``mass`` [kg]; a discrete chain has no
+``shear_stiffness`` and no ``bending_stiffness``.
 
 Every error is a :class:`ValueError` whose message starts with the dotted
 field (``support[0].stiffness``, ``vehicle.wheel_mass[2]``) and shows the
@@ -81,8 +88,10 @@ __all__ = [
     "PRESETS",
 ]
 
-_TOP = ("rail", "support", "vehicle")
-_RAIL = ("kind", "bending_stiffness", "mass", "shear_stiffness", "rotary_inertia", "axial_force")
+_TOP = ("rail", "support", "vehicle", "track")
+_REQUIRED_TOP = ("rail", "support", "vehicle")
+_TRACK = ("spacing",)
+_RAIL = ("kind", "bending_stiffness", "mass", "shear_stiffness", "rotary_inertia", "axial_force", "loss_factor")
 _SPRING = ("kind", "name", "stiffness", "damping", "shear_stiffness")
 _MASS = ("kind", "name", "mass", "bending_stiffness")
 _VEHICLE_REQUIRED = ("speed", "wheel_mass", "axle_spacing", "static_load", "contact_stiffness")
@@ -123,6 +132,7 @@ def _presets() -> dict:
         "mazilu-gheti-bogie-body": presets.mazilu_gheti_bogie_body,
         "mazilu-gheti-timoshenko": with_track(presets.timoshenko_track),
         "slab-track": with_track(presets.slab_track),
+        "ballasted-sleepers": presets.ballasted_sleepers,
     }
 
 
@@ -133,6 +143,7 @@ PRESETS = {
     "mazilu-gheti-three-layer": "the paper's bogie on a three-layer track (ballast mass, subgrade)",
     "two-bogies": "two of the paper's bogies, 10 m apart (6 wheels)",
     "mazilu-gheti-bogie-body": "two of the paper's bogies with frames, primary suspension and a car body (6 wheels)",
+    "ballasted-sleepers": "the paper's bogie on a ballasted track with sleepers every 0.6 m (values per support)",
 }
 
 
@@ -188,6 +199,7 @@ def _rail_from(rail: dict) -> Rail:
         mass=_number("rail.mass", rail["mass"]),
         kind=kind,
         axial_force=_number("rail.axial_force", rail.get("axial_force", 0.0)),
+        loss_factor=_number("rail.loss_factor", rail.get("loss_factor", 0.0)),
         **opt,
     )
 
@@ -230,6 +242,8 @@ def _track_to_dict(track: Track) -> tuple[dict, list]:
         rail = {"kind": r.kind, **rail, "shear_stiffness": r.shear_stiffness, "rotary_inertia": r.rotary_inertia}
     if r.axial_force != 0.0:
         rail["axial_force"] = r.axial_force
+    if r.loss_factor != 0.0:
+        rail["loss_factor"] = r.loss_factor
     support = []
     for layer in track.support:
         d = {"kind": layer.kind}
@@ -254,8 +268,9 @@ def model_from_dict(data) -> Model:
     Parameters
     ----------
     data : dict
-        ``{"rail": {...}, "support": [{...}, ...], "vehicle": {...}}`` with the
-        keys of the module docstring; numbers in SI units.
+        ``{"rail": {...}, "support": [{...}, ...], "vehicle": {...}}`` and an
+        optional ``"track": {"spacing": d}``, with the keys of the module
+        docstring; numbers in SI units.
 
     Returns
     -------
@@ -274,7 +289,7 @@ def model_from_dict(data) -> Model:
     for key in data:
         if key not in _TOP:
             raise _unknown("", key, _TOP)
-    for key in _TOP:
+    for key in _REQUIRED_TOP:
         if key not in data:
             raise ValueError(
                 f"{key}: missing {'array of tables [[' if key == 'support' else 'table ['}{key}"
@@ -289,7 +304,11 @@ def model_from_dict(data) -> Model:
     if not support:
         raise ValueError("support: at least one layer is required, got []")
     layers = [_layer_from(i, layer) for i, layer in enumerate(support)]
-    track = Track(rail, tuple(layers))
+    spacing = None
+    if "track" in data:
+        spacing = _table("track", data["track"], _TRACK, ()).get("spacing")
+        spacing = None if spacing is None else _number("track.spacing", spacing)
+    track = _relabel("", lambda: Track(rail, tuple(layers), spacing=spacing))
 
     veh = _table("vehicle", data["vehicle"], _VEHICLE, _VEHICLE_REQUIRED)
     spacing = veh["axle_spacing"]
@@ -414,7 +433,8 @@ def model_to_dict(model: Model) -> dict:
     def scalar_or_list(value):
         return list(value) if isinstance(value, tuple) else value
 
-    return {
+    track = {} if model.track.spacing is None else {"track": {"spacing": model.track.spacing}}
+    return track | {
         "rail": rail,
         "support": support,
         "vehicle": {
@@ -439,6 +459,8 @@ _UNITS = {
     "rail.shear_stiffness": "kGA [N] (timoshenko)",
     "rail.rotary_inertia": "rhoI [kg m] (timoshenko)",
     "rail.axial_force": "N [N], tension positive",
+    "rail.loss_factor": "eta [-], rail loss factor",
+    "spacing": "d [m], one support every d",
     "shear_stiffness": "G [N] (Pasternak)",
     "speed": "V [m/s]",
     "wheel_mass": "M [kg]",
@@ -446,6 +468,11 @@ _UNITS = {
     "static_load": "Q0 [N]",
     "contact_stiffness": "kH [N/m]",
 }
+
+
+#: Units of the support values of a discrete track (per support).
+_DISCRETE_UNITS = {"stiffness": "[N/m] per support", "damping": "[N s/m] per support",
+                   "mass": "[kg] per support"}
 
 
 def _fmt(value) -> str:
@@ -478,10 +505,13 @@ def dumps(model: Model) -> str:
     for key, value in d["rail"].items():
         unit = _UNITS.get(f"rail.{key}", _UNITS.get(key))
         lines.append(f"{key} = {_fmt(value)}" + (f"  # {unit}" if unit else ""))
+    if "track" in d:
+        lines += ["", "[track]", f"spacing = {_fmt(d['track']['spacing'])}  # {_UNITS['spacing']}"]
+    units = _DISCRETE_UNITS if "track" in d else {}
     for layer in d["support"]:
         lines += ["", "[[support]]"]
         for key, value in layer.items():
-            unit = _UNITS.get(f"layer.{key}", _UNITS.get(key))
+            unit = units.get(key, _UNITS.get(f"layer.{key}", _UNITS.get(key)))
             lines.append(f"{key} = {_fmt(value)}" + (f"  # {unit}" if unit else ""))
     lines += ["", "[vehicle]"]
     for key, value in d["vehicle"].items():

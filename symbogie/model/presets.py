@@ -19,6 +19,8 @@ __all__ = [
     "timoshenko_track",
     "slab_track",
     "mazilu_gheti_bogie_body",
+    "ballasted_sleepers_track",
+    "ballasted_sleepers",
 ]
 
 
@@ -166,3 +168,49 @@ def mazilu_gheti_bogie_body(speed: float = 60.0) -> Model:
             body=body,
         ),
     )
+
+
+def ballasted_sleepers_track() -> Track:
+    """A ballasted track on sleepers every 0.6 m: UIC60 Timoshenko rail, pad, half sleeper, ballast (per support).
+
+    Typical values of the literature for one rail (D.J. Thompson, *Railway Noise
+    and Vibration*, Elsevier 2009, ch. 3; the same per-metre support as
+    :func:`thompson_track`, held at discrete supports):
+
+    - rail UIC60: ``EI = 6.38043e6`` N m^2, ``m1 = 60.2`` kg/m, Timoshenko
+      ``kGA = 2.485e8`` N (kappa 0.4, G = 81 GPa, A = 7.67e-3 m^2),
+      ``rhoI = 0.2385`` kg m (7850 kg/m^3 x 3.038e-5 m^4), loss factor 0.02;
+    - spacing ``d = 0.6`` m;
+    - pad ``k_p = 180e6`` N/m, ``c_p = 18e3`` N s/m; half sleeper ``m_s = 150`` kg;
+      ballast ``k_b = 60e6`` N/m, ``c_b = 48e3`` N s/m (per support: the
+      per-metre values of :func:`thompson_track` times 0.6 m).
+    """
+    rail = Rail(6.38043e6, 60.2, kind="timoshenko", shear_stiffness=2.485e8, rotary_inertia=0.2385,
+                loss_factor=0.02)
+    return Track(
+        rail,
+        (Spring(180e6, 18e3, name="pad"), Mass(150.0, name="sleeper"), Spring(60e6, 48e3, name="ballast")),
+        spacing=0.6,
+    )
+
+
+def ballasted_sleepers(speed: float = 60.0) -> Model:
+    """The paper's three-axle bogie on :func:`ballasted_sleepers_track` (sleepers every 0.6 m).
+
+    Parameters
+    ----------
+    speed : float, optional
+        Vehicle speed ``V`` [m/s], finite. Default 60.
+
+    Returns
+    -------
+    Model
+        The paper's bogie (``M = 1000`` kg, ``a12 = 2.10`` m, ``a23 = 2.25`` m,
+        ``Q0 = 100`` kN, ``kH = 1.5`` GN/m) on the discretely supported track.
+
+    Raises
+    ------
+    ValueError
+        If ``speed`` is not a finite real number.
+    """
+    return Model(ballasted_sleepers_track(), mazilu_gheti(speed).vehicle)

@@ -10,6 +10,13 @@ sleepers; with a bending stiffness [N m^2] a beam layer such as a slab). The
 chain alternates spring, mass, spring, ... and ends in a spring to rigid
 ground. Equations: variants notes sec. 1-2 and the docs' theory page.
 
+With a ``spacing`` ``d`` [m] the support chain is not continuous but repeated at
+the discrete points ``x' = j d`` (``j`` integer; support 0 at ``x' = 0``): rail
+pads, sleepers and ballast under each sleeper. Its values are then **per
+support**: a spring's stiffness [N/m] and damping [N s/m], a mass [kg]; see
+:meth:`Track.smeared` and :meth:`Track.discrete` for the continuous track with
+the same support per metre, and the docs' theory page on discrete supports.
+
 Every variant has a :attr:`Track.signature`, the key of its generated kernel:
 a plain Euler-Bernoulli rail on Winkler springs and point-mass layers keeps the
 chain's :attr:`Track.topology` (``'SMS'``), as in symbogie 0.1; a variant is
@@ -73,6 +80,11 @@ class Rail:
         ``rhoI``, rotary inertia per length [kg m], >= 0; Timoshenko only (required there).
     axial_force : float, optional
         ``N_a`` [N], tension positive (thermal compression is negative). Default 0.
+    loss_factor : float, optional
+        ``eta`` [-], >= 0: hysteretic rail damping, ``EI -> EI (1 + i eta sign(w))``
+        at the fixed-frame frequency ``w``. Default 0 (no rail damping). On
+        discrete supports the pinned-pinned wave has nodes at the supports, so
+        only the rail's own damping limits its resonance.
     """
 
     bending_stiffness: float
@@ -81,6 +93,7 @@ class Rail:
     shear_stiffness: float | None = None
     rotary_inertia: float | None = None
     axial_force: float = 0.0
+    loss_factor: float = 0.0
 
     def __post_init__(self) -> None:
         object.__setattr__(
@@ -107,6 +120,7 @@ class Rail:
                         f"got {getattr(self, name)!r}"
                     )
         object.__setattr__(self, "axial_force", check_real("rail.axial_force", self.axial_force))
+        object.__setattr__(self, "loss_factor", check_nonnegative("rail.loss_factor", self.loss_factor))
 
     @property
     def code(self) -> str:
@@ -201,13 +215,22 @@ class Track:
         Layers from the rail downward, alternating ``Spring``, ``Mass``,
         ``Spring``, ...; the first and last are springs (the last one is
         attached to rigid ground). At least one layer.
+    spacing : float, optional
+        ``d`` [m], > 0: the chain is a discrete support repeated at ``x' = j d``
+        (support 0 at ``x' = 0``), and its values are per support (spring
+        stiffness [N/m], damping [N s/m], mass [kg]). Default None: a
+        continuous support, values per metre of track ([N/m^2], [N s/m^2],
+        [kg/m]).
 
     Raises
     ------
     ValueError
         If a value is not finite, a stiffness, mass or bending stiffness is not
         > 0, a damping is < 0, the chain is empty, does not alternate, or does
-        not end in a spring. The message names the field and its value.
+        not end in a spring; if ``spacing`` is not finite and > 0, or a discrete
+        chain holds a beam layer or a Pasternak shear stiffness (both couple
+        neighbouring points of a continuous layer). The message names the field
+        and its value.
 
     Examples
     --------
@@ -217,10 +240,18 @@ class Track:
     ...           [Spring(400e6, 92.95e3), Mass(129.0), Spring(400e6, 92.95e3)])
     >>> t.topology
     'SMS'
+
+    The same chain under sleepers every 0.6 m (values per support):
+
+    >>> d = Track(Rail(6.42e6, 60.0),
+    ...           [Spring(180e6, 18e3), Mass(150.0), Spring(60e6, 48e3)], spacing=0.6)
+    >>> round(d.smeared().support[1].mass, 6)
+    250.0
     """
 
     rail: Rail
     support: tuple = field(default_factory=tuple)
+    spacing: float | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.rail, Rail):
@@ -246,8 +277,64 @@ class Track:
                 f"got {layers[-1].kind!r}"
             )
         object.__setattr__(self, "support", layers)
+        if self.spacing is not None:
+            object.__setattr__(self, "spacing", check_positive("spacing", self.spacing))
+            _check_discrete_chain(layers, self.spacing)
 
     # -- structure -----------------------------------------------------
+    @property
+    def is_discrete(self) -> bool:
+        """True if the chain is repeated at discrete supports (:attr:`spacing` set)."""
+        return self.spacing is not None
+
+    def smeared(self) -> Track:
+        """The continuous track with the same support per metre: every value divided by :attr:`spacing`.
+
+        Returns
+        -------
+        Track
+            Spring stiffness ``k/d`` [N/m^2], damping ``c/d`` [N s/m^2], mass ``m/d``
+            [kg/m]; the same rail; no spacing.
+
+        Raises
+        ------
+        ValueError
+            If the track is continuous already (``spacing`` is None).
+        """
+        if self.spacing is None:
+            raise ValueError("spacing: smeared() needs a track on discrete supports, got None (already continuous)")
+        return replace(self, support=_scaled_chain(self.support, 1.0 / self.spacing), spacing=None)
+
+    def discrete(self, spacing: float) -> Track:
+        """The same support per metre held at discrete supports every ``spacing``: values times ``spacing``.
+
+        Parameters
+        ----------
+        spacing : float
+            ``d`` [m], finite and > 0.
+
+        Returns
+        -------
+        Track
+            Spring stiffness ``k d`` [N/m], damping ``c d`` [N s/m], mass ``m d``
+            [kg] per support; the same rail. ``t.discrete(d).smeared()`` equals ``t``
+            up to rounding.
+
+        Raises
+        ------
+        ValueError
+            If the track is discrete already, ``spacing`` is not finite and > 0, or
+            the chain holds a beam layer or a Pasternak shear stiffness.
+        """
+        if self.spacing is not None:
+            raise ValueError(
+                f"spacing: discrete() needs a continuous track, this one has spacing = {self.spacing!r} m "
+                "(use smeared() first)"
+            )
+        d = check_positive("spacing", spacing)
+        _check_discrete_chain(self.support, d)
+        return replace(self, support=_scaled_chain(self.support, d), spacing=d)
+
     @property
     def topology(self) -> str:
         """The chain's structure as a string, ``'S'`` spring, ``'M'`` mass (e.g. ``'SMS'``)."""
@@ -324,6 +411,8 @@ class Track:
         m = re.fullmatch(r"rail\.(\w+)", path)
         if m:
             return f"rail {m.group(1).replace('_', ' ')}"
+        if path == "spacing":
+            return "support spacing"
         return path
 
     # -- parameters in kernel order ------------------------------------
@@ -362,8 +451,8 @@ class Track:
 
     @property
     def undamped(self) -> bool:
-        """True if every spring layer has zero damping."""
-        return all(s.damping == 0.0 for s in self.springs)
+        """True if every spring layer has zero damping and the rail has no loss factor."""
+        return all(s.damping == 0.0 for s in self.springs) and self.rail.loss_factor == 0.0
 
     def with_damping_scaled(self, factor: float) -> Track:
         """A copy with every damping multiplied by ``factor``.
@@ -377,7 +466,8 @@ class Track:
         Returns
         -------
         Track
-            The scaled copy; stiffnesses and masses are unchanged.
+            The scaled copy (the rail's loss factor scaled too); stiffnesses and
+            masses are unchanged.
 
         Raises
         ------
@@ -386,8 +476,11 @@ class Track:
             ``damping_scale`` and the value).
         """
         factor = check_nonnegative("damping_scale", factor)
+        rail = self.rail if self.rail.loss_factor == 0.0 else replace(self.rail,
+                                                                    loss_factor=self.rail.loss_factor * factor)
         return replace(
             self,
+            rail=rail,
             support=tuple(
                 replace(layer, damping=layer.damping * factor) if isinstance(layer, Spring) else layer
                 for layer in self.support
@@ -395,7 +488,7 @@ class Track:
         )
 
     def static_stiffness(self) -> float:
-        """Series stiffness of the spring layers, ``k_eq = 1 / sum(1/kj)`` [N/m^2]."""
+        """Series stiffness of the spring layers, ``k_eq = 1 / sum(1/kj)`` [N/m^2] ([N/m] per support if discrete)."""
         return 1.0 / math.fsum(1.0 / s.stiffness for s in self.springs)
 
     @classmethod
@@ -423,6 +516,30 @@ class Track:
             value, or a chain that does not alternate or end in a spring.
         """
         return cls(Rail(bending_stiffness, rail_mass), tuple(layers))
+
+
+def _check_discrete_chain(layers, spacing: float) -> None:
+    """ValueError if a layer of a discrete chain couples neighbouring points (a beam layer, Pasternak shear)."""
+    for i, layer in enumerate(layers):
+        if isinstance(layer, Spring) and layer.shear_stiffness != 0.0:
+            raise ValueError(
+                f"support[{i}].shear_stiffness: a Pasternak shear layer is continuous and cannot sit on discrete "
+                f"supports (spacing = {spacing:g} m), got {layer.shear_stiffness!r}"
+            )
+        if isinstance(layer, Mass) and layer.bending_stiffness != 0.0:
+            raise ValueError(
+                f"support[{i}].bending_stiffness: a beam layer (a slab) is continuous and cannot sit on discrete "
+                f"supports (spacing = {spacing:g} m), got {layer.bending_stiffness!r}"
+            )
+
+
+def _scaled_chain(layers, factor: float) -> tuple:
+    """The chain with every stiffness, damping and mass multiplied by ``factor``."""
+    return tuple(
+        replace(layer, stiffness=layer.stiffness * factor, damping=layer.damping * factor)
+        if isinstance(layer, Spring) else replace(layer, mass=layer.mass * factor)
+        for layer in layers
+    )
 
 
 def getattr_path(obj, path: str):

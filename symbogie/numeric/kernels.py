@@ -153,7 +153,25 @@ def kernel_for(track) -> ModuleType:
     -------
     module
         As :func:`get_kernel`.
+
+    Raises
+    ------
+    ValueError
+        For a track on discrete supports (its per-support values have no continuous
+        kernel: see :mod:`symbogie.periodic`), or a rail with a loss factor (defined at
+        fixed-frame frequencies, which a moving-frame kernel does not have).
     """
+    if getattr(track, "spacing", None) is not None:
+        raise ValueError(
+            f"spacing: this analysis of a continuously supported track cannot take a track on discrete "
+            f"supports (spacing = {track.spacing:g} m); use its smeared() track or the periodic analyses"
+        )
+    rail = getattr(track, "rail", None)
+    if rail is not None and rail.loss_factor != 0.0:
+        raise ValueError(
+            f"rail.loss_factor: a rail loss factor is defined for tracks on discrete supports only, "
+            f"got {rail.loss_factor!r} on a continuous track"
+        )
     return get_kernel(track.signature, getattr(track, "source", None))
 
 
