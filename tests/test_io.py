@@ -134,6 +134,7 @@ def test_example_topologies():
         "two_bogies.toml": "SMS",
         "timoshenko.toml": "SMS",
         "slab_track.toml": "SMS",
+        "ballasted_sleepers.toml": "SMS",
         **({"bogie_body.toml": "SMS"} if (EXAMPLES / "bogie_body.toml").exists() else {}),
     }
     assert io.load_model(EXAMPLES / "two_bogies.toml").vehicle.n_wheels == 6
