@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 
 from symbogie import deflection, frf, presets, receptance
-from symbogie.app import cli
+from symbogie.app import cli, output
 from symbogie.model import io
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -431,7 +431,7 @@ def test_reproduce_failure_midway_leaves_no_files(capsys, tmp_path, monkeypatch)
 # -- progress and atomic files -------------------------------------------------------------------------
 def test_progress_bar_draws_steps_and_erases_itself():
     buf = _io.StringIO()
-    with cli.Progress(2, enabled=True, stream=buf, delay=0.0) as bar:
+    with output.Progress(2, enabled=True, stream=buf, delay=0.0) as bar:
         bar.step("first")
         time.sleep(0.25)
         bar.step("second")
@@ -443,11 +443,11 @@ def test_progress_bar_draws_steps_and_erases_itself():
 
 def test_progress_is_off_for_non_terminals_and_fast_tasks():
     buf = _io.StringIO()
-    with cli.Progress(1, stream=buf) as bar:  # StringIO is not a terminal
+    with output.Progress(1, stream=buf) as bar:  # StringIO is not a terminal
         bar.step("x")
         time.sleep(0.05)
     assert buf.getvalue() == ""
-    with cli.Progress(1, enabled=True, stream=buf, delay=5.0) as bar:
+    with output.Progress(1, enabled=True, stream=buf, delay=5.0) as bar:
         bar.step("quick")
     assert buf.getvalue() == ""
 
@@ -471,13 +471,13 @@ def test_progress_flag_reaches_stderr(capsys, monkeypatch):
 
 
 def test_atomic_files_all_or_nothing(tmp_path):
-    with cli.AtomicFiles(tmp_path / "a") as files:
+    with output.AtomicFiles(tmp_path / "a") as files:
         files.write_text("one.txt", "1")
         files.write_text("two.txt", "2")
         assert sorted(os.listdir(tmp_path / "a"))[0].startswith(".one.txt.")  # hidden temporaries
     assert sorted(os.listdir(tmp_path / "a")) == ["one.txt", "two.txt"]
     with pytest.raises(RuntimeError):
-        with cli.AtomicFiles(tmp_path / "b") as files:
+        with output.AtomicFiles(tmp_path / "b") as files:
             files.write_text("one.txt", "1")
             raise RuntimeError
     assert not (tmp_path / "b").exists()

@@ -73,6 +73,15 @@ MODULES = [
     "symbogie.sweep.runner",
     "symbogie.sweep.plotting",
     "symbogie.app.commands.sweep",
+    "symbogie.app.args",
+    "symbogie.app.commands",
+    "symbogie.app.commands.audit",
+    "symbogie.app.commands.deflection",
+    "symbogie.app.commands.derive",
+    "symbogie.app.commands.frf",
+    "symbogie.app.commands.receptance",
+    "symbogie.app.commands.reproduce",
+    "symbogie.app.commands.resonances",
 ]
 
 #: Parameter names that carry a physical quantity: the documentation must give

@@ -27,6 +27,7 @@ from hypothesis import HealthCheck, assume, event, example, given, settings
 from hypothesis import strategies as st
 
 import symbogie
+from symbogie.app import args as cli_args
 from symbogie.app import cli, output
 from symbogie.model import io, presets
 from symbogie.model import validate as v
@@ -133,7 +134,7 @@ def test_the_resonance_memory_estimate_is_an_upper_bound(name, fmax):
 def test_frf_of_1e8_frequencies_is_refused(capsys, tmp_path):
     """Reported: traceback, 'Unable to allocate 4.47 GiB'."""
     rc, out, err = run(capsys, "frf", "mazilu-gheti", "--n", "100000000", "-o", tmp_path / "f.csv", "--csv")
-    assert_refusal(rc, out, err, "--n", "100000000", f"{cli.N_MAX}")
+    assert_refusal(rc, out, err, "--n", "100000000", f"{cli_args.N_MAX}")
     assert os.listdir(tmp_path) == []
 
 
@@ -450,7 +451,7 @@ def peak_bytes(capsys, *args) -> int:
 )
 def test_frf_on_a_grid_100x_the_chunk_stays_within_one_chunk_budget(capsys, monkeypatch, tmp_path, command):
     chunk = 40
-    monkeypatch.setattr(cli, "CHUNK_ROWS", chunk)
+    monkeypatch.setattr(cli_args, "CHUNK_ROWS", chunk)
     monkeypatch.setattr(output, "SPOOL_BYTES", 64 * 1024)  # the JSON buffers spill to disk early
     cli.main([*command, "--n", "4", "-o", tmp_path / "warm"])  # imports and kernels outside the measurement
     capsys.readouterr()
@@ -466,8 +467,8 @@ def test_frf_on_a_grid_100x_the_chunk_stays_within_one_chunk_budget(capsys, monk
 
 
 def test_deflection_and_receptance_stream_too(capsys, monkeypatch, tmp_path):
-    monkeypatch.setattr(cli, "CHUNK_ROWS", 20)
-    monkeypatch.setattr(cli, "CHUNK_ELEMENTS", 40)
+    monkeypatch.setattr(cli_args, "CHUNK_ROWS", 20)
+    monkeypatch.setattr(cli_args, "CHUNK_ELEMENTS", 40)
     xs = ",".join(repr(float(x)) for x in np.linspace(-20, 20, 2000))
     d = json.loads(_out(capsys, tmp_path, "deflection", "mazilu-gheti", "--x", xs, "--json"))
     np.testing.assert_allclose(d["deflection_m"], symbogie.deflection(PAPER, d["x_m"]), rtol=1e-13, atol=0)
@@ -489,13 +490,13 @@ def _out(capsys, tmp_path, *args):
 
 def test_chunked_grid_is_numpy_linspace():
     for fmin, fmax, n, rows in [(1.0, 200.0, 400, 7), (20.0, 100.0, 9, 4), (0.0, 1e4, 100001, 8192), (3.0, 4.0, 1, 5)]:
-        got = np.concatenate(list(cli._grid_chunks(fmin, fmax, n, rows)))
+        got = np.concatenate(list(cli_args.grid_chunks(fmin, fmax, n, rows)))
         np.testing.assert_array_equal(got, np.linspace(fmin, fmax, n))
 
 
 def test_streamed_json_is_the_result_dict(capsys, monkeypatch, tmp_path):
     """Issue 14 round trip: the chunked ``--json`` equals the single encoding of the whole result."""
-    monkeypatch.setattr(cli, "CHUNK_ROWS", 7)
+    monkeypatch.setattr(cli_args, "CHUNK_ROWS", 7)
     d = json.loads(_out(capsys, tmp_path, "frf", "two-bogies", "--fmin", "10", "--fmax", "120", "--n", "50", "--json"))
     whole = json.loads(
         json.dumps(output.result_dict(symbogie.frf(io.resolve_model("two-bogies"), np.linspace(10, 120, 50))))

@@ -1,7 +1,7 @@
-"""Output helpers of the application layer: a progress bar, all-or-nothing files, the JSON encoding, streaming.
+"""The application's output: a progress bar, all-or-nothing files, the JSON encoding, CSV and tables, streaming.
 
-Shared by :mod:`symbogie.app.cli` and :mod:`symbogie.app.reproduce` (carried out of
-``cli`` so that the two do not import each other).
+Shared by the subcommands (:mod:`symbogie.app.commands`), :mod:`symbogie.app.cli` and
+:mod:`symbogie.app.reproduce`, which import it and never each other.
 """
 
 from __future__ import annotations
@@ -25,7 +25,13 @@ __all__ = [
     "open_output",
     "write_json_chunks",
     "write_csv_chunks",
+    "format_csv",
+    "format_table",
+    "table_chunks",
+    "Streamed",
+    "stepped",
     "SPOOL_BYTES",
+    "TABLE_WIDTH",
 ]
 
 
@@ -464,3 +470,123 @@ def write_csv_chunks(fh, header, blocks) -> None:
     for block in blocks:
         rows = np.asarray(block, dtype=float).tolist()
         fh.write("".join(",".join(map(repr, row)) + "\n" for row in rows))
+
+
+# -- text formats ---------------------------------------------------------------------------------
+def format_csv(header, rows) -> str:
+    """CSV text: a header line, then one line per row, numbers in full precision (:func:`repr`).
+
+    Parameters
+    ----------
+    header : sequence of str
+        Column names.
+    rows : iterable of sequence
+        Numbers (or strings, written as they are).
+
+    Returns
+    -------
+    str
+    """
+    import csv
+    import io
+
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")  # quotes a string cell that holds a comma or a quote
+    w.writerow(header)
+    for row in rows:
+        w.writerow([v if isinstance(v, str) else repr(float(v)) for v in row])
+    return buf.getvalue()
+
+
+def format_table(header, rows, fmt="{:.6g}", width: int | None = None) -> str:
+    """A plain-text table, columns right-aligned, a rule under the header.
+
+    Parameters
+    ----------
+    header : sequence of str
+        Column titles (with units).
+    rows : iterable of sequence
+        Numbers (formatted with ``fmt``) or strings.
+    fmt : str, optional
+        Format of the numbers. Default six significant digits.
+    width : int, optional
+        Fixed column width (for tables printed in chunks); default the widest cell of each column.
+
+    Returns
+    -------
+    str
+    """
+    cells = [list(header)] + [[fmt.format(v) if not isinstance(v, str) else v for v in row] for row in rows]
+    if width is None:
+        widths = [max(len(r[i]) for r in cells) for i in range(len(header))]
+    else:
+        widths = [max(width, len(h)) for h in header]
+    lines = ["  ".join(c.rjust(w) for c, w in zip(r, widths)) for r in cells]
+    lines.insert(1, "  ".join("-" * w for w in widths))
+    return "\n".join(lines) + "\n"
+
+
+#: Column width of the tables printed chunk by chunk.
+TABLE_WIDTH = 12
+
+
+def table_chunks(header, blocks):
+    """Table text in pieces: the header, then the rows of each block (fixed column width :data:`TABLE_WIDTH`).
+
+    Parameters
+    ----------
+    header : sequence of str
+        Column titles (with units).
+    blocks : iterable of list of sequence
+        Successive rows of the table.
+
+    Yields
+    ------
+    str
+        The header and the first block's rows, then each further block's rows.
+    """
+    first = True
+    for block in blocks:
+        text = format_table(header, block, width=TABLE_WIDTH)
+        yield text if first else text.split("\n", 2)[2]
+        first = False
+    if first:
+        yield format_table(header, [], width=TABLE_WIDTH)
+
+
+class Streamed:
+    """A command's output, written chunk by chunk by ``write(fh)`` (see :func:`open_output`).
+
+    Parameters
+    ----------
+    write : callable
+        ``write(fh)`` writes the whole output to the text file ``fh``.
+    """
+
+    def __init__(self, write):
+        self.write = write
+
+
+def stepped(items, total: int, progress, label: str):
+    """``items`` with a progress bar (:class:`Progress`) stepping once per item.
+
+    Parameters
+    ----------
+    items : iterable
+        The chunks of a computation.
+    total : int
+        Their number (the length of the bar).
+    progress : bool or None
+        Draw the bar (``--progress``); None: only if stderr is a terminal.
+    label : str
+        Text before ``k/total`` on the bar.
+
+    Yields
+    ------
+    object
+        The items of ``items``, in order.
+    """
+    with Progress(max(total, 1), progress) as bar:
+        for k, item in enumerate(items):
+            bar.step(f"{label} {k + 1}/{total}")
+            yield item

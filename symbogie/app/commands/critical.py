@@ -12,6 +12,9 @@ and the phase speeds (written atomically).
 
 from __future__ import annotations
 
+from ..args import MODEL_HELP
+from ..output import Progress, format_table, jsonable, png_path
+
 __all__ = ["NAME", "add_parser", "run"]
 
 NAME = "critical"
@@ -27,8 +30,6 @@ def add_parser(sub, parents) -> None:
     parents : dict
         Shared parent parsers of :mod:`symbogie.app.cli` (``'common'``, ``'out'`` are used).
     """
-    from ..cli import MODEL_HELP
-
     p = sub.add_parser(
         NAME,
         parents=[parents["common"], parents["out"]],
@@ -66,8 +67,6 @@ def run(args) -> str:
 
     from ...analysis.dispersion import critical_speeds
     from ...model.io import resolve_model
-    from ..cli import format_table as _table
-    from ..output import Progress, jsonable, png_path
 
     model = resolve_model(args.model)
     plot = None
@@ -85,7 +84,7 @@ def run(args) -> str:
         rows = [[v, v * 3.6, q, f, str(int(n) + 1)] for v, q, f, n in zip(c.speed, c.wavenumber, c.frequency_hz,
                                                                           c.branch)]
         lines.append(
-            _table(["V_cr [m/s]", "V_cr [km/h]", "q [1/m]", "f [Hz]", "branch"], rows, fmt="{:.8g}").rstrip()
+            format_table(["V_cr [m/s]", "V_cr [km/h]", "q [1/m]", "f [Hz]", "branch"], rows, fmt="{:.8g}").rstrip()
         )
     else:
         lines.append("  none (no branch has an interior minimum of its phase speed)")
@@ -93,8 +92,8 @@ def run(args) -> str:
         lines.append("Near-tangencies (shoulders of a falling phase speed; a damped track's deflection peaks near):")
         rows = [[d["speed"], d["speed"] * 3.6, d["wavenumber"], d["frequency_hz"], str(int(d["branch"]) + 1),
                  d["slope"]] for d in c.near_tangencies]
-        lines.append(_table(["V [m/s]", "V [km/h]", "q [1/m]", "f [Hz]", "branch", "d ln c/d ln q"], rows,
-                            fmt="{:.6g}").rstrip())
+        header = ["V [m/s]", "V [km/h]", "q [1/m]", "f [Hz]", "branch", "d ln c/d ln q"]
+        lines.append(format_table(header, rows, fmt="{:.6g}").rstrip())
     if c.radiates_at_any_speed:
         flat = ", ".join(str(b + 1) for b in c.flat_branches)
         lines.append(f"flat branch(es) {flat}: {c.explanation}")

@@ -22,21 +22,10 @@ Bad input raises ValueError naming the flag (printed as one line by the CLI).
 
 from __future__ import annotations
 
-import importlib
 import json
 import math
 
 __all__ = ["NAME", "add_parser", "run", "parse_excitation"]
-
-
-def _timedomain():
-    """The package apart ``symbogie.timedomain``, imported only when the subcommand runs.
-
-    tests/test_boundaries.py has no rule yet for an app entry point of a package apart (the same
-    case as ``symbogie sweep``): the import goes through importlib, and the lead is asked to allow
-    ``symbogie.app.commands.simulate -> symbogie.timedomain`` explicitly.
-    """
-    return importlib.import_module("symbogie.timedomain")
 
 NAME = "simulate"
 
@@ -123,7 +112,8 @@ def parse_excitation(spec: str | None, n_wheels: int = 1):
     ValueError
         Naming ``--excitation``: unknown kind, missing or unknown key, a value that is not a number.
     """
-    td = _timedomain()
+    from ... import timedomain as td  # a package apart, loaded when the subcommand runs
+
     flag = "--excitation"
     if spec is None:
         return td.Smooth()
@@ -295,9 +285,9 @@ def _checked(args):
 
 def _run_with_progress(args, model, options, excitation):
     """:func:`symbogie.timedomain.simulate` under the progress bar; its errors name the CLI's flags."""
+    from ...timedomain import simulate
     from ..output import Progress
 
-    simulate = _timedomain().simulate
     duration, dt = options["duration"], options["dt"]
     with Progress(100, args.progress) as bar:
         state = {"done": 0}

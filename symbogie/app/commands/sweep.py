@@ -10,8 +10,6 @@ without it the error names the extra.
 
 from __future__ import annotations
 
-import importlib
-
 __all__ = ["NAME", "add_parser", "run"]
 
 NAME = "sweep"
@@ -89,10 +87,11 @@ def run(args) -> str:
 
     try:
         # symbogie.sweep is a package apart: only this entry point loads it, when the subcommand runs
-        # (never at import). tests/test_boundaries.py has no rule for an app entry point of a package
-        # apart, so the import goes through importlib; the lead is asked to allow it explicitly.
-        api = importlib.import_module("symbogie.sweep")
-        importlib.import_module("symbogie.sweep.store").require_zarr()
+        # (never at import, so that `symbogie --help` stays light)
+        from ... import sweep as api
+        from ...sweep.store import require_zarr
+
+        require_zarr()
     except ImportError as exc:
         raise ValueError(f"sweep: {exc}") from None
     workers = _workers(args.workers)

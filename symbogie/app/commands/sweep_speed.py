@@ -10,6 +10,9 @@ plot goes to ``--plot`` (written atomically: nothing is left on an error).
 
 from __future__ import annotations
 
+from ..args import MODEL_HELP, parse_count, parse_number
+from ..output import Progress, format_csv, format_table, jsonable, png_path, save_png
+
 __all__ = ["NAME", "add_parser", "run"]
 
 NAME = "sweep-speed"
@@ -27,8 +30,6 @@ def add_parser(sub, parents) -> None:
     parents : dict
         Shared parent parsers of :mod:`symbogie.app.cli` (``'common'``, ``'fmt'``, ``'out'``).
     """
-    from ..cli import MODEL_HELP
-
     p = sub.add_parser(
         NAME,
         parents=[parents["common"], parents["fmt"], parents["out"]],
@@ -55,12 +56,9 @@ def add_parser(sub, parents) -> None:
 def _speeds(args):
     import numpy as np
 
-    from ..cli import parse_count as _count
-    from ..cli import parse_number as _number
-
-    vmin = _number("--vmin", args.vmin)
-    vmax = _number("--vmax", args.vmax)
-    n = _count("--n", args.n)
+    vmin = parse_number("--vmin", args.vmin)
+    vmax = parse_number("--vmax", args.vmax)
+    n = parse_count("--n", args.n)
     if n > SPEEDS_MAX:
         raise ValueError(
             f"--n: {n} speeds is more than the {SPEEDS_MAX} a sweep computes in bounded time and memory "
@@ -95,14 +93,10 @@ def run(args) -> str:
 
     from ...analysis.dispersion import speed_sweep
     from ...model.io import resolve_model
-    from ..cli import format_csv as _csv
-    from ..cli import format_table as _table
-    from ..cli import parse_number as _number
-    from ..output import Progress, jsonable, png_path, save_png
 
     model = resolve_model(args.model)
     V = _speeds(args)
-    fmax = _number("--fmax", args.fmax)
+    fmax = parse_number("--fmax", args.fmax)
     plot = png_path(args.plot)
     with Progress(2 if plot else 1, args.progress) as bar:
         bar.step(f"speed sweep, {V.size} speeds" + (" with resonances" if args.resonances else ""))
@@ -126,7 +120,7 @@ def run(args) -> str:
         if res is not None:
             header.append("resonances_hz")
             rows = [r + [" ".join(repr(float(f)) for f in fr)] for r, fr in zip(rows, res)]
-        return _csv(header, rows)
+        return format_csv(header, rows)
     crit = ", ".join(f"{v:.6g}" for v in s.critical_speeds.speed) or "none"
     lines = [f"Dead-load deflection against speed; critical speeds of the track: {crit} m/s"]
     header = ["V [m/s]", "peak [m]", "at x [m]", "DAF [-]"]
@@ -134,7 +128,7 @@ def run(args) -> str:
     if res is not None:
         header.append("resonances [Hz]")
         rows = [r + [" ".join(f"{f:.2f}" for f in fr) or "-"] for r, fr in zip(rows, res)]
-    lines.append(_table(header, rows).rstrip())
+    lines.append(format_table(header, rows).rstrip())
     if s.critical_speeds.radiates_at_any_speed:
         lines.append(f"note: {s.critical_speeds.explanation}")
     if plot is not None:
