@@ -82,6 +82,10 @@ MODULES = [
     "symbogie.app.commands.receptance",
     "symbogie.app.commands.reproduce",
     "symbogie.app.commands.resonances",
+    "symbogie.app.widgets.sets",
+    "symbogie.app.widgets.state",
+    "symbogie.app.widgets.static",
+    "symbogie.app.widgets.live",
 ]
 
 #: Parameter names that carry a physical quantity: the documentation must give

@@ -8,12 +8,15 @@ half-power half-width ``g``).
 """
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from symbogie.analysis.bogie import frf, system_matrix
 from symbogie.app import widgets as w
+from symbogie.app.widgets import sets as widget_sets
+from symbogie.app.widgets import state as widget_state
 from symbogie.model.presets import mazilu_gheti
 
 # ----------------------------------------------------------------- slider map
@@ -279,7 +282,7 @@ def test_parameter_sets_list_the_audit_candidates(monkeypatch):
         {"parameter": "vehicle.wheel_mass", "value": 2600.0, "resonances_hz": [43.0], "merged_damped_peak": False},
         {"parameter": "support[2].stiffness", "value": 7e7, "resonances_hz": [43.0], "merged_damped_peak": True},
     )
-    monkeypatch.setattr(w, "AUDIT_CANDIDATES", fake)
+    monkeypatch.setattr(widget_sets, "AUDIT_CANDIDATES", fake)
     sets = w.parameter_sets()
     assert list(sets.values()) == ["printed", ("vehicle.wheel_mass", 2600.0), ("support[2].stiffness", 7e7)]
     labels = list(sets)
@@ -386,7 +389,7 @@ def test_frf_peaks_finds_analytic_maxima():
 
 
 def test_widgets_and_analyses_give_the_same_poles_and_peaks():
-    """The widgets share the analyses' code: no second pole tracker or peak finder in widgets.py."""
+    """The widgets share the analyses' code: no second pole tracker or peak finder in symbogie/app/widgets/."""
     from symbogie.analysis import resonance
 
     assert w.frf_peaks is resonance.frf_peaks
@@ -402,7 +405,7 @@ def test_widgets_and_analyses_give_the_same_poles_and_peaks():
         direct = frf(model, d.frequency_hz)
         for ours, ref in zip(d.peaks_hz, resonance.frf_peaks(d.frequency_hz, direct.wheel), strict=True):
             np.testing.assert_allclose(ours, ref, rtol=0, atol=1e-9)
-    source = open(w.__file__).read()
+    source = "".join(p.read_text(encoding="utf-8") for p in Path(w.__file__).parent.glob("*.py"))
     for banned in ("def _aberth", "def _newton", "np.linalg.eig(", "y[1:-1] > y[:-2]"):
         assert banned not in source
 
@@ -513,7 +516,7 @@ def test_the_first_update_refines_the_shipped_poles_instead_of_searching(monkeyp
     def no_search(*a, **k):
         raise AssertionError("searched")
 
-    monkeypatch.setattr(w, "coupled_poles", no_search)
+    monkeypatch.setattr(widget_state, "coupled_poles", no_search)
     d = w.update(state)
     assert d.how == "refined"
     np.testing.assert_allclose(d.poles_hz, np.sort_complex(reference), rtol=0, atol=1e-7)
@@ -623,13 +626,13 @@ def test_numpy_asarray_of_resonances_gives_the_frequencies():
 
 def test_update_hands_over_the_curves_before_it_follows_the_poles(nominal, monkeypatch):
     events = []
-    follow = w.follow_poles
+    follow = widget_state.follow_poles
 
     def recording_follow(*a, **k):
         events.append("poles")
         return follow(*a, **k)
 
-    monkeypatch.setattr(w, "follow_poles", recording_follow)
+    monkeypatch.setattr(widget_state, "follow_poles", recording_follow)
 
     def on_curves(state, frequency_hz, magnitude, ylabel, peaks_hz):
         events.append(("curves", state, frequency_hz, magnitude, ylabel, peaks_hz))
