@@ -1,4 +1,6 @@
-"""``symbogie sweep STUDY.toml --out RESULTS.zarr [--workers N | --scheduler ADDRESS] [--write WHO]``: a study.
+"""``symbogie sweep STUDY.toml``: a parameter study (grid or Monte Carlo) on local workers or a Dask cluster.
+
+``symbogie sweep STUDY.toml --out RESULTS.zarr [--workers N | --scheduler ADDRESS] [--write WHO]``.
 
 Runs the study file (format in :mod:`symbogie.sweep.study`) with
 :func:`symbogie.sweep.run` and prints a summary. A rerun with the same

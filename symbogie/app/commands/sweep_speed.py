@@ -1,9 +1,11 @@
-"""``symbogie sweep-speed MODEL --vmax V [--vmin V --n N] [--csv | --json] [--plot FILE.png]``.
+"""``symbogie sweep-speed MODEL``: the dead-load deflection, amplification and resonances against speed.
+
+``symbogie sweep-speed MODEL --vmax V [--vmin V --n N] [--resonances] [--csv | --json] [--plot FILE.png]``.
 
 Dead-load deflection of the model's vehicle against speed
 (:func:`symbogie.speed_sweep`): the largest deflection [m] and where it is,
 the deflection under each wheel, the dynamic amplification factor against
-``V = 0`` [-], and (unless ``--no-resonances``) the undamped resonances [Hz]
+``V = 0`` [-], and (with ``--resonances``) the undamped resonances [Hz]
 of the coupled system at each speed, with the track's critical speeds. The
 plot goes to ``--plot`` (written atomically: nothing is left on an error).
 """
