@@ -1,4 +1,6 @@
-"""``symbogie sweep STUDY.toml --out RESULTS.zarr [--workers N | --scheduler ADDRESS] [--write WHO]``: a study.
+"""``symbogie sweep STUDY.toml``: a parameter study (grid or Monte Carlo) on local workers or a Dask cluster.
+
+``symbogie sweep STUDY.toml --out RESULTS.zarr [--workers N | --scheduler ADDRESS] [--write WHO]``.
 
 Runs the study file (format in :mod:`symbogie.sweep.study`) with
 :func:`symbogie.sweep.run` and prints a summary. A rerun with the same
@@ -9,8 +11,6 @@ without it the error names the extra.
 """
 
 from __future__ import annotations
-
-import importlib
 
 __all__ = ["NAME", "add_parser", "run"]
 
@@ -89,10 +89,11 @@ def run(args) -> str:
 
     try:
         # symbogie.sweep is a package apart: only this entry point loads it, when the subcommand runs
-        # (never at import). tests/test_boundaries.py has no rule for an app entry point of a package
-        # apart, so the import goes through importlib; the lead is asked to allow it explicitly.
-        api = importlib.import_module("symbogie.sweep")
-        importlib.import_module("symbogie.sweep.store").require_zarr()
+        # (never at import, so that `symbogie --help` stays light)
+        from ... import sweep as api
+        from ...sweep.store import require_zarr
+
+        require_zarr()
     except ImportError as exc:
         raise ValueError(f"sweep: {exc}") from None
     workers = _workers(args.workers)
