@@ -17,6 +17,7 @@ from . import _compat
 from .analysis.bogie import FRF, deflection, frf
 from .analysis.dispersion import CriticalSpeeds, Dispersion, SpeedSweep, critical_speeds, dispersion, speed_sweep
 from .analysis.resonance import DampingStudy, Resonances, damping_study, resonances
+from .config import get_option, options
 from .model import presets
 from .model.io import load_model, save_model
 from .model.track import Mass, Rail, Spring, Track
@@ -48,7 +49,9 @@ __all__ = [
     "deflection",
     "dispersion",
     "frf",
+    "get_option",
     "load_model",
+    "options",
     "presets",
     "receptance",
     "resonances",

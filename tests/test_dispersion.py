@@ -109,7 +109,7 @@ def test_branches_are_roots_of_P_at_rest(name):
 def test_branches_are_roots_of_the_generated_kernel_at_rest(name):
     """The same with the SymPy-generated kernel's P and dP/dw (built-in chains), in double precision:
     the Newton correction |P / (dP/dw)| at lambda = i q, w = Om is below 1e-9 Om."""
-    from symbogie.numeric.green import coefficient_arrays
+    from symbogie.numeric.characteristic import coefficient_arrays
 
     track = VARIANTS[name].with_damping_scaled(0.0)
     q = np.array([0.05, 0.7, 2.5, 9.0])
@@ -361,12 +361,8 @@ def test_undamped_at_exactly_vcr_refuses():
 # ------------------------------------------------------------------ precision near V_cr
 def _double_roots(track, omega, V):
     """track_roots without the automatic high-precision step (whether or not green.py calls it)."""
-    auto = precision.AUTO
-    precision.AUTO = False
-    try:
+    with symbogie.options(auto_precision=False):
         return track_roots(track, omega, V)
-    finally:
-        precision.AUTO = auto
 
 
 def _errors(track, V, f=0.0, s=(0.0, 2.0, -2.0), dps=60):

@@ -8,6 +8,7 @@ apart does.
 
 from __future__ import annotations
 
+import contextlib
 import threading
 import warnings
 from concurrent.futures import ThreadPoolExecutor
@@ -18,11 +19,19 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from test_resonance import _train  # the four-axle cars of benchmarks/run.py
 
+import symbogie
 from symbogie.analysis import dispersion, resonance
 from symbogie.analysis.resonance import MERGE_HZ, SHARE, _peak_windows, _shows_as_peak, _smin_at, resonances
 from symbogie.model import presets
 from symbogie.numeric import parallel
 from symbogie.numeric.peaks import local_maxima
+
+
+@pytest.fixture
+def use_threads():
+    """``use_threads(n)`` sets the option ``threads`` to ``n`` until the end of the test (``symbogie.options``)."""
+    with contextlib.ExitStack() as stack:
+        yield lambda n: stack.enter_context(symbogie.options(threads=n))
 
 
 # ------------------------------------------------------------------ pieces and threads
@@ -46,9 +55,9 @@ def test_pieces_cover_the_rows_in_order_within_the_limit(n, max_rows, per_row):
         assert len(s) == 1
 
 
-def test_map_pieces_runs_the_pieces_at_once_on_two_threads(monkeypatch):
+def test_map_pieces_runs_the_pieces_at_once_on_two_threads(use_threads):
     """Two pieces meet at a barrier: run one after the other, the first would wait forever."""
-    monkeypatch.setattr(parallel, "THREADS", 2)
+    use_threads(2)
     barrier = threading.Barrier(2, timeout=10)
 
     def fn(s):
@@ -60,22 +69,22 @@ def test_map_pieces_runs_the_pieces_at_once_on_two_threads(monkeypatch):
     assert out[0][0] != out[1][0]
 
 
-def test_one_thread_runs_in_the_caller(monkeypatch):
-    monkeypatch.setattr(parallel, "THREADS", 1)
+def test_one_thread_runs_in_the_caller(use_threads):
+    use_threads(1)
     me = threading.get_ident()
     assert parallel.map_pieces(lambda s: threading.get_ident(), [slice(0, 1), slice(1, 2)]) == [me, me]
-    monkeypatch.setattr(parallel, "THREADS", None)
+    use_threads(None)
     assert 1 <= parallel.thread_count() <= parallel.MAX_THREADS
 
 
-def test_scan_and_search_are_bit_identical_on_one_thread_and_two(monkeypatch):
+def test_scan_and_search_are_bit_identical_on_one_thread_and_two(use_threads):
     """A 12-wheel train (large enough to be split): sigma_min on 3901 frequencies and the whole
     resonance search give the same numbers to the last bit with one thread and with two."""
     model = _train(12).without_damping()
     f = np.linspace(5.0, 200.0, 3901)
     out = {}
     for threads in (1, 2):
-        monkeypatch.setattr(parallel, "THREADS", threads)
+        use_threads(threads)
         with warnings.catch_warnings():
             warnings.simplefilter("error")
             out[threads] = (_smin_at(model, f), resonances(_train(12)))
@@ -89,7 +98,7 @@ def test_scan_and_search_are_bit_identical_on_one_thread_and_two(monkeypatch):
     assert len(parallel.pieces(p.size, p.size, 3 * 48 * 48)) == 2
     branches = {}
     for threads in (1, 2):
-        monkeypatch.setattr(parallel, "THREADS", threads)
+        use_threads(threads)
         branches[threads] = eigen_branches(m48, p)
     assert all(np.array_equal(a, b) for a, b in zip(branches[1], branches[2]))
 
@@ -98,14 +107,14 @@ def _threads_seen(model, speeds, fmin, fmax):
     return [parallel.thread_count()] * len(speeds)
 
 
-def test_speed_sweep_processes_run_single_threaded(monkeypatch):
+def test_speed_sweep_processes_run_single_threaded(monkeypatch, use_threads):
     """The forked processes of a speed sweep already use every CPU: inside them batches are not split."""
     pytest.importorskip("multiprocessing").get_context("fork")
-    monkeypatch.setattr(parallel, "THREADS", None)
+    use_threads(None)
     monkeypatch.setattr(dispersion, "_resonances_at", _threads_seen)
     seen = dispersion._resonances_over(presets.mazilu_gheti(), np.arange(4.0), 5.0, 200.0, 2)
     assert seen == [1, 1, 1, 1]
-    assert parallel.THREADS is None  # the parent is untouched
+    assert symbogie.get_option("threads") is None  # the parent is untouched
 
 
 # ------------------------------------------------------------------ the peak test's windows
@@ -231,8 +240,8 @@ def test_without_threadpoolctl_the_limit_is_a_no_op(monkeypatch):
 
 
 # ------------------------------------------------------------------ a task beside the search
-def test_background_task_runs_on_its_own_thread_and_gives_its_result(monkeypatch):
-    monkeypatch.setattr(parallel, "THREADS", 2)
+def test_background_task_runs_on_its_own_thread_and_gives_its_result(use_threads):
+    use_threads(2)
     me = threading.get_ident()
 
     def task(x):
@@ -245,13 +254,13 @@ def test_background_task_runs_on_its_own_thread_and_gives_its_result(monkeypatch
     assert parallel.thread_count() == 2  # the caller's are
     with parallel.background(task, 1, large=False) as t:  # a small task runs in the caller
         assert t.result()[1] == me
-    monkeypatch.setattr(parallel, "THREADS", 1)
+    use_threads(1)
     with parallel.background(task, 1) as t:  # no thread to spare
         assert t.result()[1] == me
 
 
-def test_background_task_raises_in_the_caller_and_is_joined_on_leaving(monkeypatch):
-    monkeypatch.setattr(parallel, "THREADS", 2)
+def test_background_task_raises_in_the_caller_and_is_joined_on_leaving(use_threads):
+    use_threads(2)
     started, finished = threading.Event(), threading.Event()
 
     def fails():
@@ -275,13 +284,13 @@ def test_background_task_raises_in_the_caller_and_is_joined_on_leaving(monkeypat
     assert set(threading.enumerate()) <= before  # the task's thread has ended
 
 
-def test_count_beside_the_scan_gives_the_same_count_and_warns_the_same(monkeypatch):
+def test_count_beside_the_scan_gives_the_same_count_and_warns_the_same(monkeypatch, use_threads):
     """The 12-wheel train: the count on its own thread is the count in the caller, and a count that
     fails (a boundary through a pole) is still reported as a warning, not an error."""
     model = _train(12)
     counts = {}
     for threads in (1, 2):
-        monkeypatch.setattr(parallel, "THREADS", threads)
+        use_threads(threads)
         with warnings.catch_warnings():
             warnings.simplefilter("error")
             counts[threads] = resonances(model).count
@@ -291,21 +300,21 @@ def test_count_beside_the_scan_gives_the_same_count_and_warns_the_same(monkeypat
         raise ArithmeticError("pole_count: det A is singular on the boundary")
 
     monkeypatch.setattr(resonance, "_piecewise_count", boundary_through_a_pole)
-    monkeypatch.setattr(parallel, "THREADS", 2)
+    use_threads(2)
     with pytest.warns(RuntimeWarning, match="singular on the boundary"):
         r = resonances(model)
     assert r.count is None and r.poles_hz.size == 12
 
 
 @pytest.mark.slow
-def test_the_memory_estimate_bounds_the_48_wheel_search_on_two_threads(monkeypatch):
+def test_the_memory_estimate_bounds_the_48_wheel_search_on_two_threads(use_threads):
     """Three pieces in flight (two of the scan, one of the count): the peak traced by tracemalloc over
     every thread stays below the estimate behind the up-front refusal."""
     import tracemalloc
 
     from symbogie.analysis.tolerance import resonance_search_bytes
 
-    monkeypatch.setattr(parallel, "THREADS", 2)
+    use_threads(2)
     model = _train(48)
     resonances(_train(12))  # kernels and caches outside the measurement
     tracemalloc.start()

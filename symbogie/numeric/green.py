@@ -34,98 +34,25 @@ few frequencies) are computed by the robust path, companion eigenvalues plus
 Newton polishing at that frequency. Unsorted grids are sorted internally.
 ``Roots.fallback`` marks the frequencies that took the robust path. Complex
 frequencies follow each root up from the real axis the same way, with
-eigenvalue matching as the fallback. Set ``FAST_PATH = False`` to use the
-robust path everywhere. See ``docs/performance.md``.
+eigenvalue matching as the fallback. ``symbogie.options(fast_path=False)``
+(:mod:`symbogie.config`) takes the robust path everywhere. See ``docs/performance.md``.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
+from ..config import get_option
 from ..model.track import Track
 from . import roots as _rt
-from .kernels import kernel_for
+from .characteristic import Roots, coefficient_arrays, static_degree
+from .precision import refine_roots
 
-__all__ = ["Roots", "track_roots", "green", "coefficient_arrays", "static_degree", "AXIS_TOL"]
+__all__ = ["track_roots", "green", "AXIS_TOL"]
 
 #: Roots with ``|Re lambda| <= AXIS_TOL * |lambda|`` are treated as lying on the
 #: imaginary axis; their side is decided by limiting absorption.
 AXIS_TOL = 1e-9
-
-
-@dataclass(frozen=True)
-class Roots:
-    """Roots of ``P`` and their residues for a batch of frequencies.
-
-    Attributes
-    ----------
-    omega : ndarray, shape (n,)
-        Circular frequencies [rad/s].
-    speed : float
-        ``V`` [m/s].
-    lam : complex ndarray, shape (n, d)
-        Roots ``lambda_j`` [1/m].
-    residue : complex ndarray, shape (n, d)
-        ``N(lambda_j) / P'(lambda_j)`` [m/N].
-    left : bool ndarray, shape (n, d)
-        True for the roots that build ``G`` ahead of the load, ``s >= 0``
-        (``Re lambda < 0`` when damped); the others build it behind.
-    on_axis : bool ndarray, shape (n, d)
-        Roots whose side was decided by limiting absorption.
-    fallback : bool ndarray, shape (n,), optional
-        Frequencies whose roots came from the robust eigenvalue path rather
-        than the certified fast path (:mod:`symbogie.numeric.roots`). Diagnostic only.
-    """
-
-    omega: np.ndarray
-    speed: float
-    lam: np.ndarray
-    residue: np.ndarray
-    left: np.ndarray
-    on_axis: np.ndarray
-    fallback: np.ndarray | None = None
-
-
-
-
-def coefficient_arrays(track: Track, omega: np.ndarray, speed: float):
-    """Coefficients of ``P``, ``N`` and ``dP/domega`` from the track's generated kernel.
-
-    Parameters
-    ----------
-    track : Track or CustomTrack
-        The track (any variant).
-    omega : ndarray, shape (n,)
-        Circular frequencies [rad/s], real or complex.
-    speed : float
-        ``V`` [m/s].
-
-    Returns
-    -------
-    P, N, dP_domega : complex ndarray, each (n, degree + 1)
-        Descending powers of ``lambda`` (model notes sec. 5).
-    """
-    kernel = kernel_for(track)
-    P, N, dP = kernel.coefficients(omega, speed, *track.parameter_values())
-    return P.T, N.T, dP.T
-
-
-def static_degree(track) -> int:
-    """Degree of ``P`` at ``V = 0``: the number of near roots (the rest run off to infinity as ``V -> 0``).
-
-    Parameters
-    ----------
-    track : Track or CustomTrack
-        The track.
-
-    Returns
-    -------
-    int
-        ``DEGREE_P_STATIC`` of its kernel (4 for a plain Euler-Bernoulli chain).
-    """
-    return int(getattr(kernel_for(track), "DEGREE_P_STATIC", 4))
 
 
 def _strip_leading_zeros(P: np.ndarray, dP: np.ndarray):
@@ -193,9 +120,6 @@ def _robust(P: np.ndarray, d0: int = 4):
 #: Frequencies are processed in chunks of this many rows (memory stays bounded for 1e6).
 CHUNK = 16384
 
-#: Set to False to force the robust path everywhere (benchmarks, diagnosis).
-FAST_PATH = True
-
 
 def _fast(P: np.ndarray, dPw: np.ndarray, omega: np.ndarray, d0: int = 4):
     """Certified fast roots on a real grid, robust path for the rows it cannot certify.
@@ -209,7 +133,7 @@ def _fast(P: np.ndarray, dPw: np.ndarray, omega: np.ndarray, d0: int = 4):
     fallback = np.ones(n, dtype=bool)
     # tiny leading coefficients (V -> 0: far roots) and too few frequencies: robust
     fast = ~(_far_ratio(P, d0) > SPLIT_RATIO)
-    if FAST_PATH and fast.sum() >= _rt.MIN_FAST:
+    if get_option("fast_path") and fast.sum() >= _rt.MIN_FAST:
         rows = np.flatnonzero(fast)
         order = rows[np.argsort(omega[rows], kind="stable")]  # unsorted input: sort, then continue
         in_order = order.size == n and np.all(order[1:] > order[:-1])
@@ -269,6 +193,9 @@ def track_roots(track: Track, omega, speed: float, *, continue_from_real: bool =
     Returns
     -------
     Roots
+        :class:`symbogie.numeric.characteristic.Roots`; near a critical speed the rows double
+        precision cannot carry are recomputed in mpmath
+        (:func:`symbogie.numeric.precision.refine_roots`, option ``auto_precision``).
     """
     omega = np.atleast_1d(np.asarray(omega))
     if np.iscomplexobj(omega) and np.any(omega.imag != 0) and continue_from_real:
@@ -278,9 +205,7 @@ def track_roots(track: Track, omega, speed: float, *, continue_from_real: bool =
     left = np.where(far, lam.real < 0, left)
     on_axis &= ~far
     roots = Roots(omega, speed, lam, res, left, on_axis, fallback)
-    from .precision import refine_roots  # near a critical speed: mpmath for the rows double precision cannot carry
-
-    return refine_roots(track, omega, speed, roots, auto=True)
+    return refine_roots(track, omega, speed, roots, auto=True)  # near V_cr: mpmath for the rows double cannot carry
 
 
 def _match(prev: np.ndarray, new: np.ndarray):
@@ -306,9 +231,10 @@ def _continued(track: Track, omega: np.ndarray, speed: float) -> Roots:
     inv = inv.ravel()
     base_lam, base_left = base.lam[inv], base.left[inv]
     lam, left = base_lam.copy(), base_left.copy()
-    ok, top = _track_vertically(track, omega, speed, lam) if FAST_PATH else (np.zeros(len(omega), bool), None)
+    fast_path = get_option("fast_path")
+    ok, top = _track_vertically(track, omega, speed, lam) if fast_path else (np.zeros(len(omega), bool), None)
     bad = np.flatnonzero(~ok)
-    if bad.size and FAST_PATH:  # the same path in finer steps before the eigenvalue matching
+    if bad.size and fast_path:  # the same path in finer steps before the eigenvalue matching
         lam_b = base_lam[bad].copy()
         ok_b, _ = _track_vertically(track, omega[bad], speed, lam_b, RETRY_STEPS)
         lam[bad[ok_b]], ok[bad[ok_b]] = lam_b[ok_b], True

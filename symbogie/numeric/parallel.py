@@ -3,18 +3,20 @@
 NumPy's batched LAPACK calls (``svd``, ``eig``, ``solve``, ``slogdet``) release the GIL,
 so two threads decompose two halves of a batch of ``48 x 48`` matrices at once. The split
 is fixed by the size of the work alone (:func:`pieces`), never by the number of threads
-that run it: every matrix is built and decomposed with the same neighbours whatever
-:data:`THREADS` is, and the results are bit-identical with one thread or two.
+that run it: every matrix is built and decomposed with the same neighbours whatever the
+option ``threads`` is (``symbogie.options(threads=...)``, :mod:`symbogie.config`), and the
+results are bit-identical with one thread or two.
 
 Processes that already use every CPU (the forked workers of a speed sweep or of a
-parameter study) set :data:`THREADS` to 1 (:func:`single_threaded`).
+parameter study) set ``threads`` to 1 (:func:`single_threaded`).
 
 OpenBLAS runs some of LAPACK's routines (``eig``: the Hessenberg reduction) on its own
 pool of threads even for ``48 x 48`` matrices. That doubles the CPU time for no gain in
 wall time on a quiet machine, and under load its spinning threads made a batch of 160
 eigendecompositions 6x slower (1.43 s against 0.25 s with one BLAS thread). A search
 therefore runs inside :func:`blas_single_thread`, which limits the BLAS to one thread
-for its duration (with ``threadpoolctl``) and gives the threads back afterwards.
+for its duration (with ``threadpoolctl``) and gives the threads back afterwards, unless
+the option ``blas_single_thread`` is False.
 """
 
 from __future__ import annotations
@@ -26,8 +28,9 @@ import threading
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 
+from ..config import get_option, options
+
 __all__ = [
-    "THREADS",
     "MAX_THREADS",
     "MIN_ELEMENTS",
     "pieces",
@@ -40,8 +43,6 @@ __all__ = [
     "IN_FLIGHT",
 ]
 
-#: Threads for a split batch: ``None`` is one per CPU, at most :data:`MAX_THREADS`.
-THREADS: int | None = None
 #: The most threads a batch is split over; each piece gets this share of a memory budget.
 MAX_THREADS = 2
 #: Pieces a search holds at once: :data:`MAX_THREADS` of a split batch and one of a task run
@@ -56,19 +57,22 @@ _LOCAL = threading.local()
 
 
 def thread_count() -> int:
-    """The threads :func:`map_pieces` uses now: :data:`THREADS`, or one per CPU up to :data:`MAX_THREADS`
-    (one inside a task run by :func:`background`)."""
+    """The threads :func:`map_pieces` uses now: the option ``threads``, or one per CPU up to
+    :data:`MAX_THREADS` when it is None (one inside a task run by :func:`background`)."""
     if getattr(_LOCAL, "serial", False):
         return 1
-    if THREADS is not None:
-        return max(1, int(THREADS))
+    threads = get_option("threads")
+    if threads is not None:
+        return max(1, int(threads))
     return max(1, min(MAX_THREADS, os.cpu_count() or 1))
 
 
 def single_threaded() -> None:
-    """Run every later batch in the calling thread (for worker processes that share the CPUs)."""
-    global THREADS
-    THREADS = 1
+    """Run every later batch in the calling thread (for worker processes that share the CPUs).
+
+    Sets the option ``threads`` to 1 for the rest of the process (``symbogie.options(threads=1)``).
+    """
+    options(threads=1)
 
 
 def pieces(n_rows: int, max_rows: int, elements_per_row: int) -> list[slice]:
@@ -146,8 +150,13 @@ def blas_single_thread():
     """Limit the BLAS (OpenBLAS, MKL, ...) to one thread while the block runs.
 
     Nested and concurrent uses share one limit: it is set when the first enters
-    and the BLAS's own thread count is restored when the last leaves.
+    and the BLAS's own thread count is restored when the last leaves. With the option
+    ``blas_single_thread`` False (``symbogie.options(blas_single_thread=False)``) the block
+    runs with the BLAS as it is.
     """
+    if not get_option("blas_single_thread"):
+        yield
+        return
     _enter_blas_limit()
     try:
         yield

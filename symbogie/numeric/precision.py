@@ -56,16 +56,14 @@ from dataclasses import replace
 
 import numpy as np
 
+from ..config import get_option
 from ..model.track import Track
 from . import roots as _rt
-from .green import Roots, coefficient_arrays
+from .characteristic import Roots, coefficient_arrays
 from .wavenumber import moving_operator, phase_speed_minima
 
-__all__ = ["cancellation_error", "refine_roots", "polynomials_mp", "stats", "AUTO", "TOL", "SAFETY", "AT_CRITICAL_RTOL"]
+__all__ = ["cancellation_error", "refine_roots", "polynomials_mp", "stats", "TOL", "SAFETY", "AT_CRITICAL_RTOL"]
 
-#: Set to False to switch off the automatic call from :func:`symbogie.numeric.green.track_roots`
-#: (``refine_roots(..., auto=True)``): double precision only, e.g. to show what it loses.
-AUTO = True
 #: Target accuracy of ``G`` relative to ``|G(0)|``.
 TOL = 1e-8
 #: The estimate must be below ``TOL / SAFETY`` for a row to keep its double-precision roots.
@@ -464,7 +462,8 @@ def refine_roots(
         spent recomputing [s].
     auto : bool, optional
         True for the automatic call from :func:`symbogie.numeric.green.track_roots`:
-        then nothing is done while :data:`AUTO` is False. Default False.
+        then nothing is done while the option ``auto_precision`` is False
+        (``symbogie.options(auto_precision=False)``, :mod:`symbogie.config`). Default False.
 
     Returns
     -------
@@ -486,7 +485,7 @@ def refine_roots(
         level only.
     """
     omega = np.atleast_1d(np.asarray(omega))
-    if auto and not AUTO:
+    if auto and not get_option("auto_precision"):
         return (roots, None) if info else roots
     _refuse_at_critical(track, omega, speed)
     err, summation, g0 = _screened_estimate(track, omega, speed, roots, reach)
