@@ -127,7 +127,7 @@ def _kernel(topology: str, source: str | None) -> ModuleType:
     if topology.startswith("U-"):
         if not source:
             raise ValueError(f"signature: no cached kernel for the user variant {topology!r} and no source given")
-        from ..symbolic.custom import spec_from_source  # imports SymPy: only for a new variant
+        from ..symbolic.spec import spec_from_source  # imports SymPy: only for a new variant
 
         chain = spec_from_source(source)
     else:

@@ -30,18 +30,17 @@ and the loaded field's response must decay: ``deg N < deg P``.
 
 from __future__ import annotations
 
-import hashlib
 import keyword
-from functools import cache
 
 import sympy as sp
 
 from ..model.track import CustomTrack
 from ..model.validate import InputTypeError
-from .derivation import V as _V
-from .derivation import VariantSpec, characteristic_polynomial, lam, omega, operator_matrix, rail_cofactor, t, xp
+from .derivation import characteristic_polynomial, operator_matrix, rail_cofactor
+from .spec import V as _V
+from .spec import VariantSpec, lam, omega, t, variant_source, variant_spec, xp
 
-__all__ = ["custom_spec", "custom_track", "spec_from_source", "RESERVED"]
+__all__ = ["custom_spec", "custom_track", "RESERVED"]
 
 #: Names a parameter may not have (they are the kernel's own variables).
 RESERVED = frozenset({"omega", "V", "P", "N", "dP", "np", "lam", "x", "t"})
@@ -118,7 +117,7 @@ def custom_spec(equations, fields, parameters, load_field: int = 0) -> VariantSp
                 raise ValueError(f"equations[{i}]: {app} is not one of the fields {[str(f) for f in fns]}")
             if app.args != (xp, t):
                 raise ValueError(f"equations[{i}]: field {app} must be applied to (x', t), got {app.args}")
-    spec = _spec(_source(eqs, fns, params, load_field))
+    spec = variant_spec(eqs, fns, params, load_field)
     L = operator_matrix(spec)
     bad = L.free_symbols - set(params) - {lam, omega, _V}
     if bad:
@@ -133,49 +132,6 @@ def custom_spec(equations, fields, parameters, load_field: int = 0) -> VariantSp
             f"{P.degree()}); the residue form needs deg N < deg P"
         )
     return spec
-
-
-def _source(equations, fields, parameters, load_field: int) -> str:
-    """The SymPy ``srepr`` that stands for a variant: its signature is a hash of it, a new process rebuilds it."""
-    return sp.srepr(sp.Tuple(sp.Tuple(*equations), sp.Tuple(*[f(xp, t) for f in fields]), sp.Tuple(*parameters),
-                             sp.Integer(load_field)))
-
-
-@cache
-def _spec(source: str) -> VariantSpec:
-    eqs, applied, params, load = sp.sympify(source)
-    sig = "U-" + hashlib.sha256(source.encode()).hexdigest()[:16]
-    return VariantSpec(
-        signature=sig,
-        fields=tuple(a.func for a in applied),
-        equations=tuple(eqs),
-        parameters=tuple(params),
-        load_field=int(load),
-    )
-
-
-def spec_from_source(source: str) -> VariantSpec:
-    """The :class:`~symbogie.symbolic.derivation.VariantSpec` stored in a :class:`CustomTrack`'s ``source``.
-
-    Parameters
-    ----------
-    source : str
-        The SymPy ``srepr`` written by :func:`custom_spec`.
-
-    Returns
-    -------
-    VariantSpec
-        The same spec (same signature).
-
-    Raises
-    ------
-    ValueError
-        If ``source`` is not such a text.
-    """
-    try:
-        return _spec(source)
-    except (SyntaxError, TypeError, ValueError, sp.SympifyError) as exc:
-        raise ValueError(f"source: not the srepr of a symbogie variant ({exc})") from None
 
 
 def custom_track(equations, fields, parameters: dict, load_field: int = 0, damping=(), name: str = "custom"):
@@ -218,7 +174,7 @@ def custom_track(equations, fields, parameters: dict, load_field: int = 0, dampi
     for d in damping:
         if d not in parameters:
             raise ValueError(f"damping: {d} is not one of the parameters")
-    source = _source(spec.equations, spec.fields, spec.parameters, spec.load_field)
+    source = variant_source(spec.equations, spec.fields, spec.parameters, spec.load_field)
     return CustomTrack(
         name=name,
         signature=spec.signature,

@@ -22,8 +22,8 @@ Variants (variants notes sec. 1-2): a Timoshenko rail adds the rotation field
 ``psi`` (``kGA``, ``rhoI``), an axial force ``N_a`` adds ``-N_a w_x'x'`` to the
 rail, a Pasternak spring ``Gj`` adds ``-Gj du_x'x'`` to its force, a beam layer
 ``EIj u_x'x'x'x'``. Every chain is first written as a :class:`VariantSpec`
-(fields, fixed-frame equations, parameters in kernel order, the loaded field);
-a user's own variant is a ``VariantSpec`` written by hand
+(fields, fixed-frame equations, parameters in kernel order, the loaded field;
+:mod:`symbogie.symbolic.spec`); a user's own variant is a ``VariantSpec`` written by hand
 (:mod:`symbogie.symbolic.custom`) and goes through the same steps.
 
 Symbols: ``x`` moving-frame coordinate [m] (positive ahead), ``xp`` the fixed
@@ -42,6 +42,7 @@ import sympy as sp
 
 from ..model.track import CustomTrack, Track, parameter_symbols, split_signature
 from ..model.validate import InputTypeError
+from .spec import D, F, V, VariantSpec, lam, omega, s, spec_from_source, t, x, xi, xp
 
 __all__ = [
     "Derivation",
@@ -58,48 +59,6 @@ __all__ = [
     "resolve_chain",
     "unknowns",
 ]
-
-x, xp, t, s, xi = sp.symbols("x x' t s xi", real=True)
-V = sp.Symbol("V", real=True)
-omega = sp.Symbol("omega", real=True)
-lam = sp.Symbol("lambda")
-D = sp.Symbol("D")  # stands for d/dx in printed operators
-F = sp.Function("F")  # amplitude of the moving point load
-
-
-@dataclass(frozen=True)
-class VariantSpec:
-    """A track model as equations: the input of every derivation step.
-
-    Attributes
-    ----------
-    signature : str
-        The kernel key: ``'SMS'``, ``'T-S-M-S'``, ... for built-in chains
-        (:attr:`symbogie.Track.signature`), ``'U-<hash>'`` for a user's variant.
-    fields : tuple of sympy.Function
-        The unknown fields (undefined functions), rail displacement first for
-        built-in chains; each is applied to ``(x', t)`` in the equations.
-    equations : tuple of sympy.Expr
-        Fixed-frame equations ``expr = 0`` in ``(xp, t)``, one per field,
-        without the load.
-    parameters : tuple of sympy.Symbol
-        Physical parameters in kernel argument order (after ``omega, V``).
-    load_field : int
-        Index of the field (and equation) that carries the moving point load.
-    """
-
-    signature: str
-    fields: tuple
-    equations: tuple
-    parameters: tuple
-    load_field: int = 0
-
-    @property
-    def topology(self) -> str:
-        """The chain's topology (``'SMS'``) of a built-in signature; the signature itself otherwise."""
-        if self.signature.startswith("U-"):
-            return self.signature
-        return "".join(c[0] for c in split_signature(self.signature)[1])
 
 
 def resolve_chain(chain) -> VariantSpec:
@@ -123,8 +82,6 @@ def resolve_chain(chain) -> VariantSpec:
     if isinstance(chain, VariantSpec):
         return chain
     if isinstance(chain, CustomTrack):
-        from .custom import spec_from_source
-
         return spec_from_source(chain.source)
     if isinstance(chain, Track):
         return builtin_spec(chain.signature)
