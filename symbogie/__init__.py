@@ -9,11 +9,11 @@ The package is layered; each floor imports only the floors below it:
 5. this module -- the public face (:func:`frf`, :func:`receptance`, ...);
 6. :mod:`symbogie.app` -- command line, ``reproduce``, plotting, widgets.
 
+:mod:`symbogie.config` holds the package's settings (:func:`options`); every floor reads it.
 The numeric floors never import SymPy at module level (a new support chain's
 kernel is generated once, through a lazy import).
 """
 
-from . import _compat
 from .analysis.bogie import FRF, deflection, frf
 from .analysis.dispersion import CriticalSpeeds, Dispersion, SpeedSweep, critical_speeds, dispersion, speed_sweep
 from .analysis.resonance import DampingStudy, Resonances, damping_study, resonances
@@ -25,9 +25,6 @@ from .model.vehicle import Body, Bogie, Model, Vehicle
 from .numeric.receptance import receptance
 
 __version__ = "0.2.0"
-
-_compat.install()
-__getattr__ = _compat.module_getattr
 
 __all__ = [
     "Body",

@@ -40,7 +40,7 @@ def test_ruff_is_clean():
 
 
 #: The floors of the package (docs: the layout); a module imports only from its own floor or below.
-FLOORS = {"model": 1, "symbolic": 2, "numeric": 3, "analysis": 4, "": 5, "app": 6}
+FLOORS = {"config": 0, "model": 1, "symbolic": 2, "numeric": 3, "analysis": 4, "": 5, "app": 6}
 #: Packages apart from the floors, and the floor each may import up to.
 APART = {"timedomain": 1, "sweep": 5}
 #: Upward imports allowed inside a function: result objects draw themselves through the plotting module.
@@ -131,28 +131,3 @@ def test_no_module_imports_itself_in_a_circle():
     for m in sorted(modules):
         if m not in state:
             visit(m, [m])
-
-
-def test_old_module_paths_still_work_with_a_deprecation_warning():
-    import importlib
-    import warnings
-
-    import symbogie
-    from symbogie._compat import MOVED
-
-    for old, new in MOVED.items():
-        if old == "symbogie.receptance":  # registered up front (also the name of a function): not re-imported
-            mod = importlib.import_module(old)
-            assert mod.receptance is importlib.import_module(new).receptance, old
-            continue
-        sys.modules.pop(old, None)
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
-            mod = importlib.import_module(old)
-        assert mod is importlib.import_module(new), old
-        assert mod.__spec__.name == new, old  # the real module keeps its own spec
-        assert any(issubclass(w.category, DeprecationWarning) and new in str(w.message) for w in caught), old
-    assert symbogie.bogie.frf is symbogie.frf
-    from symbogie.numeric.receptance import receptance
-
-    assert symbogie.receptance is receptance  # the function, not the old module's stand-in

@@ -485,14 +485,10 @@ def test_result_fields_stay_backward_compatible_and_free_wheels_are_p2_type():
     assert all(set(d) == {"wheel 1", "wheel 2", "wheel 3"} for d in r.participation)
 
 
-def test_masses_and_loads_are_properties_and_the_old_call_still_works_with_a_warning():
+def test_masses_and_loads_are_properties():
     v = Vehicle(speed=30.0, wheel_mass=(900.0, 1100.0), axle_spacing=(2.0,), static_load=5e4)
     assert v.masses == (900.0, 1100.0) and v.loads == (5e4, 5e4)
     assert isinstance(Vehicle.masses, property) and isinstance(Vehicle.loads, property)
-    with pytest.warns(DeprecationWarning, match="properties now"):
-        assert v.masses() == v.masses
-    with pytest.warns(DeprecationWarning, match="properties now"):
-        assert v.loads() == (5e4, 5e4)
 
 
 @pytest.mark.parametrize(

@@ -24,31 +24,7 @@ from dataclasses import dataclass, field, replace
 from .track import CustomTrack, Track
 from .validate import InputTypeError, check_nonnegative, check_positive, check_real, check_type
 
-__all__ = ["Bogie", "Body", "Vehicle", "Model", "PerWheel", "check_model", "prefixed_errors"]
-
-
-class PerWheel(tuple):
-    """A tuple of one value per wheel, leading wheel first (``Vehicle.masses``, ``Vehicle.loads``).
-
-    ``masses`` and ``loads`` were methods before they became properties like ``offsets`` and
-    ``positions``; calling the tuple (``vehicle.masses()``) still returns it, with a
-    ``DeprecationWarning``.
-
-    Parameters
-    ----------
-    iterable : iterable of float
-        The values, one per wheel (masses [kg] or loads [N]).
-    """
-
-    def __call__(self) -> PerWheel:
-        import warnings
-
-        warnings.warn(
-            "Vehicle.masses() and Vehicle.loads() are properties now: write vehicle.masses, vehicle.loads",
-            DeprecationWarning,
-            stacklevel=2,
-        )
-        return self
+__all__ = ["Bogie", "Body", "Vehicle", "Model", "check_model", "prefixed_errors"]
 
 
 def _per_wheel(name: str, value, n: int | None, check) -> tuple[float, ...] | float:
@@ -298,16 +274,16 @@ class Vehicle:
         return tuple(-a for a in self.offsets)
 
     @property
-    def masses(self) -> PerWheel:
+    def masses(self) -> tuple[float, ...]:
         """Wheel masses ``M_i`` [kg], one per wheel, leading first (``wheel_mass`` spread over the wheels)."""
         m = self.wheel_mass
-        return PerWheel(m if isinstance(m, tuple) else (m,) * self.n_wheels)
+        return m if isinstance(m, tuple) else (m,) * self.n_wheels
 
     @property
-    def loads(self) -> PerWheel:
+    def loads(self) -> tuple[float, ...]:
         """Static loads ``Q0_i`` [N], one per wheel, leading first (``static_load`` spread over the wheels)."""
         q = self.static_load
-        return PerWheel(q if isinstance(q, tuple) else (q,) * self.n_wheels)
+        return q if isinstance(q, tuple) else (q,) * self.n_wheels
 
     @property
     def has_suspension(self) -> bool:
