@@ -30,6 +30,7 @@ import symbogie
 from symbogie.app import cli, output
 from symbogie.model import io, presets
 from symbogie.model import validate as v
+from symbogie.numeric import limits
 
 ROOT = Path(__file__).resolve().parent.parent
 PAPER = presets.mazilu_gheti()
@@ -89,8 +90,8 @@ def test_the_speed_limit_is_where_the_method_still_holds():
     from symbogie.analysis.reference import compare
 
     track = PAPER.track
-    limit = v.speed_limit(track)
-    assert v.kenney_critical_speed(track) == pytest.approx((4 * 400e6 * 6.42e6 / 60.0**2) ** 0.25, rel=1e-12)
+    limit = limits.speed_limit(track)
+    assert limits.kenney_critical_speed(track) == pytest.approx((4 * 400e6 * 6.42e6 / 60.0**2) ** 0.25, rel=1e-12)
     assert limit == pytest.approx(2 * symbogie.critical_speeds(track).speed[0], rel=1e-12)  # 2 V_cr, the true one
     for x in (-3.0, 0.0, 3.0):
         assert compare(track, 2000.0, x, speed=limit, dps=30, integral=False)["rel_residue"] < 1e-10
@@ -107,7 +108,7 @@ def test_resonance_search_over_1e9_hz_is_refused_with_the_estimate(capsys):
     estimate = float(re.search(r"needs about ([0-9.e+]+) GB", err).group(1)) * 1e9
     assert estimate == pytest.approx(resonance_search_bytes(PAPER, 5.0, 1e9), rel=1e-2)
     widest = float(re.search(r"at most ([0-9.e+]+) Hz", err).group(1))
-    assert resonance_search_bytes(PAPER, 5.0, 5.0 + 0.99 * widest) <= v.MEMORY_BUDGET_BYTES
+    assert resonance_search_bytes(PAPER, 5.0, 5.0 + 0.99 * widest) <= limits.MEMORY_BUDGET_BYTES
     with pytest.raises(ValueError, match=r"fmax: a resonance search over 5-1e\+09 Hz \(3 wheels\) needs about"):
         check_resonance_search(PAPER, 5.0, 1e9)
 
@@ -209,7 +210,7 @@ def test_poles_on_the_axis_within_their_error_are_zero():
         (lambda: symbogie.receptance(PAPER, [2e4], [0.0]), r"frequency_hz: 20000\.0 Hz is beyond .* f <= 10000 Hz"),
         (lambda: symbogie.receptance(PAPER.track, [50.0], [0.0], speed=1e300), r"speed: 1e\+300 m/s is beyond"),
         (lambda: symbogie.receptance(PAPER.track, [50.0], [0.0], speed=-1e6), r"speed: -1000000\.0 m/s"),
-        (lambda: v.check_model_ranges(PAPER.with_speed(1e4)), r"vehicle\.speed: 10000\.0 m/s is beyond"),
+        (lambda: limits.check_model_ranges(PAPER.with_speed(1e4)), r"vehicle\.speed: 10000\.0 m/s is beyond"),
         (lambda: symbogie.resonances(PAPER, fmin=5.0, fmax=1e9), r"fmax: a resonance search over 5-1e\+09 Hz"),
         (lambda: symbogie.resonances(PAPER, fmin=5.0, fmax=2e4, df=1.0), r"fmax: 20000\.0 Hz is beyond"),
         (lambda: v.check_positions_max("x", 1e300), r"x: \|x\| = 1e\+300 m is beyond"),
@@ -332,7 +333,7 @@ def test_fuzzed_model_files_give_a_result_or_one_clean_line(capsys, tmp_path_fac
         assert all_finite(result) and len(result["frequency_hz"]) == 2
         assert sorted(os.listdir(d)) == ["m.toml", "out.json"]
         model = io.load_model(path)  # accepted: the model is inside every documented range
-        assert v.check_model_ranges(model) is model
+        assert limits.check_model_ranges(model) is model
         a = np.asarray(result["contact_force"])
         api = symbogie.frf(model, [50.0, 70.0]).contact_force
         np.testing.assert_allclose(a[..., 0] + 1j * a[..., 1], api, rtol=1e-12, atol=0)
@@ -563,7 +564,7 @@ def test_receptance_at_the_edges_of_the_ranges_agrees_with_mpmath(name):
     from symbogie.analysis.reference import compare
 
     track = EDGES[name]
-    limit = v.speed_limit(track)
+    limit = limits.speed_limit(track)
     worst = 0.0
     for V, f in ((0.0, v.FREQUENCY_MAX_HZ), (limit, 2000.0), (limit, v.FREQUENCY_MAX_HZ), (-limit, 1.0)):
         for x in (-3.0, 0.0, 3.0):
@@ -623,7 +624,7 @@ def _vehicle_edges():
         out[f"vehicle.wheel_mass {end}"] = replace(veh, wheel_mass=R["vehicle.wheel_mass"][k])
         out[f"vehicle.contact_stiffness {end}"] = replace(veh, contact_stiffness=R["vehicle.contact_stiffness"][k])
         out[f"vehicle.axle_spacing {end}"] = replace(veh, axle_spacing=(R["vehicle.axle_spacing"][k],) * 2)
-    out["speed at the limit"] = replace(veh, speed=v.speed_limit(PAPER.track))
+    out["speed at the limit"] = replace(veh, speed=limits.speed_limit(PAPER.track))
     return out
 
 
@@ -653,7 +654,7 @@ def test_every_shipped_model_lies_inside_the_ranges():
         models[name] = replace(PAPER, track=getattr(presets, name)())
     assert len(models) >= 12
     for name, model in models.items():
-        assert v.check_model_ranges(model) is model, name
+        assert limits.check_model_ranges(model) is model, name
 
 
 # -- fuzz: the Python functions the ranges guard -----------------------------------------------------------------

@@ -21,8 +21,8 @@ import symbogie
 from symbogie import presets
 from symbogie.analysis.reference import compare
 from symbogie.analysis.resonance import resonances, resonances_over_speeds
-from symbogie.model import validate as v
 from symbogie.model.validate import InputTypeError
+from symbogie.numeric import limits
 
 TRACKS = {
     "paper": presets.mazilu_gheti_track(),
@@ -46,19 +46,19 @@ def _expected_limit(track):
 @pytest.mark.parametrize("name", sorted(TRACKS))
 def test_the_speed_limit_is_twice_the_critical_speed(name):
     track = TRACKS[name]
-    assert v.critical_speed(track) == symbogie.critical_speeds(track).speed[0]
-    assert v.speed_limit(track) == pytest.approx(_expected_limit(track), rel=1e-14)
+    assert limits.critical_speed(track) == symbogie.critical_speeds(track).speed[0]
+    assert limits.speed_limit(track) == pytest.approx(_expected_limit(track), rel=1e-14)
     # the dampings do not enter: a scaled track has the same limit
-    assert v.speed_limit(track.with_damping_scaled(0.3)) == v.speed_limit(track)
+    assert limits.speed_limit(track.with_damping_scaled(0.3)) == limits.speed_limit(track)
 
 
 def test_kenney_is_the_one_layer_value_and_below_the_paper_tracks():
     one = presets.one_layer()
-    assert v.critical_speed(one) == pytest.approx(v.kenney_critical_speed(one), rel=1e-12)
+    assert limits.critical_speed(one) == pytest.approx(limits.kenney_critical_speed(one), rel=1e-12)
     paper = TRACKS["paper"]
-    assert v.kenney_critical_speed(paper) == pytest.approx(1299.685, abs=1e-3)
-    assert v.critical_speed(paper) == pytest.approx(1377.820, abs=1e-3)  # pads, sleepers and ballast
-    assert v.critical_speed(TRACKS["slab"]) < 0.5 * v.kenney_critical_speed(TRACKS["slab"])
+    assert limits.kenney_critical_speed(paper) == pytest.approx(1299.685, abs=1e-3)
+    assert limits.critical_speed(paper) == pytest.approx(1377.820, abs=1e-3)  # pads, sleepers and ballast
+    assert limits.critical_speed(TRACKS["slab"]) < 0.5 * limits.kenney_critical_speed(TRACKS["slab"])
 
 
 @pytest.mark.parametrize("name, inside", [("paper", 1e-9), ("slab", 1e-9), ("timoshenko", 1e-6)])
@@ -70,7 +70,7 @@ def test_receptance_just_inside_the_limit_agrees_with_mpmath(name, inside):
     (docs/limits.md), so that track is checked 1e-6 inside.
     """
     track = TRACKS[name]
-    V = v.speed_limit(track) * (1.0 - inside)
+    V = limits.speed_limit(track) * (1.0 - inside)
     worst = 0.0
     for f in (0.0, 50.0):
         for x in (-3.0, 0.0, 3.0):
@@ -81,7 +81,7 @@ def test_receptance_just_inside_the_limit_agrees_with_mpmath(name, inside):
 @pytest.mark.parametrize("name", sorted(TRACKS))
 def test_a_speed_just_outside_the_limit_is_refused_with_the_field_and_the_limit(name):
     track = TRACKS[name]
-    limit = v.speed_limit(track)
+    limit = limits.speed_limit(track)
     with pytest.raises(ValueError, match=rf"^speed: .* m/s is beyond the valid range \|V\| <= {limit:.6g} m/s"):
         symbogie.receptance(track, [50.0], [0.0], speed=limit * (1.0 + 1e-9))
     model = symbogie.Model(track, presets.mazilu_gheti().vehicle)

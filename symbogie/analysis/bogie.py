@@ -32,7 +32,8 @@ import numpy as np
 
 from ..model.vehicle import Model, check_model
 from ..numeric.green import green, track_roots
-from ..numeric.receptance import as_frequencies, as_positions, check_limits
+from ..numeric.limits import check_limits
+from ..numeric.receptance import as_frequencies, as_positions
 from ..numeric.results import ArrayResult, axes, jsonable
 from ..numeric.vehicle import wheel_receptance
 

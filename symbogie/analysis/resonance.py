@@ -69,8 +69,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..model.validate import MEMORY_BUDGET_BYTES, check_positive
+from ..model.validate import check_positive
 from ..model.vehicle import Model, check_model
+from ..numeric.limits import MEMORY_BUDGET_BYTES
 from ..numeric.parallel import (
     IN_FLIGHT,
     MIN_ELEMENTS,

@@ -15,7 +15,7 @@ with ``x_k``, ``y_k`` the right and left eigenvectors of ``mu_k``. An imaginary 
 ratio 0) instead of a tiny negative value that would read as a growing mode.
 
 The module also bounds what a resonance search may cost: :func:`check_resonance_search` refuses up
-front a band whose real-axis scan would not fit :data:`symbogie.model.validate.MEMORY_BUDGET_BYTES`,
+front a band whose real-axis scan would not fit :data:`symbogie.numeric.limits.MEMORY_BUDGET_BYTES`,
 with the estimate (instead of a ``MemoryError`` deep inside).
 """
 
@@ -23,7 +23,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..model.validate import MEMORY_BUDGET_BYTES, check_frequencies_max, check_memory
+from ..model.validate import check_frequencies_max
+from ..numeric.limits import MEMORY_BUDGET_BYTES, check_memory
 from ..numeric.parallel import IN_FLIGHT
 from .bogie import system_matrix
 

@@ -190,7 +190,7 @@ def parse_count(field: str, text: str) -> int:
 def _model(args):
     """The model of ``args.model``, with ``--speed`` applied, every value checked against its valid range."""
     from ..model.io import resolve_model
-    from ..model.validate import check_model_ranges, check_speed
+    from ..numeric.limits import check_model_ranges, check_speed
 
     model = resolve_model(args.model)
     if getattr(args, "speed", None) is not None:

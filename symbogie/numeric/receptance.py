@@ -8,9 +8,10 @@ from ..model.track import CustomTrack, Track
 from ..model.validate import InputTypeError, check_real
 from ..model.vehicle import Model
 from .green import green, track_roots
+from .limits import check_limits
 from .results import Receptance
 
-__all__ = ["receptance", "as_frequencies", "as_positions", "as_real_1d", "check_limits", "track_and_speed"]
+__all__ = ["receptance", "as_frequencies", "as_positions", "as_real_1d", "track_and_speed"]
 
 
 def as_frequencies(frequency_hz, name: str = "frequency_hz") -> np.ndarray:
@@ -132,40 +133,6 @@ def track_and_speed(model, speed):
     else:
         raise InputTypeError(f"model: expected a Model or a Track, got {model!r}")
     return track, check_real("speed", speed)
-
-
-def check_limits(
-    track, speed: float, frequency_hz=None, speed_name: str = "speed", frequency_name: str = "frequency_hz"
-):
-    """Refuse up front a speed or frequency outside the documented valid range (docs/limits.md).
-
-    ``|V| <= 2 v_cr`` (:func:`symbogie.model.validate.check_speed`, ``v_cr = (4 k1 EI /
-    m1^2)^(1/4)``) and ``f <= FREQUENCY_MAX_HZ`` [Hz]: where the receptance is checked against
-    the mpmath reference, instead of an overflow or a failed root search deep inside.
-
-    Parameters
-    ----------
-    track : Track
-        The track.
-    speed : float
-        ``V`` [m/s].
-    frequency_hz : array_like, optional
-        Frequencies [Hz] (already validated as finite and >= 0).
-    speed_name, frequency_name : str, optional
-        Field names used in the messages.
-
-    Raises
-    ------
-    ValueError
-        Naming the field, the value and the valid range (or an empty frequency array).
-    """
-    from ..model.validate import check_frequencies_max, check_speed
-
-    check_speed(speed_name, speed, track)
-    if frequency_hz is not None:
-        if not np.size(frequency_hz):
-            raise ValueError(f"{frequency_name}: expected at least one frequency [Hz], got an empty array")
-        check_frequencies_max(frequency_name, float(np.max(frequency_hz)))
 
 
 def receptance(model, frequency_hz, x, speed=None) -> np.ndarray:

@@ -43,7 +43,6 @@ import math
 
 import numpy as np
 
-from ..model import validate as _validate
 from ..model.track import Mass, Spring, Track
 from .peaks import local_maxima
 
@@ -56,7 +55,6 @@ __all__ = [
     "flat_branch_count",
     "phase_speed_minima",
     "phase_speed_shoulders",
-    "lowest_critical_speed",
     "moving_operator",
 ]
 
@@ -531,62 +529,6 @@ def phase_speed_shoulders(track: Track, min_slope: float = -0.5):
                 out.append({"speed": w / qs, "wavenumber": qs, "omega": w, "branch": n, "slope": val})
     out.sort(key=lambda d: d["speed"])
     return out
-
-
-#: Lowest critical speeds [m/s] already computed, by the track's undamped data (see :func:`lowest_critical_speed`).
-_LOWEST: dict = {}
-#: Most entries kept in that cache (it is emptied when full).
-LOWEST_CACHE_SIZE = 4096
-
-
-def _undamped_key(track: Track):
-    """What the branches depend on: the rail and every layer but its damping."""
-    layers = tuple(
-        ("spring", x.stiffness, x.shear_stiffness) if isinstance(x, Spring) else ("mass", x.mass, x.bending_stiffness)
-        for x in track.support
-    )
-    return (track.rail, layers)
-
-
-def lowest_critical_speed(track: Track) -> float:
-    """The lowest critical speed ``V_cr`` [m/s] of the undamped track: the speed limit's reference.
-
-    The smallest ``speed`` of :func:`phase_speed_minima` (the same number as
-    ``symbogie.critical_speeds(track).speed[0]``), cached per track: the dampings do not
-    enter, so a track with its dampings scaled (a slider of notebook 03) costs a dictionary
-    look-up, and a new track about 3 ms. Without an interior minimum (none of the variants
-    of the presets; a soft Timoshenko rail, whose phase speed falls to its shear wave speed,
-    which :func:`symbogie.model.validate.speed_limit` caps separately), or for a track that
-    buckles under a compressive axial force (:func:`branches` refuses it), Kenney's
-    ``(4 k1 EI / m1^2)^(1/4)`` of the rail on its top spring
-    (:func:`symbogie.model.validate.kenney_critical_speed`). Installed as the source of
-    :func:`symbogie.model.validate.critical_speed` when this module is imported.
-
-    Parameters
-    ----------
-    track : Track
-        The track (dampings ignored).
-
-    Returns
-    -------
-    float
-        ``V_cr`` [m/s].
-    """
-    key = _undamped_key(track)
-    speed = _LOWEST.get(key)
-    if speed is None:
-        try:
-            found = phase_speed_minima(track)
-        except ValueError:  # unstable (buckles): no free waves to match, the receptance is still defined
-            found = []
-        speed = found[0]["speed"] if found else _validate.kenney_critical_speed(track)
-        if len(_LOWEST) >= LOWEST_CACHE_SIZE:
-            _LOWEST.clear()
-        _LOWEST[key] = speed
-    return speed
-
-
-_validate.set_critical_speed_source(lowest_critical_speed)
 
 
 # ---------------------------------------------------------------- moving frame, any arithmetic
