@@ -43,7 +43,7 @@ import baseline  # noqa: E402
 
 import symbogie  # noqa: E402
 from symbogie import Model, Vehicle, presets  # noqa: E402
-from symbogie.analysis.bogie import frf  # noqa: E402
+from symbogie.analysis.frf import frf  # noqa: E402
 from symbogie.numeric import green  # noqa: E402
 
 

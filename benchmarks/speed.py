@@ -41,8 +41,8 @@ from pathlib import Path
 import numpy as np
 
 import symbogie
-from symbogie.analysis.bogie import deflection
 from symbogie.analysis.dispersion import SWEEP_WORKERS_MAX
+from symbogie.analysis.frf import deflection
 from symbogie.analysis.resonance import resonances, resonances_over_speeds
 from symbogie.model import presets
 from symbogie.numeric import precision

@@ -14,8 +14,8 @@ The numeric floors never import SymPy at module level (a new support chain's
 kernel is generated once, through a lazy import).
 """
 
-from .analysis.bogie import FRF, deflection, frf
 from .analysis.dispersion import CriticalSpeeds, Dispersion, SpeedSweep, critical_speeds, dispersion, speed_sweep
+from .analysis.frf import FRF, deflection, frf
 from .analysis.resonance import DampingStudy, Resonances, damping_study, resonances
 from .config import get_option, options
 from .model import presets

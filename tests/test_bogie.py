@@ -1,4 +1,4 @@
-"""The bogie on the track (symbogie.analysis.bogie) against independent routes.
+"""The bogie on the track (symbogie.analysis.frf) against independent routes.
 
 References used here never touch the generated kernels: ``symbogie.analysis.reference``
 (mpmath roots of the characteristic polynomial assembled directly from the
@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from symbogie import Model, Vehicle, presets
-from symbogie.analysis.bogie import deflection, frf, receptance_matrix, roughness_phase, system_matrix
+from symbogie.analysis.frf import deflection, frf, receptance_matrix, roughness_phase, system_matrix
 from symbogie.analysis.reference import green_from_roots, integral_green, reference_roots, residue_green
 
 RTOL = 1e-9  # the brief's bound; the fast kernel agrees with mpmath to ~1e-12 here

@@ -23,7 +23,7 @@ from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.text import Text  # noqa: E402
 
 from symbogie.analysis.audit import candidate_model  # noqa: E402
-from symbogie.analysis.bogie import deflection, frf  # noqa: E402
+from symbogie.analysis.frf import deflection, frf  # noqa: E402
 from symbogie.analysis.resonance import damping_study, frf_peaks, resonances  # noqa: E402
 from symbogie.app import plotting, widgets  # noqa: E402
 from symbogie.app.reproduce import single_wheel  # noqa: E402

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from symbogie.analysis import poles
-from symbogie.analysis.bogie import frf
+from symbogie.analysis.frf import frf
 from symbogie.analysis.resonance import coupled_poles
 from symbogie.model import presets
 

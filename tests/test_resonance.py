@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from symbogie import Model, Vehicle, presets
-from symbogie.analysis.bogie import frf
+from symbogie.analysis.frf import frf
 from symbogie.analysis.reference import residue_green
 from symbogie.analysis.resonance import coupled_poles, damping_study, frf_peaks, pole_count, resonances
 
@@ -160,7 +160,7 @@ def test_damped_poles_are_zeros_of_det_A(preset):
     r = resonances(preset, undamped=False)
     assert r.poles_hz.size == 3
     assert np.all(r.damping_ratio > 0.01)
-    from symbogie.analysis.bogie import system_matrix
+    from symbogie.analysis.frf import system_matrix
 
     for p in r.poles_hz:
         for d in (0.0, 1e-3):
@@ -302,7 +302,7 @@ def test_48_wheel_poles_are_zeros_of_det_A_and_independent_of_the_chunk_size(mon
     scanning A in chunks of 64 frequencies instead of the memory budget's gives the same poles (within
     the Newton tolerance, 1e-9 |p|, and the conditioning of the clusters)."""
     from symbogie.analysis import resonance as res_mod
-    from symbogie.analysis.bogie import system_matrix
+    from symbogie.analysis.frf import system_matrix
 
     model = _train(48)
     with warnings.catch_warnings():

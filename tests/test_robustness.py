@@ -410,12 +410,12 @@ def test_fuzzed_resonance_flags(capsys, fmin, fmax, speed, undamped):
 
 # -- the last resort -----------------------------------------------------------------------------------------
 def test_an_unexpected_exception_is_one_line_saying_it_is_a_bug(capsys, monkeypatch, tmp_path):
-    import symbogie.analysis.bogie as bogie
+    import symbogie.analysis.frf as frf_module
 
     def boom(*a, **k):
         raise ZeroDivisionError("injected")
 
-    monkeypatch.setattr(bogie, "deflection", boom)
+    monkeypatch.setattr(frf_module, "deflection", boom)
     rc, out, err = run(capsys, "deflection", "mazilu-gheti", "-o", tmp_path / "w.csv", "--csv")
     assert rc == 1 and out == "" and err.count("\n") == 1
     assert err.startswith(f"symbogie: internal error (a bug in symbogie {symbogie.__version__}")

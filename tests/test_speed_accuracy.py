@@ -17,7 +17,7 @@ from hypothesis import strategies as st
 
 from symbogie import frf, presets, receptance
 from symbogie.analysis import reference as ref
-from symbogie.analysis.bogie import _solve
+from symbogie.analysis.frf import _solve
 from symbogie.numeric.green import track_roots
 
 TOL = 1e-10

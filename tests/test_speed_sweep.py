@@ -136,7 +136,7 @@ def test_swept_poles_equal_an_independent_search_at_every_speed(swept):
 
 
 def test_swept_poles_are_zeros_of_det_A(swept):
-    from symbogie.analysis.bogie import system_matrix
+    from symbogie.analysis.frf import system_matrix
 
     model, speeds, out, _ = swept
     for V, r in list(zip(speeds, out))[::3]:

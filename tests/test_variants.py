@@ -214,7 +214,7 @@ def test_frf_deflection_resonances_and_damping_study_run_on_variants(name):
     res = symbogie.resonances(m, fmin=5.0, fmax=200.0)
     assert len(res.frequency_hz) >= 1
     # each (undamped, the default) resonance is a zero of det A(w) of the undamped system
-    from symbogie.analysis.bogie import system_matrix
+    from symbogie.analysis.frf import system_matrix
 
     und = m.with_damping_scaled(0.0)
     for p in np.atleast_1d(res.poles_hz)[:3]:

@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 
 from symbogie import Model, Vehicle, presets
-from symbogie.analysis.bogie import frf, receptance_matrix, roughness_phase, system_matrix, vehicle_receptance
+from symbogie.analysis.frf import frf, receptance_matrix, roughness_phase, system_matrix, vehicle_receptance
 from symbogie.analysis.resonance import mode_label, mode_participation, resonances
 from symbogie.model import io
 from symbogie.model.track import Rail, Spring, Track

@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pytest
 
-from symbogie.analysis.bogie import frf, system_matrix
+from symbogie.analysis.frf import frf, system_matrix
 from symbogie.app import widgets as w
 from symbogie.model.presets import mazilu_gheti
 

@@ -43,7 +43,7 @@ import numpy as np
 from ..model.presets import mazilu_gheti
 from ..model.track import Mass, Spring
 from ..model.vehicle import Model
-from .bogie import frf
+from .frf import frf
 from .poles import eigen_branches, follow_poles, newton
 from .resonance import frf_peaks, resonances
 
@@ -249,7 +249,7 @@ def damped_peaks(model: Model) -> list:
     Raises
     ------
     ValueError
-        If ``V <= 0`` (see :func:`symbogie.analysis.bogie.frf`).
+        If ``V <= 0`` (see :func:`symbogie.analysis.frf.frf`).
     """
     f = np.linspace(BAND_HZ[0], BAND_HZ[1], N_FREQ)
     return frf_peaks(f, frf(model, f).wheel)

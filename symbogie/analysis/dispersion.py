@@ -43,7 +43,7 @@ from ..model.validate import InputTypeError, check_positive
 from ..model.vehicle import Model, check_model
 from ..numeric import wavenumber as _wn
 from ..numeric.receptance import as_positions, as_real_1d
-from .bogie import deflection
+from .frf import deflection
 from .resonance import resonances as _resonances
 
 __all__ = [
@@ -657,7 +657,7 @@ def speed_sweep(
     """Dead-load deflection, its peak and the amplification factor, and the undamped resonances, against speed.
 
     At each speed ``V`` the deflection ``w(x) = sum_j Q0_j G(x - x_j; w = 0, V)``
-    (model notes sec. 6, :func:`symbogie.analysis.bogie.deflection`), its peak
+    (model notes sec. 6, :func:`symbogie.analysis.frf.deflection`), its peak
     over ``x`` and the dynamic amplification factor against the static
     (``V = 0``) peak; for one wheel on one undamped spring layer below the
     critical speed, Kenney's ``w(0) = (P lambda / 2k) / sqrt(1 - alpha^2)``,

@@ -34,7 +34,7 @@ import numpy as np
 from ..model.vehicle import Model, check_model
 from ..numeric.parallel import map_pieces, pieces, with_blas_single_thread
 from ..numeric.vehicle import wheel_receptance
-from .bogie import system_matrix
+from .frf import system_matrix
 
 __all__ = [
     "STEP_TOL_HZ",
@@ -61,7 +61,7 @@ def eigen_branches(model: Model, p_hz):
     Parameters
     ----------
     model : Model
-        Track and vehicle (``A`` as :func:`symbogie.analysis.bogie.system_matrix`).
+        Track and vehicle (``A`` as :func:`symbogie.analysis.frf.system_matrix`).
     p_hz : array_like of complex, shape (n,)
         Complex frequencies ``p = w / 2 pi`` [Hz].
 

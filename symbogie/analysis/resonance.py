@@ -83,7 +83,7 @@ from ..numeric.parallel import (
 from ..numeric.peaks import local_maxima
 from ..numeric.results import Poles, axes
 from ..numeric.vehicle import coupled_coordinates, dynamic_stiffness, vehicle_response
-from .bogie import frf, system_matrix
+from .frf import frf, system_matrix
 from .poles import MERGE_HZ, eigen_branches, follow_poles, newton
 
 __all__ = [
@@ -281,7 +281,7 @@ def pole_count(model: Model, fmin: float, fmax: float, im_max: float, im_min: fl
     Parameters
     ----------
     model : Model
-        Track and vehicle (``A`` as :func:`symbogie.analysis.bogie.system_matrix`).
+        Track and vehicle (``A`` as :func:`symbogie.analysis.frf.system_matrix`).
     fmin, fmax : float
         Real-part limits of the rectangle, ``Re p`` [Hz], ``fmin < fmax``.
     im_max : float

@@ -1,7 +1,7 @@
 """Numbers that are zero within the method's error: poles of an undamped system on the real axis.
 
 A pole ``p`` [Hz] of the coupled system is a zero of an eigenvalue ``mu_k(p)`` of ``A(2 pi p)``
-(:func:`symbogie.analysis.bogie.system_matrix`). ``A`` is evaluated with a relative error of at
+(:func:`symbogie.analysis.frf.system_matrix`). ``A`` is evaluated with a relative error of at
 most ``eps ||A||`` (the receptance agrees with the mpmath reference to ``RECEPTANCE_RTOL`` of
 ``|G(0)|``, docs/limits.md), so by first-order eigenvalue perturbation the pole is certain only to
 
@@ -26,7 +26,7 @@ import numpy as np
 from ..model.validate import check_frequencies_max
 from ..numeric.limits import MEMORY_BUDGET_BYTES, check_memory
 from ..numeric.parallel import IN_FLIGHT
-from .bogie import system_matrix
+from .frf import system_matrix
 
 __all__ = ["RECEPTANCE_RTOL", "pole_error_hz", "zero_within_error", "resonance_search_bytes", "check_resonance_search"]
 

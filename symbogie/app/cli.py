@@ -347,7 +347,7 @@ def _stepped(items, total: int, progress, label: str):
 def cmd_frf(args) -> Streamed:
     import numpy as np
 
-    from ..analysis.bogie import frf
+    from ..analysis.frf import frf
     from ..model.validate import check_frequencies_max, check_roughness_phase
 
     model = _model(args)
@@ -419,7 +419,7 @@ def _checked_positions(text):
 def cmd_deflection(args) -> Streamed:
     import numpy as np
 
-    from ..analysis.bogie import deflection
+    from ..analysis.frf import deflection
 
     model = _model(args)
     x = _positions(args, model)

@@ -32,7 +32,7 @@ __all__ = [
     "parameter_label",
 ]
 
-#: FRF quantities: attribute of :class:`symbogie.analysis.bogie.FRF` -> (axis label with units, symbol).
+#: FRF quantities: attribute of :class:`symbogie.analysis.frf.FRF` -> (axis label with units, symbol).
 QUANTITIES = {
     "wheel": (r"wheel $|z_i / r_0|$ [m/m]", "z"),
     "rail": (r"rail under wheel $|w_i / r_0|$ [m/m]", "w"),
@@ -156,7 +156,7 @@ def plot_frf(ax, frf_result, quantity: str = "wheel", wheels=None, label: str | 
     Parameters
     ----------
     ax : matplotlib.axes.Axes
-    frf_result : symbogie.analysis.bogie.FRF
+    frf_result : symbogie.analysis.frf.FRF
         From :func:`symbogie.frf`.
     quantity : {'wheel', 'rail', 'contact_force'}
         ``z_i / r0`` [m/m], ``w_i / r0`` [m/m] or ``dQ_i / r0`` [N/m].
@@ -315,7 +315,7 @@ def undamped_frf_figure(
 
     Parameters
     ----------
-    frf_result : symbogie.analysis.bogie.FRF
+    frf_result : symbogie.analysis.frf.FRF
         FRF of the undamped model.
     resonances_hz : sequence of float
         Computed resonances [Hz] (solid lines).
@@ -343,7 +343,7 @@ def damped_frf_figure(frf_result, peaks_hz=None, title: str | None = None):
 
     Parameters
     ----------
-    frf_result : symbogie.analysis.bogie.FRF
+    frf_result : symbogie.analysis.frf.FRF
     peaks_hz : list over wheels of array_like, optional
         Peak frequencies [Hz] of ``|z_i / r0|`` to mark in the wheel panel.
     title : str, optional

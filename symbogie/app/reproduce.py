@@ -144,7 +144,7 @@ def run(out_dir="symbogie-output", progress=True) -> dict:
 
 def _deflection_step(files, model) -> dict:
     """Fig. 2 data: deflection [m] at V = 60 m/s, V = 0 and under a single wheel; written as CSV."""
-    from ..analysis.bogie import deflection
+    from ..analysis.frf import deflection
 
     x = POSITIONS_M
     curves = {
@@ -159,7 +159,7 @@ def _deflection_step(files, model) -> dict:
 
 def _undamped_step(files, model):
     """Fig. 3 data: the undamped resonances and wheel FRFs."""
-    from ..analysis.bogie import frf
+    from ..analysis.frf import frf
     from ..analysis.resonance import resonances
 
     res = resonances(model, undamped=True, fmax=FMAX_HZ, fmin=FMIN_HZ)
@@ -170,7 +170,7 @@ def _undamped_step(files, model):
 
 def _damped_step(files, model):
     """Fig. 4 data: the damped FRFs and the wheel peaks [Hz]."""
-    from ..analysis.bogie import frf
+    from ..analysis.frf import frf
     from ..analysis.resonance import frf_peaks
 
     r1 = frf(model, FREQUENCIES_HZ)
@@ -191,7 +191,7 @@ def _damping_step(files, model):
 def _audit_step(files, r1):
     """The audit and the damped FRFs of its candidates."""
     from ..analysis.audit import audit, candidate_model
-    from ..analysis.bogie import frf
+    from ..analysis.frf import frf
 
     result = audit()
     files.write_text("audit.json", json.dumps(result, indent=1) + "\n")

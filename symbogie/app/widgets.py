@@ -20,7 +20,7 @@ Everything a callback does is a plain function here with a unit test:
 
 Poles. A pole is a complex frequency ``f = w / (2 pi)`` [Hz] where the
 coupled system matrix ``A(w) = G(w) + diag(G_H + G_w,i)`` (model notes sec. 6,
-:func:`symbogie.analysis.bogie.system_matrix`) is singular; ``Im f > 0`` is a decaying
+:func:`symbogie.analysis.frf.system_matrix`) is singular; ``Im f > 0`` is a decaying
 mode for ``exp(i w t)``. The widgets compute no pole of their own: a fresh start is
 :func:`symbogie.analysis.resonance.coupled_poles` over the frequency band, and a slider
 move follows the previous poles with :func:`symbogie.analysis.poles.follow_poles` (Newton
@@ -47,7 +47,7 @@ import numpy as np
 
 from ..analysis.audit import PARAMETERS as AUDIT_SYMBOLS
 from ..analysis.audit import candidate_model
-from ..analysis.bogie import FRF, frf
+from ..analysis.frf import FRF, frf
 from ..analysis.poles import follow_poles, pole_modes
 from ..analysis.resonance import coupled_poles, frf_peaks
 from ..model import presets
