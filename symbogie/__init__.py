@@ -14,9 +14,10 @@ The numeric floors never import SymPy at module level (a new support chain's
 kernel is generated once, through a lazy import).
 """
 
+from .analysis.damping import DampingStudy, damping_study
 from .analysis.dispersion import CriticalSpeeds, Dispersion, SpeedSweep, critical_speeds, dispersion, speed_sweep
 from .analysis.frf import FRF, deflection, frf
-from .analysis.resonance import DampingStudy, Resonances, damping_study, resonances
+from .analysis.resonance import Resonances, resonances
 from .config import get_option, options
 from .model import presets
 from .model.io import load_model, save_model

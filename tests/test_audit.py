@@ -8,7 +8,7 @@ import pytest
 from symbogie import presets
 from symbogie.analysis.audit import PAPER_RESONANCES_HZ, TOLERANCE_HZ, audit, candidate_model, scan
 from symbogie.analysis.frf import frf
-from symbogie.analysis.resonance import frf_peaks
+from symbogie.analysis.peaks import frf_peaks
 
 
 @pytest.fixture(scope="module")

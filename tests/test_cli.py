@@ -342,7 +342,9 @@ def test_reproduce_writes_every_file_and_nothing_else(reproduced):
 
 
 def test_reproduce_summary_numbers_are_the_api_numbers(reproduced):
-    from symbogie.analysis.resonance import damping_study, frf_peaks, resonances
+    from symbogie.analysis.damping import damping_study
+    from symbogie.analysis.peaks import frf_peaks
+    from symbogie.analysis.resonance import resonances
     from symbogie.app.reproduce import FREQUENCIES_HZ
 
     out, p = reproduced
@@ -411,12 +413,12 @@ def test_reproduce_data_files_are_the_api_curves(reproduced):
 
 def test_reproduce_failure_midway_leaves_no_files(capsys, tmp_path, monkeypatch):
     pytest.importorskip("symbogie.analysis.audit")
-    import symbogie.analysis.resonance
+    import symbogie.analysis.damping
 
     def boom(*a, **k):
         raise ValueError("damping_study: injected failure")
 
-    monkeypatch.setattr(symbogie.analysis.resonance, "damping_study", boom)
+    monkeypatch.setattr(symbogie.analysis.damping, "damping_study", boom)
     existing = tmp_path / "keep"
     existing.mkdir()
     (existing / "mine.txt").write_text("x")

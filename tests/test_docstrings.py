@@ -73,6 +73,18 @@ MODULES = [
     "symbogie.sweep.runner",
     "symbogie.sweep.plotting",
     "symbogie.app.commands.sweep",
+    "symbogie.config",
+    "symbogie.numeric.characteristic",
+    "symbogie.numeric.limits",
+    "symbogie.symbolic.spec",
+    "symbogie.analysis.box",
+    "symbogie.analysis.scan",
+    "symbogie.analysis.counting",
+    "symbogie.analysis.pole_search",
+    "symbogie.analysis.peaks",
+    "symbogie.analysis.modes",
+    "symbogie.analysis.continuation",
+    "symbogie.analysis.damping",
 ]
 
 #: Parameter names that carry a physical quantity: the documentation must give

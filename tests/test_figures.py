@@ -23,8 +23,10 @@ from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.text import Text  # noqa: E402
 
 from symbogie.analysis.audit import candidate_model  # noqa: E402
+from symbogie.analysis.damping import damping_study  # noqa: E402
 from symbogie.analysis.frf import deflection, frf  # noqa: E402
-from symbogie.analysis.resonance import damping_study, frf_peaks, resonances  # noqa: E402
+from symbogie.analysis.peaks import frf_peaks  # noqa: E402
+from symbogie.analysis.resonance import resonances  # noqa: E402
 from symbogie.app import plotting, widgets  # noqa: E402
 from symbogie.app.reproduce import single_wheel  # noqa: E402
 from symbogie.model import presets  # noqa: E402

@@ -20,8 +20,12 @@ from hypothesis import strategies as st
 from test_resonance import _train  # the four-axle cars of benchmarks/run.py
 
 import symbogie
-from symbogie.analysis import dispersion, resonance
-from symbogie.analysis.resonance import MERGE_HZ, SHARE, _peak_windows, _shows_as_peak, _smin_at, resonances
+from symbogie.analysis import dispersion, pole_search
+from symbogie.analysis.box import SearchBox, default_im_max
+from symbogie.analysis.peaks import SHARE, peak_windows, shows_as_peak
+from symbogie.analysis.poles import MERGE_HZ
+from symbogie.analysis.resonance import resonances
+from symbogie.analysis.scan import smin_at
 from symbogie.model import presets
 from symbogie.numeric import parallel
 from symbogie.numeric.peaks import local_maxima
@@ -87,7 +91,7 @@ def test_scan_and_search_are_bit_identical_on_one_thread_and_two(use_threads):
         use_threads(threads)
         with warnings.catch_warnings():
             warnings.simplefilter("error")
-            out[threads] = (_smin_at(model, f), resonances(_train(12)))
+            out[threads] = (smin_at(model, f), resonances(_train(12)))
     assert np.array_equal(out[1][0], out[2][0])
     assert np.array_equal(out[1][1].poles_hz, out[2][1].poles_hz)
     assert out[1][1].count == out[2][1].count == out[1][1].poles_hz.size
@@ -125,7 +129,7 @@ def _windows_apart(model, poles, n_local=201):
     shows = np.zeros(poles.size, dtype=bool)
     for k, p in enumerate(poles):
         F = p.real + half[k] * t
-        gain = np.where(F > 0, 1.0 / np.where(F > 0, _smin_at(model, np.abs(F)), 1.0), -np.inf)
+        gain = np.where(F > 0, 1.0 / np.where(F > 0, smin_at(model, np.abs(F)), 1.0), -np.inf)
         for fp in F[local_maxima(gain)]:
             j = int(np.argmin(np.abs(poles - fp)))
             if abs(poles[j] - p) <= MERGE_HZ + SHARE * abs(poles[j].imag):
@@ -145,7 +149,7 @@ def _windows_apart(model, poles, n_local=201):
 def test_shared_windows_sample_each_window_at_least_as_finely(centre, half, n_local):
     c = np.array(centre)
     h = np.array(half[: c.size])
-    grids, where = _peak_windows(c, h, n_local)
+    grids, where = peak_windows(c, h, n_local)
     assert sum(g.size for g in grids) <= c.size * n_local  # never more points than apart
     for k in range(c.size):
         gi, sl = where[k]
@@ -178,8 +182,8 @@ def test_shared_windows_decide_as_windows_sampled_apart(case):
     m = make()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        poles = resonance._find_poles(m, fmin, fmax, im_max or resonance._default_im_max(m, fmax))[0]
-    shows, _ = _shows_as_peak(m, poles)
+        poles = pole_search.find_poles(m, SearchBox(fmin, fmax, im_max or default_im_max(m, fmax)))[0]
+    shows, _ = shows_as_peak(m, poles)
     assert np.array_equal(shows, _windows_apart(m, poles))
     assert int(np.sum(~shows)) >= n_suppressed and shows.size > 0
 
@@ -299,7 +303,7 @@ def test_count_beside_the_scan_gives_the_same_count_and_warns_the_same(monkeypat
     def boundary_through_a_pole(*args):
         raise ArithmeticError("pole_count: det A is singular on the boundary")
 
-    monkeypatch.setattr(resonance, "_piecewise_count", boundary_through_a_pole)
+    monkeypatch.setattr(pole_search, "piecewise_count", boundary_through_a_pole)
     use_threads(2)
     with pytest.warns(RuntimeWarning, match="singular on the boundary"):
         r = resonances(model)

@@ -1,6 +1,6 @@
 """symbogie.analysis.poles: following poles from known ones gives the poles a fresh search finds.
 
-The reference is :func:`symbogie.analysis.resonance.coupled_poles` (a search of the
+The reference is :func:`symbogie.analysis.pole_search.coupled_poles` (a search of the
 complex plane from scratch, counted by the argument principle), and for one wheel the
 half-power width of the FRF peak, a physical property independent of any pole code:
 a pole ``f_r + i g`` [Hz] gives a peak of half-power half-width ``g``.
@@ -13,7 +13,7 @@ import pytest
 
 from symbogie.analysis import poles
 from symbogie.analysis.frf import frf
-from symbogie.analysis.resonance import coupled_poles
+from symbogie.analysis.pole_search import coupled_poles
 from symbogie.model import presets
 
 

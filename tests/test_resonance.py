@@ -13,9 +13,13 @@ import numpy as np
 import pytest
 
 from symbogie import Model, Vehicle, presets
+from symbogie.analysis.counting import pole_count
+from symbogie.analysis.damping import damping_study
 from symbogie.analysis.frf import frf
+from symbogie.analysis.peaks import frf_peaks
+from symbogie.analysis.pole_search import coupled_poles
 from symbogie.analysis.reference import residue_green
-from symbogie.analysis.resonance import coupled_poles, damping_study, frf_peaks, pole_count, resonances
+from symbogie.analysis.resonance import resonances
 
 
 @pytest.fixture(scope="module")
@@ -301,7 +305,7 @@ def test_48_wheel_poles_are_zeros_of_det_A_and_independent_of_the_chunk_size(mon
     poles 10 mHz wide), the argument principle counts as many, and
     scanning A in chunks of 64 frequencies instead of the memory budget's gives the same poles (within
     the Newton tolerance, 1e-9 |p|, and the conditioning of the clusters)."""
-    from symbogie.analysis import resonance as res_mod
+    from symbogie.analysis import scan
     from symbogie.analysis.frf import system_matrix
 
     model = _train(48)
@@ -314,7 +318,7 @@ def test_48_wheel_poles_are_zeros_of_det_A_and_independent_of_the_chunk_size(mon
         s0, s1 = (np.linalg.svd(system_matrix(und, 2 * np.pi * np.array([p + d]))[0], compute_uv=False)
                   for d in (0.0, 0.5))
         assert s0[-1] / s0[0] <= 1e-6 * s1[-1] / s1[0]
-    monkeypatch.setattr(res_mod, "MEMORY_BUDGET_BYTES", 1)  # chunks of 64 frequencies
+    monkeypatch.setattr(scan, "MEMORY_BUDGET_BYTES", 1)  # chunks of 64 frequencies
     small = resonances(model)
     assert small.count == 48 and small.poles_hz.size == 48
     assert np.max(np.abs(small.poles_hz - r.poles_hz)) <= 1e-9 * 200.0  # Newton: 1e-9 |p|
@@ -324,13 +328,13 @@ def test_count_with_33_samples_per_edge_is_the_number_of_poles(monkeypatch):
     """The contour's bisection is driven by the phase rate tr(A^-1 A'): from 33 samples per edge
     (COUNT_SPACING_HZ huge) the winding number of ten wheels and of a 12-wheel train, damped, is
     still the number of poles Newton finds (an independent method), as with the default sampling."""
-    from symbogie.analysis import resonance as res_mod
+    from symbogie.analysis import counting
 
     ten = Model(presets.mazilu_gheti_track(), Vehicle(60.0, 1000.0, (2.5,) * 9, 1e5, 1.5e9))
     twelve = _train(12)
     n_ten = resonances(ten, check=False).poles_hz.size
     n_twelve = coupled_poles(twelve, 5.0, 200.0).size
     assert (n_ten, n_twelve) == (10, 12)
-    monkeypatch.setattr(res_mod, "COUNT_SPACING_HZ", 1e4)
+    monkeypatch.setattr(counting, "COUNT_SPACING_HZ", 1e4)
     assert pole_count(ten.with_damping_scaled(0.0), 5.0, 200.0, 0.5) == n_ten
     assert pole_count(twelve, 5.0, 200.0, 20.0) == n_twelve

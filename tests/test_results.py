@@ -122,17 +122,14 @@ def test_damping_study_writes_its_grid_as_an_array_and_plots_the_root_locus():
     assert UNIT.search(ax.get_xlabel()) and UNIT.search(ax.get_ylabel())
 
 
-def test_band_arguments_are_fmin_then_fmax_by_keyword_and_the_old_order_still_works():
+def test_band_arguments_are_fmin_then_fmax_by_keyword_only():
     import inspect
-    import warnings
 
     m = presets.mazilu_gheti()
     for fn in (symbogie.resonances, symbogie.damping_study):
-        names = list(inspect.signature(fn).parameters)
+        params = inspect.signature(fn).parameters
+        names = list(params)
         assert names.index("fmin") < names.index("fmax")
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        old = symbogie.resonances(m, True, 100.0, 20.0)  # 0.1: (model, undamped, fmax, fmin)
-    assert any(issubclass(w.category, DeprecationWarning) for w in caught)
-    new = symbogie.resonances(m, True, fmin=20.0, fmax=100.0)
-    assert old.band_hz == new.band_hz and list(old.frequency_hz) == list(new.frequency_hz)
+        assert params["fmin"].kind is params["fmax"].kind is inspect.Parameter.KEYWORD_ONLY
+    with pytest.raises(TypeError):
+        symbogie.resonances(m, True, 100.0, 20.0)  # the order of 0.1, (model, undamped, fmax, fmin): gone

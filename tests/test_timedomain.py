@@ -320,7 +320,7 @@ def test_frf_estimate_converges_as_dt2_and_its_limit_is_the_frequency_domain():
     limit = [(4 * _refit(runs[5e-5], CONVERGENCE_F, s, 0.1) - _refit(runs[1e-4], CONVERGENCE_F, s, 0.1)) / 3
              for s in settles]  # Richardson with the order 2 just shown
     err = [np.abs(h / R - 1) for h in limit]
-    pole = np.asarray(symbogie.analysis.resonance.coupled_poles(model, 40.0, 110.0))
+    pole = np.asarray(symbogie.analysis.pole_search.coupled_poles(model, 40.0, 110.0))
     pole = pole[np.argmin(np.abs(pole.real - 70.0))]
     decay = math.exp(2 * np.pi * pole.imag * 0.15)
     assert 8.0 < decay < 12.0  # the frequency domain's statement (2.44 Hz), not fitted here

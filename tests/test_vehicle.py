@@ -22,7 +22,8 @@ import pytest
 
 from symbogie import Model, Vehicle, presets
 from symbogie.analysis.frf import frf, receptance_matrix, roughness_phase, system_matrix, vehicle_receptance
-from symbogie.analysis.resonance import mode_label, mode_participation, resonances
+from symbogie.analysis.modes import mode_label, mode_participation
+from symbogie.analysis.resonance import resonances
 from symbogie.model import io
 from symbogie.model.track import Rail, Spring, Track
 from symbogie.model.vehicle import Body, Bogie
@@ -457,7 +458,8 @@ def test_argument_principle_counts_coupled_poles_not_the_vehicle_in_the_air():
     four frame modes (6, found by resonances); the vehicle in the air (every wheel free) has 8 modes
     there, the eigenvalues of M^-1 K above the rigid-body ones, computed here independently.
     """
-    from symbogie.analysis.resonance import _A, pole_count
+    from symbogie.analysis.counting import pole_count
+    from symbogie.analysis.scan import system_matrix_hz
 
     m = presets.mazilu_gheti_bogie_body().without_damping()
     M, _, K = matrices(m.vehicle)
@@ -468,7 +470,7 @@ def test_argument_principle_counts_coupled_poles_not_the_vehicle_in_the_air():
     assert pole_count(m, 0.3, 20.0, 2.0) == 6
     corners = [0.3 - 0.5j, 20.0 - 0.5j, 20.0 + 2.0j, 0.3 + 2.0j, 0.3 - 0.5j]
     z = np.concatenate([a + (b - a) * np.linspace(0, 1, 3000, endpoint=False) for a, b in zip(corners, corners[1:])])
-    sign = np.linalg.slogdet(_A(m, np.append(z, z[0])))[0]
+    sign = np.linalg.slogdet(system_matrix_hz(m, np.append(z, z[0])))[0]
     steps = np.angle(sign[1:] / sign[:-1])
     assert np.max(np.abs(steps)) < np.pi / 4  # the phase is resolved: no step can alias
     assert round(np.sum(steps) / (2 * np.pi)) == 6 - n_air

@@ -257,10 +257,11 @@ def test_track_poles_rejects_a_different_structure():
 
 
 def test_poles_match_the_resonance_module_if_present():
-    resonance = pytest.importorskip("symbogie.analysis.resonance", reason="symbogie.analysis.resonance not written yet")
+    from symbogie.analysis.pole_search import coupled_poles
+
     model = w.State(damping_scale=1.0).model()
     ours = w.update(w.State(damping_scale=1.0)).poles_hz
-    theirs = np.asarray(resonance.coupled_poles(model, 40.0, 110.0))
+    theirs = np.asarray(coupled_poles(model, 40.0, 110.0))
     for p in ours:
         assert np.min(np.abs(theirs - p)) < 1e-3
 
@@ -387,20 +388,20 @@ def test_frf_peaks_finds_analytic_maxima():
 
 def test_widgets_and_analyses_give_the_same_poles_and_peaks():
     """The widgets share the analyses' code: no second pole tracker or peak finder in widgets.py."""
-    from symbogie.analysis import resonance
+    from symbogie.analysis import peaks, pole_search
 
-    assert w.frf_peaks is resonance.frf_peaks
+    assert w.frf_peaks is peaks.frf_peaks
     d = w.update(w.State(damping_scale=0.0))
     for state in (w.State(damping_scale=0.3), w.State(damping_scale=1.3, speed=80.0), w.State(spacings=(2.6, 1.9))):
         d = w.update(state, d)
         assert d.how == "followed"
         model = state.model()
-        theirs = resonance.coupled_poles(model, state.fmin, state.fmax)
+        theirs = pole_search.coupled_poles(model, state.fmin, state.fmax)
         assert d.poles_hz.shape == theirs.shape
         # Newton stops at steps below 1e-9 |p|: both ends agree to far better than 1e-7 Hz
         np.testing.assert_allclose(d.poles_hz, theirs, atol=1e-7)
         direct = frf(model, d.frequency_hz)
-        for ours, ref in zip(d.peaks_hz, resonance.frf_peaks(d.frequency_hz, direct.wheel), strict=True):
+        for ours, ref in zip(d.peaks_hz, peaks.frf_peaks(d.frequency_hz, direct.wheel), strict=True):
             np.testing.assert_allclose(ours, ref, rtol=0, atol=1e-9)
     source = open(w.__file__).read()
     for banned in ("def _aberth", "def _newton", "np.linalg.eig(", "y[1:-1] > y[:-2]"):
@@ -495,7 +496,7 @@ def test_throttle_rejects_a_function_that_is_not_callable():
 
 
 def test_shipped_initial_poles_equal_a_fresh_search():
-    from symbogie.analysis.resonance import coupled_poles
+    from symbogie.analysis.pole_search import coupled_poles
 
     state = w.State()
     fresh = np.sort_complex(coupled_poles(state.model(), state.fmin, state.fmax))
@@ -505,7 +506,7 @@ def test_shipped_initial_poles_equal_a_fresh_search():
 
 
 def test_the_first_update_refines_the_shipped_poles_instead_of_searching(monkeypatch):
-    from symbogie.analysis.resonance import coupled_poles
+    from symbogie.analysis.pole_search import coupled_poles
 
     state = w.State(damping_scale=w.damping_slider_to_scale(w.scale_to_damping_slider(1.0)))
     reference = coupled_poles(state.model(), state.fmin, state.fmax)  # before the search is forbidden below

@@ -44,8 +44,9 @@ from ..model.presets import mazilu_gheti
 from ..model.track import Mass, Spring
 from ..model.vehicle import Model
 from .frf import frf
+from .peaks import frf_peaks
 from .poles import eigen_branches, follow_poles, newton
-from .resonance import frf_peaks, resonances
+from .resonance import resonances
 
 __all__ = [
     "PAPER_RESONANCES_HZ",
@@ -244,7 +245,7 @@ def damped_peaks(model: Model) -> list:
     list of ndarray
         One array per wheel, leading first: the local maxima of ``|z_i / r0|``
         [Hz] on :data:`N_FREQ` points of 5..200 Hz, refined by
-        :func:`symbogie.analysis.resonance.frf_peaks`.
+        :func:`symbogie.analysis.peaks.frf_peaks`.
 
     Raises
     ------

@@ -1,6 +1,6 @@
 """Following poles of the coupled system from known ones: Newton on the eigenvalue branches of ``A``.
 
-:func:`symbogie.analysis.resonance.coupled_poles` finds every pole of the coupled
+:func:`symbogie.analysis.pole_search.coupled_poles` finds every pole of the coupled
 bogie-track system in a search rectangle from scratch. When the model changes a little
 (a slider of notebook 03 moves, a parameter of the audit is scanned, the dampings are
 scaled), the poles of the new model are found faster, and without any choice between

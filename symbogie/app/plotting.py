@@ -191,7 +191,7 @@ def plot_poles(ax, study, colorbar: bool = True):
     Parameters
     ----------
     ax : matplotlib.axes.Axes
-    study : symbogie.analysis.resonance.DampingStudy
+    study : symbogie.analysis.damping.DampingStudy
         ``scales`` (n_scales,) and ``poles_hz`` (n_scales, n_poles), complex
         frequencies ``w / 2 pi`` [Hz] with ``Im > 0`` decaying (``exp(i w t)``).
     colorbar : bool
@@ -249,7 +249,7 @@ def plot_peak_tracks(ax, study, band_hz=None):
     Parameters
     ----------
     ax : matplotlib.axes.Axes
-    study : symbogie.analysis.resonance.DampingStudy
+    study : symbogie.analysis.damping.DampingStudy
         ``study.peak_frequency_hz[k][i]`` are the peaks [Hz] of wheel ``i`` at
         ``study.scales[k]``.
     band_hz : tuple of float, optional
@@ -375,8 +375,8 @@ def root_locus_figure(study, title: str | None = None):
 
     Parameters
     ----------
-    study : symbogie.analysis.resonance.DampingStudy
-        From :func:`symbogie.analysis.resonance.damping_study`; poles [Hz].
+    study : symbogie.analysis.damping.DampingStudy
+        From :func:`symbogie.analysis.damping.damping_study`; poles [Hz].
     title : str, optional
         Title of the top panel.
 

@@ -10,7 +10,7 @@
 - ``fig4_damped_frf``: damped FRFs of wheels, rail [m/m] and contact forces [N/m]
   (paper Fig. 4), with the damped wheel peaks;
 - ``root_locus``: coupled poles as all dampings are scaled 0 -> 2, and the damped FRF
-  peaks against the scale (:func:`symbogie.analysis.resonance.damping_study`);
+  peaks against the scale (:func:`symbogie.analysis.damping.damping_study`);
 - ``audit``: :func:`symbogie.analysis.audit.audit` and the FRFs of its candidates;
 
 and writes each as PNG plus CSV or JSON data into ``out_dir``, together with
@@ -171,7 +171,7 @@ def _undamped_step(files, model):
 def _damped_step(files, model):
     """Fig. 4 data: the damped FRFs and the wheel peaks [Hz]."""
     from ..analysis.frf import frf
-    from ..analysis.resonance import frf_peaks
+    from ..analysis.peaks import frf_peaks
 
     r1 = frf(model, FREQUENCIES_HZ)
     peaks = frf_peaks(FREQUENCIES_HZ, r1.wheel)
@@ -181,9 +181,9 @@ def _damped_step(files, model):
 
 def _damping_step(files, model):
     """The damping study, written through the one JSON encoding (:func:`symbogie.app.output.result_dict`)."""
-    from ..analysis import resonance
+    from ..analysis import damping
 
-    study = resonance.damping_study(model, fmax=FMAX_HZ)
+    study = damping.damping_study(model, fmax=FMAX_HZ)
     files.write_text("damping_study.json", json.dumps(result_dict(study), indent=1) + "\n")
     return study
 

@@ -22,11 +22,11 @@ Poles. A pole is a complex frequency ``f = w / (2 pi)`` [Hz] where the
 coupled system matrix ``A(w) = G(w) + diag(G_H + G_w,i)`` (model notes sec. 6,
 :func:`symbogie.analysis.frf.system_matrix`) is singular; ``Im f > 0`` is a decaying
 mode for ``exp(i w t)``. The widgets compute no pole of their own: a fresh start is
-:func:`symbogie.analysis.resonance.coupled_poles` over the frequency band, and a slider
+:func:`symbogie.analysis.pole_search.coupled_poles` over the frequency band, and a slider
 move follows the previous poles with :func:`symbogie.analysis.poles.follow_poles` (Newton
 on the eigenvalue branches of ``A``, as the resonance search does), along the straight
 path between the old and the new widget values, bisected where a step is not safe. The
-peaks are :func:`symbogie.analysis.resonance.frf_peaks`.
+peaks are :func:`symbogie.analysis.peaks.frf_peaks`.
 
 Speed. The live figure is drawn in the browser by bqplot: a slider move sends the
 new curves (float32 arrays, binary) and the browser redraws them; the kernel spends
@@ -48,8 +48,9 @@ import numpy as np
 from ..analysis.audit import PARAMETERS as AUDIT_SYMBOLS
 from ..analysis.audit import candidate_model
 from ..analysis.frf import FRF, frf
+from ..analysis.peaks import frf_peaks
+from ..analysis.pole_search import coupled_poles
 from ..analysis.poles import follow_poles, pole_modes
-from ..analysis.resonance import coupled_poles, frf_peaks
 from ..model import presets
 from ..model.validate import InputTypeError, check_type
 from ..model.validate import check_real as _real
@@ -353,7 +354,7 @@ def build_model(parameter_set=PRINTED, damping_scale=1.0, speed=60.0, n_wheels=3
 
 
 def _quiet_poles(model: Model, fmin: float, fmax: float) -> tuple[np.ndarray, str]:
-    """:func:`~symbogie.analysis.resonance.coupled_poles` with its warnings returned as text (not printed)."""
+    """:func:`~symbogie.analysis.pole_search.coupled_poles` with its warnings returned as text (not printed)."""
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         poles = coupled_poles(model, fmin, fmax)
@@ -363,7 +364,7 @@ def _quiet_poles(model: Model, fmin: float, fmax: float) -> tuple[np.ndarray, st
 def fresh_poles(model: Model, fmin: float = 40.0, fmax: float = 110.0) -> np.ndarray:
     """The poles [Hz] of ``model`` with ``fmin <= Re f <= fmax``, without a previous state.
 
-    This is :func:`symbogie.analysis.resonance.coupled_poles` (search rectangle
+    This is :func:`symbogie.analysis.pole_search.coupled_poles` (search rectangle
     ``fmin..fmax`` by ``-0.5 Hz..0.1 fmax``, or lower for an undamped moving track),
     with its warnings silenced; the app shows them in its status line instead.
 
@@ -513,7 +514,7 @@ class PlotData:
         All three quantities (switching the quantity reuses them).
     peaks_hz : list of ndarray
         Peak frequencies [Hz] of ``magnitude``, per wheel
-        (:func:`symbogie.analysis.resonance.frf_peaks`).
+        (:func:`symbogie.analysis.peaks.frf_peaks`).
     modes : complex ndarray, shape (n_poles, n_wheels)
         Eigenvectors of ``A`` at the poles (where the next update starts from).
     how : str

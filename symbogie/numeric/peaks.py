@@ -1,6 +1,6 @@
 """The one peak test of the package: interior local maxima of a sampled curve.
 
-FRF peaks (:func:`symbogie.analysis.resonance.frf_peaks`), the peaks of the gain
+FRF peaks (:func:`symbogie.analysis.peaks.frf_peaks`), the peaks of the gain
 ``1/sigma_min(A)`` that decide whether a pole shows, the minima of ``sigma_min`` that seed the
 pole search (``local_maxima(-y)``), the shoulders of the dispersion branches
 (:mod:`symbogie.numeric.wavenumber`) and the widgets all use :func:`local_maxima`.

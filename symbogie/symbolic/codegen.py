@@ -1,7 +1,7 @@
 """Code generation: SymPy expressions in, plain NumPy source out.
 
 For a chain (a signature such as ``'SMS'`` or ``'T-S-M-S'``, a
-:class:`symbogie.Track`, or a user's :class:`~symbogie.symbolic.derivation.VariantSpec`)
+:class:`symbogie.Track`, or a user's :class:`~symbogie.symbolic.spec.VariantSpec`)
 the generator emits a module with one function,
 ``coefficients(omega, V, EI, m1, k1, c1, ...)``, that returns the coefficients
 of ``P(lambda)``, ``N(lambda)`` and ``dP/domega`` in descending powers of
@@ -73,7 +73,7 @@ def kernel_source(chain, generator_version: str) -> str:
     ----------
     chain : Track or str or VariantSpec
         A :class:`symbogie.Track`, its signature (``'SMS'``, ``'T-S-M-S'``) or a
-        :class:`~symbogie.symbolic.derivation.VariantSpec` (a user's variant).
+        :class:`~symbogie.symbolic.spec.VariantSpec` (a user's variant).
     generator_version : str
         Written into the module (``GENERATOR_VERSION``); the numeric floor
         loads a cached kernel only if it equals its own.

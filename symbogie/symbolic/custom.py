@@ -67,7 +67,7 @@ def _check_parameters(parameters) -> tuple:
 
 
 def custom_spec(equations, fields, parameters, load_field: int = 0) -> VariantSpec:
-    """Check a user's fixed-frame equations and wrap them as a :class:`~symbogie.symbolic.derivation.VariantSpec`.
+    """Check a user's fixed-frame equations and wrap them as a :class:`~symbogie.symbolic.spec.VariantSpec`.
 
     Parameters
     ----------
