@@ -11,7 +11,7 @@ implementation of issue 5: companion matrices of ``P`` for all frequencies,
 one batched ``numpy.linalg.eigvals``, residues, ``exp`` for every root and
 offset, batched solve. For figures whose code has no frozen copy (poles,
 widget update) the baseline is the same symbogie code with the fast root path
-switched off (``symbogie.numeric.green.FAST_PATH = False``: eigenvalues at every
+switched off (``symbogie.options(fast_path=False)``: eigenvalues at every
 frequency, as the baseline). Times are the minimum over repeats, baseline and
 symbogie runs interleaved so that load from other processes hits both alike.
 Fresh-process figures (cold start, code generation) are wall times of a
@@ -44,7 +44,6 @@ import baseline  # noqa: E402
 import symbogie  # noqa: E402
 from symbogie import Model, Vehicle, presets  # noqa: E402
 from symbogie.analysis.frf import frf  # noqa: E402
-from symbogie.numeric import green  # noqa: E402
 
 
 def _min_time(fn, repeat):
@@ -71,11 +70,8 @@ def with_robust_roots(fn):
     """``fn`` with the fast root path switched off (the eigenvalue baseline inside symbogie)."""
 
     def run():
-        green.FAST_PATH = False
-        try:
+        with symbogie.options(fast_path=False):
             return fn()
-        finally:
-            green.FAST_PATH = True
 
     return run
 
@@ -212,7 +208,7 @@ def main(argv=None) -> int:
     else:
         fn = lambda: resonances(model, undamped=True)  # noqa: E731
         tf, tb = compare(fn, with_robust_roots(fn), max(2, repeat // 2))
-        row("undamped resonances (poles 5-200 Hz)", tf, tb, note="baseline: FAST_PATH off")
+        row("undamped resonances (poles 5-200 Hz)", tf, tb, note="baseline: fast_path off")
 
     # 4. 48-wheel train
     t48 = train(48)
@@ -233,7 +229,7 @@ def main(argv=None) -> int:
             return widgets.update(widgets.State(damping_scale=float(next(scales))), start)
 
         tf, tb = compare(step, with_robust_roots(step), repeat)
-        row("widget update (notebook 03), 2,000 points", tf, tb, ("time", 0.05), note="baseline: FAST_PATH off")
+        row("widget update (notebook 03), 2,000 points", tf, tb, ("time", 0.05), note="baseline: fast_path off")
 
     # 6. cold start
     walls = [fresh_process(COLD_START) for _ in range(3)]

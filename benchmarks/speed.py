@@ -133,23 +133,19 @@ def train_search(t48, repeat: int) -> None:
     """``resonances(t48)`` with the default threads and on one thread, interleaved ``repeat`` times each."""
     from symbogie.numeric import parallel
 
-    saved = parallel.THREADS
     times: dict = {None: [], 1: []}
     cpu: dict = {None: [], 1: []}
     out: dict = {}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         resonances(t48)  # caches outside the measurement
-        try:
-            for _ in range(repeat):
-                for threads in (None, 1):
-                    parallel.THREADS = threads
+        for _ in range(repeat):
+            for threads in (None, 1):
+                with symbogie.options(threads=threads):
                     c = time.process_time()
                     out[threads], t, st = timed(lambda: resonances(t48))
                     times[threads].append(t)
                     cpu[threads].append(time.process_time() - c)
-        finally:
-            parallel.THREADS = saved
     r = out[None]
     equal = np.array_equal(r.poles_hz, out[1].poles_hz) and r.count == out[1].count
     med = float(np.median(times[None]))

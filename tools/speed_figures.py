@@ -102,9 +102,8 @@ def precision_figure(out: Path) -> None:
     dbl, fixed, est = [], [], []
     for r in ratios:
         V = r * vcr
-        precision.AUTO = False  # double precision only (track_roots may call refine_roots itself)
-        R = track_roots(track, [0.0], V)
-        precision.AUTO = True
+        with symbogie.options(auto_precision=False):  # double precision only (track_roots may refine itself)
+            R = track_roots(track, [0.0], V)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             R2, info = precision.refine_roots(track, [0.0], V, R, info=True)
