@@ -9,7 +9,7 @@ The package is layered; each floor imports only the floors below it:
 5. this module -- the public face (:func:`frf`, :func:`receptance`, ...);
 6. :mod:`symbogie.app` -- command line, ``reproduce``, plotting, widgets.
 
-:mod:`symbogie.config` holds the package's settings (:func:`options`); every floor reads it.
+:mod:`symbogie.config` (floor 0) holds the package's settings (:class:`options`, docs/options.md); every floor reads it.
 The numeric floors never import SymPy at module level (a new support chain's
 kernel is generated once, through a lazy import).
 """

@@ -1,4 +1,4 @@
-"""The one peak test of the package: interior local maxima of a sampled curve.
+"""Interior local maxima of a sampled curve: the one peak finder of the package.
 
 FRF peaks (:func:`symbogie.analysis.peaks.frf_peaks`), the peaks of the gain
 ``1/sigma_min(A)`` that decide whether a pole shows, the minima of ``sigma_min`` that seed the

@@ -1,4 +1,4 @@
-"""Public receptance of the rail in the frame moving with the load."""
+"""The public receptance of the rail in the frame moving with the load, and the checks of its inputs."""
 
 from __future__ import annotations
 
