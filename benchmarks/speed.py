@@ -41,8 +41,8 @@ from pathlib import Path
 import numpy as np
 
 import symbogie
-from symbogie.analysis.bogie import deflection
 from symbogie.analysis.dispersion import SWEEP_WORKERS_MAX
+from symbogie.analysis.frf import deflection
 from symbogie.analysis.resonance import resonances, resonances_over_speeds
 from symbogie.model import presets
 from symbogie.numeric import precision
@@ -133,23 +133,19 @@ def train_search(t48, repeat: int) -> None:
     """``resonances(t48)`` with the default threads and on one thread, interleaved ``repeat`` times each."""
     from symbogie.numeric import parallel
 
-    saved = parallel.THREADS
     times: dict = {None: [], 1: []}
     cpu: dict = {None: [], 1: []}
     out: dict = {}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         resonances(t48)  # caches outside the measurement
-        try:
-            for _ in range(repeat):
-                for threads in (None, 1):
-                    parallel.THREADS = threads
+        for _ in range(repeat):
+            for threads in (None, 1):
+                with symbogie.options(threads=threads):
                     c = time.process_time()
                     out[threads], t, st = timed(lambda: resonances(t48))
                     times[threads].append(t)
                     cpu[threads].append(time.process_time() - c)
-        finally:
-            parallel.THREADS = saved
     r = out[None]
     equal = np.array_equal(r.poles_hz, out[1].poles_hz) and r.count == out[1].count
     med = float(np.median(times[None]))

@@ -9,14 +9,16 @@ The package is layered; each floor imports only the floors below it:
 5. this module -- the public face (:func:`frf`, :func:`receptance`, ...);
 6. :mod:`symbogie.app` -- command line, ``reproduce``, plotting, widgets.
 
+:mod:`symbogie.config` (floor 0) holds the package's settings (:class:`options`, docs/options.md); every floor reads it.
 The numeric floors never import SymPy at module level (a new support chain's
 kernel is generated once, through a lazy import).
 """
 
-from . import _compat
-from .analysis.bogie import FRF, deflection, frf
+from .analysis.damping import DampingStudy, damping_study
 from .analysis.dispersion import CriticalSpeeds, Dispersion, SpeedSweep, critical_speeds, dispersion, speed_sweep
-from .analysis.resonance import DampingStudy, Resonances, damping_study, resonances
+from .analysis.frf import FRF, deflection, frf
+from .analysis.resonance import Resonances, resonances
+from .config import get_option, options
 from .model import presets
 from .model.io import load_model, save_model
 from .model.track import Mass, Rail, Spring, Track
@@ -24,9 +26,6 @@ from .model.vehicle import Body, Bogie, Model, Vehicle
 from .numeric.receptance import receptance
 
 __version__ = "0.2.0"
-
-_compat.install()
-__getattr__ = _compat.module_getattr
 
 __all__ = [
     "Body",
@@ -48,7 +47,9 @@ __all__ = [
     "deflection",
     "dispersion",
     "frf",
+    "get_option",
     "load_model",
+    "options",
     "presets",
     "receptance",
     "resonances",

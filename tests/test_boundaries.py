@@ -49,7 +49,7 @@ def test_ruff_is_clean():
 
 
 #: The floors of the package (docs: the layout); a module imports only from its own floor or below.
-FLOORS = {"model": 1, "symbolic": 2, "numeric": 3, "analysis": 4, "": 5, "app": 6}
+FLOORS = {"config": 0, "model": 1, "symbolic": 2, "numeric": 3, "analysis": 4, "": 5, "app": 6}
 #: Packages apart from the floors, and the floor each may import up to. Only the application floor
 #: imports them (the rule stated in the module docstring).
 APART = {"timedomain": 1, "sweep": 5}
@@ -60,7 +60,7 @@ def _floor_of(module: str):
     top = parts[1] if len(parts) > 1 else ""
     if top in APART:
         return top, None
-    if top.startswith("_"):  # symbogie._compat and the like sit with the package's face
+    if top.startswith("_"):  # private top-level modules sit with the package's face
         top = ""
     return top, FLOORS.get(top, FLOORS[""])
 
@@ -108,13 +108,7 @@ def test_each_floor_imports_only_downward(path):
 
 #: Import edges (importer, imported) that still close a circle, each with why it is still there. The
 #: circle test leaves them out, so it fails for any new circle. Shrink it; never grow it.
-CIRCLE_ALLOWED = {
-    ("symbogie.numeric.green", "symbogie.numeric.precision"): "green calls precision.refine_roots (inside a "
-    "function) while precision imports Roots and coefficient_arrays from green; removed by the split of the "
-    "numeric floor (issue 19: the shared types get a module below both), drop this entry on that merge",
-    ("symbogie.symbolic.derivation", "symbogie.symbolic.custom"): "derivation calls custom.spec_from_source "
-    "(inside a function) while custom builds on derivation; removed by the split of the symbolic floor "
-    "(issue 19), drop this entry on that merge",
+CIRCLE_ALLOWED: dict = {
 }
 
 
@@ -240,28 +234,3 @@ def test_no_module_of_the_package_is_imported_by_a_literal_name_through_importli
             and str(node.args[0].value).startswith(("symbogie", "."))  # the package's own, or relative
         ):
             raise AssertionError(f"{path.relative_to(PKG)}:{node.lineno} imports {node.args[0].value!r} by name")
-
-
-def test_old_module_paths_still_work_with_a_deprecation_warning():
-    import importlib
-    import warnings
-
-    import symbogie
-    from symbogie._compat import MOVED
-
-    for old, new in MOVED.items():
-        if old == "symbogie.receptance":  # registered up front (also the name of a function): not re-imported
-            mod = importlib.import_module(old)
-            assert mod.receptance is importlib.import_module(new).receptance, old
-            continue
-        sys.modules.pop(old, None)
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
-            mod = importlib.import_module(old)
-        assert mod is importlib.import_module(new), old
-        assert mod.__spec__.name == new, old  # the real module keeps its own spec
-        assert any(issubclass(w.category, DeprecationWarning) and new in str(w.message) for w in caught), old
-    assert symbogie.bogie.frf is symbogie.frf
-    from symbogie.numeric.receptance import receptance
-
-    assert symbogie.receptance is receptance  # the function, not the old module's stand-in

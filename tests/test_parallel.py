@@ -8,6 +8,7 @@ apart does.
 
 from __future__ import annotations
 
+import contextlib
 import threading
 import warnings
 from concurrent.futures import ThreadPoolExecutor
@@ -18,11 +19,23 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from test_resonance import _train  # the four-axle cars of benchmarks/run.py
 
-from symbogie.analysis import dispersion, resonance
-from symbogie.analysis.resonance import MERGE_HZ, SHARE, _peak_windows, _shows_as_peak, _smin_at, resonances
+import symbogie
+from symbogie.analysis import dispersion, pole_search
+from symbogie.analysis.box import SearchBox, default_im_max
+from symbogie.analysis.peaks import SHARE, peak_windows, shows_as_peak
+from symbogie.analysis.poles import MERGE_HZ
+from symbogie.analysis.resonance import resonances
+from symbogie.analysis.scan import smin_at
 from symbogie.model import presets
 from symbogie.numeric import parallel
 from symbogie.numeric.peaks import local_maxima
+
+
+@pytest.fixture
+def use_threads():
+    """``use_threads(n)`` sets the option ``threads`` to ``n`` until the end of the test (``symbogie.options``)."""
+    with contextlib.ExitStack() as stack:
+        yield lambda n: stack.enter_context(symbogie.options(threads=n))
 
 
 # ------------------------------------------------------------------ pieces and threads
@@ -46,9 +59,9 @@ def test_pieces_cover_the_rows_in_order_within_the_limit(n, max_rows, per_row):
         assert len(s) == 1
 
 
-def test_map_pieces_runs_the_pieces_at_once_on_two_threads(monkeypatch):
+def test_map_pieces_runs_the_pieces_at_once_on_two_threads(use_threads):
     """Two pieces meet at a barrier: run one after the other, the first would wait forever."""
-    monkeypatch.setattr(parallel, "THREADS", 2)
+    use_threads(2)
     barrier = threading.Barrier(2, timeout=10)
 
     def fn(s):
@@ -60,25 +73,25 @@ def test_map_pieces_runs_the_pieces_at_once_on_two_threads(monkeypatch):
     assert out[0][0] != out[1][0]
 
 
-def test_one_thread_runs_in_the_caller(monkeypatch):
-    monkeypatch.setattr(parallel, "THREADS", 1)
+def test_one_thread_runs_in_the_caller(use_threads):
+    use_threads(1)
     me = threading.get_ident()
     assert parallel.map_pieces(lambda s: threading.get_ident(), [slice(0, 1), slice(1, 2)]) == [me, me]
-    monkeypatch.setattr(parallel, "THREADS", None)
+    use_threads(None)
     assert 1 <= parallel.thread_count() <= parallel.MAX_THREADS
 
 
-def test_scan_and_search_are_bit_identical_on_one_thread_and_two(monkeypatch):
+def test_scan_and_search_are_bit_identical_on_one_thread_and_two(use_threads):
     """A 12-wheel train (large enough to be split): sigma_min on 3901 frequencies and the whole
     resonance search give the same numbers to the last bit with one thread and with two."""
     model = _train(12).without_damping()
     f = np.linspace(5.0, 200.0, 3901)
     out = {}
     for threads in (1, 2):
-        monkeypatch.setattr(parallel, "THREADS", threads)
+        use_threads(threads)
         with warnings.catch_warnings():
             warnings.simplefilter("error")
-            out[threads] = (_smin_at(model, f), resonances(_train(12)))
+            out[threads] = (smin_at(model, f), resonances(_train(12)))
     assert np.array_equal(out[1][0], out[2][0])
     assert np.array_equal(out[1][1].poles_hz, out[2][1].poles_hz)
     assert out[1][1].count == out[2][1].count == out[1][1].poles_hz.size
@@ -89,7 +102,7 @@ def test_scan_and_search_are_bit_identical_on_one_thread_and_two(monkeypatch):
     assert len(parallel.pieces(p.size, p.size, 3 * 48 * 48)) == 2
     branches = {}
     for threads in (1, 2):
-        monkeypatch.setattr(parallel, "THREADS", threads)
+        use_threads(threads)
         branches[threads] = eigen_branches(m48, p)
     assert all(np.array_equal(a, b) for a, b in zip(branches[1], branches[2]))
 
@@ -98,14 +111,14 @@ def _threads_seen(model, speeds, fmin, fmax):
     return [parallel.thread_count()] * len(speeds)
 
 
-def test_speed_sweep_processes_run_single_threaded(monkeypatch):
+def test_speed_sweep_processes_run_single_threaded(monkeypatch, use_threads):
     """The forked processes of a speed sweep already use every CPU: inside them batches are not split."""
     pytest.importorskip("multiprocessing").get_context("fork")
-    monkeypatch.setattr(parallel, "THREADS", None)
+    use_threads(None)
     monkeypatch.setattr(dispersion, "_resonances_at", _threads_seen)
     seen = dispersion._resonances_over(presets.mazilu_gheti(), np.arange(4.0), 5.0, 200.0, 2)
     assert seen == [1, 1, 1, 1]
-    assert parallel.THREADS is None  # the parent is untouched
+    assert symbogie.get_option("threads") is None  # the parent is untouched
 
 
 # ------------------------------------------------------------------ the peak test's windows
@@ -116,7 +129,7 @@ def _windows_apart(model, poles, n_local=201):
     shows = np.zeros(poles.size, dtype=bool)
     for k, p in enumerate(poles):
         F = p.real + half[k] * t
-        gain = np.where(F > 0, 1.0 / np.where(F > 0, _smin_at(model, np.abs(F)), 1.0), -np.inf)
+        gain = np.where(F > 0, 1.0 / np.where(F > 0, smin_at(model, np.abs(F)), 1.0), -np.inf)
         for fp in F[local_maxima(gain)]:
             j = int(np.argmin(np.abs(poles - fp)))
             if abs(poles[j] - p) <= MERGE_HZ + SHARE * abs(poles[j].imag):
@@ -136,7 +149,7 @@ def _windows_apart(model, poles, n_local=201):
 def test_shared_windows_sample_each_window_at_least_as_finely(centre, half, n_local):
     c = np.array(centre)
     h = np.array(half[: c.size])
-    grids, where = _peak_windows(c, h, n_local)
+    grids, where = peak_windows(c, h, n_local)
     assert sum(g.size for g in grids) <= c.size * n_local  # never more points than apart
     for k in range(c.size):
         gi, sl = where[k]
@@ -169,8 +182,8 @@ def test_shared_windows_decide_as_windows_sampled_apart(case):
     m = make()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        poles = resonance._find_poles(m, fmin, fmax, im_max or resonance._default_im_max(m, fmax))[0]
-    shows, _ = _shows_as_peak(m, poles)
+        poles = pole_search.find_poles(m, SearchBox(fmin, fmax, im_max or default_im_max(m, fmax)))[0]
+    shows, _ = shows_as_peak(m, poles)
     assert np.array_equal(shows, _windows_apart(m, poles))
     assert int(np.sum(~shows)) >= n_suppressed and shows.size > 0
 
@@ -231,8 +244,8 @@ def test_without_threadpoolctl_the_limit_is_a_no_op(monkeypatch):
 
 
 # ------------------------------------------------------------------ a task beside the search
-def test_background_task_runs_on_its_own_thread_and_gives_its_result(monkeypatch):
-    monkeypatch.setattr(parallel, "THREADS", 2)
+def test_background_task_runs_on_its_own_thread_and_gives_its_result(use_threads):
+    use_threads(2)
     me = threading.get_ident()
 
     def task(x):
@@ -245,13 +258,13 @@ def test_background_task_runs_on_its_own_thread_and_gives_its_result(monkeypatch
     assert parallel.thread_count() == 2  # the caller's are
     with parallel.background(task, 1, large=False) as t:  # a small task runs in the caller
         assert t.result()[1] == me
-    monkeypatch.setattr(parallel, "THREADS", 1)
+    use_threads(1)
     with parallel.background(task, 1) as t:  # no thread to spare
         assert t.result()[1] == me
 
 
-def test_background_task_raises_in_the_caller_and_is_joined_on_leaving(monkeypatch):
-    monkeypatch.setattr(parallel, "THREADS", 2)
+def test_background_task_raises_in_the_caller_and_is_joined_on_leaving(use_threads):
+    use_threads(2)
     started, finished = threading.Event(), threading.Event()
 
     def fails():
@@ -275,13 +288,13 @@ def test_background_task_raises_in_the_caller_and_is_joined_on_leaving(monkeypat
     assert set(threading.enumerate()) <= before  # the task's thread has ended
 
 
-def test_count_beside_the_scan_gives_the_same_count_and_warns_the_same(monkeypatch):
+def test_count_beside_the_scan_gives_the_same_count_and_warns_the_same(monkeypatch, use_threads):
     """The 12-wheel train: the count on its own thread is the count in the caller, and a count that
     fails (a boundary through a pole) is still reported as a warning, not an error."""
     model = _train(12)
     counts = {}
     for threads in (1, 2):
-        monkeypatch.setattr(parallel, "THREADS", threads)
+        use_threads(threads)
         with warnings.catch_warnings():
             warnings.simplefilter("error")
             counts[threads] = resonances(model).count
@@ -290,22 +303,22 @@ def test_count_beside_the_scan_gives_the_same_count_and_warns_the_same(monkeypat
     def boundary_through_a_pole(*args):
         raise ArithmeticError("pole_count: det A is singular on the boundary")
 
-    monkeypatch.setattr(resonance, "_piecewise_count", boundary_through_a_pole)
-    monkeypatch.setattr(parallel, "THREADS", 2)
+    monkeypatch.setattr(pole_search, "piecewise_count", boundary_through_a_pole)
+    use_threads(2)
     with pytest.warns(RuntimeWarning, match="singular on the boundary"):
         r = resonances(model)
     assert r.count is None and r.poles_hz.size == 12
 
 
 @pytest.mark.slow
-def test_the_memory_estimate_bounds_the_48_wheel_search_on_two_threads(monkeypatch):
+def test_the_memory_estimate_bounds_the_48_wheel_search_on_two_threads(use_threads):
     """Three pieces in flight (two of the scan, one of the count): the peak traced by tracemalloc over
     every thread stays below the estimate behind the up-front refusal."""
     import tracemalloc
 
     from symbogie.analysis.tolerance import resonance_search_bytes
 
-    monkeypatch.setattr(parallel, "THREADS", 2)
+    use_threads(2)
     model = _train(48)
     resonances(_train(12))  # kernels and caches outside the measurement
     tracemalloc.start()

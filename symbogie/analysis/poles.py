@@ -1,6 +1,6 @@
 """Following poles of the coupled system from known ones: Newton on the eigenvalue branches of ``A``.
 
-:func:`symbogie.analysis.resonance.coupled_poles` finds every pole of the coupled
+:func:`symbogie.analysis.pole_search.coupled_poles` finds every pole of the coupled
 bogie-track system in a search rectangle from scratch. When the model changes a little
 (a slider of notebook 03 moves, a parameter of the audit is scanned, the dampings are
 scaled), the poles of the new model are found faster, and without any choice between
@@ -34,7 +34,7 @@ import numpy as np
 from ..model.vehicle import Model, check_model
 from ..numeric.parallel import map_pieces, pieces, with_blas_single_thread
 from ..numeric.vehicle import wheel_receptance
-from .bogie import system_matrix
+from .frf import system_matrix
 
 __all__ = [
     "STEP_TOL_HZ",
@@ -61,7 +61,7 @@ def eigen_branches(model: Model, p_hz):
     Parameters
     ----------
     model : Model
-        Track and vehicle (``A`` as :func:`symbogie.analysis.bogie.system_matrix`).
+        Track and vehicle (``A`` as :func:`symbogie.analysis.frf.system_matrix`).
     p_hz : array_like of complex, shape (n,)
         Complex frequencies ``p = w / 2 pi`` [Hz].
 

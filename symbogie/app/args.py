@@ -223,7 +223,7 @@ def model_from_args(args):
         message says in which file or preset).
     """
     from ..model.io import resolve_model
-    from ..model.validate import check_model_ranges, check_speed
+    from ..numeric.limits import check_model_ranges, check_speed
 
     model = resolve_model(args.model)
     if getattr(args, "speed", None) is not None:

@@ -32,7 +32,7 @@ __all__ = [
     "parameter_label",
 ]
 
-#: FRF quantities: attribute of :class:`symbogie.analysis.bogie.FRF` -> (axis label with units, symbol).
+#: FRF quantities: attribute of :class:`symbogie.analysis.frf.FRF` -> (axis label with units, symbol).
 QUANTITIES = {
     "wheel": (r"wheel $|z_i / r_0|$ [m/m]", "z"),
     "rail": (r"rail under wheel $|w_i / r_0|$ [m/m]", "w"),
@@ -156,7 +156,7 @@ def plot_frf(ax, frf_result, quantity: str = "wheel", wheels=None, label: str | 
     Parameters
     ----------
     ax : matplotlib.axes.Axes
-    frf_result : symbogie.analysis.bogie.FRF
+    frf_result : symbogie.analysis.frf.FRF
         From :func:`symbogie.frf`.
     quantity : {'wheel', 'rail', 'contact_force'}
         ``z_i / r0`` [m/m], ``w_i / r0`` [m/m] or ``dQ_i / r0`` [N/m].
@@ -191,7 +191,7 @@ def plot_poles(ax, study, colorbar: bool = True):
     Parameters
     ----------
     ax : matplotlib.axes.Axes
-    study : symbogie.analysis.resonance.DampingStudy
+    study : symbogie.analysis.damping.DampingStudy
         ``scales`` (n_scales,) and ``poles_hz`` (n_scales, n_poles), complex
         frequencies ``w / 2 pi`` [Hz] with ``Im > 0`` decaying (``exp(i w t)``).
     colorbar : bool
@@ -249,7 +249,7 @@ def plot_peak_tracks(ax, study, band_hz=None):
     Parameters
     ----------
     ax : matplotlib.axes.Axes
-    study : symbogie.analysis.resonance.DampingStudy
+    study : symbogie.analysis.damping.DampingStudy
         ``study.peak_frequency_hz[k][i]`` are the peaks [Hz] of wheel ``i`` at
         ``study.scales[k]``.
     band_hz : tuple of float, optional
@@ -315,7 +315,7 @@ def undamped_frf_figure(
 
     Parameters
     ----------
-    frf_result : symbogie.analysis.bogie.FRF
+    frf_result : symbogie.analysis.frf.FRF
         FRF of the undamped model.
     resonances_hz : sequence of float
         Computed resonances [Hz] (solid lines).
@@ -343,7 +343,7 @@ def damped_frf_figure(frf_result, peaks_hz=None, title: str | None = None):
 
     Parameters
     ----------
-    frf_result : symbogie.analysis.bogie.FRF
+    frf_result : symbogie.analysis.frf.FRF
     peaks_hz : list over wheels of array_like, optional
         Peak frequencies [Hz] of ``|z_i / r0|`` to mark in the wheel panel.
     title : str, optional
@@ -375,8 +375,8 @@ def root_locus_figure(study, title: str | None = None):
 
     Parameters
     ----------
-    study : symbogie.analysis.resonance.DampingStudy
-        From :func:`symbogie.analysis.resonance.damping_study`; poles [Hz].
+    study : symbogie.analysis.damping.DampingStudy
+        From :func:`symbogie.analysis.damping.damping_study`; poles [Hz].
     title : str, optional
         Title of the top panel.
 

@@ -10,7 +10,7 @@
 - ``fig4_damped_frf``: damped FRFs of wheels, rail [m/m] and contact forces [N/m]
   (paper Fig. 4), with the damped wheel peaks;
 - ``root_locus``: coupled poles as all dampings are scaled 0 -> 2, and the damped FRF
-  peaks against the scale (:func:`symbogie.analysis.resonance.damping_study`);
+  peaks against the scale (:func:`symbogie.analysis.damping.damping_study`);
 - ``audit``: :func:`symbogie.analysis.audit.audit` and the FRFs of its candidates;
 
 and writes each as PNG plus CSV or JSON data into ``out_dir``, together with
@@ -144,7 +144,7 @@ def run(out_dir="symbogie-output", progress=True) -> dict:
 
 def _deflection_step(files, model) -> dict:
     """Fig. 2 data: deflection [m] at V = 60 m/s, V = 0 and under a single wheel; written as CSV."""
-    from ..analysis.bogie import deflection
+    from ..analysis.frf import deflection
 
     x = POSITIONS_M
     curves = {
@@ -159,7 +159,7 @@ def _deflection_step(files, model) -> dict:
 
 def _undamped_step(files, model):
     """Fig. 3 data: the undamped resonances and wheel FRFs."""
-    from ..analysis.bogie import frf
+    from ..analysis.frf import frf
     from ..analysis.resonance import resonances
 
     res = resonances(model, undamped=True, fmax=FMAX_HZ, fmin=FMIN_HZ)
@@ -170,8 +170,8 @@ def _undamped_step(files, model):
 
 def _damped_step(files, model):
     """Fig. 4 data: the damped FRFs and the wheel peaks [Hz]."""
-    from ..analysis.bogie import frf
-    from ..analysis.resonance import frf_peaks
+    from ..analysis.frf import frf
+    from ..analysis.peaks import frf_peaks
 
     r1 = frf(model, FREQUENCIES_HZ)
     peaks = frf_peaks(FREQUENCIES_HZ, r1.wheel)
@@ -181,9 +181,9 @@ def _damped_step(files, model):
 
 def _damping_step(files, model):
     """The damping study, written through the one JSON encoding (:func:`symbogie.app.output.result_dict`)."""
-    from ..analysis import resonance
+    from ..analysis import damping
 
-    study = resonance.damping_study(model, fmax=FMAX_HZ)
+    study = damping.damping_study(model, fmax=FMAX_HZ)
     files.write_text("damping_study.json", json.dumps(result_dict(study), indent=1) + "\n")
     return study
 
@@ -191,7 +191,7 @@ def _damping_step(files, model):
 def _audit_step(files, r1):
     """The audit and the damped FRFs of its candidates."""
     from ..analysis.audit import audit, candidate_model
-    from ..analysis.bogie import frf
+    from ..analysis.frf import frf
 
     result = audit()
     files.write_text("audit.json", json.dumps(result, indent=1) + "\n")

@@ -1,7 +1,7 @@
 """``symbogie deflection MODEL``: the rail's deflection under the static wheel loads.
 
 The dead-load deflection ``w(x)`` [m], positive downward, at positions ``x`` [m] relative to
-the leading wheel (:func:`symbogie.analysis.bogie.deflection`), at the model's speed or
+the leading wheel (:func:`symbogie.analysis.frf.deflection`), at the model's speed or
 ``--speed``; a table, ``--csv`` or ``--json``, computed and written in chunks.
 """
 
@@ -72,7 +72,7 @@ def run(args) -> Streamed:
     """
     import numpy as np
 
-    from ...analysis.bogie import deflection
+    from ...analysis.frf import deflection
 
     model = model_from_args(args)
     x = _positions(args, model)

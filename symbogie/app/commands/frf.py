@@ -1,7 +1,7 @@
 """``symbogie frf MODEL``: the FRFs of wheels, rail and contact forces to a harmonic roughness.
 
 Wheel ``z_i/r0`` [m/m], rail ``w_i/r0`` [m/m] and contact force ``dQ_i/r0`` [N/m] per unit
-roughness amplitude (:func:`symbogie.analysis.bogie.frf`), at ``--freq`` or on the grid
+roughness amplitude (:func:`symbogie.analysis.frf.frf`), at ``--freq`` or on the grid
 ``--fmin``/``--fmax``/``--n``; a table of magnitudes, or the real and imaginary parts with
 ``--json`` / ``--csv``. Long grids are computed and written in chunks
 (:func:`symbogie.app.args.rows_per_chunk`).
@@ -67,7 +67,7 @@ def run(args) -> Streamed:
     """
     import numpy as np
 
-    from ...analysis.bogie import frf
+    from ...analysis.frf import frf
     from ...model.validate import check_frequencies_max, check_roughness_phase
 
     model = model_from_args(args)

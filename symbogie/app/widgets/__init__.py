@@ -24,15 +24,15 @@ Everything a callback does is a plain function with a unit test, in four modules
   always for the newest values) and :func:`make_app`, the ipywidgets UI (imports
   ipywidgets and bqplot only when called).
 
-The poles are the resonance analysis' own (:func:`symbogie.analysis.resonance.coupled_poles`,
+The poles are the resonance analysis' own (:func:`symbogie.analysis.pole_search.coupled_poles`,
 followed by :func:`symbogie.analysis.poles.follow_poles`); the peaks are
-:func:`symbogie.analysis.resonance.frf_peaks`. The live figure is drawn in the browser by
+:func:`symbogie.analysis.peaks.frf_peaks`. The live figure is drawn in the browser by
 bqplot; the measurement of its speed is ``benchmarks/browser.py`` (``docs/performance.md``).
 """
 
 from __future__ import annotations
 
-from ...analysis.resonance import frf_peaks
+from ...analysis.peaks import frf_peaks
 from .live import Throttle, make_app
 from .sets import (
     AUDIT_CANDIDATES,
