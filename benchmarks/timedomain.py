@@ -37,13 +37,13 @@ def naive(model, duration, dt, excitation, element_length, margin=10.0, absorber
     import scipy.sparse.linalg as spl
 
     from symbogie.timedomain.fem import assemble
-    from symbogie.timedomain.simulate import _layout
+    from symbogie.timedomain.simulate import layout
 
     veh = model.vehicle
     nw = veh.n_wheels
     Q0 = np.asarray(veh.loads, float)
     kH = veh.contact_stiffness
-    x0, total = _layout(model, duration, None, margin, absorber_length, start)
+    x0, total = layout(model, duration, None, margin, absorber_length, start)
     mesh = assemble(model.track, x0, total, element_length, absorber_length, absorber_damping)
     nt = mesh.n_dofs
     n = nt + nw

@@ -58,6 +58,8 @@ MODULES = [
     "symbogie.timedomain.fem",
     "symbogie.timedomain.excitation",
     "symbogie.timedomain.simulate",
+    "symbogie.timedomain.results",
+    "symbogie.timedomain.steady_state",
     "symbogie.timedomain.vehicle",
     "symbogie.app.commands.simulate",
     "symbogie.numeric.wavenumber",

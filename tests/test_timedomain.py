@@ -568,7 +568,7 @@ def test_result_to_dict_csv_npz_and_plot(tmp_path):
 def test_the_local_json_encoder_equals_the_numeric_one():
     """timedomain may not import symbogie.numeric: its encoder must give the same JSON on the same data."""
     from symbogie.numeric.results import jsonable as numeric_jsonable
-    from symbogie.timedomain.simulate import jsonable
+    from symbogie.timedomain.results import jsonable
 
     data = {"z": np.array([[1 + 2j, -3.5j], [0.25, 1e-300 - 1e300j]]), "x": np.linspace(0.0, 1.0, 5),
             "n": np.int64(7), "f": np.float32(0.5), "c": complex(1.0, -2.0), "nc": np.complex64(3 - 4j),
@@ -742,7 +742,7 @@ def test_cli_simulate_profile_and_psd_and_output_file(capsys, tmp_path):
 def test_a_matrix_that_is_not_positive_definite_falls_back_to_sparse_lu():
     import scipy.sparse as sp
 
-    from symbogie.timedomain.simulate import _Factor
+    from symbogie.timedomain.integrator import _Factor
 
     S = sp.csr_matrix(np.array([[2.0, 1.0, 0.0], [1.0, -3.0, 1.0], [0.0, 1.0, 4.0]]))
     f = _Factor(S)

@@ -9,8 +9,12 @@ frequency domain (``symbogie.frf``, ``symbogie.deflection``). Needs scipy
   Euler-Bernoulli, Timoshenko) and of the support layers, damped end extensions;
 - :mod:`symbogie.timedomain.vehicle`: the vehicle's matrices (free wheels, bogies, body);
 - :mod:`symbogie.timedomain.excitation`: roughness, profiles and defects;
-- :mod:`symbogie.timedomain.simulate`: Newmark / HHT-alpha with moving contacts,
-  linear or Hertzian contact, the steady-state FRF estimate;
+- :mod:`symbogie.timedomain.simulate`: the run (inputs checked, mesh laid out, static
+  state), :func:`simulate` and :func:`static_deflection`;
+- :mod:`symbogie.timedomain.integrator`: Newmark / HHT-alpha with the moving contacts as a
+  Schur complement, linear or Hertzian contact;
+- :mod:`symbogie.timedomain.steady_state`: steady states fitted to runs, the FRF estimate;
+- :mod:`symbogie.timedomain.results`: the result types (time histories, estimates);
 - :mod:`symbogie.timedomain.impact`: the P2 formula of Jenkins et al. (1974) and the
   lumped track it needs, for comparison with a simulated dipped joint.
 """
@@ -28,7 +32,9 @@ from .excitation import (
     standard_psd,
 )
 from .impact import JENKINS_TYPICAL_TRACK, jenkins_p2, lumped_track
-from .simulate import FRFEstimate, SimulationResult, frf_estimate, hertz_constant, simulate, static_deflection
+from .results import FRFEstimate, SimulationResult
+from .simulate import hertz_constant, simulate, static_deflection
+from .steady_state import frf_estimate
 
 __all__ = [
     "JENKINS_TYPICAL_TRACK",

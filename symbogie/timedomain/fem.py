@@ -173,6 +173,11 @@ class TrackMesh:
         """Node positions ``x'_n`` [m]."""
         return self.x0 + self.element_length * np.arange(self.n_elements + 1)
 
+    @property
+    def rail_value_dofs(self) -> np.ndarray:
+        """Indices of the rail's value DOFs (the deflection ``w``) at the nodes, node 0 first."""
+        return np.arange(0, self.n_dofs, 2 * self.n_fields)
+
     def element_dofs(self, element: int, field: int = 0) -> np.ndarray:
         """Global indices of the four DOFs of ``field`` in ``element``.
 

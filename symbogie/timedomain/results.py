@@ -1,0 +1,408 @@
+"""Results of the time domain: the time histories of a run and the steady-state estimates fitted to them.
+
+:class:`SimulationResult` holds what :func:`~symbogie.timedomain.simulate.simulate` records;
+:class:`FRFEstimate` what :func:`~symbogie.timedomain.steady_state.frf_estimate` fits to
+such runs. :func:`jsonable` is the package's own copy of symbogie's JSON encoding of
+results (the package apart imports only :mod:`symbogie.model`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+__all__ = ["SimulationResult", "FRFEstimate", "jsonable"]
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """Time histories of a time-domain run (wheels leading first).
+
+    Attributes
+    ----------
+    time : ndarray, shape (n_t,)
+        ``t`` [s], from 0 in steps of ``dt``.
+    contact_force : ndarray, shape (n_t, n_wheels)
+        Total contact force ``F_i`` [N], positive in compression (``Q0_i`` at rest).
+    wheel_displacement : ndarray, shape (n_t, n_wheels)
+        ``z_i`` [m], positive downward.
+    rail_displacement : ndarray, shape (n_t, n_wheels)
+        Rail deflection under wheel ``i``, ``w(x'_i(t), t)`` [m].
+    wheel_position : ndarray, shape (n_t, n_wheels)
+        Fixed-frame contact positions ``x'_i(t)`` [m].
+    irregularity : ndarray, shape (n_t, n_wheels)
+        ``r_i(t)`` [m] met by each wheel (positive in a dip).
+    static_load : ndarray, shape (n_wheels,)
+        ``Q0_i`` [N].
+    speed : float
+        ``V`` [m/s].
+    dt : float
+        Time step [s].
+    element_length : float
+        Element size [m].
+    contact : str
+        ``'linear'`` or ``'hertz'``.
+    track_length : float
+        Meshed length [m] (absorbers included).
+    snapshot_time : ndarray
+        Times [s] of the rail-deflection snapshots.
+    snapshot_x : ndarray
+        Node positions [m] of the snapshots.
+    snapshot_deflection : ndarray, shape (n_snapshots, n_nodes)
+        Rail deflection [m] at the nodes at each snapshot time.
+    energy : dict or None
+        With ``energy=True``: per time step, the track's stored energy, its
+        dissipated energy and the work of the contact forces on it [J], and
+        the same for the vehicle (work of the static loads and contact forces).
+    """
+
+    time: np.ndarray
+    contact_force: np.ndarray
+    wheel_displacement: np.ndarray
+    rail_displacement: np.ndarray
+    wheel_position: np.ndarray
+    irregularity: np.ndarray
+    static_load: np.ndarray
+    speed: float
+    dt: float
+    element_length: float
+    contact: str
+    track_length: float
+    snapshot_time: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    snapshot_x: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    snapshot_deflection: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    energy: dict | None = None
+
+    @property
+    def n_wheels(self) -> int:
+        """Number of wheels."""
+        return self.contact_force.shape[1]
+
+    def contact_loss(self) -> list[list[tuple[float, float]]]:
+        """Intervals of loss of contact (``F_i = 0``) per wheel.
+
+        Returns
+        -------
+        list of list of (float, float)
+            For each wheel, ``(t_start, t_end)`` [s] of every run of steps with
+            zero contact force (first and last step of the run).
+        """
+        out = []
+        for i in range(self.n_wheels):
+            lost = self.contact_force[:, i] <= 0.0
+            runs = []
+            k = 0
+            n = lost.size
+            while k < n:
+                if lost[k]:
+                    j = k
+                    while j + 1 < n and lost[j + 1]:
+                        j += 1
+                    runs.append((float(self.time[k]), float(self.time[j])))
+                    k = j + 1
+                else:
+                    k += 1
+            out.append(runs)
+        return out
+
+    def to_dict(self) -> dict:
+        """Everything as JSON-able lists (SI units in the key names).
+
+        Returns
+        -------
+        dict
+            ``time_s``, ``contact_force_n``, ``wheel_displacement_m``,
+            ``rail_displacement_m``, ``wheel_position_m``, ``irregularity_m``
+            (lists of per-wheel lists), the run parameters, and the loss-of-contact intervals.
+        """
+        return {
+            "speed_m_per_s": self.speed,
+            "dt_s": self.dt,
+            "element_length_m": self.element_length,
+            "contact": self.contact,
+            "track_length_m": self.track_length,
+            "n_wheels": self.n_wheels,
+            "static_load_n": self.static_load.tolist(),
+            "time_s": self.time.tolist(),
+            "contact_force_n": self.contact_force.T.tolist(),
+            "wheel_displacement_m": self.wheel_displacement.T.tolist(),
+            "rail_displacement_m": self.rail_displacement.T.tolist(),
+            "wheel_position_m": self.wheel_position.T.tolist(),
+            "irregularity_m": self.irregularity.T.tolist(),
+            "contact_loss_s": [[list(r) for r in runs] for runs in self.contact_loss()],
+            "max_contact_force_n": self.contact_force.max(axis=0).tolist(),
+            "min_contact_force_n": self.contact_force.min(axis=0).tolist(),
+        }
+
+    def to_csv(self) -> str:
+        """The time histories as CSV text, one row per time step (full precision).
+
+        Returns
+        -------
+        str
+            Columns ``time_s``, then per wheel ``i`` (from 1) ``contact_force_i_n``,
+            ``wheel_displacement_i_m``, ``rail_displacement_i_m``,
+            ``wheel_position_i_m``, ``irregularity_i_m``.
+        """
+        names = ("contact_force", "wheel_displacement", "rail_displacement", "wheel_position", "irregularity")
+        units = ("n", "m", "m", "m", "m")
+        header = ["time_s"] + [f"{q}_{i + 1}_{u}" for i in range(self.n_wheels) for q, u in zip(names, units)]
+        cols = [self.time] + [getattr(self, q)[:, i] for i in range(self.n_wheels) for q in names]
+        data = np.column_stack(cols)
+        lines = [",".join(header)]
+        lines += [",".join(repr(float(v)) for v in row) for row in data]
+        return "\n".join(lines) + "\n"
+
+    def to_npz(self, path) -> None:
+        """Save the time histories and snapshots to a NumPy ``.npz`` file (arrays named as the attributes).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file to write.
+        """
+        arrays = {name: np.asarray(getattr(self, name)) for name in (
+            "time", "contact_force", "wheel_displacement", "rail_displacement", "wheel_position", "irregularity",
+            "static_load", "snapshot_time", "snapshot_x", "snapshot_deflection")}
+        np.savez(path, speed=self.speed, dt=self.dt, element_length=self.element_length, contact=self.contact,
+                 track_length=self.track_length, **arrays)
+
+    def plot(self, ax=None, quantity: str = "contact_force"):
+        """Draw a time history per wheel against time [s] (matplotlib, imported lazily).
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Where to draw; a new figure if None.
+        quantity : str, optional
+            ``'contact_force'`` [kN] (default), ``'wheel_displacement'``,
+            ``'rail_displacement'`` or ``'irregularity'`` [mm].
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+            The axes drawn on.
+
+        Raises
+        ------
+        ValueError
+            For an unknown ``quantity``.
+        """
+        labels = {"contact_force": ("contact force F [kN]", 1e-3), "wheel_displacement": ("wheel z [mm]", 1e3),
+                  "rail_displacement": ("rail under the wheel w [mm]", 1e3), "irregularity": ("irregularity r [mm]",
+                                                                                               1e3)}
+        if quantity not in labels:
+            raise ValueError(f"quantity: expected one of {', '.join(labels)}, got {quantity!r}")
+        if ax is None:
+            import matplotlib.pyplot as plt
+
+            _, ax = plt.subplots(figsize=(7, 3.5))
+        label, scale = labels[quantity]
+        data = getattr(self, quantity)
+        for i in range(self.n_wheels):
+            ax.plot(self.time, data[:, i] * scale, lw=1, label=f"wheel {i + 1}")
+        ax.set_xlabel("time t [s]")
+        ax.set_ylabel(label)
+        ax.set_title(f"{self.contact} contact, V = {self.speed:g} m/s")
+        ax.legend(loc="best", fontsize="small")
+        return ax
+
+    def animate(self, interval: float = 50.0, ax=None):
+        """An animation of the rail deflection snapshots under the passing wheels (for notebooks).
+
+        Needs ``snapshots=`` in :func:`simulate`. Display it in Jupyter with
+        ``IPython.display.HTML(anim.to_jshtml())``.
+
+        Parameters
+        ----------
+        interval : float, optional
+            Delay between frames [ms] (default 50).
+        ax : matplotlib.axes.Axes, optional
+            Where to draw; a new figure if None.
+
+        Returns
+        -------
+        matplotlib.animation.FuncAnimation
+            One frame per snapshot: the deflection [mm] along the track [m] and the wheels.
+
+        Raises
+        ------
+        ValueError
+            If the run stored no snapshots.
+        """
+        if self.snapshot_time.size == 0:
+            raise ValueError("snapshots: this run stored none; pass snapshots=[t, ...] to simulate()")
+        from matplotlib.animation import FuncAnimation
+
+        if ax is None:
+            import matplotlib.pyplot as plt
+
+            _, ax = plt.subplots(figsize=(8, 3))
+        fig = ax.figure
+        w = self.snapshot_deflection * 1e3
+        (line,) = ax.plot(self.snapshot_x, w[0], lw=1.2)
+        (dots,) = ax.plot([], [], "v", ms=8)
+        ax.set_ylim(np.max(w) * 1.15 + 1e-9, np.min(w) - 0.15 * abs(np.max(w)) - 1e-9)  # downward positive: down
+        ax.set_xlabel("track position x' [m]")
+        ax.set_ylabel("rail deflection w [mm]")
+        title = ax.set_title("")
+        steps = np.rint(self.snapshot_time / self.dt).astype(int)
+
+        def frame(k):
+            line.set_ydata(w[k])
+            n = min(steps[k], self.time.size - 1)
+            dots.set_data(self.wheel_position[n], self.rail_displacement[n] * 1e3)
+            title.set_text(f"t = {self.snapshot_time[k]:.4f} s")
+            return line, dots, title
+
+        return FuncAnimation(fig, frame, frames=len(steps), interval=interval, blit=False)
+
+
+def jsonable(obj):
+    """A JSON-ready copy of ``obj`` in symbogie's one encoding of results (docs: conventions).
+
+    The same encoding as :func:`symbogie.numeric.results.jsonable`, which this package apart may
+    not import (it imports only :mod:`symbogie.model`): arrays become (nested) lists, NumPy
+    scalars Python numbers, and every complex number the pair ``[re, im]``, so a complex array of
+    shape ``S`` becomes nested lists of shape ``S + (2,)`` (tests/test_timedomain.py checks that
+    both give the same output).
+
+    Parameters
+    ----------
+    obj : object
+        Nested dicts, lists, tuples, NumPy arrays and scalars.
+
+    Returns
+    -------
+    object
+        The same structure made of JSON types.
+    """
+    if isinstance(obj, dict):
+        return {str(k): jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        if np.iscomplexobj(obj):
+            return np.stack([obj.real, obj.imag], axis=-1).tolist()
+        return obj.tolist()
+    if isinstance(obj, (complex, np.complexfloating)):
+        return [float(obj.real), float(obj.imag)]
+    if isinstance(obj, np.generic):
+        return obj.item()
+    return obj
+
+
+@dataclass(frozen=True)
+class FRFEstimate:
+    """Steady-state response to harmonic roughness estimated from a simulation (fields as ``symbogie.frf``).
+
+    Attributes
+    ----------
+    frequency_hz : ndarray, shape (n_freq,)
+        Frequencies [Hz].
+    contact_force : complex ndarray, shape (n_freq, n_wheels)
+        ``dQ_i / r0`` [N/m], positive in compression, phase zero at the leading wheel's roughness.
+    wheel : complex ndarray, shape (n_freq, n_wheels)
+        ``z_i / r0`` [m/m].
+    rail : complex ndarray, shape (n_freq, n_wheels)
+        ``w(x_i) / r0`` [m/m].
+    results : tuple of SimulationResult
+        The runs the estimates were fitted to, one per frequency.
+    speed : float or None
+        ``V`` [m/s] of the vehicle.
+    dt : float or None
+        Time step of the runs [s].
+    element_length : float or None
+        Element size ``h`` of the runs [m].
+    settle : float or None
+        Time before the fit window [s].
+    window : ndarray or None, shape (n_freq,)
+        Length of the fit window of each run [s].
+    amplitude : float or None
+        Roughness amplitude ``r0`` of the runs [m] (the estimates are per unit ``r0``).
+    """
+
+    frequency_hz: np.ndarray
+    contact_force: np.ndarray
+    wheel: np.ndarray
+    rail: np.ndarray
+    results: tuple
+    speed: float | None = None
+    dt: float | None = None
+    element_length: float | None = None
+    settle: float | None = None
+    window: np.ndarray | None = None
+    amplitude: float | None = None
+
+    #: Units of the response fields (the keys of :func:`symbogie.frf`'s ``to_dict()["units"]``).
+    UNITS = {"frequency_hz": "Hz", "wheel": "m/m", "rail": "m/m", "contact_force": "N/m"}
+    #: JSON keys of the run parameters, the unit in the name.
+    RUN_KEYS = {"speed": "speed_m_per_s", "dt": "dt_s", "element_length": "element_length_m",
+                "settle": "settle_s", "window": "window_s", "amplitude": "amplitude_m"}
+
+    @property
+    def n_wheels(self) -> int:
+        """Number of wheels (columns of each response array)."""
+        return self.contact_force.shape[1]
+
+    def __iter__(self):
+        """``f, contact_force, wheel, rail = frf_estimate(...)``, as :func:`symbogie.frf` unpacks."""
+        return iter((self.frequency_hz, self.contact_force, self.wheel, self.rail))
+
+    def to_dict(self) -> dict:
+        """JSON-ready, the keys of :func:`symbogie.frf`'s ``to_dict()`` plus the run parameters.
+
+        Complex numbers as ``[re, im]``, the frequency grid as an array (:func:`jsonable`); the
+        time histories of :attr:`results` are left out (each has its own ``to_dict()``).
+
+        Returns
+        -------
+        dict
+            ``n_wheels``, ``units``, ``frequency_hz``, ``wheel``, ``rail``, ``contact_force``
+            (each ``(n_freq, n_wheels, 2)``), and ``speed_m_per_s``, ``dt_s``,
+            ``element_length_m``, ``settle_s``, ``window_s``, ``amplitude_m`` where known.
+        """
+        out = {"n_wheels": int(self.n_wheels), "units": dict(self.UNITS)}
+        for name, key in self.RUN_KEYS.items():
+            value = getattr(self, name)
+            if value is not None:
+                out[key] = jsonable(np.asarray(value, dtype=float) if name == "window" else float(value))
+        for key in self.UNITS:
+            out[key] = jsonable(np.asarray(getattr(self, key)))
+        return out
+
+    def plot(self, ax=None, quantity: str = "contact_force"):
+        """Magnitude of one estimated response against frequency, one line per wheel (markers: the runs).
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Where to draw; a new figure's axes by default (matplotlib is imported only then).
+        quantity : str, optional
+            ``'contact_force'`` [N/m] (default), ``'wheel'`` or ``'rail'`` [m/m].
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+            With labelled axes and units.
+
+        Raises
+        ------
+        ValueError
+            For an unknown ``quantity``.
+        """
+        names = {"contact_force": "contact force |dQ/r0|", "wheel": "wheel |z/r0|", "rail": "rail |w/r0|"}
+        if quantity not in names:
+            raise ValueError(f"quantity: expected 'contact_force', 'wheel' or 'rail', got {quantity!r}")
+        if ax is None:
+            import matplotlib.pyplot as plt
+
+            _, ax = plt.subplots(figsize=(7, 3.5))
+        values = np.abs(getattr(self, quantity))
+        for i in range(self.n_wheels):
+            ax.semilogy(self.frequency_hz, values[:, i], "o-", ms=4, lw=1, label=f"wheel {i + 1} (time domain)")
+        ax.set_xlabel("frequency f [Hz]")
+        ax.set_ylabel(f"{names[quantity]} [{self.UNITS[quantity]}]")
+        ax.legend(loc="best", fontsize="small")
+        return ax
