@@ -56,6 +56,7 @@ MODULES = [
     "symbogie.app.plotting",
     "symbogie.timedomain",
     "symbogie.timedomain.fem",
+    "symbogie.timedomain.discrete",
     "symbogie.timedomain.excitation",
     "symbogie.timedomain.simulate",
     "symbogie.timedomain.results",

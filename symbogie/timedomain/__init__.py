@@ -7,13 +7,16 @@ frequency domain (``symbogie.frf``, ``symbogie.deflection``). Needs scipy
 
 - :mod:`symbogie.timedomain.fem`: finite elements of the rail (Hermite cubic
   Euler-Bernoulli, Timoshenko) and of the support layers, damped end extensions;
+- :mod:`symbogie.timedomain.discrete`: the rail on discrete supports (point pads,
+  sleepers as point masses, point ballast) at ``x' = j d``;
 - :mod:`symbogie.timedomain.vehicle`: the vehicle's matrices (free wheels, bogies, body);
 - :mod:`symbogie.timedomain.excitation`: roughness, profiles and defects;
 - :mod:`symbogie.timedomain.simulate`: the run (inputs checked, mesh laid out, static
   state), :func:`simulate` and :func:`static_deflection`;
 - :mod:`symbogie.timedomain.integrator`: Newmark / HHT-alpha with the moving contacts as a
   Schur complement, linear or Hertzian contact;
-- :mod:`symbogie.timedomain.steady_state`: steady states fitted to runs, the FRF estimate;
+- :mod:`symbogie.timedomain.steady_state`: steady states fitted to runs, the FRF estimate
+  (with its sidebands on discrete supports) and the sleeper-passing harmonics;
 - :mod:`symbogie.timedomain.results`: the result types (time histories, estimates);
 - :mod:`symbogie.timedomain.impact`: the P2 formula of Jenkins et al. (1974) and the
   lumped track it needs, for comparison with a simulated dipped joint.
@@ -32,9 +35,9 @@ from .excitation import (
     standard_psd,
 )
 from .impact import JENKINS_TYPICAL_TRACK, jenkins_p2, lumped_track
-from .results import FRFEstimate, SimulationResult
+from .results import FRFEstimate, Sidebands, SimulationResult, SleeperPassingEstimate
 from .simulate import hertz_constant, simulate, static_deflection
-from .steady_state import frf_estimate
+from .steady_state import frf_estimate, sleeper_passing_estimate
 
 __all__ = [
     "JENKINS_TYPICAL_TRACK",
@@ -45,7 +48,9 @@ __all__ = [
     "Profile",
     "RailDip",
     "RandomProfile",
+    "Sidebands",
     "SimulationResult",
+    "SleeperPassingEstimate",
     "Smooth",
     "StandardPSD",
     "WheelFlat",
@@ -54,6 +59,7 @@ __all__ = [
     "jenkins_p2",
     "lumped_track",
     "simulate",
+    "sleeper_passing_estimate",
     "standard_psd",
     "static_deflection",
 ]

@@ -41,7 +41,7 @@ import numpy as np
 
 from ..model.track import Mass, Spring, Track
 
-__all__ = ["TrackMesh", "assemble", "hermite", "timoshenko_shape"]
+__all__ = ["TrackMesh", "assemble", "hermite", "timoshenko_shape", "rail_element_matrices", "rail_damping_rate"]
 
 #: 6-point Gauss-Legendre rule on [0, 1] (exact for polynomials of degree 11).
 _GX, _GW = np.polynomial.legendre.leggauss(6)
@@ -176,7 +176,7 @@ class TrackMesh:
     @property
     def rail_value_dofs(self) -> np.ndarray:
         """Indices of the rail's value DOFs (the deflection ``w``) at the nodes, node 0 first."""
-        return np.arange(0, self.n_dofs, 2 * self.n_fields)
+        return self.rail_dof(np.arange(self.n_elements + 1))
 
     def element_dofs(self, element: int, field: int = 0) -> np.ndarray:
         """Global indices of the four DOFs of ``field`` in ``element``.
@@ -196,6 +196,21 @@ class TrackMesh:
         a = 2 * (element * self.n_fields + field)
         b = 2 * ((element + 1) * self.n_fields + field)
         return np.array([a, a + 1, b, b + 1])
+
+    def rail_dof(self, node):
+        """Index of the rail's value DOF ``w`` at ``node`` (the rotation or slope is the next one).
+
+        Parameters
+        ----------
+        node : int or array_like of int
+            Node indices, 0 <= node <= n_elements.
+
+        Returns
+        -------
+        int or ndarray of int
+            ``2 n_fields node`` (node-major numbering).
+        """
+        return 2 * (node * self.n_fields)
 
     def rail_shape(self, x):
         """Where the rail deflection at fixed positions ``x`` comes from: ``w(x) = sum N_k u[dof_k]``.
@@ -230,8 +245,8 @@ class TrackMesh:
             N = timoshenko_shape(xi, h, _phi(rail, h))[0]
         else:
             N = hermite(xi, h)[0]
-        a = 2 * (e * self.n_fields)
-        b = 2 * ((e + 1) * self.n_fields)
+        a = self.rail_dof(e)
+        b = self.rail_dof(e + 1)
         dofs = np.stack([a, a + 1, b, b + 1], axis=-1)
         return dofs, N
 
@@ -264,7 +279,8 @@ class TrackMesh:
         x = np.atleast_1d(np.asarray(x, dtype=float))
         xi = (x - self.x0) / self.element_length
         xi = xi - np.clip(np.floor(xi), 0, self.n_elements - 1)
-        return np.interp(xi, *_compliance_table(self.track.rail, self.element_length, self.track.support[0]))
+        pad = None if self.track.is_discrete else self.track.support[0]  # point supports sit at the nodes
+        return np.interp(xi, *_compliance_table(self.track.rail, self.element_length, pad))
 
     def rail_deflection(self, u, x) -> np.ndarray:
         """Rail deflection [m] at fixed positions ``x`` from a DOF vector ``u``.
@@ -288,6 +304,104 @@ class TrackMesh:
 
 def _phi(rail, h: float) -> float:
     return 12.0 * rail.bending_stiffness / (rail.shear_stiffness * h * h)
+
+
+def rail_element_matrices(rail, h: float):
+    """Consistent mass and stiffness of one rail element, and the bending part of the stiffness.
+
+    The rail's energies of the module docstring: ``T = 1/2 int m1 w_t^2 [+ rhoI psi_t^2]``,
+    ``U = 1/2 int EI w''^2 + N_a w'^2`` (Euler-Bernoulli, Hermite cubics) or
+    ``U = 1/2 int EI psi'^2 + kGA (w' - psi)^2 + N_a w'^2`` (Timoshenko, Friedman-Kosmatka).
+
+    Parameters
+    ----------
+    rail : Rail
+        The rail.
+    h : float
+        Element length [m], > 0.
+
+    Returns
+    -------
+    mass, stiffness, bending : ndarray, shape (4, 4)
+        ``M_e`` [kg], ``K_e`` [N/m] (bending, shear and axial force), and the bending part
+        alone (the ``EI`` term, which the rail loss factor damps, :func:`rail_damping_rate`).
+    fields : dict
+        Gauss-point values of the shape functions (``'N'``, ``'dN'``, ...).
+    """
+    if rail.kind == "timoshenko":
+        R = _field_matrices(h, "timoshenko", _phi(rail, h))
+        M = rail.mass * _integral(R["N"], R["N"], h) + rail.rotary_inertia * _integral(R["psi"], R["psi"], h)
+        bending = rail.bending_stiffness * _integral(R["dpsi"], R["dpsi"], h)
+        shear = R["dN"] - R["psi"]
+        K = bending + rail.shear_stiffness * _integral(shear, shear, h)
+    else:
+        R = _field_matrices(h, "hermite")
+        M = rail.mass * _integral(R["N"], R["N"], h)
+        bending = rail.bending_stiffness * _integral(R["d2N"], R["d2N"], h)
+        K = bending
+    K = K + rail.axial_force * _integral(R["dN"], R["dN"], h)
+    return M, K, bending, R
+
+
+def rail_damping_rate(rail, frequency_hz) -> float:
+    r"""The stiffness-proportional damping rate ``eta / w_m`` [s] that stands for the rail's loss factor.
+
+    The loss factor is hysteretic, ``EI -> EI (1 + i eta sign(w))``, which has no exact
+    time-domain form. The time domain damps the rail's bending instead with
+    ``C_rail = (eta / w_m) K_EI`` (``K_EI`` the bending part of the rail's stiffness,
+    :func:`rail_element_matrices`): at the fixed-frame frequency ``w_m = 2 pi f_m`` this is
+    exactly the loss factor (``i w C = i eta K_EI``), below it less, above it more (docs:
+    the time domain, :ref:`rail-loss-factor`).
+
+    Parameters
+    ----------
+    rail : Rail
+        The rail (``loss_factor`` ``eta`` [-]).
+    frequency_hz : float or None
+        The matching frequency ``f_m`` [Hz], > 0; ``math.inf`` leaves the damping out (a
+        static problem). None is allowed only for a rail without loss factor.
+
+    Returns
+    -------
+    float
+        ``eta / (2 pi f_m)`` [s]; 0 without a loss factor.
+
+    Raises
+    ------
+    ValueError
+        If the rail has a loss factor and ``frequency_hz`` is None, not > 0 or not a number.
+    """
+    eta = rail.loss_factor
+    if eta == 0.0:
+        return 0.0
+    if frequency_hz is None:
+        raise ValueError(f"rail.loss_factor: {eta!r} has no exact time-domain form; give the frequency [Hz] at "
+                         "which its stiffness-proportional stand-in matches it (loss_factor_frequency_hz)")
+    f = float(frequency_hz)
+    if not f > 0:
+        raise ValueError(f"loss_factor_frequency_hz: must be > 0 [Hz], got {frequency_hz!r}")
+    return 0.0 if math.isinf(f) else eta / (2.0 * math.pi * f)
+
+
+def absorber_rate(distance, absorber_length: float, absorber_damping: float) -> np.ndarray:
+    """The absorbers' mass-proportional damping rate ``eta(x) = eta_max s^2`` [1/s] at a distance from the mesh's end.
+
+    Parameters
+    ----------
+    distance : array_like
+        Distance [m] to the nearer end of the mesh.
+    absorber_length : float
+        Length of each damped end extension [m], > 0.
+    absorber_damping : float
+        ``eta_max`` [1/s] at the ends.
+
+    Returns
+    -------
+    ndarray
+        ``eta_max s^2`` with ``s = (absorber_length - distance) / absorber_length`` clipped to [0, 1].
+    """
+    s = np.clip((absorber_length - np.asarray(distance)) / absorber_length, 0.0, 1.0)
+    return absorber_damping * s**2
 
 
 def _rail_stiffness(rail, length: float, pad: Spring | None = None) -> np.ndarray:
@@ -343,7 +457,7 @@ def _integral(A, B, h: float, weight=None) -> np.ndarray:
 
 
 def assemble(track: Track, x0: float, length: float, element_length: float, absorber_length: float = 0.0,
-             absorber_damping: float = 0.0) -> TrackMesh:
+             absorber_damping: float = 0.0, loss_factor_frequency_hz: float | None = None) -> TrackMesh:
     """Assemble the consistent mass, damping and stiffness matrices of a finite stretch of track.
 
     Implements the element energies of the module docstring (variants notes
@@ -364,6 +478,9 @@ def assemble(track: Track, x0: float, length: float, element_length: float, abso
         Length of each damped end extension [m], >= 0, inside ``length``.
     absorber_damping : float, optional
         ``eta_max`` [1/s] of the mass-proportional absorber damping at the ends.
+    loss_factor_frequency_hz : float, optional
+        Where the rail's loss factor is matched by a stiffness-proportional damping
+        [Hz] (:func:`rail_damping_rate`); needed only if ``track.rail.loss_factor > 0``.
 
     Returns
     -------
@@ -374,7 +491,9 @@ def assemble(track: Track, x0: float, length: float, element_length: float, abso
     ------
     ValueError
         If ``length`` or ``element_length`` is not > 0 or the mesh has fewer
-        than 2 elements; ImportError if scipy is missing (``pip install
+        than 2 elements, for a track on discrete supports (those are meshed by
+        :func:`symbogie.timedomain.discrete.assemble_discrete`), or for a loss factor
+        without ``loss_factor_frequency_hz``; ImportError if scipy is missing (``pip install
         symbogie[timedomain]``).
     """
     try:
@@ -386,11 +505,14 @@ def assemble(track: Track, x0: float, length: float, element_length: float, abso
             raise ValueError(f"{name}: must be a finite number > 0 [m], got {v!r}")
     if not (math.isfinite(absorber_length) and absorber_length >= 0):
         raise ValueError(f"absorber_length: must be >= 0 [m], got {absorber_length!r}")
+    if track.is_discrete:
+        raise ValueError(f"spacing: a track on discrete supports (spacing = {track.spacing!r} m) is meshed by "
+                         "symbogie.timedomain.discrete.assemble_discrete, not as a continuous support")
     n_el = max(int(math.ceil(length / element_length - 1e-9)), 1)
     if n_el < 2:
         raise ValueError(f"element_length: {element_length!r} m gives fewer than 2 elements on {length!r} m")
     h = float(element_length)
-    Me, Ce, Ke, fields = _element_matrices(track, h)
+    Me, Ce, Ke, fields = _element_matrices(track, h, rail_damping_rate(track.rail, loss_factor_frequency_hz))
     n_fields = len(fields)
     loc = _element_dof_map(n_el, n_fields)
     n = 2 * n_fields * (n_el + 1)
@@ -411,7 +533,7 @@ def assemble(track: Track, x0: float, length: float, element_length: float, abso
                      mass=M, damping=C, stiffness=K, absorber_length=absorber_length)
 
 
-def _element_matrices(track: Track, h: float):
+def _element_matrices(track: Track, h: float, rail_rate: float = 0.0):
     """Mass, damping and stiffness of one element of all fields, ``(4 n_fields)^2`` each, and the fields' shapes.
 
     Local DOF slots of field ``f`` are ``4f .. 4f + 3``, ordered (value0, slope0, value1, slope1).
@@ -424,19 +546,11 @@ def _element_matrices(track: Track, h: float):
     Ke = np.zeros((nloc, nloc))
     Ce = np.zeros((nloc, nloc))
     sl = [slice(4 * f, 4 * f + 4) for f in range(n_fields)]
-    if rail.kind == "timoshenko":
-        phi = _phi(rail, h)
-        R = _field_matrices(h, "timoshenko", phi)
-        Me[sl[0], sl[0]] += rail.mass * _integral(R["N"], R["N"], h) + rail.rotary_inertia * _integral(
-            R["psi"], R["psi"], h)
-        shear = R["dN"] - R["psi"]
-        Ke[sl[0], sl[0]] += rail.bending_stiffness * _integral(R["dpsi"], R["dpsi"], h)
-        Ke[sl[0], sl[0]] += rail.shear_stiffness * _integral(shear, shear, h)
-    else:
-        R = _field_matrices(h, "hermite")
-        Me[sl[0], sl[0]] += rail.mass * _integral(R["N"], R["N"], h)
-        Ke[sl[0], sl[0]] += rail.bending_stiffness * _integral(R["d2N"], R["d2N"], h)
-    Ke[sl[0], sl[0]] += rail.axial_force * _integral(R["dN"], R["dN"], h)
+    Mr, Kr, bending, R = rail_element_matrices(rail, h)
+    Me[sl[0], sl[0]] += Mr
+    Ke[sl[0], sl[0]] += Kr
+    if rail_rate:
+        Ce[sl[0], sl[0]] += rail_rate * bending
     fields = [R] + [_field_matrices(h, "hermite") for _ in masses]
     for f, layer in enumerate(masses, start=1):
         H = fields[f]
@@ -491,9 +605,7 @@ def _absorber_damping(track: Track, fields, loc, h: float, absorber_length: floa
     total = n_el * h
     # per element, Gauss-point weights eta(x) for the mass-proportional absorber damping
     xg = (e[:, None] + GAUSS_POINTS[None, :]) * h  # (n_el, n_gauss) from node 0
-    dist = np.minimum(xg, total - xg)
-    s = np.clip((absorber_length - dist) / absorber_length, 0.0, 1.0)
-    eta = absorber_damping * s**2
+    eta = absorber_rate(np.minimum(xg, total - xg), absorber_length, absorber_damping)
     active = np.flatnonzero(eta.max(axis=1) > 0)
     Ca = np.zeros((active.size, nloc, nloc))
     layer_mass = [track.rail.mass] + [m.mass for m in track.masses]

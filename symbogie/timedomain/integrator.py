@@ -82,6 +82,7 @@ class Run:
     snapshot_steps: list
     energy: bool
     progress: object
+    loss_factor_frequency_hz: float | None = None
 
 
 @dataclass

@@ -2,8 +2,11 @@
 
 :class:`SimulationResult` holds what :func:`~symbogie.timedomain.simulate.simulate` records;
 :class:`FRFEstimate` what :func:`~symbogie.timedomain.steady_state.frf_estimate` fits to
-such runs. :func:`jsonable` is the package's own copy of symbogie's JSON encoding of
-results (the package apart imports only :mod:`symbogie.model`).
+such runs, with its :class:`Sidebands` on discrete supports; :class:`SleeperPassingEstimate`
+the contact-force harmonics of a smooth rail on discrete supports
+(:func:`~symbogie.timedomain.steady_state.sleeper_passing_estimate`). :func:`jsonable` is the
+package's own copy of symbogie's JSON encoding of results (the package apart imports only
+:mod:`symbogie.model`).
 """
 
 from __future__ import annotations
@@ -12,7 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["SimulationResult", "FRFEstimate", "jsonable"]
+__all__ = ["SimulationResult", "FRFEstimate", "Sidebands", "SleeperPassingEstimate", "jsonable"]
 
 
 @dataclass(frozen=True)
@@ -321,6 +324,11 @@ class FRFEstimate:
         Length of the fit window of each run [s].
     amplitude : float or None
         Roughness amplitude ``r0`` of the runs [m] (the estimates are per unit ``r0``).
+    sidebands : Sidebands or None
+        On discrete supports: the responses at ``f + n V/d``, ``n = -H..H`` (the ``n = 0``
+        column equals :attr:`contact_force`, :attr:`wheel`, :attr:`rail`); None on a continuous track.
+    load_position : float or None
+        ``x'_0`` [m]: the leading wheel's position at ``t = 0`` (the supports at ``x' = j d``).
     """
 
     frequency_hz: np.ndarray
@@ -334,6 +342,8 @@ class FRFEstimate:
     settle: float | None = None
     window: np.ndarray | None = None
     amplitude: float | None = None
+    sidebands: Sidebands | None = None
+    load_position: float | None = None
 
     #: Units of the response fields (the keys of :func:`symbogie.frf`'s ``to_dict()["units"]``).
     UNITS = {"frequency_hz": "Hz", "wheel": "m/m", "rail": "m/m", "contact_force": "N/m"}
@@ -361,7 +371,8 @@ class FRFEstimate:
         dict
             ``n_wheels``, ``units``, ``frequency_hz``, ``wheel``, ``rail``, ``contact_force``
             (each ``(n_freq, n_wheels, 2)``), and ``speed_m_per_s``, ``dt_s``,
-            ``element_length_m``, ``settle_s``, ``window_s``, ``amplitude_m`` where known.
+            ``element_length_m``, ``settle_s``, ``window_s``, ``amplitude_m`` where known; on
+            discrete supports ``load_position_m`` and ``sidebands`` (:meth:`Sidebands.to_dict`).
         """
         out = {"n_wheels": int(self.n_wheels), "units": dict(self.UNITS)}
         for name, key in self.RUN_KEYS.items():
@@ -370,6 +381,9 @@ class FRFEstimate:
                 out[key] = jsonable(np.asarray(value, dtype=float) if name == "window" else float(value))
         for key in self.UNITS:
             out[key] = jsonable(np.asarray(getattr(self, key)))
+        if self.sidebands is not None:
+            out["load_position_m"] = float(self.load_position)
+            out["sidebands"] = self.sidebands.to_dict()
         return out
 
     def plot(self, ax=None, quantity: str = "contact_force"):
@@ -404,5 +418,237 @@ class FRFEstimate:
             ax.semilogy(self.frequency_hz, values[:, i], "o-", ms=4, lw=1, label=f"wheel {i + 1} (time domain)")
         ax.set_xlabel("frequency f [Hz]")
         ax.set_ylabel(f"{names[quantity]} [{self.UNITS[quantity]}]")
+        ax.legend(loc="best", fontsize="small")
+        return ax
+
+
+@dataclass(frozen=True)
+class Sidebands:
+    """The responses to harmonic roughness at ``f + n V/d`` on discrete supports (``n = -H..H``).
+
+    For a roughness ``r0 exp(i 2 pi f t)`` met by the leading wheel, the steady state on a
+    track with supports every ``d`` is ``X(t) = r0 exp(i 2 pi f t) sum_n X_n exp(i 2 pi n V t / d)``
+    (docs: the time domain, :ref:`td-sidebands`): the wheel sees the support stiffness vary with
+    the period ``d/V``. ``X_n`` is stored at index ``n + H`` of the last axis.
+
+    Attributes
+    ----------
+    harmonics : ndarray of int, shape (2H+1,)
+        ``n = -H..H``, ascending.
+    frequency_hz : ndarray, shape (n_freq, 2H+1)
+        ``f + n V/d`` [Hz].
+    contact_force : complex ndarray, shape (n_freq, n_wheels, 2H+1)
+        ``dQ_i,n / r0`` [N/m], positive in compression.
+    wheel : complex ndarray, shape (n_freq, n_wheels, 2H+1)
+        ``z_i,n / r0`` [m/m].
+    rail : complex ndarray, shape (n_freq, n_wheels, 2H+1)
+        ``w_i,n / r0`` [m/m], the rail under wheel ``i``.
+    speed : float
+        ``V`` [m/s].
+    spacing : float
+        ``d`` [m].
+    """
+
+    harmonics: np.ndarray
+    frequency_hz: np.ndarray
+    contact_force: np.ndarray
+    wheel: np.ndarray
+    rail: np.ndarray
+    speed: float
+    spacing: float
+
+    #: Units of the fields.
+    UNITS = {"frequency_hz": "Hz", "contact_force": "N/m", "wheel": "m/m", "rail": "m/m"}
+
+    @property
+    def passing_frequency_hz(self) -> float:
+        """The sleeper-passing frequency ``V/d`` [Hz]."""
+        return self.speed / self.spacing
+
+    def to_dict(self) -> dict:
+        """JSON-ready: ``harmonics``, ``units``, ``speed_m_per_s``, ``spacing_m``, the fields (complex ``[re, im]``).
+
+        Returns
+        -------
+        dict
+            ``frequency_hz`` ``(n_freq, 2H+1)``; ``contact_force``, ``wheel``, ``rail``
+            ``(n_freq, n_wheels, 2H+1, 2)``.
+        """
+        out = {"harmonics": self.harmonics.tolist(), "units": dict(self.UNITS), "speed_m_per_s": float(self.speed),
+               "spacing_m": float(self.spacing)}
+        for key in self.UNITS:
+            out[key] = jsonable(np.asarray(getattr(self, key)))
+        return out
+
+    def plot(self, ax=None, quantity: str = "contact_force", wheel: int = 0):
+        """Magnitude of each harmonic against the excited frequency ``f`` [Hz], one line per ``n``.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Where to draw; a new figure's axes by default.
+        quantity : str, optional
+            ``'contact_force'`` [N/m] (default), ``'wheel'`` or ``'rail'`` [m/m].
+        wheel : int, optional
+            Which wheel (0 = leading).
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+            With labelled axes and units.
+
+        Raises
+        ------
+        ValueError
+            For an unknown ``quantity`` or a wheel out of range.
+        """
+        if quantity not in ("contact_force", "wheel", "rail"):
+            raise ValueError(f"quantity: expected 'contact_force', 'wheel' or 'rail', got {quantity!r}")
+        values = np.abs(getattr(self, quantity))
+        if not (isinstance(wheel, (int, np.integer)) and 0 <= wheel < values.shape[1]):
+            raise ValueError(f"wheel: expected 0 .. {values.shape[1] - 1}, got {wheel!r}")
+        if ax is None:
+            import matplotlib.pyplot as plt
+
+            _, ax = plt.subplots(figsize=(7, 3.5))
+        f = self.frequency_hz[:, list(self.harmonics).index(0)]
+        for k, n in enumerate(self.harmonics):
+            ax.semilogy(f, values[:, wheel, k], "o-", ms=3, lw=1, label=f"n = {n:+d}" if n else "n = 0")
+        ax.set_xlabel("excited frequency f [Hz]")
+        ax.set_ylabel(f"|{quantity} at f + n V/d| [{self.UNITS[quantity]}]")
+        ax.set_title(f"wheel {wheel + 1}, V/d = {self.passing_frequency_hz:.4g} Hz")
+        ax.legend(loc="best", fontsize="small", ncol=2)
+        return ax
+
+
+@dataclass(frozen=True)
+class SleeperPassingEstimate:
+    """The contact-force harmonics of a smooth rail on discrete supports, fitted to a time-domain run.
+
+    In the steady state under the static loads alone every quantity of wheel ``i`` is
+    ``d/V``-periodic: ``P_i(t) = sum_n P_i,n exp(i 2 pi n V t / d)`` (two-sided,
+    ``P_i,-n = conj(P_i,n)``, ``P_i,0 = Q0_i``), ``t = 0`` when the leading wheel is at
+    ``x' = load_position`` (docs: the time domain, :ref:`td-sleeper-passing`).
+
+    Attributes
+    ----------
+    harmonics : ndarray of int, shape (2H+1,)
+        ``n = -H..H``, ascending.
+    frequency_hz : ndarray, shape (2H+1,)
+        ``n V/d`` [Hz].
+    contact_force : complex ndarray, shape (n_wheels, 2H+1)
+        ``P_i,n`` [N], positive in compression.
+    wheel : complex ndarray, shape (n_wheels, 2H+1)
+        Harmonics of the wheel displacement ``z_i`` [m].
+    rail : complex ndarray, shape (n_wheels, 2H+1)
+        Harmonics of the rail deflection under wheel ``i`` [m].
+    static_load : ndarray, shape (n_wheels,)
+        ``Q0_i`` [N].
+    speed : float
+        ``V`` [m/s].
+    spacing : float
+        ``d`` [m].
+    load_position : float
+        ``x'_0`` [m], the leading wheel at ``t = 0``.
+    dt : float
+        Time step [s].
+    element_length : float
+        ``h`` [m].
+    settle : float
+        Time before the fit window [s].
+    window : float
+        Fit window [s], whole periods ``d/V``.
+    result : SimulationResult
+        The run.
+    """
+
+    harmonics: np.ndarray
+    frequency_hz: np.ndarray
+    contact_force: np.ndarray
+    wheel: np.ndarray
+    rail: np.ndarray
+    static_load: np.ndarray
+    speed: float
+    spacing: float
+    load_position: float
+    dt: float
+    element_length: float
+    settle: float
+    window: float
+    result: SimulationResult
+
+    #: Units of the fields.
+    UNITS = {"frequency_hz": "Hz", "contact_force": "N", "wheel": "m", "rail": "m"}
+
+    @property
+    def n_wheels(self) -> int:
+        """Number of wheels."""
+        return self.contact_force.shape[0]
+
+    def force(self, time) -> np.ndarray:
+        """The contact force ``P_i(t) = sum_n P_i,n exp(i 2 pi n V t / d)`` [N] from the harmonics.
+
+        Parameters
+        ----------
+        time : array_like
+            Times [s] (``t = 0`` as in the run).
+
+        Returns
+        -------
+        ndarray, shape (n_t, n_wheels)
+            Real (the harmonics are two-sided).
+        """
+        t = np.atleast_1d(np.asarray(time, dtype=float))
+        phase = np.exp(2j * np.pi * np.outer(t, self.frequency_hz))
+        return (phase @ self.contact_force.T).real
+
+    def to_dict(self) -> dict:
+        """JSON-ready: harmonics, units, the run parameters and the fields (complex as ``[re, im]``).
+
+        Returns
+        -------
+        dict
+            ``harmonics``, ``units``, ``frequency_hz`` ``(2H+1,)``, ``contact_force``, ``wheel``,
+            ``rail`` ``(n_wheels, 2H+1, 2)``, ``static_load_n``, ``speed_m_per_s``, ``spacing_m``,
+            ``load_position_m``, ``dt_s``, ``element_length_m``, ``settle_s``, ``window_s``.
+        """
+        out = {"n_wheels": int(self.n_wheels), "harmonics": self.harmonics.tolist(), "units": dict(self.UNITS),
+               "static_load_n": self.static_load.tolist()}
+        for name in ("speed", "spacing", "load_position", "dt", "element_length", "settle", "window"):
+            unit = "m_per_s" if name == "speed" else "s" if name in ("dt", "settle", "window") else "m"
+            out[f"{name}_{unit}"] = float(getattr(self, name))
+        for key in self.UNITS:
+            out[key] = jsonable(np.asarray(getattr(self, key)))
+        return out
+
+    def plot(self, ax=None):
+        """The contact force of each wheel over one passing period ``d/V``: the run and its harmonics.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Where to draw; a new figure's axes by default.
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+            Contact force [kN] against time in the period [ms]; dots the simulated steps.
+        """
+        if ax is None:
+            import matplotlib.pyplot as plt
+
+            _, ax = plt.subplots(figsize=(7, 3.5))
+        period = self.spacing / self.speed
+        res = self.result
+        sel = (res.time >= self.settle + self.window - period - 1e-12) & (res.time <= self.settle + self.window)
+        t = res.time[sel]
+        fine = np.linspace(t[0], t[-1], 400)
+        fit = self.force(fine)
+        for i in range(self.n_wheels):
+            (line,) = ax.plot((fine - t[0]) * 1e3, fit[:, i] / 1e3, lw=1.2, label=f"wheel {i + 1}, harmonics")
+            ax.plot((t - t[0]) * 1e3, res.contact_force[sel, i] / 1e3, ".", ms=2, color=line.get_color())
+        ax.set_xlabel(f"time in one passing period d/V = {period * 1e3:.4g} ms [ms]")
+        ax.set_ylabel("contact force P [kN]")
+        ax.set_title(f"sleeper passing, V = {self.speed:g} m/s, d = {self.spacing:g} m")
         ax.legend(loc="best", fontsize="small")
         return ax

@@ -17,8 +17,9 @@ import numpy as np
 
 from ..model.validate import InputTypeError, check_type
 from ..model.vehicle import Model
+from .discrete import element_size, pinned_pinned_frequency, track_mesh
 from .excitation import Excitation, Harmonic, Smooth
-from .fem import TrackMesh, assemble
+from .fem import TrackMesh
 from .integrator import ContactPath, Histories, Run, Scheme, integrate, scheme, static_state
 from .results import SimulationResult
 
@@ -112,11 +113,13 @@ def layout(model: Model, duration, length, margin, absorber_length, start):
     return lo - room - absorber_length, length
 
 
-def static_deflection(model: Model, x, element_length: float = 0.1, margin: float = 20.0):
+def static_deflection(model: Model, x, element_length: float = 0.1, margin: float = 20.0,
+                      load_position: float = 0.0):
     """Rail deflection [m] under the static wheel loads at rest, by the finite elements.
 
-    Solves ``K u = B Q0`` with the wheels at ``x'_i = -a_i`` on a stretch that
-    extends ``margin`` beyond the wheels (free ends); implements the static
+    Solves ``K u = B Q0`` with the wheels at ``x'_i = x'_0 - a_i`` (``x'_0`` =
+    ``load_position``) on a stretch that extends ``margin`` beyond the wheels (free ends;
+    on discrete supports the supports at ``x' = j d`` inside it); implements the static
     limit of the fixed-frame equations of model notes sec. 1. At a wheel's own
     position the clamped-element compliance ``g Q0`` is added
     (:meth:`~symbogie.timedomain.fem.TrackMesh.local_compliance`).
@@ -131,6 +134,10 @@ def static_deflection(model: Model, x, element_length: float = 0.1, margin: floa
         ``h`` [m] (default 0.1).
     margin : float, optional
         Track beyond the first and last wheel [m] (default 20).
+    load_position : float, optional
+        ``x'_0``, fixed-frame position of the leading wheel [m] (default 0): on discrete
+        supports 0 is above support 0 and ``d/2`` at midspan; on a continuous track it
+        changes nothing.
 
     Returns
     -------
@@ -142,18 +149,20 @@ def static_deflection(model: Model, x, element_length: float = 0.1, margin: floa
     require_model(model)
     element_length = check_number("element_length", element_length, positive=True)
     margin = check_number("margin", margin, nonnegative=True)
+    x0 = check_number("load_position", load_position)
     x = np.atleast_1d(np.asarray(x, dtype=float))
     a_last = model.vehicle.offsets[-1]
     lo = min(-a_last, float(x.min())) - margin
     hi = max(0.0, float(x.max())) + margin
-    mesh = assemble(model.track, lo, hi - lo, element_length)
+    # statics: the rail's loss factor (a damping) plays no part
+    mesh = track_mesh(model.track, lo + x0, hi - lo, element_length, loss_factor_frequency_hz=math.inf)
     f = np.zeros(mesh.n_dofs)
-    dofs, N = mesh.rail_shape(np.asarray(model.vehicle.positions))
+    dofs, N = mesh.rail_shape(x0 + np.asarray(model.vehicle.positions))
     np.add.at(f, dofs, N * np.asarray(model.vehicle.loads)[:, None])
     u = spl.spsolve(mesh.stiffness.tocsc(), f)
-    w = mesh.rail_deflection(u, x)
+    w = mesh.rail_deflection(u, x0 + x)
     xw = np.asarray(model.vehicle.positions)
-    g = mesh.local_compliance(xw) * np.asarray(model.vehicle.loads)
+    g = mesh.local_compliance(x0 + xw) * np.asarray(model.vehicle.loads)
     for i, xi in enumerate(xw):  # under a load between nodes: plus the loaded element's own local solution
         w[np.abs(x - xi) < 1e-12] += g[i]
     return w
@@ -167,7 +176,8 @@ def _count(n) -> str:
 
 
 def _check_run(model, duration, dt, excitation, contact, element_length, margin, absorber_length,
-               absorber_damping, start, alpha, hertz, snapshots, energy, progress) -> Run:
+               absorber_damping, start, alpha, hertz, snapshots, energy, progress,
+               loss_factor_frequency_hz=None) -> Run:
     """The arguments of :func:`simulate`, checked; each ValueError names its parameter and the limit."""
     require_model(model)
     duration = check_number("duration", duration, positive=True)
@@ -203,7 +213,23 @@ def _check_run(model, duration, dt, excitation, contact, element_length, margin,
     return Run(duration=duration, dt=dt, n_steps=n_steps, excitation=excitation, contact=contact,
                 element_length=element_length, margin=margin, absorber_length=absorber_length,
                 absorber_damping=absorber_damping, start=start, alpha=alpha, hertz=CH,
-                snapshot_steps=_snapshot_steps(snapshots, duration, dt), energy=bool(energy), progress=progress)
+                snapshot_steps=_snapshot_steps(snapshots, duration, dt), energy=bool(energy), progress=progress,
+                loss_factor_frequency_hz=_loss_factor_frequency(model.track, loss_factor_frequency_hz))
+
+
+def _loss_factor_frequency(track, value) -> float | None:
+    """Where the rail's loss factor is matched [Hz]: given, or the pinned-pinned frequency on discrete supports."""
+    if value is not None:
+        value = check_number("loss_factor_frequency_hz", value, positive=True)
+    if track.rail.loss_factor == 0.0:
+        return value
+    if value is None and track.is_discrete:
+        return pinned_pinned_frequency(track.rail, track.spacing)
+    if value is None:
+        raise ValueError(f"rail.loss_factor: {track.rail.loss_factor!r} has no exact time-domain form; on a "
+                         "continuous track give loss_factor_frequency_hz, the frequency [Hz] at which its "
+                         "stiffness-proportional stand-in matches it (docs: the time domain, rail loss factor)")
+    return value
 
 
 def _hertz_constants(vehicle, hertz) -> np.ndarray:
@@ -259,9 +285,11 @@ def _snapshot_steps(snapshots, duration: float, dt: float) -> list:
 def _mesh(model: Model, run: Run, length) -> TrackMesh:
     """The finite elements of the meshed stretch (:func:`layout`), refused beyond :data:`MAX_ELEMENTS`."""
     x0, total = layout(model, run.duration, length, run.margin, run.absorber_length, run.start)
-    if total / run.element_length > MAX_ELEMENTS:
+    h = element_size(model.track.spacing, run.element_length) if model.track.is_discrete else run.element_length
+    if total / h > MAX_ELEMENTS:
         raise ValueError(_too_many_elements(model, run, length, total))
-    return assemble(model.track, x0, total, run.element_length, run.absorber_length, run.absorber_damping)
+    return track_mesh(model.track, x0, total, run.element_length, run.absorber_length, run.absorber_damping,
+                      run.loss_factor_frequency_hz)
 
 
 def _contact_path(model: Model, run: Run, mesh: TrackMesh) -> ContactPath:
@@ -286,7 +314,8 @@ def simulate(model: Model, duration: float, dt: float = 1e-4, excitation: Excita
              contact: str = "linear", element_length: float = 0.1, length: float | None = None,
              margin: float = 10.0, absorber_length: float = 10.0, absorber_damping: float = 2.0e4,
              start: float = 0.0, alpha: float = 0.0, hertz: float | None = None, snapshots=None,
-             energy: bool = False, progress=None) -> SimulationResult:
+             energy: bool = False, progress=None,
+             loss_factor_frequency_hz: float | None = None) -> SimulationResult:
     """Simulate the vehicle rolling at ``V`` over the track in the fixed frame (Newmark / HHT-alpha).
 
     Implements the scheme of the module docstring: finite elements for the
@@ -318,7 +347,9 @@ def simulate(model: Model, duration: float, dt: float = 1e-4, excitation: Excita
     absorber_damping : float, optional
         Its largest mass-proportional damping ``eta_max`` [1/s], >= 0 (default 2e4).
     start : float, optional
-        Fixed-frame position of the leading wheel at ``t = 0`` [m] (default 0).
+        Fixed-frame position of the leading wheel at ``t = 0`` [m] (default 0). On
+        discrete supports this is the ``load_position`` of the frequency domain: the
+        supports are at ``x' = j d``, so 0 starts above support 0 and ``d/2`` at midspan.
     alpha : float, optional
         HHT parameter in [0, 1/3] [-]; 0 (default) is Newmark average acceleration.
     hertz : float or sequence of float, optional
@@ -330,6 +361,12 @@ def simulate(model: Model, duration: float, dt: float = 1e-4, excitation: Excita
         Record the energy balance (Newmark only, ``alpha = 0``).
     progress : callable, optional
         ``progress(done, total)`` called about 100 times (steps done, steps in all).
+    loss_factor_frequency_hz : float, optional
+        Frequency [Hz] at which the stiffness-proportional damping that stands for the
+        rail's loss factor matches it (:func:`~symbogie.timedomain.fem.rail_damping_rate`);
+        default on discrete supports the pinned-pinned frequency
+        (:func:`~symbogie.timedomain.discrete.pinned_pinned_frequency`); on a continuous
+        track with a loss factor it must be given. Unused without a loss factor.
 
     Returns
     -------
@@ -341,10 +378,11 @@ def simulate(model: Model, duration: float, dt: float = 1e-4, excitation: Excita
     ValueError
         For a bad number (the message names the parameter), an unknown contact
         law, a vehicle moving backwards, a mesh too short, a Hertz contact
-        without a constant, or a Newton iteration that does not converge.
+        without a constant, a Newton iteration that does not converge, or a rail
+        loss factor on a continuous track without ``loss_factor_frequency_hz``.
     """
     run = _check_run(model, duration, dt, excitation, contact, element_length, margin, absorber_length,
-                     absorber_damping, start, alpha, hertz, snapshots, energy, progress)
+                     absorber_damping, start, alpha, hertz, snapshots, energy, progress, loss_factor_frequency_hz)
     sc = scheme(model, run, _mesh(model, run, length))
     path = _contact_path(model, run, sc.mesh)
     state, delta0 = static_state(model, run, sc, path)
