@@ -18,6 +18,10 @@ benchmark also prints the largest difference of their contact forces.
 
 Figures: seconds per simulated second for each, their ratio, and the cost per
 step and element for growing track lengths (cost linear in steps x elements).
+On discrete supports (the ``ballasted-sleepers`` preset, sleepers every 0.6 m) the
+same run against the continuous track with the same support per metre
+(``track.smeared()``), measured in the same run: the point chains have fewer DOFs
+than continuous layers, the stepper is the same.
 Nothing here asserts a time.
 """
 
@@ -92,6 +96,25 @@ def naive(model, duration, dt, excitation, element_length, margin=10.0, absorber
     return F
 
 
+def discrete_case(duration, dt, h, kw):
+    """Seconds for the ballasted-sleepers preset (3 wheels) and for its smeared continuous track, and the DOFs."""
+    from dataclasses import replace
+
+    from symbogie.model import presets
+    from symbogie.timedomain import Harmonic, simulate
+    from symbogie.timedomain.discrete import pinned_pinned_frequency
+
+    model = presets.ballasted_sleepers()
+    f_m = pinned_pinned_frequency(model.track.rail, model.track.spacing)  # the same rail damping in both
+    out = {}
+    for name, m in (("discrete", model), ("continuous", replace(model, track=model.track.smeared()))):
+        t0 = time.perf_counter()
+        r = simulate(m, duration, dt=dt, excitation=Harmonic(0.6, 1e-5), element_length=h,
+                     loss_factor_frequency_hz=f_m, **kw)
+        out[name] = {"seconds": time.perf_counter() - t0, "steps": r.time.size - 1}
+    return out
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--quick", action="store_true", help="shorter runs")
@@ -130,6 +153,10 @@ def main(argv=None):
           f"{per_slow * 1e6:8.1f} us/step  (measured on {n_short} steps, scaled)")
     print(f"  ratio baseline / symbogie: {per_slow / per_fast:.1f}x    "
           f"contact-force difference: {diff:.2e} of the dynamic amplitude")
+    sleepers = discrete_case(duration, dt, h, kw)
+    d, c = sleepers["discrete"], sleepers["continuous"]
+    print(f"  discrete supports (ballasted-sleepers, 3 wheels): {d['seconds']:8.2f} s; its smeared continuous "
+          f"track {c['seconds']:8.2f} s; ratio {d['seconds'] / c['seconds']:.2f}")
     growth = []
     for length in ((25.0, 50.0, 100.0) if args.quick else (25.0, 50.0, 100.0, 200.0)):
         dur = 0.02
@@ -164,7 +191,8 @@ def main(argv=None):
         with open(args.json, "w", encoding="utf-8") as fh:
             figures = {"duration_s": duration, "steps": steps, "symbogie_s": fast,
                        "baseline_s_scaled": per_slow * steps,
-                       "ratio": per_slow / per_fast, "difference": diff, "growth": growth}
+                       "ratio": per_slow / per_fast, "difference": diff, "growth": growth,
+                       "discrete_supports": sleepers}
             json.dump(figures, fh, indent=1)
     return 0
 

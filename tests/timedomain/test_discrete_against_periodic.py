@@ -4,11 +4,13 @@ Two routes that share no formula: the fixed-frame finite elements stepped in tim
 periodic Green's function with harmonic balance. They are skipped while ``symbogie.periodic`` is not in
 the package (it is written in parallel) and run as soon as it is.
 
-Tolerances: the time domain's own error at its defaults (h = 0.1 m, dt = 1e-4 s, settle 0.3 s) is ~3e-3
-of the contact force (mostly the time step, ``tests/timedomain/test_discrete_supports.py``) and ~3e-4 of it
-in each sideband; the rail's loss factor (0.02) is hysteretic in the frequency domain and a
-stiffness-proportional damping matched at the excited frequency here, which moves the contact force at
-150 Hz by less than 4e-4 (it changes it by 3.8e-3 in all).
+Tolerances: the time domain's own error at h = 0.1 m, dt = 1e-4 s is ~3e-3 of the contact force (mostly the
+time step, ``tests/timedomain/test_discrete_supports.py``) and ~3e-4 of it in each sideband; the start's
+transient leaves ~3e-4 of it in the 50 Hz sideband after 0.3 s and ~8 times less after the 0.4 s used here.
+The rail's loss factor (0.02) is hysteretic in the frequency domain and a stiffness-proportional damping
+matched at the excited frequency here; at 150 Hz the loss factor changes the contact force by 3.8e-3 in all
+(and matching it at the pinned-pinned frequency instead by 3.3e-3), so the approximation's share is a fraction
+of that, inside the tolerances.
 """
 
 from __future__ import annotations
@@ -54,7 +56,7 @@ def _compare_sidebands(est, ref, relative=0.02, floor=2e-4):
 def test_frf_estimate_matches_the_periodic_frf_and_its_sidebands():
     """The paper's bogie on the ballasted-sleepers preset: contact force 1 % (0.01 rad), sidebands 2 %."""
     model = presets.ballasted_sleepers()
-    est = td.frf_estimate(model, F_TEST, settle=0.3, window=0.03, **QUICK)
+    est = td.frf_estimate(model, F_TEST, settle=0.4, window=0.03, **QUICK)
     ref = periodic.frf(model, F_TEST, load_position=0.0)
     ratio = est.contact_force / np.asarray(ref.contact_force)
     assert np.all(np.abs(np.abs(ratio) - 1) < 0.01), np.abs(ratio) - 1
@@ -66,7 +68,7 @@ def test_frf_estimate_matches_the_periodic_frf_at_midspan():
     """The same for one wheel starting at midspan (``load_position = d/2``)."""
     base = presets.ballasted_sleepers()
     model = replace(base, vehicle=replace(base.vehicle, axle_spacing=(), static_load=100e3))
-    est = td.frf_estimate(model, F_TEST[:1], load_position=0.3, settle=0.3, window=0.03, **QUICK)
+    est = td.frf_estimate(model, F_TEST[:1], load_position=0.3, settle=0.4, window=0.03, **QUICK)
     ref = periodic.frf(model, F_TEST[:1], load_position=0.3)
     ratio = est.contact_force / np.asarray(ref.contact_force)
     assert np.all(np.abs(ratio - 1) < 0.01), ratio
@@ -98,7 +100,7 @@ def test_moving_receptance_matches_a_time_domain_moving_force():
     track = presets.ballasted_sleepers_track()
     V = 60.0
     force = replace(presets.ballasted_sleepers(V), vehicle=Vehicle(speed=V, wheel_mass=1e7, contact_stiffness=1e3))
-    est = td.frf_estimate(force, F_TEST[:1], amplitude=1e-3, settle=0.3, window=0.03, **QUICK)
+    est = td.frf_estimate(force, F_TEST[:1], amplitude=1e-3, settle=0.4, window=0.03, **QUICK)
     sb = est.sidebands
     side = np.delete(sb.contact_force[0, 0], list(sb.harmonics).index(0))
     assert np.all(np.abs(side) < 1e-6 * abs(est.contact_force[0, 0]))  # a harmonic force: -kH r0
