@@ -310,8 +310,9 @@ class FRFEstimate:
         ``z_i / r0`` [m/m].
     rail : complex ndarray, shape (n_freq, n_wheels)
         ``w(x_i) / r0`` [m/m].
-    results : tuple of SimulationResult
-        The runs the estimates were fitted to, one per frequency.
+    results : tuple
+        The runs the estimates were fitted to, one per frequency: a :class:`SimulationResult`, or
+        on discrete supports the pair of runs under the cosine and the sine roughness.
     speed : float or None
         ``V`` [m/s] of the vehicle.
     dt : float or None

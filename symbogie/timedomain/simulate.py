@@ -2,11 +2,13 @@ r"""The time-domain run: its checked inputs, the layout of the mesh, :func:`simu
 
 :func:`simulate` checks its arguments (every ``ValueError`` names the parameter and the
 limit), lays out the meshed stretch around the wheels' path, builds the track's finite
-elements (:mod:`symbogie.timedomain.fem`), the wheels' path over it and the static state
-at ``t = 0``, and hands them to the stepper of :mod:`symbogie.timedomain.integrator`.
-Wheel ``i`` is at ``x'_i(t) = x'_s - a_i + V t`` (``x'_s`` = ``start``, the leading
-wheel at ``t = 0``). The state at ``t = 0`` is static under the static loads
-(``K u = B Q0``, the wheels resting on the rail with ``F_i = Q0_i``).
+elements (:mod:`symbogie.timedomain.fem`, or :mod:`symbogie.timedomain.discrete` for a
+track on discrete supports), the wheels' path over it and the static state at ``t = 0``,
+and hands them to the stepper of :mod:`symbogie.timedomain.integrator`. Wheel ``i`` is at
+``x'_i(t) = x'_s - a_i + V t`` (``x'_s`` = ``start``, the leading wheel at ``t = 0``; on
+discrete supports measured from support 0, docs: the time domain, :ref:`td-time-origin`).
+The state at ``t = 0`` is static under the static loads (``K u = B Q0``, the wheels resting
+on the rail with ``F_i = Q0_i``).
 """
 
 from __future__ import annotations
