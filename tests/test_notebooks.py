@@ -4,9 +4,17 @@ The kernel is the interpreter running the tests (jupyter_client's native
 ``python3`` kernel), so it sees the same editable install of symbogie. Kernel
 caches go to a private directory. Notebooks are committed without outputs;
 that is checked too.
+
+The notebooks are course material: each opens with its learning objectives,
+prerequisites and an estimated time and ends with two to four exercises that
+say what to hand in. Their worked solutions, ``notebooks/solutions/NN_name_solutions.ipynb``
+(one per notebook), compute the answers with symbogie and check them with
+``assert``: executing them here makes them tests, so an answer that stops
+being true fails the suite.
 """
 
 import os
+import re
 import sys
 from pathlib import Path
 
@@ -17,6 +25,7 @@ nbclient = pytest.importorskip("nbclient", reason="nbclient is not installed (ex
 pytest.importorskip("ipykernel", reason="ipykernel is not installed (extra 'notebooks')")
 
 NOTEBOOKS = sorted((Path(__file__).resolve().parent.parent / "notebooks").glob("*.ipynb"))
+SOLUTIONS = sorted((Path(__file__).resolve().parent.parent / "notebooks" / "solutions").glob("*.ipynb"))
 EXPECTED = {"01_derivation", "02_paper", "03_resonances_merge", "04_model_variants", "05_speed", "06_timedomain",
             "07_vehicle"}
 TIMEOUT = 300  # [s] per cell
@@ -26,13 +35,61 @@ def test_all_notebooks_present():
     assert {p.stem for p in NOTEBOOKS} == EXPECTED
 
 
-@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
+def test_every_notebook_has_its_solutions():
+    assert {p.stem for p in SOLUTIONS} == {f"{stem}_solutions" for stem in EXPECTED}
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS + SOLUTIONS, ids=[p.stem for p in NOTEBOOKS + SOLUTIONS])
 def test_notebook_is_stripped(path):
     nb = nbformat.read(path, as_version=4)
     for cell in nb.cells:
         if cell.cell_type == "code":
             assert cell.outputs == [], f"{path.name}: outputs committed (run tools/strip_notebooks.py)"
             assert cell.execution_count is None, f"{path.name}: execution counts committed"
+
+
+#: An exercise in the last cell of a notebook: "**1. Title.**", its text, then "*Hand in:* ...".
+EXERCISE = re.compile(r"^\*\*(\d)\. (.+?)\*\*$(.*?)^\*Hand in:\* \S", re.MULTILINE | re.DOTALL)
+
+
+def _exercises(nb) -> list[str]:
+    last = [c for c in nb.cells if c.cell_type == "markdown"][-1].source
+    assert last.startswith("## Exercises\n"), "the last markdown cell is not the exercises"
+    found = EXERCISE.findall(last)
+    assert [int(k) for k, _, _ in found] == list(range(1, len(found) + 1)), "exercises not numbered 1, 2, ..."
+    assert last.count("*Hand in:*") == len(found), "an exercise without its hand-in, or a stray one"
+    return [title for _, title, _ in found]
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
+def test_notebook_is_course_material(path):
+    """Objectives, prerequisites and time in the first cell; two to four exercises at the end."""
+    nb = nbformat.read(path, as_version=4)
+    first = nb.cells[0]
+    assert first.cell_type == "markdown" and first.source.startswith("# "), f"{path.name}: no title first"
+    for part in ("**Learning objectives.**", "**Prerequisites.**", "**Estimated time.**"):
+        assert part in first.source, f"{path.name}: the first cell has no {part}"
+    assert re.search(r"\*\*Estimated time\.\*\* \d+ min", first.source), f"{path.name}: no time in minutes"
+    assert 2 <= len(_exercises(nb)) <= 4, f"{path.name}: not two to four exercises"
+
+
+@pytest.mark.parametrize("path", SOLUTIONS, ids=[p.stem for p in SOLUTIONS])
+def test_solutions_answer_every_exercise_with_a_check(path):
+    """One section '## k. Title' per exercise, in order, and each checks its answer with an assert."""
+    exercises = _exercises(nbformat.read(path.parent.parent / path.name.replace("_solutions", ""), as_version=4))
+    nb = nbformat.read(path, as_version=4)
+    sections = {}  # exercise number -> the code of its section
+    current = None
+    for cell in nb.cells:
+        m = re.match(r"## (\d)\. ", cell.source) if cell.cell_type == "markdown" else None
+        if m:
+            current = int(m.group(1))
+            sections[current] = ""
+        elif cell.cell_type == "code" and current is not None:
+            sections[current] += cell.source + "\n"
+    assert list(sections) == list(range(1, len(exercises) + 1)), f"{path.name}: sections {list(sections)}"
+    for k, code in sections.items():
+        assert re.search(r"^\s*assert ", code, re.MULTILINE), f"{path.name}: exercise {k} is not checked"
 
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tools"))
@@ -55,9 +112,8 @@ def _errors(nb) -> list[str]:
     return out
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
-def test_notebook_executes(path, tmp_path, _private_cache):
+def _execute(path, cache):
+    """The notebook executed in a fresh kernel, from its own folder (errors recorded, not raised)."""
     nb = nbformat.read(path, as_version=4)
     env_backup = os.environ.get("MPLBACKEND")
     os.environ.pop("MPLBACKEND", None)  # the notebook's own (inline) backend
@@ -69,12 +125,28 @@ def test_notebook_executes(path, tmp_path, _private_cache):
             resources={"metadata": {"path": str(path.parent)}},
             allow_errors=True,
         )
-        client.execute(env={**os.environ, "SYMBOGIE_CACHE_DIR": str(_private_cache)})
+        client.execute(env={**os.environ, "SYMBOGIE_CACHE_DIR": str(cache)})
     finally:
         if env_backup is not None:
             os.environ["MPLBACKEND"] = env_backup
+    return nb
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
+def test_notebook_executes(path, tmp_path, _private_cache):
+    nb = _execute(path, _private_cache)
     errors = _errors(nb)
     assert not errors, "\n".join(errors)
     # figures are shown with the notebook's default backend (none forced): some cell displays a PNG
     kinds = {k for cell in nb.cells for o in cell.get("outputs", []) for k in o.get("data", {})}
     assert "image/png" in kinds, f"{path.name}: no figure was displayed"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("path", SOLUTIONS, ids=[p.stem for p in SOLUTIONS])
+def test_solutions_execute_and_their_checks_hold(path, _private_cache):
+    """A failed assert of a worked solution is an error output of its cell."""
+    nb = _execute(path, _private_cache)
+    errors = _errors(nb)
+    assert not errors, "\n".join(errors)

@@ -1,8 +1,8 @@
 """Strip outputs and execution counts from notebooks (run before committing them).
 
 Usage: ``python tools/strip_notebooks.py [notebooks/*.ipynb]`` (default: every
-notebook under ``notebooks/``). Exit status 1 with ``--check`` if any notebook
-would change.
+notebook under ``notebooks/`` and ``notebooks/solutions/``). Exit status 1 with
+``--check`` if any notebook would change.
 """
 
 from __future__ import annotations
@@ -38,7 +38,9 @@ def main(argv=None) -> int:
     check = "--check" in args
     args = [a for a in args if a != "--check"]
     root = Path(__file__).resolve().parent.parent
-    paths = [Path(a) for a in args] or sorted((root / "notebooks").glob("*.ipynb"))
+    paths = [Path(a) for a in args] or sorted((root / "notebooks").glob("*.ipynb")) + sorted(
+        (root / "notebooks" / "solutions").glob("*.ipynb")
+    )
     dirty = []
     for path in paths:
         nb = nbformat.read(path, as_version=4)
