@@ -2,7 +2,7 @@
 
 The paper (Mazilu & Gheti) prints undamped wheel resonances at 43.1, 44.2 and
 44.9 Hz, but its printed parameter set (:func:`symbogie.presets.mazilu_gheti`)
-gives about 68.5, 70.1 and 71.6 Hz (model notes sec. 7). :func:`audit`
+gives about 68.5, 70.1 and 71.6 Hz (docs/slips.md, :ref:`slips-resonances`). :func:`audit`
 computes the truth for the printed set and then, for each single printed
 parameter, the value(s) that make the undamped model give all three printed
 frequencies within :data:`TOLERANCE_HZ`, and whether the same change gives the

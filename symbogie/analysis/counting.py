@@ -67,7 +67,7 @@ def pole_count(model: Model, fmin: float, fmax: float, im_max: float, im_min: fl
         n = \\frac{1}{2\\pi} \\oint_{\\partial R} d \\arg \\det A(2 \\pi p) .
 
     With bogie frames or a body, ``det A`` has poles where the vehicle in the air
-    resonates (``det D(w) = 0``, the poles of ``H_v``, variants notes sec. 3); the
+    resonates (``det D(w) = 0``, the poles of ``H_v``; docs/theory.md, :ref:`theory-vehicle-poles`); the
     winding number is then taken of ``det A det D_c``, with ``D_c`` the block of
     the vehicle's dynamic stiffness over the sprung wheels, frames and body,
     which is analytic there: it counts the poles of the coupled system.

@@ -1,7 +1,7 @@
 """Speed as a subject: dispersion branches, critical speeds, and the response as the speed is swept.
 
 Free waves of the undamped track at rest, ``u exp(i (q x' + Om t))``, satisfy
-the Hermitian generalised eigenproblem (variants notes sec. 4)
+the Hermitian generalised eigenproblem (docs/speed.md, :eq:`eq-dispersion`)
 
 .. math::
 
@@ -17,16 +17,16 @@ a branch,
 
     \\Omega_n(q^*) = V q^*, \\qquad \\frac{d\\Omega_n}{dq}(q^*) = V ,
 
-i.e. at the interior minima of the phase speed ``Om_n(q)/q``: the critical
-speeds. For one spring layer under an Euler-Bernoulli rail with axial force
+(docs/speed.md, :eq:`eq-critical-speed`), i.e. at the interior minima of the phase speed
+``Om_n(q)/q``: the critical speeds. For one spring layer under an Euler-Bernoulli rail with axial force
 ``N`` this is ``V_cr = sqrt((2 sqrt(k EI) + N)/m)`` (Kenney 1954 for
 ``N = 0``: ``(4 k EI / m^2)^(1/4)``). A mass layer without bending stiffness
 gives a *flat* branch (``Om -> sqrt((k_above + k_below)/m_j)``, phase speed
 ``-> 0``): an undamped track radiates into it at any speed, and that branch
 has no critical speed of its own.
 
-:func:`speed_sweep` follows the dead-load deflection of a vehicle (model
-notes sec. 6, ``w(x) = sum_j Q0_j G(x - x_j; w = 0)``) and the undamped
+:func:`speed_sweep` follows the dead-load deflection of a vehicle (docs/theory.md,
+:eq:`eq-deflection`, ``w(x) = sum_j Q0_j G(x - x_j; w = 0)``) and the undamped
 resonances of the coupled system over a range of speeds.
 """
 
@@ -199,8 +199,8 @@ def _as_wavenumbers(wavenumber) -> np.ndarray:
 def dispersion(track, wavenumber) -> Dispersion:
     """Branch frequencies [Hz] of the undamped track at rest at each wavenumber, ascending.
 
-    Solves ``K(q) u = Om^2 M u`` (Hermitian, fixed frame; variants notes
-    sec. 4) for every track variant, ``K``, ``M`` from
+    Solves ``K(q) u = Om^2 M u`` (Hermitian, fixed frame; docs/speed.md,
+    :eq:`eq-dispersion`) for every track variant, ``K``, ``M`` from
     :func:`symbogie.numeric.wavenumber.matrices`. For one spring layer under
     an Euler-Bernoulli rail: ``Om^2 = (EI q^4 + N q^2 + k) / m``.
 
@@ -359,7 +359,7 @@ def critical_speeds(track) -> CriticalSpeeds:
     """Critical speeds [m/s] of the undamped track, ascending, with their wavenumbers and frequencies.
 
     The interior local minima over ``q > 0`` of each branch's phase speed
-    ``Om_n(q)/q`` (variants notes sec. 4): where the kinematic line
+    ``Om_n(q)/q`` (docs/speed.md, :eq:`eq-critical-speed`): where the kinematic line
     ``Om = V q`` is tangent to a branch, ``Om_n(q*) = V q*`` and
     ``dOm_n/dq (q*) = V``. Found on a logarithmic wavenumber grid and refined
     on the tangency condition with the group velocity from Hellmann-Feynman
@@ -657,7 +657,7 @@ def speed_sweep(
     """Dead-load deflection, its peak and the amplification factor, and the undamped resonances, against speed.
 
     At each speed ``V`` the deflection ``w(x) = sum_j Q0_j G(x - x_j; w = 0, V)``
-    (model notes sec. 6, :func:`symbogie.analysis.frf.deflection`), its peak
+    (docs/theory.md, :eq:`eq-deflection`, :func:`symbogie.analysis.frf.deflection`), its peak
     over ``x`` and the dynamic amplification factor against the static
     (``V = 0``) peak; for one wheel on one undamped spring layer below the
     critical speed, Kenney's ``w(0) = (P lambda / 2k) / sqrt(1 - alpha^2)``,

@@ -1,6 +1,6 @@
 """Wheels on the track: frequency response to harmonic roughness, and dead-load deflection.
 
-Coupled system (model notes sec. 6; paper eqs 11-13 with corrected signs).
+Coupled system (docs/theory.md, :eq:`eq-bogie` and :eq:`eq-frf`; paper eqs 11-13 with corrected signs).
 With ``G_ij = G(x_i - x_j)`` (receiver ``i``, source ``j``), ``G_H = 1/kH`` and
 ``G_w,i = -1/(w^2 M_i)``:
 
@@ -13,7 +13,7 @@ rail at the contact ``w_i = sum_j G_ij dQ_j`` and wheel ``z_i = dQ_i / (w^2
 M_i) = -G_w,i dQ_i`` (the paper prints ``+G_w``: a sign slip). Everything is
 per unit roughness amplitude ``r0`` with phase zero at the leading wheel.
 
-A vehicle with bogie frames and a car body (variants notes sec. 3) replaces
+A vehicle with bogie frames and a car body (docs/theory.md, :ref:`theory-vehicle`) replaces
 ``diag(G_w,i)`` by its wheel receptance matrix ``H_v(w)``
 (:func:`symbogie.numeric.vehicle.wheel_receptance`):
 
@@ -196,8 +196,8 @@ def _offsets(model: Model):
 def receptance_matrix(model: Model, omega) -> np.ndarray:
     """``G_ij(w) = G(x_i - x_j)`` [m/N] for every frequency: shape (n, n_wheels, n_wheels).
 
-    Receiver ``i``, source ``j``, wheel positions ``x_i = -a_i`` (model notes
-    sec. 6); ``G`` is the moving-frame rail receptance of model notes sec. 5.
+    Receiver ``i``, source ``j``, wheel positions ``x_i = -a_i`` (docs/theory.md,
+    :eq:`eq-bogie`); ``G`` is the moving-frame rail receptance of docs/theory.md, :eq:`eq-residue`.
     ``omega`` may be complex (poles); then the roots' sides are continued from
     the real axis (:func:`symbogie.numeric.green.track_roots`).
 
@@ -223,8 +223,8 @@ def receptance_matrix(model: Model, omega) -> np.ndarray:
 def vehicle_receptance(model: Model, omega) -> np.ndarray:
     """The vehicle's wheel receptance ``H_v(w)`` [m/N], shape (n, n_wheels, n_wheels).
 
-    ``diag(-1/(w^2 M_i))`` for free wheels (model notes sec. 6); the wheel block
-    of ``D(w)^{-1}`` with bogie frames and a body (variants notes sec. 3, see
+    ``diag(-1/(w^2 M_i))`` for free wheels (docs/theory.md, :eq:`eq-bogie`); the wheel block
+    of ``D(w)^{-1}`` with bogie frames and a body (docs/theory.md, :eq:`eq-hv`, see
     :func:`symbogie.numeric.vehicle.wheel_receptance`). Wheel ``z = -H_v dQ``.
 
     Parameters
@@ -251,7 +251,7 @@ def vehicle_receptance(model: Model, omega) -> np.ndarray:
 def system_matrix(model: Model, omega) -> np.ndarray:
     """``A(w) = G + I/kH + H_v`` [m/N], shape (n, n_wheels, n_wheels); ``A dQ = -r``.
 
-    The coupled wheel-rail system of model notes sec. 6 (paper eqs 11-13 with
+    The coupled wheel-rail system of docs/theory.md, :eq:`eq-bogie` (paper eqs 11-13 with
     corrected signs), with free wheels:
 
     .. math::
@@ -260,7 +260,7 @@ def system_matrix(model: Model, omega) -> np.ndarray:
         \\qquad \\sum_j A_{ij}\\,\\Delta Q_j = -r_i ;
 
     with bogie frames and a body ``diag(-1/(w^2 M_i))`` is replaced by the
-    vehicle's wheel receptance ``H_v(w)`` (variants notes sec. 3,
+    vehicle's wheel receptance ``H_v(w)`` (docs/theory.md, :eq:`eq-coupled-vehicle`,
     :func:`vehicle_receptance`): ``A = G + I/k_H + H_v``.
     The zeros of ``det A`` in complex ``omega`` are the poles of the coupled
     system (with bogies, ``det A`` also has poles: the modes of the vehicle in
@@ -309,7 +309,7 @@ def roughness_phase(model: Model, omega) -> np.ndarray:
     """``r_i / r0 = exp(-i w a_i / V)``, shape (n, n_wheels): the roughness seen by each wheel.
 
     Harmonic roughness ``r(x') = r0 exp(i w x' / V)`` under wheel ``i`` at ``x'_i = V t - a_i``
-    (model notes sec. 3; the phase is zero at the leading wheel).
+    (docs/theory.md, :eq:`eq-roughness`; the phase is zero at the leading wheel).
 
     Parameters
     ----------
@@ -339,10 +339,10 @@ def frf(model: Model, frequency_hz) -> FRF:
     """Frequency response of wheels, rail and contact forces to harmonic roughness.
 
     Roughness ``r(x') = r0 exp(i w x'/V)`` (wavelength ``2 pi V / w``): wheel
-    ``i`` sees ``r0 exp(i w t) exp(-i w a_i / V)`` (model notes sec. 3). At
+    ``i`` sees ``r0 exp(i w t) exp(-i w a_i / V)`` (docs/theory.md, :eq:`eq-roughness`). At
     ``f = 0`` the limit is taken: the wheels follow the roughness, no dynamic
-    force. With bogie frames and a body the wheel is ``z = -H_v dQ`` (variants
-    notes sec. 3); free wheels ``z_i = dQ_i / (w^2 M_i)``.
+    force. With bogie frames and a body the wheel is ``z = -H_v dQ`` (docs/theory.md,
+    :eq:`eq-coupled-vehicle`); free wheels ``z_i = dQ_i / (w^2 M_i)`` (:eq:`eq-frf`).
 
     Parameters
     ----------
@@ -378,7 +378,7 @@ def frf(model: Model, frequency_hz) -> FRF:
     for start in range(0, rows.size, FRF_CHUNK):  # memory stays bounded for long grids
         idx = rows[start : start + FRF_CHUNK]
         w = omega[idx]
-        if sprung:  # A = G + I/kH + H_v (variants notes sec. 3); wheel z = -H_v dQ
+        if sprung:  # A = G + I/kH + H_v (docs/theory.md, :eq:`eq-coupled-vehicle`); wheel z = -H_v dQ
             G = receptance_matrix(model, w)
             H = wheel_receptance(model.vehicle, w)
             A = G + H
@@ -439,7 +439,7 @@ def _solve(A: np.ndarray, b: np.ndarray) -> np.ndarray:
 def deflection(model: Model, x) -> np.ndarray:
     """Rail deflection [m] under the static wheel loads, at the model's speed.
 
-    ``w(x) = sum_j Q0_j G(x - x_j; w = 0)`` with ``x_j = -a_j`` (notes sec. 6).
+    ``w(x) = sum_j Q0_j G(x - x_j; w = 0)`` with ``x_j = -a_j`` (docs/theory.md, :eq:`eq-deflection`).
 
     Parameters
     ----------

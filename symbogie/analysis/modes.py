@@ -23,8 +23,8 @@ def mode_participation(model: Model, pole_hz, contact_force) -> dict:
     """Share of each vehicle coordinate in the kinetic energy of a mode of the coupled system.
 
     At the pole ``p`` (``w = 2 pi p``) the mode's contact forces ``dQ`` (a null
-    vector of ``A(w)``) drive the vehicle: ``u = -D(w)^{-1} B dQ`` (variants notes
-    sec. 3). The share of coordinate ``k`` is
+    vector of ``A(w)``) drive the vehicle: ``u = -D(w)^{-1} B dQ`` (docs/theory.md,
+    :eq:`eq-dynamic-stiffness`). The share of coordinate ``k`` is (:eq:`eq-participation`)
 
     .. math::
 

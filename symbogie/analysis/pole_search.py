@@ -120,7 +120,7 @@ def _rigid_track_poles(model: Model) -> np.ndarray:
     """Complex frequencies ``p`` [Hz], ``Re p > 0``, of the vehicle's frame and body modes with the wheels held.
 
     Zeros of ``det(K_rr + i w C_rr - w^2 M_rr)`` over the frame and body
-    coordinates (variants notes sec. 3), from the companion matrix of
+    coordinates (docs/theory.md, :eq:`eq-rigid-track`), from the companion matrix of
     ``s^2 M + s C + K`` with ``s = i w``.
     """
     v = model.vehicle

@@ -9,7 +9,7 @@ branches that :mod:`~symbogie.analysis.resonance` uses (its method step 2), warm
 at the old poles, on the branch whose eigenvector overlaps most with the old one.
 
 A pole ``p`` [Hz] is a zero of one eigenvalue ``mu_k(p)`` of
-``A(2 pi p) = G + diag(1/k_H - 1/(w^2 M_i))`` (model notes sec. 6). Newton's step is
+``A(2 pi p) = G + diag(1/k_H - 1/(w^2 M_i))`` (docs/theory.md, :eq:`eq-poles`). Newton's step is
 
 .. math::
 
@@ -114,7 +114,7 @@ def _choose_branch(it, branch, modes, idx, steps, x, Xn):
 
 def _term_scale(model: Model, w: np.ndarray, masses: np.ndarray, mu: np.ndarray) -> np.ndarray:
     """The size of the terms that make up ``A`` at ``w``: ``1/k_H + max |H_v,ii|`` (or ``max |mu|``)."""
-    if model.vehicle.has_suspension:  # the size of the vehicle's wheel receptance H_v (variants notes sec. 3)
+    if model.vehicle.has_suspension:  # the size of the wheel receptance H_v (docs/theory.md, :eq:`eq-hv`)
         hv = wheel_receptance(model.vehicle, w)
         scale = 1.0 / model.vehicle.contact_stiffness + np.max(np.abs(np.diagonal(hv, axis1=1, axis2=2)), axis=1)
     else:  # free wheels: H_v = diag(-1/(w^2 M_i))

@@ -3,8 +3,9 @@
 Nothing here uses the generated kernels or the SymPy derivation. The operator
 matrix is assembled directly from the fixed-frame equations of the chain and
 its variant (Timoshenko rail, axial force, Pasternak springs, beam layers;
-variants notes sec. 1-2) as a matrix of polynomials in ``lambda`` (the
-moving-frame time derivative is ``d/dt -> i w - V lambda``):
+docs/variants.md, :eq:`eq-timoshenko`, :eq:`eq-pasternak` and :eq:`eq-mass-layer`) as a
+matrix of polynomials in ``lambda`` (the moving-frame time derivative is
+``d/dt -> i w - V lambda``):
 
 * rail: ``EI lambda^4 - N_a lambda^2 + m1 (i w - V lambda)^2`` plus the spring below
   (Timoshenko: two rows, for ``w`` and the rotation ``psi``)
@@ -136,9 +137,9 @@ def polynomials(track: Track, omega, speed):
 
     ``P(lambda) = det L`` and ``N(lambda)`` = the rail cofactor of ``L`` (the
     determinant with the rail's row and column removed), with ``D -> lambda``:
-    model notes sec. 4 (paper eq 9 corrected: ``det L = L11 L22 - L12 L21``)
+    docs/theory.md, :eq:`eq-L-general` and :eq:`eq-P` (paper eq 9 corrected: ``det L = L11 L22 - L12 L21``)
     generalised to any chain and variant. ``L`` is written here by hand from
-    the fixed-frame equations (variants notes sec. 1-2), with ``d/dx ->
+    the fixed-frame equations (docs/variants.md, :eq:`eq-timoshenko` and :eq:`eq-pasternak`), with ``d/dx ->
     lambda`` and ``d/dt -> d_t = i w - V lambda`` (paper eq 5), not from the
     SymPy derivation:
 
@@ -184,7 +185,7 @@ def fixed_frame_matrix(track: Track, q, Omega):
     """The track's dynamic stiffness in the fixed frame for a wave ``exp(i (q x' + Omega t))``.
 
     The matrix of :func:`polynomials` evaluated with ``d/dx' -> i q`` and
-    ``d/dt -> i Omega`` (variants notes sec. 2: spring ``k + i Omega c + G q^2``,
+    ``d/dt -> i Omega`` (docs/variants.md, :eq:`eq-layer-stiffness`: spring ``k + i Omega c + G q^2``,
     mass ``EI_j q^4 - m_j Omega^2``): a number matrix, rail first.
 
     Parameters
@@ -234,8 +235,8 @@ class ReferenceRoots:
     lam : list of mpmath.mpc
         Roots ``lambda_j`` of ``P`` [1/m] (wavenumber-like, ``exp(lambda s)``).
     residue : list of mpmath.mpc
-        ``N(lambda_j) / P'(lambda_j)`` [m/N], the residue weights of model
-        notes sec. 5.
+        ``N(lambda_j) / P'(lambda_j)`` [m/N], the residue weights of
+        docs/theory.md, :eq:`eq-residue`.
     left : list of bool
         True if root ``j`` belongs to the left half-plane (contributes for
         ``s >= 0``); decided by ``Re lambda_j``, or, for a root on the
@@ -263,7 +264,7 @@ def reference_roots(track: Track, omega, speed, dps: int = 50) -> ReferenceRoots
     """Roots and residues of ``P`` at ``dps`` digits, checked at ``2 dps``.
 
     Roots of ``P`` from :func:`polynomials` by :func:`mpmath.polyroots`,
-    residues ``N / P'`` (model notes sec. 5). A root with ``|Re lambda|`` below
+    residues ``N / P'`` (docs/theory.md, :eq:`eq-residue`). A root with ``|Re lambda|`` below
     ``10^(-dps/2)`` times the largest ``|lambda|`` (on the imaginary axis)
     gets its side by limiting absorption: the roots are recomputed at
     ``w (1 - i eps)``, ``eps = 10^(-dps/3)`` (at ``w = 0``: ``-i eps``), and
@@ -317,7 +318,7 @@ def reference_roots(track: Track, omega, speed, dps: int = 50) -> ReferenceRoots
 def residue_green(track: Track, omega, speed, s, dps: int = 50):
     """``G(s)`` [m/N] from high-precision roots and residues (an mpmath number).
 
-    Residue form of model notes sec. 5:
+    Residue form of docs/theory.md, :eq:`eq-residue`:
 
     .. math::
 
@@ -357,7 +358,7 @@ def residue_green(track: Track, omega, speed, s, dps: int = 50):
 
 
 def green_from_roots(ref: ReferenceRoots, s):
-    """The residue sum of model notes sec. 5 over the side of ``ref``'s roots that ``s`` selects.
+    """The residue sum of docs/theory.md, :eq:`eq-residue` over the side of ``ref``'s roots that ``s`` selects.
 
     ``G(s) = sum_{left} r_j e^{lambda_j s}`` for ``s >= 0`` and
     ``-sum_{right} r_j e^{lambda_j s}`` for ``s < 0``, at the current mpmath precision.
@@ -438,7 +439,7 @@ def integral_green(track: Track, omega, speed, s, dps: int = 20, error: bool = F
     near-cancelling pole-zero pairs of the sleeper layers at low speed) do not
     set ``K``. With ``error=True`` returns ``(value, error estimate)``.
 
-    This is the independent check of the residue form (model notes sec. 5):
+    This is the independent check of the residue form (docs/theory.md, :eq:`eq-integral`):
 
     .. math::
 

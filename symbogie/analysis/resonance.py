@@ -1,17 +1,18 @@
 """Resonances of the bogie on the track: the poles of the coupled system that show as peaks, at one speed or many.
 
-The contact forces solve ``A(w) dQ = -r`` (model notes sec. 6) with
+The contact forces solve ``A(w) dQ = -r`` (docs/theory.md, :eq:`eq-bogie`) with
 
 .. math::
 
     A_{ij}(\\omega) = G(x_i - x_j; \\omega) + \\delta_{ij}\\left(\\frac{1}{k_H} - \\frac{1}{\\omega^2 M_i}\\right).
 
 The resonances are the poles of ``A^{-1}``: the complex frequencies where
-``det A(w) = 0``. With ``exp(i w t)`` a decaying mode has ``Im w > 0``. For
+``det A(w) = 0`` (docs/theory.md, :eq:`eq-poles`). With ``exp(i w t)`` a decaying mode has ``Im w > 0``. For
 complex ``w`` the receptance ``G`` is the analytic continuation of the
 real-axis one: every root of the track's characteristic polynomial keeps the
 half-plane side it has on the real axis (limiting absorption for undamped
-roots on the imaginary axis), see :mod:`symbogie.numeric.green` and notes sec. 5.
+roots on the imaginary axis), see :mod:`symbogie.numeric.green` and docs/theory.md,
+:ref:`theory-continuation`.
 
 Method (all frequencies in Hz, ``p = w / 2 pi``):
 
@@ -52,7 +53,7 @@ Method (all frequencies in Hz, ``p = w / 2 pi``):
    roughness can merge them into one peak: that is what
    :func:`symbogie.analysis.damping.damping_study` reports (``peak_frequency_hz``).
 
-Vehicles with bogie frames and a car body (variants notes sec. 3): ``diag(-1/(w^2 M_i))``
+Vehicles with bogie frames and a car body (docs/theory.md, :eq:`eq-coupled-vehicle`): ``diag(-1/(w^2 M_i))``
 becomes the wheel receptance ``H_v(w)``, ``A = G + I/k_H + H_v``. The Newton convergence
 scale uses ``|H_v,ii|`` instead of ``1/|w^2 M_i|``; the vehicle's modes with the wheels held
 (zeros of ``det(K_rr + i w C_rr - w^2 M_rr)``) are added as seeds; the argument principle is

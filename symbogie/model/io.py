@@ -329,7 +329,10 @@ def model_from_dict(data) -> Model:
 
 
 def _suspension_from(veh: dict) -> dict:
-    """``bogies`` and ``body`` from the ``[[vehicle.bogie]]`` and ``[vehicle.body]`` tables (variants notes sec. 5)."""
+    """``bogies`` and ``body`` from the ``[[vehicle.bogie]]`` and ``[vehicle.body]`` tables.
+
+    Keys: docs/model-file.md, :ref:`model-file-vehicle`.
+    """
     out: dict = {}
     if "bogie" in veh:
         tables = veh["bogie"]

@@ -1,7 +1,7 @@
 """Named parameter sets.
 
-:func:`mazilu_gheti` is the parameter set printed in the paper (model notes
-sec. 8), unchanged: nothing in symbogie is tuned to the paper's printed
+:func:`mazilu_gheti` is the parameter set printed in the paper (docs/theory.md,
+:ref:`theory-parameters`), unchanged: nothing in symbogie is tuned to the paper's printed
 resonance frequencies.
 """
 
@@ -44,8 +44,8 @@ def mazilu_gheti(speed: float = 60.0) -> Model:
     """The paper's three-axle bogie on its track, as printed.
 
     M = 1000 kg, a12 = 2.10 m, a23 = 2.25 m, Q0 = 100 kN, kH = 1.5 GN/m,
-    V = 60 m/s (default); track as :func:`mazilu_gheti_track` (model notes
-    sec. 8).
+    V = 60 m/s (default); track as :func:`mazilu_gheti_track` (docs/theory.md,
+    :ref:`theory-parameters`).
 
     Parameters
     ----------
@@ -101,7 +101,7 @@ def timoshenko_track() -> Track:
 
     ``kGA = 2.5e8`` N (kappa ~ 0.4, G = 81 GPa, A = 7.7e-3 m^2), ``rhoI = 0.24``
     kg m (7850 kg/m^3 x 3.06e-5 m^4); the rest as :func:`mazilu_gheti_track`
-    (variants notes sec. 5).
+    (docs/model-file.md, :ref:`model-file-examples`).
     """
     t = mazilu_gheti_track()
     r = t.rail
@@ -114,7 +114,7 @@ def slab_track() -> Track:
     """Slab track: rail, pad, a concrete slab (a beam layer), subgrade (illustrative values).
 
     Pad 300e6 N/m^2 with 3e4 N s/m^2; slab 1300 kg/m with ``EI = 2.2e8`` N m^2
-    per rail; subgrade 100e6 N/m^2 with 6e4 N s/m^2 (variants notes sec. 5).
+    per rail; subgrade 100e6 N/m^2 with 6e4 N s/m^2 (docs/model-file.md, :ref:`model-file-examples`).
     """
     return Track(
         Rail(6.42e6, 60.0),
@@ -134,7 +134,7 @@ def mazilu_gheti_bogie_body(speed: float = 60.0) -> Model:
     Each bogie (wheels 0-2 and 3-5): frame ``M_b = 3000`` kg, ``J_b = 4000`` kg
     m^2, primary ``k_p = 1.5e6`` N/m and ``c_p = 2.0e4`` N s/m per wheel; body
     ``M_c = 38e3`` kg, ``J_c = 1.9e6`` kg m^2, secondary ``k_s = 0.55e6`` N/m and
-    ``c_s = 3.0e4`` N s/m per bogie (illustrative values, variants notes sec. 5).
+    ``c_s = 3.0e4`` N s/m per bogie (illustrative values; docs/model-file.md, :ref:`model-file-vehicle`).
 
     Parameters
     ----------

@@ -8,7 +8,8 @@ stiffness [N/m^2], viscous damping [N s/m^2], optional Pasternak shear
 stiffness [N]) or a :class:`Mass` (a distributed mass [kg/m], e.g. the
 sleepers; with a bending stiffness [N m^2] a beam layer such as a slab). The
 chain alternates spring, mass, spring, ... and ends in a spring to rigid
-ground. Equations: variants notes sec. 1-2 and the docs' theory page.
+ground. Equations: docs/theory.md, :eq:`eq-fixed`, and docs/variants.md, :eq:`eq-eb-axial`,
+:eq:`eq-timoshenko`, :eq:`eq-pasternak` and :eq:`eq-mass-layer`.
 
 With a ``spacing`` ``d`` [m] the support chain is not continuous but repeated at
 the discrete points ``x' = j d`` (``j`` integer; support 0 at ``x' = 0``): rail
@@ -60,7 +61,7 @@ def _check_name(field: str, name):
 class Rail:
     """An infinite rail: Euler-Bernoulli (default) or Timoshenko, optionally under an axial force.
 
-    Fixed-frame equations (variants notes sec. 1), load ``q``, support force
+    Fixed-frame equations (docs/variants.md, :eq:`eq-eb-axial` and :eq:`eq-timoshenko`), load ``q``, support force
     density ``s``, primes ``d/dx'``. Euler-Bernoulli:
     ``m w_tt + EI w'''' - N w'' + s = q``. Timoshenko (rotation ``psi``):
     ``m w_tt - kGA (w'' - psi') - N w'' + s = q`` and
@@ -132,7 +133,7 @@ class Rail:
 class Spring:
     """A continuous spring-damper layer (Winkler, or Pasternak with a shear stiffness).
 
-    Force density on the node above (variants notes sec. 2), ``du = u_above -
+    Force density on the node above (docs/variants.md, :eq:`eq-pasternak`), ``du = u_above -
     u_below``: ``k du + c du_t - G du_x'x'``.
 
     Parameters
@@ -169,7 +170,7 @@ class Spring:
 class Mass:
     """A continuous inertial layer: sleepers smeared along the track, or with bending stiffness a beam (slab).
 
-    ``m_j u_tt + EI_j u_x'x'x'x' + (springs) = 0`` (variants notes sec. 2).
+    ``m_j u_tt + EI_j u_x'x'x'x' + (springs) = 0`` (docs/variants.md, :eq:`eq-mass-layer`).
 
     Parameters
     ----------

@@ -3,12 +3,12 @@
 Wheels are listed leading wheel first. Wheel ``i`` sits at moving-frame
 position ``x_i = -a_i`` with ``a_1 = 0`` and ``a_{i+1} = a_i +
 axle_spacing[i]``: the rear wheels are behind the leading one, at negative
-``x`` (model notes sec. 2; the paper's eq 2 puts them at ``+a_i``, which
-contradicts its own roughness phase in eq 8).
+``x`` (docs/conventions.md, :ref:`conventions-frames`; the paper's eq 2 puts them at ``+a_i``,
+which contradicts its own roughness phase in eq 8: docs/slips.md, :ref:`slips-wheel-positions`).
 
 A vehicle may carry bogie frames (:class:`Bogie`: a frame on primary springs
 and dampers over some of the wheels) and a car body (:class:`Body`: on
-secondary springs and dampers over the bogie centres), variants notes sec. 3.
+secondary springs and dampers over the bogie centres), docs/theory.md, :ref:`theory-vehicle-kinematics`.
 Wheels not in a bogie stay free unsprung masses. The vehicle's coordinates, in
 this order (:meth:`Vehicle.coordinate_names`): the wheel displacements
 ``z_i``, then ``z_b, theta_b`` of each bogie frame, then ``z_c, theta_c`` of the
@@ -74,7 +74,7 @@ def prefixed_errors(prefix: str, make):
 
 @dataclass(frozen=True)
 class Bogie:
-    """A bogie frame on primary springs and dampers over some of the wheels (variants notes sec. 3).
+    """A bogie frame on primary springs and dampers over some of the wheels (docs/theory.md, :ref:`theory-vehicle`).
 
     The frame's centre ``x_b`` is the mean of its wheels' positions ``x_i``; the
     frame point above wheel ``i`` moves ``z_b + theta_b (x_i - x_b)``, and a
@@ -132,7 +132,7 @@ class Bogie:
 
 @dataclass(frozen=True)
 class Body:
-    """A car body on secondary springs and dampers over the bogie centres (variants notes sec. 3).
+    """A car body on secondary springs and dampers over the bogie centres (docs/theory.md, :ref:`theory-vehicle`).
 
     The body's centre ``x_c`` is the mean of the bogie centres ``x_b``; its
     point above bogie ``b`` moves ``z_c + theta_c (x_b - x_c)``, joined to the

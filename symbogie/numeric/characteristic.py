@@ -68,7 +68,7 @@ def coefficient_arrays(track: Track, omega: np.ndarray, speed: float):
     Returns
     -------
     P, N, dP_domega : complex ndarray, each (n, degree + 1)
-        Descending powers of ``lambda`` (model notes sec. 5).
+        Descending powers of ``lambda`` (docs/theory.md, :eq:`eq-P`, :eq:`eq-N` and :eq:`eq-drift`).
     """
     kernel = kernel_for(track)
     P, N, dP = kernel.coefficients(omega, speed, *track.parameter_values())

@@ -1,7 +1,7 @@
 """The moving-frame Green's function of the rail, in residue form (NumPy only).
 
 For a unit harmonic load ``exp(i w t)`` at moving-frame position ``xi`` and a
-receiver at ``x``, ``s = x - xi`` (model notes sec. 5):
+receiver at ``x``, ``s = x - xi`` (docs/theory.md, :eq:`eq-residue`):
 
 .. math::
 
@@ -187,7 +187,7 @@ def track_roots(track: Track, omega, speed: float, *, continue_from_real: bool =
         ``V`` [m/s] (any sign; ``V > 0`` is travel in ``+x``).
     continue_from_real : bool
         For complex ``omega``: carry each root's side from ``Re omega`` along
-        the vertical path (model notes sec. 5). If False, sides are decided at
+        the vertical path (docs/theory.md, :ref:`theory-continuation`). If False, sides are decided at
         ``omega`` itself.
 
     Returns
@@ -314,7 +314,7 @@ def _continued_robust(track: Track, omega: np.ndarray, speed: float, lam: np.nda
 def green(roots: Roots, s) -> np.ndarray:
     """``G(s)`` [m/N] for every frequency of ``roots`` and every offset ``s`` [m].
 
-    Residue form of model notes sec. 5: ``G(s) = sum N(lambda_j)/P'(lambda_j)
+    Residue form of docs/theory.md, :eq:`eq-residue`: ``G(s) = sum N(lambda_j)/P'(lambda_j)
     exp(lambda_j s)`` over the roots of the side that the sign of ``s`` selects
     (``Roots.left`` for ``s >= 0``, the others with a minus sign for ``s < 0``).
     ``exp(lambda_j s)`` is evaluated once per root used and per offset.

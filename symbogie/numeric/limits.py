@@ -137,7 +137,7 @@ def critical_speed(track) -> float:
     """The track's lowest critical speed ``V_cr`` [m/s]: the reference of the speed limit.
 
     The lowest interior minimum over ``q > 0`` of a dispersion branch's phase speed
-    ``Om_n(q)/q`` of the undamped track at rest (variants notes sec. 4;
+    ``Om_n(q)/q`` of the undamped track at rest (docs/speed.md, :eq:`eq-critical-speed`;
     :func:`lowest_critical_speed`, the same number as
     ``symbogie.critical_speeds(track).speed[0]``), cached per track. For one spring layer it is
     Kenney's ``(4 k1 EI / m1^2)^(1/4)`` (:func:`kenney_critical_speed`).

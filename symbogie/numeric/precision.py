@@ -1,6 +1,6 @@
 """Near and beyond a critical speed: estimate what double precision loses in the residue sum, and recover it.
 
-The residue form (model notes sec. 5)
+The residue form (docs/theory.md, :eq:`eq-residue`)
 
 .. math::
 
@@ -252,7 +252,7 @@ def polynomials_mp(track: Track, omega, speed):
     ``L(lambda; w, V)`` from :func:`symbogie.numeric.wavenumber.moving_operator`
     with mpmath numbers (every variant); ``det`` and the cofactor of the
     rail's ``(0, 0)`` entry by Laplace expansion, exactly as polynomials:
-    ``G = N / P`` is the rail's entry of ``L^-1`` (model notes sec. 4, Cramer).
+    ``G = N / P`` is the rail's entry of ``L^-1`` (docs/theory.md, :eq:`eq-N`, Cramer).
     Leading zero coefficients are removed.
 
     Parameters
@@ -429,7 +429,7 @@ def refine_roots(
     """``roots`` with the rows that double precision cannot carry recomputed in mpmath.
 
     For each frequency, :func:`cancellation_error` estimates the error ``E``
-    of the residue sum (model notes sec. 5); where ``E > tol |G(0)| /
+    of the residue sum (docs/theory.md, :eq:`eq-residue`); where ``E > tol |G(0)| /
     safety`` the roots of ``P`` and the residues ``N/P'`` are recomputed with
     mpmath from the exact inputs (:func:`polynomials_mp`, :func:`mpmath.polyroots`)
     at ``dps = log10(safety E / (eps tol |G(0)|)) + 12`` digits (at least 30),

@@ -140,7 +140,7 @@ def receptance(model, frequency_hz, x, speed=None) -> np.ndarray:
 
     The load ``exp(i w t)`` moves with the frame at speed ``V``; receivers
     ride along at ``x`` (positive ahead of the load, travel in ``+x``). Residue
-    form of model notes sec. 5: ``G(s) = sum N(lambda_j) e^{lambda_j s} /
+    form of docs/theory.md, :eq:`eq-residue`: ``G(s) = sum N(lambda_j) e^{lambda_j s} /
     P'(lambda_j)`` over the roots of the half-plane that ``s`` selects.
     ``V = 0`` gives the stationary receptance. An undamped track is handled by
     limiting absorption (:mod:`symbogie.numeric.green`).

@@ -1,6 +1,6 @@
 """The vehicle's mass, damping and stiffness matrices and its wheel receptance, in NumPy.
 
-Kinematics of variants notes sec. 3. Coordinates ``u`` (the order of
+Kinematics of docs/theory.md, :ref:`theory-vehicle-kinematics`. Coordinates ``u`` (the order of
 :meth:`symbogie.model.vehicle.Vehicle.coordinate_names`): wheel displacements
 ``z_i``, then ``z_b, theta_b`` per bogie frame, then ``z_c, theta_c`` of the body;
 positive downward. Each spring (stiffness ``k``, damper ``c``) stretches by
@@ -24,7 +24,7 @@ so ``T = 1/2 u_t^T M u_t`` with ``M = diag(M_i, M_b, J_b, M_c, J_c)``,
 with ``B`` the (n_coordinates, n_wheels) selection of the wheel coordinates: the
 contact force ``dQ_i`` (compression positive) pushes wheel ``i`` upward, and
 the wheel displacement is ``z = -H_v dQ``. A free wheel has ``D = -w^2 M_i`` and
-``H_v,ii = -1/(w^2 M_i)`` (model notes sec. 6), which this module returns exactly.
+``H_v,ii = -1/(w^2 M_i)`` (``G_w,i`` of docs/theory.md, :eq:`eq-bogie`), which this module returns exactly.
 
 The matrices are assembled here independently of SymPy
 (:mod:`symbogie.symbolic.vehicle` derives them by Lagrange's equations; the
@@ -84,7 +84,8 @@ def _springs(vehicle: Vehicle):
 def matrices(vehicle: Vehicle):
     """Mass, damping and stiffness matrices of the vehicle over all its coordinates.
 
-    Assembled from the kinematics of variants notes sec. 3 (module docstring):
+    Assembled from the energies of docs/theory.md, :eq:`eq-vehicle-kinetic` and :eq:`eq-vehicle-potential`
+    (module docstring):
     ``M = diag(M_i, M_b, J_b, ..., M_c, J_c)``, ``K = sum_springs k e e^T``,
     ``C = sum_springs c e e^T``.
 
@@ -156,7 +157,7 @@ def dynamic_stiffness(vehicle: Vehicle, omega) -> np.ndarray:
     Returns
     -------
     complex ndarray, shape (n_omega, n_coordinates, n_coordinates)
-        The dynamic stiffness of variants notes sec. 3 (module docstring).
+        The dynamic stiffness of docs/theory.md, :eq:`eq-dynamic-stiffness` (module docstring).
     """
     M, C, K = matrices(vehicle)
     w = np.atleast_1d(np.asarray(omega, dtype=complex))[:, None, None]
@@ -166,10 +167,10 @@ def dynamic_stiffness(vehicle: Vehicle, omega) -> np.ndarray:
 def wheel_receptance(vehicle: Vehicle, omega) -> np.ndarray:
     """The vehicle's wheel receptance ``H_v(w)`` [m/N], shape (n_omega, n_wheels, n_wheels).
 
-    ``H_v = B^T D(w)^{-1} B``, the wheel block of ``D^{-1}`` (variants notes sec. 3):
+    ``H_v = B^T D(w)^{-1} B``, the wheel block of ``D^{-1}`` (docs/theory.md, :eq:`eq-hv`):
     wheel ``z = -H_v dQ`` under contact forces ``dQ`` (compression positive).
     Free wheels (in no bogie) give ``-1/(w^2 M_i)`` on the diagonal exactly, as
-    ``G_w,i`` of model notes sec. 6; the sprung block is solved in a batch.
+    ``G_w,i`` of docs/theory.md, :eq:`eq-bogie`; the sprung block is solved in a batch.
 
     Parameters
     ----------
@@ -228,7 +229,7 @@ def vehicle_response(vehicle: Vehicle, omega, contact_force) -> np.ndarray:
     -------
     complex ndarray, shape (n, n_coordinates)
         ``u`` [m, rad] in the order of :meth:`Vehicle.coordinate_names`
-        (variants notes sec. 3).
+        (docs/theory.md, :eq:`eq-dynamic-stiffness`).
 
     Raises
     ------
@@ -251,7 +252,7 @@ def rigid_track_frequencies(vehicle: Vehicle) -> tuple[np.ndarray, np.ndarray]:
     """Undamped natural frequencies of the vehicle on a rigid track (every wheel held, ``z_i = 0``).
 
     The generalized eigenproblem ``K_rr phi = w^2 M_rr phi`` over the frame and
-    body coordinates (variants notes sec. 3), solved as the symmetric problem of
+    body coordinates (docs/theory.md, :eq:`eq-rigid-track`), solved as the symmetric problem of
     ``M_rr^{-1/2} K_rr M_rr^{-1/2}`` (``M`` is diagonal).
 
     Parameters

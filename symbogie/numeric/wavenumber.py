@@ -2,7 +2,8 @@
 
 Assembled directly from the track's data, independently of the SymPy
 derivation and of the generated kernels. For waves ``u exp(i (q x' + Om t))``
-(variants notes sec. 1-2) the equations of motion of every variant read
+(docs/speed.md, :eq:`eq-wave-matrix`; the pieces are docs/variants.md, :eq:`eq-layer-stiffness`)
+the equations of motion of every variant read
 
 .. math::
 
@@ -27,8 +28,8 @@ pieces:
 ``M`` real symmetric. The undamped track at rest carries free waves where
 ``K(q) u = Om^2 M u`` (:func:`branches`); a load moving at ``V`` resonates
 where the kinematic line ``Om = V q`` touches a branch, at the interior minima
-of the phase speed ``Om_n(q)/q`` (:func:`phase_speed_minima`; variants notes
-sec. 4).
+of the phase speed ``Om_n(q)/q`` (:func:`phase_speed_minima`; docs/speed.md,
+:eq:`eq-critical-speed`).
 
 The moving-frame operator of the same equations, with ``x = x' - V t``,
 ``d/dx -> lambda`` (so ``q = -i lambda`` and ``Om = w + i V lambda``), is
@@ -116,7 +117,7 @@ def _as_wavenumbers(wavenumber) -> np.ndarray:
 def matrices(track: Track, wavenumber):
     """Fixed-frame wavenumber-domain stiffness ``K(q)``, damping ``C`` and mass ``M``.
 
-    For waves ``exp(i (q x' + Om t))`` (variants notes sec. 1-2; the pieces
+    For waves ``exp(i (q x' + Om t))`` (docs/speed.md, :eq:`eq-wave-matrix`; the pieces
     are listed in the module docstring):
 
     .. math::
@@ -234,8 +235,8 @@ def dynamic_stiffness(track: Track, wavenumber, frequency) -> np.ndarray:
     Returns
     -------
     complex ndarray, shape broadcast(q, Om).shape + (n, n)
-        The dynamic stiffness (variants notes sec. 2: spring ``k + i Om c + G
-        q^2``, mass ``EI_j q^4 - m_j Om^2``).
+        The dynamic stiffness (docs/variants.md, :eq:`eq-layer-stiffness`: spring
+        ``k + i Om c + G q^2``, mass ``EI_j q^4 - m_j Om^2``).
     """
     q, Om = np.broadcast_arrays(_as_wavenumbers(wavenumber), np.asarray(frequency))
     K, C, M = matrices(track, q)
@@ -248,7 +249,7 @@ def flat_branch_count(track: Track) -> int:
 
     A mass layer without bending stiffness whose springs above and below have
     no Pasternak shear stiffness is a continuum of uncoupled oscillators: its
-    branch tends to ``sqrt((k_above + k_below)/m_j)`` (variants notes sec. 4).
+    branch tends to ``sqrt((k_above + k_below)/m_j)`` (docs/speed.md, :ref:`speed-flat-branch`).
     With bending stiffness the branch grows like ``q^2``; with a Pasternak
     spring next to it like ``q``. The flat branches are the lowest ones at
     large ``q``.
@@ -280,7 +281,7 @@ def branches(track: Track, wavenumber, vectors: bool = False):
     """Free-wave circular frequencies ``Om_n(q)`` [rad/s] of the undamped track at rest, ascending.
 
     Solves the Hermitian generalised eigenproblem ``K(q) u = Om^2 M u``
-    (variants notes sec. 4). Fields without inertia (a Timoshenko rail with
+    (docs/speed.md, :eq:`eq-dispersion`). Fields without inertia (a Timoshenko rail with
     ``rhoI = 0``) are condensed out statically (Schur complement), so there is
     one branch per field with mass.
 
@@ -407,7 +408,7 @@ def phase_speed_minima(track: Track):
     """Interior local minima over ``q > 0`` of every branch's phase speed ``Om_n(q)/q``.
 
     A constant load moving at ``V`` resonates where the kinematic line
-    ``Om = V q`` touches a branch (variants notes sec. 4): there
+    ``Om = V q`` touches a branch (docs/speed.md, :eq:`eq-critical-speed`): there
     ``Om_n(q*) = V q*`` and ``dOm_n/dq (q*) = V``, i.e. the tangency function
     ``h_n(q) = q dOm_n/dq - Om_n`` vanishes, going from negative to positive.
     Candidates come from the sign changes of ``h_n`` on a logarithmic grid
@@ -541,8 +542,8 @@ def moving_operator(track: Track, omega, speed, one=1.0):
     """The moving-frame operator ``L(lambda; w, V)`` as a matrix of ascending coefficient lists.
 
     The fixed-frame ``D(q, Om)`` of :func:`matrices` with ``q = -i lambda`` and
-    ``Om = w + i V lambda`` (``x = x' - V t``, ``d/dx -> lambda``, model notes
-    sec. 2): ``q^2 = -lambda^2``, ``q^4 = lambda^4``, ``i q = lambda``,
+    ``Om = w + i V lambda`` (``x = x' - V t``, ``d/dx -> lambda``, docs/theory.md,
+    :eq:`eq-moving`): ``q^2 = -lambda^2``, ``q^4 = lambda^4``, ``i q = lambda``,
     ``i Om = i w - V lambda``. Plain arithmetic only, so ``one`` may be an
     mpmath number (``mpmath.mpf(1)``) and every coefficient is then computed
     at mpmath's precision from the exact inputs.

@@ -5,11 +5,11 @@ For each point of the chunk the model is built from the base model
 taken from the public functions, unchanged:
 
 - ``contact_force``, ``wheel``, ``rail``: :func:`symbogie.frf` at the study's
-  frequencies (complex, per unit roughness amplitude; notes sec. 6);
+  frequencies (complex, per unit roughness amplitude; docs/theory.md, :eq:`eq-frf`);
 - ``undamped_resonances``, ``resonances``: ``symbogie.resonances(model,
   undamped=True / False, fmin=..., fmax=...).frequency_hz`` [Hz];
 - ``peak_deflection``: ``max(symbogie.deflection(model, x))`` [m] over the
-  study's positions (``w(x) = sum_j Q0_j G(x - x_j; w = 0)``, notes sec. 6).
+  study's positions (``w(x) = sum_j Q0_j G(x - x_j; w = 0)``, docs/theory.md, :eq:`eq-deflection`).
 
 A model that raises is recorded, not fatal: its values stay NaN and its
 ``error`` holds ``"<ExceptionType>: <message>"``; warnings of a model that did

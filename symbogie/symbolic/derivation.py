@@ -6,21 +6,22 @@ as LaTeX (:func:`sympy.latex`). The chain of support layers is data (a
 topology string such as ``'SMS'`` or a :class:`symbogie.Track`), so one, two,
 three or any number of layers go through the same code.
 
-Steps (model notes sections 1-5; paper eqs 2, 5, 6, 9, 10):
+Steps (docs/theory.md, :ref:`theory-fixed-frame` to :ref:`theory-residue`; paper eqs 2, 5, 6, 9, 10):
 
 1. :func:`fixed_frame_equations` -- the PDEs in ``(x', t)``, paper eq (2).
 2. :func:`moving_frame_equations` -- the substitution ``x' = x + V t``
    performed by SymPy's chain rule, paper eqs (5)-(6).
 3. :func:`operator_matrix` -- harmonic substitution ``exp(i w t)``: the operator
-   matrix ``L(D; w, V)``, paper eq (9) as corrected in the notes.
+   matrix ``L(D; w, V)``, paper eq (9) as corrected in docs/slips.md, :ref:`slips-determinant` and
+   :ref:`slips-damping-symbol`.
 4. :func:`characteristic_polynomial`, :func:`rail_cofactor` -- ``P(lambda) =
    det L`` and the rail cofactor ``N(lambda)``.
 5. :func:`greens_function` -- the residue form
    ``G(s) = +- sum N(lambda_j) exp(lambda_j s) / P'(lambda_j)``.
 
-Variants (variants notes sec. 1-2): a Timoshenko rail adds the rotation field
-``psi`` (``kGA``, ``rhoI``), an axial force ``N_a`` adds ``-N_a w_x'x'`` to the
-rail, a Pasternak spring ``Gj`` adds ``-Gj du_x'x'`` to its force, a beam layer
+Variants (docs/variants.md, :ref:`variants-rail` and :ref:`variants-supports`): a Timoshenko
+rail adds the rotation field ``psi`` (``kGA``, ``rhoI``), an axial force ``N_a`` adds
+``-N_a w_x'x'`` to the rail, a Pasternak spring ``Gj`` adds ``-Gj du_x'x'`` to its force, a beam layer
 ``EIj u_x'x'x'x'``. Every chain is first written as a :class:`VariantSpec`
 (fields, fixed-frame equations, parameters in kernel order, the loaded field;
 :mod:`symbogie.symbolic.spec`); a user's own variant is a ``VariantSpec`` written by hand
@@ -155,7 +156,7 @@ def _check_chain(sig: str) -> None:
 
 @cache
 def builtin_spec(signature: str) -> VariantSpec:
-    """The fixed-frame equations of a built-in chain (model notes sec. 1, variants notes sec. 1-2).
+    """The fixed-frame equations of a built-in chain (docs/theory.md, :eq:`eq-fixed`; docs/variants.md).
 
     Node 1 is the rail (``w1``; a Timoshenko rail adds its rotation ``psi``),
     node ``j+1`` the ``j``-th mass layer; spring ``j`` joins node ``j`` to
@@ -244,7 +245,7 @@ def fixed_frame_equations(chain) -> list[sp.Expr]:
     joins node ``j`` to node ``j+1`` (the last spring to rigid ground). Each
     returned expression equals zero; the loaded field's equation carries the
     moving point load ``F(t) delta(x' - V t - xi)`` (a load at moving-frame
-    position ``xi``). These are the track equations of model notes sec. 1
+    position ``xi``). These are the track equations of docs/theory.md, :eq:`eq-fixed`
     (paper eq 2), generalised to any chain and to the variants of
     :func:`builtin_spec`; for the paper's ``'SMS'`` chain
 
@@ -306,8 +307,8 @@ def moving_frame_equations(chain) -> list[sp.Expr]:
 
     Each fixed-frame unknown ``w_j(x', t)`` is replaced by ``w_j(x' - V t, t)``
     and the derivatives are expanded by SymPy's chain rule, then ``x' = x + V t``:
-    ``d/dx' -> d/dx``, ``d/dt -> d/dt - V d/dx`` (paper eq 5, model notes sec. 2).
-    The moving point load becomes ``F(t) delta(x - xi)`` (paper eq 6).
+    ``d/dx' -> d/dx``, ``d/dt -> d/dt - V d/dx`` (paper eq 5, docs/theory.md, :eq:`eq-moving`).
+    The moving point load becomes ``F(t) delta(x - xi)`` (paper eq 6, docs/theory.md, :eq:`eq-moving-rail`).
 
     Parameters
     ----------
@@ -372,7 +373,7 @@ def operator_matrix(chain, variable: sp.Symbol = lam) -> sp.Matrix:
     polynomials in ``variable``: pass :data:`lam` (default) for the symbol of
     the operator (``d/dx -> lambda``, i.e. ``W ~ exp(lambda x)``) or :data:`D`
     to print it as an operator in ``D = d/dx``. For the paper's chain
-    (model notes sec. 4):
+    (docs/theory.md, :eq:`eq-L`; any chain: :eq:`eq-L-general`):
 
     .. math::
 
@@ -440,7 +441,7 @@ def characteristic_polynomial(chain) -> sp.Poly:
     Its coefficients are expressions in ``omega``, ``V`` and the parameters.
     Degree ``4 + 2 * (number of mass layers)`` for ``V != 0``, 4 for ``V = 0``.
     (The paper writes ``L11 L22``; the determinant ``L11 L22 - L12 L21`` is
-    right, model notes sec. 4.)
+    right, docs/theory.md, :eq:`eq-P`.)
 
     Parameters
     ----------
@@ -470,7 +471,7 @@ def rail_cofactor(chain) -> sp.Poly:
 
     The determinant of ``L`` without the rail's row and column; ``1`` for a
     single pad on rigid ground. By Cramer's rule the rail responds through it
-    (model notes sec. 4); for the paper's chain ``N = L22``:
+    (docs/theory.md, :eq:`eq-N`); for the paper's chain ``N = L22``:
 
     .. math::
 
@@ -511,7 +512,7 @@ def greens_function(chain) -> sp.Expr:
     for ``s = x - xi > 0`` and ``-sum_{Re lambda_j > 0} (...)`` for ``s < 0``,
     where ``lambda_j`` are the roots of ``P``. Returned as a
     :class:`sympy.Piecewise` over abstract roots, for printing; numbers come
-    from :mod:`symbogie.numeric.green`. Model notes sec. 5:
+    from :mod:`symbogie.numeric.green`. docs/theory.md, :eq:`eq-residue`:
 
     .. math::
 
@@ -558,11 +559,11 @@ class Derivation:
     signature : str
         The variant's signature (its kernel key), e.g. ``'SMS'`` or ``'T-S-M-S'``.
     fixed_frame : tuple of sympy.Expr
-        Step 1, :func:`fixed_frame_equations` (model notes sec. 1).
+        Step 1, :func:`fixed_frame_equations` (docs/theory.md, :eq:`eq-fixed`).
     moving_frame : tuple of sympy.Expr
         Step 2, :func:`moving_frame_equations` (paper eqs 5-6).
     operator : sympy.Matrix
-        Step 3, :func:`operator_matrix` in ``lambda`` (model notes sec. 4).
+        Step 3, :func:`operator_matrix` in ``lambda`` (docs/theory.md, :eq:`eq-L-general`).
     P : sympy.Poly
         Step 4, :func:`characteristic_polynomial`, ``det L``.
     N : sympy.Poly

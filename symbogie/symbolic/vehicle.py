@@ -1,6 +1,6 @@
 """Symbolic equations of motion of the vehicle: wheels, bogie frames and a car body (SymPy).
 
-Kinematics of variants notes sec. 3. Wheel ``i`` (unsprung mass ``M_i``) at
+Kinematics of docs/theory.md, :ref:`theory-vehicle-kinematics`. Wheel ``i`` (unsprung mass ``M_i``) at
 ``x_i = -a_i``; bogie ``b`` with centre ``x_b`` (mean of its wheels' ``x_i``), frame
 bounce ``z_b`` and pitch ``theta_b``, so that the frame point above wheel ``i``
 moves ``z_b + theta_b (x_i - x_b)``; a body with centre ``x_c`` (mean of the
@@ -28,8 +28,8 @@ give ``M q'' + C q' + K q = -B dQ``: ``T`` is quadratic in the velocities with
 constant coefficients and ``V``, ``R`` are quadratic, so ``M``, ``C``, ``K`` are the
 Hessians of ``T``, ``R`` and ``V``; with ``exp(i w t)`` the dynamic stiffness
 ``D(w) = K + i w C - w^2 M`` and the wheel receptance ``H_v = B^T D^{-1} B``
-(wheel ``z = -H_v dQ``; free wheels ``H_v = diag(-1/(w^2 M_i))``, model notes
-sec. 6).
+(wheel ``z = -H_v dQ``; free wheels ``H_v = diag(-1/(w^2 M_i))``, ``G_w,i`` of docs/theory.md,
+:eq:`eq-bogie`).
 
 The numeric floor assembles the same matrices without SymPy
 (:mod:`symbogie.numeric.vehicle`); the tests compare the two routes.
@@ -87,7 +87,7 @@ class VehicleDerivation:
     K: sp.Matrix
 
     def dynamic_stiffness(self, w=omega) -> sp.Matrix:
-        """``D(w) = K + i w C - w^2 M`` (variants notes sec. 3).
+        """``D(w) = K + i w C - w^2 M`` (docs/theory.md, :eq:`eq-dynamic-stiffness`).
 
         Parameters
         ----------
@@ -102,7 +102,7 @@ class VehicleDerivation:
         return self.K + sp.I * w * self.C - w**2 * self.M
 
     def wheel_receptance(self, w=omega, numeric: bool = False) -> sp.Matrix:
-        """``H_v(w) = B^T D(w)^{-1} B``, the wheel block of ``D^{-1}`` [m/N] (variants notes sec. 3).
+        """``H_v(w) = B^T D(w)^{-1} B``, the wheel block of ``D^{-1}`` [m/N] (docs/theory.md, :eq:`eq-hv`).
 
         Parameters
         ----------
@@ -170,7 +170,7 @@ class VehicleDerivation:
 
 
 def derive_vehicle(vehicle: Vehicle) -> VehicleDerivation:
-    """Derive the vehicle's equations of motion by Lagrange's equations (variants notes sec. 3).
+    """Derive the vehicle's equations of motion by Lagrange's equations (docs/theory.md, :eq:`eq-vehicle`).
 
     Parameters
     ----------

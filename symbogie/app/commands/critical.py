@@ -1,8 +1,8 @@
 """``symbogie critical MODEL [--json] [--plot FILE.png]``: the critical speeds of the model's track.
 
 The interior minima of the phase speed of each free-wave branch of the
-undamped track at rest (:func:`symbogie.critical_speeds`, variants notes
-sec. 4): speed [m/s], wavenumber [1/m] and frequency [Hz] of the wave the
+undamped track at rest (:func:`symbogie.critical_speeds`, docs/speed.md,
+:eq:`eq-critical-speed`): speed [m/s], wavenumber [1/m] and frequency [Hz] of the wave the
 kinematic line ``Om = V q`` touches, and a note when a flat branch (a mass
 layer without bending stiffness) makes the undamped track radiate at any
 speed. ``--json`` prints :meth:`symbogie.CriticalSpeeds.to_dict`; ``--plot``
