@@ -110,6 +110,19 @@ def map_pieces(fn: Callable[[slice], object], slices: list[slice]) -> list:
     """``[fn(s) for s in slices]``, over :func:`thread_count` threads when there are several slices.
 
     The threads live only for the call, so a process forked later has none left over.
+
+    Parameters
+    ----------
+    fn : callable
+        Called once per slice, ``fn(s)``; it must release the interpreter to gain from threads
+        (NumPy's batched LAPACK calls do).
+    slices : list of slice
+        The pieces of the batch, in order.
+
+    Returns
+    -------
+    list
+        ``fn(s)`` for every slice, in the order of ``slices``.
     """
     threads = min(thread_count(), len(slices))
     if threads <= 1:
@@ -165,7 +178,18 @@ def blas_single_thread():
 
 
 def with_blas_single_thread(fn: Callable) -> Callable:
-    """Decorator: run ``fn`` inside :func:`blas_single_thread`."""
+    """Decorator: run ``fn`` inside :func:`blas_single_thread`.
+
+    Parameters
+    ----------
+    fn : callable
+        The function to wrap.
+
+    Returns
+    -------
+    callable
+        ``fn`` with the BLAS limited to one thread for the duration of each call.
+    """
 
     @functools.wraps(fn)
     def wrapper(*args, **kwargs):
