@@ -7,7 +7,7 @@ sleeper, sleeper mass ``m_s`` [kg], ballast ``k_b`` [N/m], ``c_b`` [N s/m] to ri
 any spring/mass chain ending in a spring). The rail is the finite-element rail of
 :mod:`symbogie.timedomain.fem` (Hermite Euler-Bernoulli or Friedman-Kosmatka Timoshenko, with
 the axial force); a node sits at every support, so the element length divides ``d``.
-Energies (docs: the time domain, :ref:`discrete-supports`)::
+Energies (docs/timedomain.md, :ref:`discrete-supports`)::
 
     T = 1/2 int m1 w_t^2 [+ rhoI psi_t^2] + 1/2 sum_j sum_l m_l (u_jl)_t^2
     U = U_rail + 1/2 sum_j sum_l k_l (u_j,l-1 - u_j,l)^2,    R = 1/2 sum_j sum_l c_l (...)_t^2

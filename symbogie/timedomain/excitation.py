@@ -2,11 +2,11 @@
 
 Every excitation gives the irregularity ``r`` [m] that wheel ``i`` meets at the
 fixed-frame position ``x'`` of its contact point, positive downward (a dip, as
-in model notes sec. 1: the contact compression is ``delta = z - w(x') - r``).
+in docs/conventions.md, :ref:`conventions-signs`: the contact compression is ``delta = z - w(x') - r``).
 Rail irregularities depend on ``x'`` only; a wheel flat depends on the wheel
 and on how far it has rolled. Excitations add: ``a + b`` is an excitation.
 
-- :class:`Harmonic`: ``r = a cos(2 pi x' / lambda + phase)`` (model notes sec. 3,
+- :class:`Harmonic`: ``r = a cos(2 pi x' / lambda + phase)`` (docs/theory.md, :eq:`eq-roughness`,
   the real part of ``r0 exp(i k_r x')``).
 - :class:`Profile`: a measured profile (distance [m], height [m]), linearly
   interpolated; :meth:`Profile.from_file` reads two columns.
@@ -122,7 +122,7 @@ class Smooth(Excitation):
 
 
 class Harmonic(Excitation):
-    """Harmonic rail roughness ``r = amplitude cos(2 pi x' / wavelength + phase)`` (model notes sec. 3).
+    """Harmonic rail roughness ``r = amplitude cos(2 pi x' / wavelength + phase)`` (docs/theory.md, :eq:`eq-roughness`).
 
     Parameters
     ----------

@@ -12,8 +12,8 @@ Each field has two degrees of freedom per node:
   locking, and equal to the Hermite cubic for ``kGA -> inf``
   (``phi = 12 EI / (kGA h^2) -> 0``).
 
-Consistent matrices from the energies of the fixed-frame equations of variants
-notes sec. 1-2 (all integrals by 6-point Gauss quadrature, exact for these
+Consistent matrices from the energies of the fixed-frame equations (docs/timedomain.md,
+:eq:`eq-td-energies` and :eq:`eq-td-layer-energies`; all integrals by 6-point Gauss quadrature, exact for these
 polynomials)::
 
     rail     T = 1/2 int m1 w_t^2 [+ rhoI psi_t^2],
@@ -350,8 +350,8 @@ def rail_damping_rate(rail, frequency_hz) -> float:
     time-domain form. The time domain damps the rail's bending instead with
     ``C_rail = (eta / w_m) K_EI`` (``K_EI`` the bending part of the rail's stiffness,
     :func:`rail_element_matrices`): at the fixed-frame frequency ``w_m = 2 pi f_m`` this is
-    exactly the loss factor (``i w C = i eta K_EI``), below it less, above it more (docs:
-    the time domain, :ref:`rail-loss-factor`).
+    exactly the loss factor (``i w C = i eta K_EI``), below it less, above it more (docs/timedomain.md,
+    :ref:`rail-loss-factor`).
 
     Parameters
     ----------
@@ -460,8 +460,8 @@ def assemble(track: Track, x0: float, length: float, element_length: float, abso
              absorber_damping: float = 0.0, loss_factor_frequency_hz: float | None = None) -> TrackMesh:
     """Assemble the consistent mass, damping and stiffness matrices of a finite stretch of track.
 
-    Implements the element energies of the module docstring (variants notes
-    sec. 1-2), summed over a uniform mesh from ``x0`` to ``x0 + length``.
+    Implements the element energies of the module docstring (docs/timedomain.md,
+    :eq:`eq-td-energies`), summed over a uniform mesh from ``x0`` to ``x0 + length``.
 
     Parameters
     ----------

@@ -25,7 +25,7 @@ accelerates ``Mt``), and the formula assumes a rigid contact (``kH >> Kt``).
 
 :func:`lumped_track` gives ``Kt``, ``Mt``, ``Ct`` of a rail on one spring layer from
 the low-frequency expansion of the closed-form point receptance of a beam on a
-Winkler foundation (model notes sec. 7), so that the formula can be set against
+Winkler foundation (docs/theory.md, :eq:`eq-hetenyi`), so that the formula can be set against
 :func:`~symbogie.timedomain.simulate.simulate` on the same track.
 """
 
@@ -106,7 +106,7 @@ def lumped_track(track: Track) -> dict:
     The point receptance of an infinite Euler-Bernoulli rail on springs ``k``,
     dampers ``c`` and with mass ``m`` per length is
     ``1/alpha = 8 EI beta_w^3``, ``beta_w^4 = (k + i w c - m w^2) / (4 EI)``
-    (model notes sec. 7 at ``w = 0``). To first order in ``(i w c - m w^2)/k``,
+    (docs/theory.md, :eq:`eq-hetenyi`, at ``w = 0``). To first order in ``(i w c - m w^2)/k``,
     ``1/alpha = Kt (1 + 3/4 (i w c - m w^2)/k) = Kt - w^2 Mt + i w Ct`` with
 
     ``Kt = 2 k / beta``, ``Mt = 3 m / (2 beta)``, ``Ct = 3 c / (2 beta)``, ``beta = (k / (4 EI))^(1/4)``.

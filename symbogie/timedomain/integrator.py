@@ -37,7 +37,7 @@ wheel reaches its node, and kept while the wheel is near). This gives
 
     A = (1-\alpha)\beta\,dt^2 \left(B^T S^{-1} B + P S_v^{-1} P^T\right) + \mathrm{diag}(g),
 
-the discrete counterpart of ``G + H_v`` of model notes sec. 6. Linear contact:
+the discrete counterpart of ``G + H_v`` of docs/theory.md, :eq:`eq-coupled-vehicle`. Linear contact:
 ``(I + kH A) F = kH delta_free``; Hertz: Newton iterations on
 ``delta + A f(delta) = delta_free`` (``A`` positive definite, ``f`` monotone: one solution).
 The state at ``t = 0`` (:func:`static_state`) is static under the static loads

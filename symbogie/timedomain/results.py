@@ -429,7 +429,7 @@ class Sidebands:
 
     For a roughness ``r0 exp(i 2 pi f t)`` met by the leading wheel, the steady state on a
     track with supports every ``d`` is ``X(t) = r0 exp(i 2 pi f t) sum_n X_n exp(i 2 pi n V t / d)``
-    (docs: the time domain, :ref:`td-sidebands`): the wheel sees the support stiffness vary with
+    (docs/timedomain.md, :ref:`td-sidebands`): the wheel sees the support stiffness vary with
     the period ``d/V``. ``X_n`` is stored at index ``n + H`` of the last axis.
 
     Attributes
@@ -529,7 +529,7 @@ class SleeperPassingEstimate:
     In the steady state under the static loads alone every quantity of wheel ``i`` is
     ``d/V``-periodic: ``P_i(t) = sum_n P_i,n exp(i 2 pi n V t / d)`` (two-sided,
     ``P_i,-n = conj(P_i,n)``, ``P_i,0 = Q0_i``), ``t = 0`` when the leading wheel is at
-    ``x' = load_position`` (docs: the time domain, :ref:`td-sleeper-passing`).
+    ``x' = load_position`` (docs/timedomain.md, :ref:`td-sleeper-passing`).
 
     Attributes
     ----------

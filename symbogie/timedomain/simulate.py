@@ -6,7 +6,7 @@ elements (:mod:`symbogie.timedomain.fem`, or :mod:`symbogie.timedomain.discrete`
 track on discrete supports), the wheels' path over it and the static state at ``t = 0``,
 and hands them to the stepper of :mod:`symbogie.timedomain.integrator`. Wheel ``i`` is at
 ``x'_i(t) = x'_s - a_i + V t`` (``x'_s`` = ``start``, the leading wheel at ``t = 0``; on
-discrete supports measured from support 0, docs: the time domain, :ref:`td-time-origin`).
+discrete supports measured from support 0, docs/timedomain.md, :ref:`td-time-origin`).
 The state at ``t = 0`` is static under the static loads (``K u = B Q0``, the wheels resting
 on the rail with ``F_i = Q0_i``).
 """
@@ -122,7 +122,7 @@ def static_deflection(model: Model, x, element_length: float = 0.1, margin: floa
     Solves ``K u = B Q0`` with the wheels at ``x'_i = x'_0 - a_i`` (``x'_0`` =
     ``load_position``) on a stretch that extends ``margin`` beyond the wheels (free ends;
     on discrete supports the supports at ``x' = j d`` inside it); implements the static
-    limit of the fixed-frame equations of model notes sec. 1. At a wheel's own
+    limit of the fixed-frame equations of docs/theory.md, :eq:`eq-fixed`. At a wheel's own
     position the clamped-element compliance ``g Q0`` is added
     (:meth:`~symbogie.timedomain.fem.TrackMesh.local_compliance`).
 
@@ -321,7 +321,7 @@ def simulate(model: Model, duration: float, dt: float = 1e-4, excitation: Excita
     """Simulate the vehicle rolling at ``V`` over the track in the fixed frame (Newmark / HHT-alpha).
 
     Implements the scheme of the module docstring: finite elements for the
-    track (model notes sec. 1, variants notes sec. 1-2), the moving contacts as a
+    track (docs/theory.md, :eq:`eq-fixed`; docs/timedomain.md, :eq:`eq-td-energies`), the moving contacts as a
     low-rank update per step, linear or Hertzian contact with loss of contact.
 
     Parameters

@@ -5,7 +5,7 @@ roughness and fits the steady state, the time-domain counterpart of :func:`symbo
 discrete supports (a track with a ``spacing`` ``d``) the steady state is not harmonic: the
 wheel sees the support stiffness vary with the period ``d/V``, so the response to a roughness
 ``r0 exp(i W t)`` is ``X(t) = r0 exp(i W t) sum_n X_n exp(i n w_d t)``, ``w_d = 2 pi V/d``
-(docs: the time domain, :ref:`td-sidebands`). Two runs, under ``r0 cos`` and ``r0 sin``, give the
+(docs/timedomain.md, :ref:`td-sidebands`). Two runs, under ``r0 cos`` and ``r0 sin``, give the
 complex response ``X = X_cos + i X_sin``; ``X(t) exp(-i W t)`` is ``d/V``-periodic, and its
 Fourier coefficients, fitted by least squares over whole periods, are the ``X_n``.
 :func:`sleeper_passing_estimate` fits the same harmonics to the contact force of a smooth
@@ -101,7 +101,7 @@ def frf_estimate(model: Model, frequency_hz, dt: float = 1e-4, element_length: f
     """The FRF per unit roughness from time-domain runs (linear contact, harmonic roughness); sidebands on sleepers.
 
     One run per frequency: the rail carries the harmonic roughness
-    ``r = r0 cos(k (x' - x'_0))``, ``k = 2 pi f / V`` (model notes sec. 3, so the
+    ``r = r0 cos(k (x' - x'_0))``, ``k = 2 pi f / V`` (docs/theory.md, :eq:`eq-roughness`, so the
     leading wheel, at ``x'_0 = load_position`` at ``t = 0``, meets ``r0 cos(w t)``); the
     static loads are set to zero (the system is linear), and after ``settle`` seconds the
     histories are fitted by least squares with ``c + p cos w t + s sin w t``: the complex
@@ -111,7 +111,7 @@ def frf_estimate(model: Model, frequency_hz, dt: float = 1e-4, element_length: f
     response, whose demodulated ``X(t) exp(-i w t)`` is ``d/V``-periodic (module docstring); its
     Fourier coefficients at ``n V/d``, ``n = -H..H``, over a window of whole periods are
     :attr:`FRFEstimate.sidebands`, and ``n = 0`` is the FRF itself
-    (docs: the time domain, :ref:`td-sidebands`).
+    (docs/timedomain.md, :ref:`td-sidebands`).
 
     Parameters
     ----------
@@ -235,7 +235,7 @@ def sleeper_passing_estimate(model: Model, harmonics: int = 3, dt: float = 1e-4,
     The vehicle rolls under its static loads over a smooth rail (linear contact); in the steady
     state every quantity is ``d/V``-periodic and the contact force of wheel ``i`` is
     ``P_i(t) = sum_n P_i,n exp(i 2 pi n V t / d)``, two-sided, ``P_i,-n = conj(P_i,n)``,
-    ``P_i,0 = Q0_i`` (docs: the time domain, :ref:`td-sleeper-passing`), with ``t = 0`` when the
+    ``P_i,0 = Q0_i`` (docs/timedomain.md, :ref:`td-sleeper-passing`), with ``t = 0`` when the
     leading wheel is at ``x'_0 = load_position``. The ``P_i,n`` are the least-squares Fourier
     coefficients over a window of whole periods after ``settle``.
 

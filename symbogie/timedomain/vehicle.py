@@ -1,6 +1,6 @@
 """Mass, damping and stiffness matrices of the vehicle: free wheels, bogie frames, a car body.
 
-Coordinates (variants notes sec. 3), in the order of
+Coordinates (docs/theory.md, :ref:`theory-vehicle-kinematics`), in the order of
 :meth:`symbogie.model.vehicle.Vehicle.coordinate_names` when the vehicle has
 bogies: the wheels ``z_i`` (leading first), then per bogie its bounce ``z_b`` and
 pitch ``theta_b``, then the body's bounce ``z_c`` and pitch ``theta_c``; all
@@ -27,7 +27,7 @@ __all__ = ["vehicle_matrices"]
 def vehicle_matrices(vehicle: Vehicle):
     """Vehicle mass, damping and stiffness matrices over all its coordinates.
 
-    Implements the incidence form of the module docstring (variants notes sec. 3).
+    Implements the incidence form of the module docstring (docs/theory.md, :eq:`eq-vehicle`).
 
     Parameters
     ----------

@@ -1,7 +1,7 @@
 """The widgets' state and what it shows: :class:`State`, :class:`PlotData`, :func:`update` and the pole tracking.
 
 Poles. A pole is a complex frequency ``f = w / (2 pi)`` [Hz] where the
-coupled system matrix ``A(w) = G(w) + diag(G_H + G_w,i)`` (model notes sec. 6,
+coupled system matrix ``A(w) = G(w) + diag(G_H + G_w,i)`` (docs/theory.md, :eq:`eq-poles`,
 :func:`symbogie.analysis.frf.system_matrix`) is singular; ``Im f > 0`` is a decaying
 mode for ``exp(i w t)``. The widgets compute no pole of their own: a fresh start is
 :func:`symbogie.analysis.pole_search.coupled_poles` over the frequency band, and a slider
