@@ -23,6 +23,10 @@ and exit status 2; a value outside its documented valid range (docs/limits.md) i
 front with the range. Output (stdout or ``--output FILE``) is computed and written in chunks
 (:data:`symbogie.app.args.CHUNK_ELEMENTS`) into a buffer or a temporary file and appears only
 when everything succeeded, so an error leaves nothing half-written and memory stays bounded.
+A missing optional extra (scipy for ``simulate``, dask/xarray/zarr for ``sweep``) is the user's
+setup, not a bug: one line naming the extra to install (``pip install 'symbogie[timedomain]'``),
+exit status 2 (:func:`symbogie.model.validate.missing_extra`). A list flag given as separate values
+(``--freq 10 20 30``) is refused with the comma form to use (:func:`comma_hint`).
 Anything else that goes wrong is a bug: one line saying so, with the version and where to
 report it, exit status 1; ``--debug`` adds the traceback.
 """
@@ -36,9 +40,10 @@ import traceback
 import warnings
 from pathlib import Path
 
+from ..model.validate import missing_extra
 from .output import Streamed, open_output
 
-__all__ = ["main", "build_parser", "CLIError", "BUG_REPORT"]
+__all__ = ["main", "build_parser", "comma_hint", "CLIError", "BUG_REPORT", "LIST_OPTIONS"]
 
 PROG = "symbogie"
 #: Where to report a bug (named by the last-resort error line).
@@ -110,6 +115,8 @@ def _one_line(message: str) -> str:
 
 
 _VALUE_OPTIONS = ("--freq", "--x", "--speed", "--fmin", "--fmax", "--n")
+#: Flags whose value is one comma-separated list (``--freq 10,20,30``), not several arguments.
+LIST_OPTIONS = ("--freq", "--x")
 
 
 def _join_negative_values(argv: list[str]) -> list[str]:
@@ -131,6 +138,42 @@ def _join_negative_values(argv: list[str]) -> list[str]:
         out.append(a)
         i += 1
     return out
+
+
+def comma_hint(message: str, argv: list[str]) -> str:
+    """``message``, or for a list flag given several values (``--freq 10 20 30``) the comma form to use instead.
+
+    Parameters
+    ----------
+    message : str
+        The parser's error (``"unrecognized arguments: 20 30"``).
+    argv : list of str
+        The arguments as parsed (negative values already joined to their flag, ``--x=-3``).
+
+    Returns
+    -------
+    str
+        ``"--freq: takes one comma-separated list, not separate values: --freq 10,20,30 (unrecognized
+        arguments: 20 30)"``, or ``message`` unchanged where no list flag is followed by the unrecognized values.
+    """
+    prefix = "unrecognized arguments: "
+    if not message.startswith(prefix):
+        return message
+    extra = set(message[len(prefix):].split())
+    for i, a in enumerate(argv):
+        flag, eq, value = a.partition("=")
+        if flag not in LIST_OPTIONS:
+            continue
+        j = i + 1 if eq else i + 2
+        first = value if eq else (argv[i + 1] if i + 1 < len(argv) else "")
+        tail = []
+        while j < len(argv) and argv[j] in extra and not argv[j].startswith("--"):
+            tail.append(argv[j])
+            j += 1
+        if first and tail:
+            return (f"{flag}: takes one comma-separated list, not separate values: {flag} {','.join([first] + tail)} "
+                    f"({message})")
+    return message
 
 
 def _emit(result, output) -> None:
@@ -195,6 +238,12 @@ def _run(args, debug: bool) -> int:
     except KeyboardInterrupt:
         sys.stderr.write(f"{PROG}: interrupted\n")
         return 130
+    except ImportError as exc:  # a module of an optional extra not installed: the user's setup, not a bug
+        missing = missing_extra(exc, f"{PROG} {args.command}")
+        if missing is None:
+            return _bug(exc, debug)
+        sys.stderr.write(f"{PROG}: error: {_one_line(missing)}\n")
+        return 2
     except Exception as exc:  # noqa: BLE001 - the last resort: a bug, reported in one line
         return _bug(exc, debug)
     return 0
@@ -212,18 +261,20 @@ def main(argv=None) -> int:
     Returns
     -------
     int
-        Exit status: 0 success, 2 bad input (one line ``symbogie: error: ...`` on stderr, no
-        output), 1 an internal error (one line saying it is a bug, with the version and where to
-        report it; the traceback too with ``--debug``), 130 interrupted.
+        Exit status: 0 success, 2 bad input or a missing optional extra (one line
+        ``symbogie: error: ...`` on stderr, no output), 1 an internal error (one line saying it
+        is a bug, with the version and where to report it; the traceback too with ``--debug``),
+        130 interrupted.
     """
     argv = list(sys.argv[1:] if argv is None else argv)
     debug = "--debug" in argv
     argv = [a for a in argv if a != "--debug"]
+    joined = _join_negative_values(argv)
     try:
         parser = build_parser()
-        args = parser.parse_args(_join_negative_values(argv))
+        args = parser.parse_args(joined)
     except CLIError as exc:
-        sys.stderr.write(f"{PROG}: error: {_one_line(exc)}\n")
+        sys.stderr.write(f"{PROG}: error: {_one_line(comma_hint(str(exc), joined))}\n")
         return 2
     except SystemExit as exc:  # --help, --version
         return int(exc.code or 0)

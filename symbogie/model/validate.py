@@ -14,6 +14,11 @@ import numbers
 
 __all__ = [
     "InputTypeError",
+    "MissingExtraError",
+    "EXTRAS",
+    "COURSE_EXTRAS",
+    "missing_extra",
+    "require_extra",
     "check_type",
     "check_real",
     "check_positive",
@@ -41,6 +46,89 @@ class InputTypeError(TypeError, ValueError):
     class is both, as ``numpy.exceptions.AxisError`` is both a ``ValueError`` and an
     ``IndexError``, so ``except TypeError`` and ``except ValueError`` each catch it.
     """
+
+
+#: The optional extras of symbogie (pyproject.toml) and the top-level modules each brings.
+EXTRAS = {
+    "timedomain": ("scipy",),
+    "sweep": ("dask", "distributed", "xarray", "zarr"),
+    "notebooks": ("ipywidgets", "bqplot", "ipykernel", "nbclient", "nbformat", "jupyter", "voila"),
+    "docs": ("sphinx", "myst_nb", "numpydoc", "sphinx_book_theme"),
+    "browser": ("playwright",),
+}
+#: The extras that the extra ``course`` (one install that runs every notebook) brings together.
+COURSE_EXTRAS = ("notebooks", "timedomain")
+
+
+class MissingExtraError(ModuleNotFoundError, ValueError):
+    """An optional dependency is not installed: a user's setup, not a bug; the message names the extra.
+
+    Both a ``ModuleNotFoundError`` (what Python raises for a missing module, with its ``name``)
+    and a ``ValueError`` (symbogie's refusal, as :class:`InputTypeError`), so the command line
+    prints it as one line with exit status 2.
+    """
+
+
+def missing_extra(exc: ImportError, needed_by: str) -> MissingExtraError | None:
+    """The :class:`MissingExtraError` for an ``ImportError`` of a module of an optional extra, else None.
+
+    Parameters
+    ----------
+    exc : ImportError
+        The failed import (its ``name`` is the missing module, e.g. ``'scipy.sparse'``).
+    needed_by : str
+        What needs the module, for the message (``'symbogie simulate'``).
+
+    Returns
+    -------
+    MissingExtraError or None
+        ``"<needed_by> needs the optional extra '<extra>' (missing: <module>): pip install
+        'symbogie[<extra>]'"`` (and the ``course`` extra where it brings that extra too); None if the
+        module belongs to no extra (then the failure is not a missing optional dependency).
+    """
+    if isinstance(exc, MissingExtraError):
+        return exc
+    name = getattr(exc, "name", None) or ""
+    top = name.split(".")[0]
+    extra = next((e for e, modules in EXTRAS.items() if top in modules), None)
+    if extra is None:
+        return None
+    course = " (or 'symbogie[course]', every extra a class needs)" if extra in COURSE_EXTRAS else ""
+    return MissingExtraError(
+        f"{needed_by} needs the optional extra '{extra}' (missing: {top}): pip install 'symbogie[{extra}]'{course}",
+        name=top,
+    )
+
+
+def require_extra(module: str, needed_by: str):
+    """Import ``module``, or raise :class:`MissingExtraError` naming the optional extra that brings it.
+
+    Parameters
+    ----------
+    module : str
+        A module of one of :data:`EXTRAS` (``'scipy.sparse'``, ``'ipywidgets'``).
+    needed_by : str
+        What needs it, for the message (``'symbogie.timedomain.simulate'``).
+
+    Returns
+    -------
+    module
+        The imported module.
+
+    Raises
+    ------
+    MissingExtraError
+        If it cannot be imported (a ``ModuleNotFoundError`` and a ``ValueError``).
+    """
+    import importlib
+
+    try:
+        return importlib.import_module(module)
+    except ImportError as exc:
+        err = missing_extra(exc, needed_by)
+        if err is None:
+            raise
+        raise err from None
 
 
 def check_type(name: str, value, types, what: str):
