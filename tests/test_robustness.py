@@ -763,7 +763,24 @@ def _cost(args) -> float:
             return default
         return v if math.isfinite(v) and v > 0 else default
 
-    return num("--duration", 0.1) / num("--dt", 1e-4) * num("--length", 50.0) / num("--element", 0.1)
+    steps = num("--duration", _default_duration(args)) / num("--dt", 1e-4)
+    return steps * num("--length", 50.0) / num("--element", 0.1)
+
+
+def _default_duration(args) -> float:
+    """The CLI's default --duration of a simulate command line (every wheel over the defect), 0.1 s if unknown."""
+    from symbogie.app.commands.simulate import parse_excitation
+    from symbogie.model.io import resolve_model
+    from symbogie.timedomain.simulate import default_duration
+
+    try:
+        model = resolve_model(str(ROOT / args[1]) if args[1].startswith("examples/") else args[1])
+        if "--speed" in args:
+            model = model.with_speed(abs(float(args[args.index("--speed") + 1])))
+        spec = args[args.index("--excitation") + 1] if "--excitation" in args else None
+        return default_duration(model, parse_excitation(spec, model.vehicle.n_wheels))
+    except (ValueError, IndexError, OSError):
+        return 0.1
 
 
 @FUZZ

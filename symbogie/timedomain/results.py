@@ -200,7 +200,7 @@ class SimulationResult:
         if ax is None:
             import matplotlib.pyplot as plt
 
-            _, ax = plt.subplots(figsize=(7, 3.5))
+            _, ax = plt.subplots(figsize=(7, 3.5), layout="constrained")  # room for every label
         label, scale = labels[quantity]
         data = getattr(self, quantity)
         for i in range(self.n_wheels):
@@ -208,7 +208,7 @@ class SimulationResult:
         ax.set_xlabel("time t [s]")
         ax.set_ylabel(label)
         ax.set_title(f"{self.contact} contact, V = {self.speed:g} m/s")
-        ax.legend(loc="best", fontsize="small")
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")  # beside: covers no data
         return ax
 
     def animate(self, interval: float = 50.0, ax=None):
@@ -241,7 +241,7 @@ class SimulationResult:
         if ax is None:
             import matplotlib.pyplot as plt
 
-            _, ax = plt.subplots(figsize=(8, 3))
+            _, ax = plt.subplots(figsize=(8, 3), layout="constrained")  # room for the axis labels
         fig = ax.figure
         w = self.snapshot_deflection * 1e3
         (line,) = ax.plot(self.snapshot_x, w[0], lw=1.2)
@@ -413,13 +413,13 @@ class FRFEstimate:
         if ax is None:
             import matplotlib.pyplot as plt
 
-            _, ax = plt.subplots(figsize=(7, 3.5))
+            _, ax = plt.subplots(figsize=(7, 3.5), layout="constrained")  # room for every label
         values = np.abs(getattr(self, quantity))
         for i in range(self.n_wheels):
             ax.semilogy(self.frequency_hz, values[:, i], "o-", ms=4, lw=1, label=f"wheel {i + 1} (time domain)")
         ax.set_xlabel("frequency f [Hz]")
         ax.set_ylabel(f"{names[quantity]} [{self.UNITS[quantity]}]")
-        ax.legend(loc="best", fontsize="small")
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")  # beside: covers no data
         return ax
 
 
@@ -511,14 +511,14 @@ class Sidebands:
         if ax is None:
             import matplotlib.pyplot as plt
 
-            _, ax = plt.subplots(figsize=(7, 3.5))
+            _, ax = plt.subplots(figsize=(7, 3.5), layout="constrained")  # room for every label
         f = self.frequency_hz[:, list(self.harmonics).index(0)]
         for k, n in enumerate(self.harmonics):
             ax.semilogy(f, values[:, wheel, k], "o-", ms=3, lw=1, label=f"n = {n:+d}" if n else "n = 0")
         ax.set_xlabel("excited frequency f [Hz]")
         ax.set_ylabel(f"|{quantity} at f + n V/d| [{self.UNITS[quantity]}]")
         ax.set_title(f"wheel {wheel + 1}, V/d = {self.passing_frequency_hz:.4g} Hz")
-        ax.legend(loc="best", fontsize="small", ncol=2)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")  # beside: covers no data
         return ax
 
 
@@ -638,7 +638,7 @@ class SleeperPassingEstimate:
         if ax is None:
             import matplotlib.pyplot as plt
 
-            _, ax = plt.subplots(figsize=(7, 3.5))
+            _, ax = plt.subplots(figsize=(7, 3.5), layout="constrained")  # room for every label
         period = self.spacing / self.speed
         res = self.result
         sel = (res.time >= self.settle + self.window - period - 1e-12) & (res.time <= self.settle + self.window)
@@ -651,5 +651,5 @@ class SleeperPassingEstimate:
         ax.set_xlabel(f"time in one passing period d/V = {period * 1e3:.4g} ms [ms]")
         ax.set_ylabel("contact force P [kN]")
         ax.set_title(f"sleeper passing, V = {self.speed:g} m/s, d = {self.spacing:g} m")
-        ax.legend(loc="best", fontsize="small")
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")  # beside: covers no data
         return ax

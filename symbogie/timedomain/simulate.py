@@ -17,15 +17,16 @@ import math
 
 import numpy as np
 
-from ..model.validate import InputTypeError, check_type
+from ..model.validate import InputTypeError, check_type, require_extra
 from ..model.vehicle import Model
 from .discrete import element_size, pinned_pinned_frequency, track_mesh
-from .excitation import Excitation, Harmonic, Smooth
+from .excitation import Excitation, Harmonic, RailDip, Smooth, WheelFlat
 from .fem import TrackMesh
 from .integrator import ContactPath, Histories, Run, Scheme, integrate, scheme, static_state
 from .results import SimulationResult
 
-__all__ = ["simulate", "hertz_constant", "static_deflection"]
+__all__ = ["simulate", "hertz_constant", "static_deflection", "default_duration", "defect_passed_time",
+           "DEFAULT_DURATION_S", "SETTLE_TIME_S"]
 
 CONTACTS = ("linear", "hertz")
 #: Largest run accepted: wheels x time steps (the time histories need ~112 bytes each).
@@ -34,6 +35,13 @@ MAX_WHEEL_STEPS = 5_000_000
 MAX_ELEMENTS = 200_000
 #: Largest irregularity accepted [m].
 MAX_IRREGULARITY = 0.1
+#: [s] Simulated time without a local defect (a smooth rail, harmonic or random roughness, a profile),
+#: and the least default duration.
+DEFAULT_DURATION_S = 0.1
+#: [s] Simulated after the last wheel has left the last local defect (:func:`default_duration`): about
+#: three periods of the P2 resonance (50-100 Hz) and one decay time ``1 / (zeta w)`` of its few per cent
+#: damping, so that the impact and the first oscillations after it are in the run.
+SETTLE_TIME_S = 0.05
 
 
 def hertz_constant(contact_stiffness, static_load):
@@ -115,6 +123,71 @@ def layout(model: Model, duration, length, margin, absorber_length, start):
     return lo - room - absorber_length, length
 
 
+def defect_passed_time(model: Model, excitation: Excitation | None, start: float = 0.0) -> float | None:
+    """Time [s] at which every wheel has passed every local defect of ``excitation``, or None without one.
+
+    Wheel ``i`` is at ``x'_i(t) = start - a_i + V t``. A :class:`~symbogie.timedomain.RailDip` from
+    ``position`` to ``position + length`` is passed by every wheel when the last wheel leaves it,
+    ``t = (position + length - start + a_last) / V``; a :class:`~symbogie.timedomain.WheelFlat` of
+    wheel ``i`` strikes the rail once a revolution, and two strikes are passed at
+    ``t = (position + 2 pi R + length - start + a_i) / V`` (``R`` the wheel radius). A sum of
+    excitations takes the latest of its defects; a defect already behind the last wheel at
+    ``t = 0`` counts as passed at 0.
+
+    Parameters
+    ----------
+    model : Model
+        Track and vehicle (``speed`` [m/s], ``axle_spacing`` [m]).
+    excitation : Excitation or None
+        The irregularity; None is a smooth rail.
+    start : float, optional
+        Fixed-frame position of the leading wheel at ``t = 0`` [m] (default 0).
+
+    Returns
+    -------
+    float or None
+        ``t`` [s]; None without a rail dip or a wheel flat, or for ``V <= 0`` (the wheels never reach it).
+    """
+    parts = getattr(excitation, "parts", (excitation,))
+    offsets = np.asarray(model.vehicle.offsets, dtype=float)
+    ends = []  # (fixed-frame end of the defect [m], offset of the wheel that must pass it [m])
+    for e in parts:
+        if isinstance(e, RailDip):
+            ends.append((e.position + e.length, float(offsets[-1])))
+        elif isinstance(e, WheelFlat) and e.wheel < offsets.size:
+            ends.append((e.position + 2.0 * math.pi * e.wheel_radius + e.length, float(offsets[e.wheel])))
+    V = float(model.speed)
+    if not ends or not V > 0:
+        return None
+    return max(0.0, max((end - start + a) / V for end, a in ends))
+
+
+def default_duration(model: Model, excitation: Excitation | None = None, start: float = 0.0) -> float:
+    """The simulated time [s] when none is given: every wheel over every local defect, and the decay after it.
+
+    ``max(DEFAULT_DURATION_S, t_passed + SETTLE_TIME_S)`` with ``t_passed`` from
+    :func:`defect_passed_time` (the last wheel off a rail dip, or two strikes of a wheel flat);
+    :data:`DEFAULT_DURATION_S` (0.1 s) without a local defect or for ``V <= 0``. The paper's bogie
+    (wheelbase 4.35 m) at 60 m/s over a dip at 5 m of 0.3 m: ``(5.3 + 4.35) / 60 + 0.05 = 0.211 s``.
+
+    Parameters
+    ----------
+    model : Model
+        Track and vehicle.
+    excitation : Excitation or None
+        The irregularity; None is a smooth rail.
+    start : float, optional
+        Fixed-frame position of the leading wheel at ``t = 0`` [m] (default 0).
+
+    Returns
+    -------
+    float
+        The duration [s].
+    """
+    t = defect_passed_time(model, excitation, start)
+    return DEFAULT_DURATION_S if t is None else max(DEFAULT_DURATION_S, t + SETTLE_TIME_S)
+
+
 def static_deflection(model: Model, x, element_length: float = 0.1, margin: float = 20.0,
                       load_position: float = 0.0):
     """Rail deflection [m] under the static wheel loads at rest, by the finite elements.
@@ -145,9 +218,13 @@ def static_deflection(model: Model, x, element_length: float = 0.1, margin: floa
     -------
     ndarray
         ``w(x)`` [m], positive downward.
-    """
-    import scipy.sparse.linalg as spl
 
+    Raises
+    ------
+    MissingExtraError
+        Without scipy (the optional extra ``timedomain``): a ``ModuleNotFoundError`` and a ``ValueError``.
+    """
+    spl = require_extra("scipy.sparse.linalg", "symbogie.timedomain.static_deflection")
     require_model(model)
     element_length = check_number("element_length", element_length, positive=True)
     margin = check_number("margin", margin, nonnegative=True)
@@ -312,7 +389,7 @@ def _contact_path(model: Model, run: Run, mesh: TrackMesh) -> ContactPath:
                  g=g_all)
 
 
-def simulate(model: Model, duration: float, dt: float = 1e-4, excitation: Excitation | None = None,
+def simulate(model: Model, duration: float | None = None, dt: float = 1e-4, excitation: Excitation | None = None,
              contact: str = "linear", element_length: float = 0.1, length: float | None = None,
              margin: float = 10.0, absorber_length: float = 10.0, absorber_damping: float = 2.0e4,
              start: float = 0.0, alpha: float = 0.0, hertz: float | None = None, snapshots=None,
@@ -329,8 +406,10 @@ def simulate(model: Model, duration: float, dt: float = 1e-4, excitation: Excita
     model : Model
         Track and vehicle (``speed`` [m/s] >= 0, wheels, static loads, ``kH``);
         bogie frames and a body are included when the vehicle has them.
-    duration : float
-        Simulated time [s], > 0.
+    duration : float, optional
+        Simulated time [s], > 0. Default :func:`default_duration`: until every wheel has passed
+        every rail dip (or a wheel flat has struck twice), plus :data:`SETTLE_TIME_S`; 0.1 s
+        without a local defect.
     dt : float, optional
         Time step [s], > 0 (default 1e-4).
     excitation : Excitation, optional
@@ -382,7 +461,13 @@ def simulate(model: Model, duration: float, dt: float = 1e-4, excitation: Excita
         law, a vehicle moving backwards, a mesh too short, a Hertz contact
         without a constant, a Newton iteration that does not converge, or a rail
         loss factor on a continuous track without ``loss_factor_frequency_hz``.
+    MissingExtraError
+        Without scipy (the optional extra ``timedomain``): a ``ModuleNotFoundError`` and a ``ValueError``.
     """
+    require_extra("scipy.sparse", "symbogie.timedomain.simulate")
+    if duration is None:
+        require_model(model)
+        duration = default_duration(model, excitation, check_number("start", start))
     run = _check_run(model, duration, dt, excitation, contact, element_length, margin, absorber_length,
                      absorber_damping, start, alpha, hertz, snapshots, energy, progress, loss_factor_frequency_hz)
     sc = scheme(model, run, _mesh(model, run, length))

@@ -57,7 +57,8 @@ def add_parser(sub, parents):
         "minimum contact force and loss of contact per wheel; --csv/--json: the full time histories.",
     )
     p.add_argument("model", metavar="MODEL", help="a TOML model file or a preset name (e.g. mazilu-gheti)")
-    p.add_argument("--duration", default="0.1", metavar="T", help="simulated time [s] (default 0.1)")
+    p.add_argument("--duration", metavar="T", help="simulated time [s] (default: until every wheel has passed the dip, "
+                   "or a wheel flat has struck twice, plus 0.05 s for the decay; 0.1 s without a local defect)")
     p.add_argument("--dt", default="1e-4", metavar="DT", help="time step [s] (default 1e-4)")
     p.add_argument("--element", default="0.1", metavar="H", help="rail element length [m] (default 0.1)")
     p.add_argument("--length", metavar="L", help="meshed track length [m] (default: the path plus 2 x 20 m)")
@@ -250,7 +251,8 @@ def run(args) -> str:
         return json.dumps(out, indent=1)
     if args.csv:
         return res.to_csv()
-    return _summary(res, options["duration"], options["dt"])
+    return (_summary(res, options["duration"], options["dt"], options["default_duration"])
+            + _short_note(model, excitation, options["duration"]))
 
 
 def _checked(args):
@@ -265,22 +267,41 @@ def _checked(args):
         model = model.with_speed(_number("--speed", args.speed))
         if model.speed < 0:
             raise ValueError(f"--speed: the simulation runs in +x', needs V >= 0 [m/s], got {args.speed!r}")
-    duration = _number("--duration", args.duration, positive=True)
+    excitation = parse_excitation(args.excitation, model.vehicle.n_wheels)
+    duration = _duration(args.duration, model, excitation)
     dt = _number("--dt", args.dt, positive=True)
     if dt > duration:
         raise ValueError(f"--dt: must not exceed --duration ({duration!r} s), got {args.dt!r}")
     options = {"duration": duration, "dt": dt, "element_length": _number("--element", args.element, positive=True),
-               "length": None if args.length is None else _number("--length", args.length, positive=True)}
+               "length": None if args.length is None else _number("--length", args.length, positive=True),
+               "default_duration": args.duration is None}
     if args.contact not in ("linear", "hertz"):
         raise ValueError(f"--contact: expected linear or hertz, got {args.contact!r}")
     options["contact"] = args.contact
-    excitation = parse_excitation(args.excitation, model.vehicle.n_wheels)
     plot = png_path(getattr(args, "plot", None))
     if plot is not None:
         output = getattr(args, "output", None)
         if output is not None and (Path(output).is_dir() or not Path(output).resolve().parent.is_dir()):
             raise ValueError(f"--output: cannot write {output!r} (a directory, or its folder does not exist)")
     return model, options, excitation, plot
+
+
+def _duration(text, model, excitation) -> float:
+    """``--duration``, or its default (:func:`symbogie.timedomain.simulate.default_duration`)."""
+    from ...timedomain.simulate import default_duration
+
+    return default_duration(model, excitation) if text is None else _number("--duration", text, positive=True)
+
+
+def _short_note(model, excitation, duration: float) -> str:
+    """A line for the summary if the run stops before every wheel has passed the defect (else ``''``)."""
+    from ...timedomain.simulate import default_duration, defect_passed_time
+
+    passed = defect_passed_time(model, excitation)
+    if passed is None or duration >= passed:
+        return ""
+    return (f"note: the run stops at {duration:g} s, before every wheel has passed the defect ({passed:.4g} s at "
+            f"V = {model.speed:g} m/s); without --duration it runs {default_duration(model, excitation):.4g} s\n")
 
 
 def _run_with_progress(args, model, options, excitation):
@@ -306,6 +327,9 @@ def _run_with_progress(args, model, options, excitation):
                 if msg.startswith(field + ":"):
                     msg = flag + msg[len(field):]
                     break
+            if options.get("default_duration") and msg.startswith("--duration:"):
+                msg += (f" (the default --duration {duration:.4g} s covers every wheel passing the defect; "
+                        "give a shorter --duration)")
             raise ValueError(msg) from None
 
 
@@ -319,11 +343,12 @@ def _write_plot(plot, res) -> None:
     save_png(res.plot().figure, plot)
 
 
-def _summary(res, duration: float, dt: float) -> str:
+def _summary(res, duration: float, dt: float, default: bool = False) -> str:
     """The table: per wheel the static load, the largest and smallest contact force, the loss of contact."""
     loss = res.contact_loss()
-    lines = [f"time-domain run: {res.contact} contact, V = {res.speed:g} m/s, {duration:g} s in steps of {dt:g} s, "
-             f"{res.track_length:g} m of track, elements {res.element_length:g} m",
+    how = " (the default: every wheel over the defect, plus 0.05 s)" if default else ""
+    lines = [f"time-domain run: {res.contact} contact, V = {res.speed:g} m/s, {duration:.4g} s{how} in steps of "
+             f"{dt:g} s, {res.track_length:g} m of track, elements {res.element_length:g} m",
              f"{'wheel':>5}  {'Q0 [kN]':>9}  {'max F [kN]':>10}  {'min F [kN]':>10}  loss of contact [s]"]
     for i in range(res.n_wheels):
         runs = ", ".join(f"{a:.5g}-{b:.5g}" for a, b in loss[i]) or "none"
