@@ -22,8 +22,10 @@ Method, per parameter ``q`` (value ``q0`` printed):
    within :data:`TOLERANCE_HZ` of the printed one.
 4. For an accepted value, the damped wheel FRFs ``|z_i / r0|`` on 5..200 Hz
    (:data:`N_FREQ` points) are checked for the merged peak: every wheel has
-   exactly one peak in ``[0.8 f_1, 1.2 f_3]`` (``f_1``, ``f_3`` the lowest and
-   highest undamped resonances).
+   exactly one peak in the band around the damped poles (all poles below
+   :data:`VERIFY_FMAX_HZ`, those without a peak of their own included), from 3
+   half-power half-widths below the lowest to 3 above the highest
+   (:func:`symbogie.analysis.peaks.peak_counts`, the one peak count of symbogie).
 
 ``Q0`` (``vehicle.static_load``) does not enter the FRF or the resonances at
 all (the model is linear about the static state; ``Q0`` only sets the
@@ -44,7 +46,7 @@ from ..model.presets import mazilu_gheti
 from ..model.track import Mass, Spring
 from ..model.vehicle import Model
 from .frf import frf
-from .peaks import frf_peaks
+from .peaks import frf_peaks, peak_counts
 from .poles import eigen_branches, follow_poles, newton
 from .resonance import resonances
 
@@ -57,6 +59,8 @@ __all__ = [
     "candidate_model",
     "scan",
     "damped_peaks",
+    "damped_poles",
+    "damped_peak_counts",
 ]
 
 #: The paper's printed undamped resonances [Hz].
@@ -217,19 +221,43 @@ def _follow(models, start: np.ndarray, modes: np.ndarray):
 def _start(model: Model):
     """Undamped resonances of ``model`` and their mode vectors (right eigenvectors of ``A``)."""
     und = model.with_damping_scaled(0.0)
-    r = resonances(und)
+    r = resonances(und, undamped=True)
     mu, _, X = eigen_branches(und, r.poles_hz)
     k = np.argmin(np.abs(mu), axis=1)
     return r, X[np.arange(len(k)), :, k] / np.linalg.norm(X[np.arange(len(k)), :, k], axis=1, keepdims=True)
 
 
-def _merged(model: Model, res_hz) -> bool:
-    """Every wheel's damped FRF ``|z_i|`` has exactly one peak in ``[0.8 f_1, 1.2 f_3]``."""
-    if len(res_hz) == 0:
-        return False
-    peaks = damped_peaks(model)
-    lo, hi = 0.8 * min(res_hz), 1.2 * max(res_hz)
-    return all(int(np.sum((pk >= lo) & (pk <= hi))) == 1 for pk in peaks)
+def damped_poles(model: Model) -> np.ndarray:
+    """The poles [Hz] of the damped model below :data:`VERIFY_FMAX_HZ`, with and without a peak of their own."""
+    r = resonances(model, fmax=VERIFY_FMAX_HZ)
+    return np.sort_complex(np.concatenate([r.poles_hz, [complex(s["pole_hz"]) for s in r.suppressed]]))
+
+
+def damped_peak_counts(model: Model) -> list:
+    """Peaks per wheel of the damped wheel FRFs ``|z_i / r0|`` in the band around the damped poles.
+
+    Parameters
+    ----------
+    model : Model
+        Track (with its damping) and vehicle; ``vehicle.speed`` must be > 0.
+
+    Returns
+    -------
+    list of int
+        :func:`symbogie.analysis.peaks.peak_counts` of the FRFs on :data:`N_FREQ` points of
+        5..200 Hz, in the band of :func:`damped_poles` (empty if the model has no pole there).
+    """
+    poles = damped_poles(model)
+    if poles.size == 0:
+        return []
+    f = np.linspace(BAND_HZ[0], BAND_HZ[1], N_FREQ)
+    return peak_counts(f, frf(model, f).wheel, poles)
+
+
+def _merged(model: Model) -> bool:
+    """Every wheel's damped FRF ``|z_i|`` has exactly one peak in the band around the damped poles."""
+    counts = damped_peak_counts(model)
+    return bool(counts) and all(c == 1 for c in counts)
 
 
 def damped_peaks(model: Model) -> list:
@@ -402,7 +430,7 @@ def _verify(model: Model, parameter: str, value: float, interval) -> dict:
     """A minimum of the scan checked by an independent resonance search from scratch at ``value``."""
     cand = candidate_model(parameter, value, model)
     # independent search from scratch (below VERIFY_FMAX_HZ; the printed band is 43..45 Hz)
-    res_hz = [float(v) for v in resonances(cand, fmax=VERIFY_FMAX_HZ, check=False).frequency_hz]
+    res_hz = [float(v) for v in resonances(cand, undamped=True, fmax=VERIFY_FMAX_HZ, check=False).frequency_hz]
     deviation = _deviation(res_hz)
     ok = deviation <= TOLERANCE_HZ
     return {
@@ -411,7 +439,7 @@ def _verify(model: Model, parameter: str, value: float, interval) -> dict:
         "interval": interval,
         "resonances_hz": res_hz,
         "matches": bool(ok),
-        "merged_damped_peak": bool(_merged(cand, _band(res_hz))) if ok else None,
+        "merged_damped_peak": bool(_merged(cand)) if ok else None,
     }
 
 
@@ -437,14 +465,14 @@ def audit(details: bool = False) -> dict:
     model = mazilu_gheti()
     params = {name: float(_value(model, name)) for name in PARAMETERS}
     params["vehicle.static_load"] = float(model.vehicle.static_load)
-    res = resonances(model, fmax=VERIFY_FMAX_HZ)
+    res = resonances(model, undamped=True, fmax=VERIFY_FMAX_HZ)
     res_hz = [float(v) for v in res.frequency_hz]
     out = {
         "printed": {
             "parameters": params,
             "resonances_hz": res_hz,
             "paper_resonances_hz": list(PAPER_RESONANCES_HZ),
-            "merged_damped_peak": bool(_merged(model, res_hz)),
+            "merged_damped_peak": bool(_merged(model)),
         },
         "candidates": [],
     }

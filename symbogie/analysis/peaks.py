@@ -7,6 +7,14 @@ maxima there must have this pole as its nearest, or a pole coincident with it wi
 ``MERGE_HZ + SHARE |Im p|`` (a double resonance, e.g. two decoupled bogies)
 (:func:`shows_as_peak`). The FRF to one travelling roughness can merge modes that the gain
 still shows apart; its own peaks are :func:`frf_peaks`.
+
+*The* peak count of symbogie (the audit's merged-peak verdict, the widgets' status line, the
+notebooks) counts the peaks of an FRF in one band around the poles of the resonance cluster,
+:func:`peak_band`: from ``min(Re p - 3 h)`` to ``max(Re p + 3 h)``, with ``h = |Im p|`` the
+half-power half-width of each pole (``|H|^2`` of one mode falls to half at ``Re p +- Im p``),
+and at least ``PEAK_BAND_MIN_SHARE Re p`` for poles on the real axis. Three half-widths hold
+every peak the poles make (there a mode's ``|H|^2`` is down to a tenth of its peak), and no
+ripple of the FRF far from them (:func:`band_peaks`, :func:`peak_counts`).
 """
 
 from __future__ import annotations
@@ -18,10 +26,106 @@ from ..numeric.peaks import local_maxima
 from .poles import MERGE_HZ
 from .scan import smin_at
 
-__all__ = ["frf_peaks", "shows_as_peak", "peak_windows", "SHARE"]
+__all__ = [
+    "frf_peaks",
+    "peak_band",
+    "band_peaks",
+    "peak_counts",
+    "shows_as_peak",
+    "peak_windows",
+    "SHARE",
+    "PEAK_BAND_WIDTHS",
+    "PEAK_BAND_MIN_SHARE",
+]
 
 #: Poles closer than this fraction of their half-width ``Im p`` share one peak (a double resonance).
 SHARE = 0.01
+#: Half-power half-widths ``|Im p|`` on each side of the poles that bound the band where FRF peaks are counted.
+PEAK_BAND_WIDTHS = 3.0
+#: Least half-width of a pole in :func:`peak_band`, as a fraction of ``Re p`` [-]: an undamped pole's band
+#: (``Im p`` near 0) still spans its neighbourhood (0.35 Hz at 70 Hz, so +-1 Hz).
+PEAK_BAND_MIN_SHARE = 0.005
+
+
+def peak_band(poles_hz, widths: float = PEAK_BAND_WIDTHS) -> tuple[float, float]:
+    """The band [Hz] in which the peaks of a cluster of resonances are counted: the poles +- ``widths`` half-widths.
+
+    ``(min(Re p - widths h), max(Re p + widths h))`` over the poles, ``h = max(|Im p|,
+    PEAK_BAND_MIN_SHARE |Re p|)`` the half-power half-width of each (module docstring).
+
+    Parameters
+    ----------
+    poles_hz : array_like of complex
+        The poles ``p`` [Hz] of the cluster (e.g. ``Resonances.poles_hz`` with its suppressed
+        poles, or the widgets' ``PlotData.poles_hz``), at least one.
+    widths : float, optional
+        Half-widths on each side, > 0. Default :data:`PEAK_BAND_WIDTHS` (3).
+
+    Returns
+    -------
+    (float, float)
+        ``(lo, hi)`` [Hz], ``lo`` at least 0.
+
+    Raises
+    ------
+    ValueError
+        If there is no pole, a pole is not finite, or ``widths`` is not > 0.
+    """
+    p = np.atleast_1d(np.asarray(poles_hz, dtype=complex))
+    if p.size == 0 or not np.all(np.isfinite(p)):
+        raise ValueError(f"poles_hz: expected at least one finite pole [Hz], got {poles_hz!r}")
+    if not (isinstance(widths, (int, float, np.integer, np.floating)) and np.isfinite(widths) and widths > 0):
+        raise ValueError(f"widths: expected a number of half-widths > 0, got {widths!r}")
+    h = np.maximum(np.abs(p.imag), PEAK_BAND_MIN_SHARE * np.abs(p.real))
+    return max(0.0, float(np.min(p.real - widths * h))), float(np.max(p.real + widths * h))
+
+
+def band_peaks(frequency_hz, values, poles_hz, widths: float = PEAK_BAND_WIDTHS) -> list:
+    """The peaks of an FRF (:func:`frf_peaks`) that lie in the band around the poles (:func:`peak_band`).
+
+    Parameters
+    ----------
+    frequency_hz : array_like, shape (n,)
+        Uniformly spaced frequencies [Hz]; the band should lie inside them (peaks outside the
+        grid are not seen).
+    values : array_like, shape (n,) or (n, n_wheels)
+        FRF samples (complex or real).
+    poles_hz : array_like of complex
+        The poles [Hz] of the resonances whose peaks are counted.
+    widths : float, optional
+        Half-widths on each side of the poles (default 3).
+
+    Returns
+    -------
+    list of ndarray
+        For each column, the peak frequencies [Hz] inside the band, ascending.
+    """
+    lo, hi = peak_band(poles_hz, widths)
+    return [pk[(pk >= lo) & (pk <= hi)] for pk in frf_peaks(frequency_hz, values)]
+
+
+def peak_counts(frequency_hz, values, poles_hz, widths: float = PEAK_BAND_WIDTHS) -> list:
+    """How many peaks each column of an FRF has in the band around the poles: *the* peak count of symbogie.
+
+    One peak for every wheel is the "merged" peak of the paper (:func:`symbogie.analysis.audit.audit`).
+
+    Parameters
+    ----------
+    frequency_hz : array_like, shape (n,)
+        Uniformly spaced frequencies [Hz] covering :func:`peak_band`.
+    values : array_like, shape (n,) or (n, n_wheels)
+        FRF samples.
+    poles_hz : array_like of complex
+        The poles [Hz].
+    widths : float, optional
+        Half-widths on each side of the poles (default 3).
+
+    Returns
+    -------
+    list of int
+        The number of peaks of each column in the band.
+    """
+    return [int(pk.size) for pk in band_peaks(frequency_hz, values, poles_hz, widths)]
 
 
 def frf_peaks(frequency_hz, values) -> list:

@@ -15,7 +15,10 @@ Method (frequencies in Hz, ``p = w / 2 pi``; the overview is in :mod:`symbogie.a
    (:func:`symbogie.analysis.counting.square_count`), or the dimension of the near null space
    where that square's boundary meets a pole. The total is checked against the count of the
    whole rectangle (:func:`symbogie.analysis.counting.piecewise_count`), which runs on a second
-   thread beside Newton; the complex grid is refined while they disagree.
+   thread beside Newton; the complex grid is refined while they disagree, and if they still do,
+   Newton runs from the finest grid's minima on every eigenvalue branch (two heavily damped
+   poles less than a half-width apart can share the shortest branch at a grid minimum: the
+   audit's soft-ballast candidate at 43.9 + 6.1i and 44.7 + 6.1i Hz).
 """
 
 from __future__ import annotations
@@ -80,6 +83,12 @@ def _grid_seeds(model: Model, box: SearchBox, grid):
         return [], []
     st = _steps_at(model, p_c)
     return list(p_c), [int(k) for k in np.argmin(np.abs(st), axis=1)]
+
+
+def _all_branches(model: Model, seeds, branches):
+    """Every seed once per eigenvalue branch of ``A`` (a pole whose branch is not the shortest step there)."""
+    n = model.vehicle.n_wheels
+    return [q for q in seeds for _ in range(n)], [k for _ in seeds for k in range(n)]
 
 
 def _refine_seeds(model, seeds, branches, found, modes, box: SearchBox, step):
@@ -223,6 +232,10 @@ def _search(model: Model, f, g_real, step, cuts, counting, box: SearchBox, check
         clustered = clusters(model, found, modes) if clustered is None else clustered
         if n_checked(clustered[0], cuts) == count:
             break
+    if count is not None and clustered is not None and n_checked(clustered[0], cuts) != count:
+        n_before = len(found)  # still short: Newton on every branch from the finest grid's minima, not the shortest
+        _refine_seeds(model, *_all_branches(model, *_grid_seeds(model, box, 0.5)), found, modes, box, step)
+        clustered = None if len(found) != n_before else clustered
     poles, pmodes = clusters(model, found, modes) if clustered is None else clustered
     if count is not None and count != n_checked(poles, cuts):
         warnings.warn(
