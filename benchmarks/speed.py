@@ -87,9 +87,9 @@ else:
     from run import train
     from symbogie.analysis.resonance import resonances
     m = train(48)
-    resonances(presets.mazilu_gheti())
+    resonances(presets.mazilu_gheti(), undamped=True)
     t = time.perf_counter()
-    r = resonances(m)
+    r = resonances(m, undamped=True)
     out["seconds"] = time.perf_counter() - t
     out["result"] = [[p.real, p.imag] for p in np.sort_complex(r.poles_hz)] + [[float(r.count or -1), 0.0]]
 print(json.dumps(out))
@@ -138,12 +138,12 @@ def train_search(t48, repeat: int) -> None:
     out: dict = {}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        resonances(t48)  # caches outside the measurement
+        resonances(t48, undamped=True)  # caches outside the measurement
         for _ in range(repeat):
             for threads in (None, 1):
                 with symbogie.options(threads=threads):
                     c = time.process_time()
-                    out[threads], t, st = timed(lambda: resonances(t48))
+                    out[threads], t, st = timed(lambda: resonances(t48, undamped=True))
                     times[threads].append(t)
                     cpu[threads].append(time.process_time() - c)
     r = out[None]
@@ -186,9 +186,9 @@ def main(argv=None) -> int:
         symbogie.speed_sweep(model, speeds[:3])  # kernels and caches outside the measurement
         sweep, t_new, _ = timed(lambda: symbogie.speed_sweep(model, speeds))  # default: a process per CPU
         serial, t_ser, st_new = timed(lambda: symbogie.speed_sweep(model, speeds, workers=1))
-        _, t_res, _ = timed(lambda: resonances_over_speeds(model, speeds))
+        _, t_res, _ = timed(lambda: resonances_over_speeds(model, speeds, undamped=True))
         old, t_old, st_old = timed(lambda: per_speed(model, speeds, x))
-        followed, info = resonances_over_speeds(model, speeds, info=True)
+        followed, info = resonances_over_speeds(model, speeds, undamped=True, info=True)
     same = all(
         a.poles_hz.shape == b.poles_hz.shape and np.allclose(a.poles_hz, b.poles_hz, atol=1e-7)
         for a, b in zip(followed, old)

@@ -91,7 +91,7 @@ def test_scan_and_search_are_bit_identical_on_one_thread_and_two(use_threads):
         use_threads(threads)
         with warnings.catch_warnings():
             warnings.simplefilter("error")
-            out[threads] = (smin_at(model, f), resonances(_train(12)))
+            out[threads] = (smin_at(model, f), resonances(_train(12), undamped=True))
     assert np.array_equal(out[1][0], out[2][0])
     assert np.array_equal(out[1][1].poles_hz, out[2][1].poles_hz)
     assert out[1][1].count == out[2][1].count == out[1][1].poles_hz.size
@@ -297,7 +297,7 @@ def test_count_beside_the_scan_gives_the_same_count_and_warns_the_same(monkeypat
         use_threads(threads)
         with warnings.catch_warnings():
             warnings.simplefilter("error")
-            counts[threads] = resonances(model).count
+            counts[threads] = resonances(model, undamped=True).count
     assert counts[1] == counts[2] == 12
 
     def boundary_through_a_pole(*args):
@@ -306,7 +306,7 @@ def test_count_beside_the_scan_gives_the_same_count_and_warns_the_same(monkeypat
     monkeypatch.setattr(pole_search, "piecewise_count", boundary_through_a_pole)
     use_threads(2)
     with pytest.warns(RuntimeWarning, match="singular on the boundary"):
-        r = resonances(model)
+        r = resonances(model, undamped=True)
     assert r.count is None and r.poles_hz.size == 12
 
 
@@ -320,12 +320,12 @@ def test_the_memory_estimate_bounds_the_48_wheel_search_on_two_threads(use_threa
 
     use_threads(2)
     model = _train(48)
-    resonances(_train(12))  # kernels and caches outside the measurement
+    resonances(_train(12), undamped=True)  # kernels and caches outside the measurement
     tracemalloc.start()
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            resonances(model)
+            resonances(model, undamped=True)
         _, peak = tracemalloc.get_traced_memory()
     finally:
         tracemalloc.stop()

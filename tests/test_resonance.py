@@ -31,7 +31,7 @@ def preset():
 def undamped_res(preset):
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # a count mismatch would warn
-        return resonances(preset)
+        return resonances(preset, undamped=True)
 
 
 def _bogies(gap, V=60.0):
@@ -82,7 +82,7 @@ def test_one_wheel_resonance_against_mpmath_findroot():
     """
     track = presets.mazilu_gheti_track().with_damping_scaled(0.0)
     model = Model(track, Vehicle(0.0, 1000.0, (), 1e5, 1.5e9))
-    r = resonances(model)
+    r = resonances(model, undamped=True)
     assert r.frequency_hz.shape == (1,)
 
     def h(f):
@@ -97,10 +97,10 @@ def test_one_wheel_resonance_against_mpmath_findroot():
 
 def test_no_radiation_at_rest_but_radiation_when_moving(preset):
     """Undamped at V = 0: poles on the real axis. Moving: the sleeper layer radiates, Im p > 0."""
-    still = resonances(preset.with_speed(0.0))
+    still = resonances(preset.with_speed(0.0), undamped=True)
     assert still.frequency_hz.size == 3
     assert np.all(np.abs(still.poles_hz.imag) <= 1e-9)
-    moving = resonances(preset.with_speed(120.0))
+    moving = resonances(preset.with_speed(120.0), undamped=True)
     assert np.all(moving.poles_hz.imag > 1e-9)
 
 
@@ -111,7 +111,7 @@ def test_radiation_poles_far_from_axis_are_suppressed():
     model = presets.mazilu_gheti()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        r = resonances(model, fmin=100.0, fmax=200.0, im_max=60.0)
+        r = resonances(model, fmin=100.0, fmax=200.0, im_max=60.0, undamped=True)
     assert r.frequency_hz.size == 0 or np.all(r.damping_ratio > 0.2)
     sup = [s["pole_hz"] for s in r.suppressed]
     assert len(sup) >= 3
@@ -130,9 +130,9 @@ def test_two_far_apart_bogies_give_pairs_not_lost_nor_duplicated():
     poles, and both members of each pair resolved as separate peaks of the
     finely sampled undamped FRF.
     """
-    single = resonances(presets.mazilu_gheti()).frequency_hz
+    single = resonances(presets.mazilu_gheti(), undamped=True).frequency_hz
     model = _bogies(8.0)
-    r = resonances(model)
+    r = resonances(model, undamped=True)
     assert r.frequency_hz.size == 6
     assert pole_count(model.with_damping_scaled(0.0), 67.0, 73.0, 0.5) == 6
     pairs = r.frequency_hz.reshape(3, 2)
@@ -210,7 +210,7 @@ def test_travel_reversal_leaves_the_poles_unchanged(preset, undamped_res):
     columns reversed (G(s; V) = G(-s; -V)), so det A and its zeros are the same."""
     v = preset.vehicle
     mirror = Model(preset.track, Vehicle(-v.speed, v.wheel_mass, tuple(reversed(v.axle_spacing)), 1e5, 1.5e9))
-    r = resonances(mirror)
+    r = resonances(mirror, undamped=True)
     assert np.max(np.abs(r.poles_hz - undamped_res.poles_hz)) <= 1e-8
     d = resonances(mirror, undamped=False).poles_hz
     assert np.max(np.abs(d - resonances(preset, undamped=False).poles_hz)) <= 1e-8
@@ -222,7 +222,7 @@ def test_ten_wheels_count_matches_and_every_pole_shows_in_the_frf():
     model = Model(presets.mazilu_gheti_track(), Vehicle(60.0, 1000.0, (2.5,) * 9, 1e5, 1.5e9))
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        r = resonances(model)
+        r = resonances(model, undamped=True)
     assert r.frequency_hz.size == 10 and r.count == 10
     und = model.with_damping_scaled(0.0)
     for fr in r.frequency_hz:
@@ -233,7 +233,7 @@ def test_ten_wheels_count_matches_and_every_pole_shows_in_the_frf():
 
 def test_resolution_does_not_change_the_poles(preset, undamped_res):
     """Newton converges to the same poles from a coarser real-axis scan (1e-4 Hz asked; ~1e-9 obtained)."""
-    coarse = resonances(preset, df=0.2)
+    coarse = resonances(preset, df=0.2, undamped=True)
     assert np.max(np.abs(coarse.poles_hz - undamped_res.poles_hz)) <= 1e-7
 
 
@@ -258,13 +258,13 @@ def test_to_dict_is_json_ready(undamped_res):
 
 def test_bad_input(preset):
     with pytest.raises(ValueError, match="model"):
-        resonances("preset")
+        resonances("preset", undamped=True)
     with pytest.raises(ValueError, match="fmax"):
-        resonances(preset, fmax=4.0)
+        resonances(preset, fmax=4.0, undamped=True)
     with pytest.raises(ValueError, match="fmin"):
-        resonances(preset, fmin=-1.0)
+        resonances(preset, fmin=-1.0, undamped=True)
     with pytest.raises(ValueError, match="fmax"):
-        resonances(preset, fmax=float("nan"))
+        resonances(preset, fmax=float("nan"), undamped=True)
     with pytest.raises(ValueError, match=r"vehicle\.speed"):
         damping_study(preset.with_speed(0.0))
     with pytest.raises(ValueError, match="scales"):
@@ -282,7 +282,7 @@ def test_bogies_whose_pair_split_is_below_the_merge_radius_are_not_duplicated():
     also counts its partner, which must not be added as a third copy.
     """
     model = _bogies(10.0)
-    r = resonances(model)
+    r = resonances(model, undamped=True)
     assert r.poles_hz.size == 6
     pairs = np.sort_complex(r.poles_hz).reshape(3, 2)
     assert np.all(np.abs(pairs[:, 0] - pairs[:, 1]) > 0)  # two distinct poles, not one repeated
@@ -311,7 +311,7 @@ def test_48_wheel_poles_are_zeros_of_det_A_and_independent_of_the_chunk_size(mon
     model = _train(48)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        r = resonances(model)
+        r = resonances(model, undamped=True)
     assert r.poles_hz.size == 48 and r.count == 48
     und = model.without_damping()
     for p in np.unique(r.poles_hz):
@@ -319,7 +319,7 @@ def test_48_wheel_poles_are_zeros_of_det_A_and_independent_of_the_chunk_size(mon
                   for d in (0.0, 0.5))
         assert s0[-1] / s0[0] <= 1e-6 * s1[-1] / s1[0]
     monkeypatch.setattr(scan, "MEMORY_BUDGET_BYTES", 1)  # chunks of 64 frequencies
-    small = resonances(model)
+    small = resonances(model, undamped=True)
     assert small.count == 48 and small.poles_hz.size == 48
     assert np.max(np.abs(small.poles_hz - r.poles_hz)) <= 1e-9 * 200.0  # Newton: 1e-9 |p|
 
@@ -332,7 +332,7 @@ def test_count_with_33_samples_per_edge_is_the_number_of_poles(monkeypatch):
 
     ten = Model(presets.mazilu_gheti_track(), Vehicle(60.0, 1000.0, (2.5,) * 9, 1e5, 1.5e9))
     twelve = _train(12)
-    n_ten = resonances(ten, check=False).poles_hz.size
+    n_ten = resonances(ten, check=False, undamped=True).poles_hz.size
     n_twelve = coupled_poles(twelve, 5.0, 200.0).size
     assert (n_ten, n_twelve) == (10, 12)
     monkeypatch.setattr(counting, "COUNT_SPACING_HZ", 1e4)

@@ -39,7 +39,7 @@ RESULTS = {
     "frf": lambda: symbogie.frf(PAPER, np.linspace(20.0, 120.0, 41)),
     "receptance": lambda: symbogie.receptance(PAPER, [50.0, 500.0], [-1.0, 0.0, 1.0]),
     "deflection": lambda: symbogie.deflection(PAPER, np.linspace(-8.0, 4.0, 25)),
-    "resonances": lambda: symbogie.resonances(PAPER, fmin=40.0, fmax=110.0),
+    "resonances": lambda: symbogie.resonances(PAPER, fmin=40.0, fmax=110.0, undamped=True),
     "coupled_poles": lambda: symbogie.analysis.pole_search.coupled_poles(PAPER, 40.0, 110.0),
     "damping_study": lambda: symbogie.damping_study(PAPER, [0.0, 1.0], fmin=40.0, fmax=110.0, n_freq=200),
     "dispersion": lambda: symbogie.dispersion(PAPER.track, np.linspace(0.0, 3.0, 31)),

@@ -94,7 +94,7 @@ def test_frf_to_dict_equals_the_cli_json_and_unpacks(tmp_path):
 
 def test_resonances_to_dict_equals_the_cli_json_and_plots(tmp_path):
     m = presets.mazilu_gheti()
-    res = symbogie.resonances(m, fmin=5.0, fmax=200.0)
+    res = symbogie.resonances(m, fmin=5.0, fmax=200.0, undamped=True)
     d = json.loads(json.dumps(res.to_dict()))
     cli = _cli_json(tmp_path, "resonances", "mazilu-gheti", "--undamped")
     np.testing.assert_allclose(cli["frequency_hz"], d["frequency_hz"], rtol=0, atol=1e-9)

@@ -112,7 +112,7 @@ def swept():
     speeds = np.linspace(200.0, 420.0, 12)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        out, stats = resonances_over_speeds(model, speeds, fmin=5.0, fmax=200.0, info=True)
+        out, stats = resonances_over_speeds(model, speeds, fmin=5.0, fmax=200.0, info=True, undamped=True)
     return model, speeds, out, stats
 
 
@@ -128,7 +128,7 @@ def test_swept_poles_equal_an_independent_search_at_every_speed(swept):
     for V, r in zip(speeds, out):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            ref = resonances(model.with_speed(float(V)), fmin=5.0, fmax=200.0, check=False)
+            ref = resonances(model.with_speed(float(V)), fmin=5.0, fmax=200.0, check=False, undamped=True)
         assert r.poles_hz.shape == ref.poles_hz.shape, V
         # both polished by Newton to 1e-9 |p| Hz
         np.testing.assert_allclose(r.poles_hz, ref.poles_hz, atol=1e-7, err_msg=f"V = {V}")
@@ -157,8 +157,8 @@ def test_swept_poles_are_zeros_of_det_A(swept):
         lambda: symbogie.speed_sweep(presets.mazilu_gheti(), speeds="fast"),
         lambda: symbogie.critical_speeds("x"),
         lambda: symbogie.dispersion(42, [1.0]),
-        lambda: resonances_over_speeds("x", [0.0]),
-        lambda: symbogie.resonances("x"),
+        lambda: resonances_over_speeds("x", [0.0], undamped=True),
+        lambda: symbogie.resonances("x", undamped=True),
         lambda: symbogie.receptance("x", [1.0], [0.0]),
     ],
     ids=["speed_sweep model", "speed_sweep speeds", "critical_speeds", "dispersion", "over_speeds", "resonances",

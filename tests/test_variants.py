@@ -211,7 +211,7 @@ def test_frf_deflection_resonances_and_damping_study_run_on_variants(name):
     assert np.all(np.isfinite(r.contact_force))
     w = symbogie.deflection(m, [0.0, -2.1, 5.0])
     assert w[0] > 0 and w[1] > 0 and abs(w[2]) < 0.2 * w[0]  # down under the wheels, small (uplift) ahead
-    res = symbogie.resonances(m, fmin=5.0, fmax=200.0)
+    res = symbogie.resonances(m, fmin=5.0, fmax=200.0, undamped=True)
     assert len(res.frequency_hz) >= 1
     # each (undamped, the default) resonance is a zero of det A(w) of the undamped system
     from symbogie.analysis.frf import system_matrix

@@ -257,7 +257,7 @@ def test_resonances_on_a_stiff_track_find_the_vehicle_modes():
     g = abs(receptance_matrix(m, [2 * np.pi * 1.0])[0, 0, 0]) + 1 / v.contact_stiffness
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # the argument-principle count must agree
-        r = resonances(m, fmin=0.3, fmax=15.0)
+        r = resonances(m, fmin=0.3, fmax=15.0, undamped=True)
     exact = _closed_forms(**p)
     assert r.count == 6 and r.frequency_hz.size == 6
     rel = (r.frequency_hz - exact) / exact
@@ -271,7 +271,7 @@ def test_preset_resonances_label_body_frame_and_p2_modes():
     m = presets.mazilu_gheti_bogie_body()
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        r = resonances(m, fmin=0.3, fmax=100.0)
+        r = resonances(m, fmin=0.3, fmax=100.0, undamped=True)
     assert r.count == r.frequency_hz.size == 12
     labels = r.labels
     assert labels[:2] == ["body bounce", "body pitch"]
@@ -283,7 +283,7 @@ def test_preset_resonances_label_body_frame_and_p2_modes():
     f_held = rigid_track_frequencies(m.vehicle)[0]
     assert r.frequency_hz[0] == pytest.approx(f_held[0], rel=1e-3)
     # the P2-type poles of the sprung wheels lie near the free-wheel ones (k_p << track stiffness)
-    free = resonances(presets.mazilu_gheti(), fmax=100.0).frequency_hz
+    free = resonances(presets.mazilu_gheti(), fmax=100.0, undamped=True).frequency_hz
     assert np.all(np.abs(r.frequency_hz[6::2] - free) / free < 0.01)
     json.dumps(r.to_dict())
 
@@ -465,7 +465,7 @@ def test_argument_principle_counts_coupled_poles_not_the_vehicle_in_the_air():
     M, _, K = matrices(m.vehicle)
     f_air = np.sqrt(np.abs(np.linalg.eigvals(np.linalg.solve(M, K)))) / (2 * np.pi)
     n_air = int(np.sum((f_air > 0.3) & (f_air < 20.0)))
-    r = resonances(m, fmin=0.3, fmax=20.0, im_max=2.0)
+    r = resonances(m, fmin=0.3, fmax=20.0, im_max=2.0, undamped=True)
     assert n_air == 8 and r.frequency_hz.size == 6
     assert pole_count(m, 0.3, 20.0, 2.0) == 6
     corners = [0.3 - 0.5j, 20.0 - 0.5j, 20.0 + 2.0j, 0.3 + 2.0j, 0.3 - 0.5j]
@@ -481,7 +481,7 @@ def test_result_fields_stay_backward_compatible_and_free_wheels_are_p2_type():
 
     old = Resonances(np.zeros(0), np.zeros(0, complex), np.zeros(0), [], 0, True, (5.0, 200.0, 20.0))
     assert old.labels == [] and old.participation == []
-    r = resonances(PAPER, fmax=120.0)
+    r = resonances(PAPER, fmax=120.0, undamped=True)
     assert len(r.labels) == len(r.participation) == r.frequency_hz.size == 3
     assert all(lab.endswith("on track (P2-type)") for lab in r.labels)
     assert all(set(d) == {"wheel 1", "wheel 2", "wheel 3"} for d in r.participation)

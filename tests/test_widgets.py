@@ -617,7 +617,7 @@ def test_make_app_rejects_a_wrong_initial_state():
 def test_numpy_asarray_of_resonances_gives_the_frequencies():
     import symbogie
 
-    res = symbogie.resonances(mazilu_gheti(), fmin=40.0, fmax=110.0)
+    res = symbogie.resonances(mazilu_gheti(), fmin=40.0, fmax=110.0, undamped=True)
     a = np.asarray(res)
     assert a.dtype.kind == "f" and a.shape == res.frequency_hz.shape
     np.testing.assert_array_equal(a, res.frequency_hz)

@@ -117,7 +117,9 @@ class Resonances:
         Poles in the search rectangle by the argument principle (None if it
         could not be evaluated).
     undamped : bool
-        Whether the dampings were set to zero.
+        Whether these are the resonances of the undamped system: the dampings were set to zero
+        (``resonances(model, undamped=True)``) or the model has none. :attr:`damping_label` says
+        it in a word, for titles and tables.
     band_hz : tuple
         ``(fmin, fmax, im_max)`` of the search rectangle [Hz].
     labels : list of str
@@ -157,6 +159,11 @@ class Resonances:
             "participation": [{k: float(x) for k, x in d.items()} for d in self.participation],
         }
 
+    @property
+    def damping_label(self) -> str:
+        """``'undamped'`` or ``'damped'``: which system these resonances are of (:attr:`undamped`), for titles."""
+        return "undamped" if self.undamped else "damped"
+
     def __array__(self, dtype=None, copy=None):
         """``numpy.asarray(resonances)``: the frequencies ``frequency_hz`` [Hz], ascending."""
         a = np.asarray(self.frequency_hz, dtype=float if dtype is None else dtype)
@@ -194,7 +201,7 @@ class Resonances:
 @with_blas_single_thread
 def resonances(
     model: Model,
-    undamped: bool = True,
+    undamped: bool = False,
     *,
     fmin: float = 5.0,
     fmax: float = 200.0,
@@ -209,8 +216,12 @@ def resonances(
     model : Model
         Track and vehicle (any number of wheels; any speed ``V``, including 0).
     undamped : bool
-        If True (default) all dampings are set to zero first: the track's and the
-        suspension's (:meth:`~symbogie.model.vehicle.Model.without_damping`).
+        False (default): the resonances of the model as given, with its track and suspension
+        damping (what ``symbogie resonances MODEL`` prints too). True: all dampings are set to
+        zero first, the track's and the suspension's
+        (:meth:`~symbogie.model.vehicle.Model.without_damping`): the undamped resonances, such
+        as the paper's printed 43.1, 44.2 and 44.9 Hz. The result says which
+        (:attr:`Resonances.undamped`, :attr:`Resonances.damping_label`).
     fmin, fmax : float
         Band [Hz] of the real parts of the poles searched, ``0 < fmin < fmax``.
     im_max : float, optional
@@ -238,7 +249,15 @@ def resonances(
     box = SearchBox(fmin, fmax, default_im_max(m, fmax) if im_max is None else check_positive("im_max", im_max))
     check_resonance_search(m, fmin, fmax, df)  # the memory budget and the valid band, up front
     poles, pmodes, f, gain, count = find_poles(m, box, df, check)
-    return _result(m, poles, pmodes, count, undamped, box)
+    return _result(m, poles, pmodes, count, undamped or _has_no_damping(model), box)
+
+
+def _has_no_damping(model: Model) -> bool:
+    """True if ``model`` has no damping at all (its undamped copy is the model itself)."""
+    try:
+        return bool(model.without_damping() == model)
+    except (TypeError, ValueError):  # a field that does not compare (a user's equations): say damped
+        return False
 
 
 def _result(m: Model, poles, pmodes, count, undamped: bool, box: SearchBox) -> Resonances:
@@ -268,7 +287,7 @@ def _result(m: Model, poles, pmodes, count, undamped: bool, box: SearchBox) -> R
 def resonances_over_speeds(
     model: Model,
     speeds,
-    undamped: bool = True,
+    undamped: bool = False,
     *,
     fmin: float = 5.0,
     fmax: float = 200.0,
@@ -297,7 +316,7 @@ def resonances_over_speeds(
     speeds : array_like, shape (n_V,)
         ``V`` [m/s], finite; neighbouring speeds should be close (a sweep).
     undamped : bool
-        Set all dampings to zero first, as :func:`resonances`. Default True.
+        Set all dampings to zero first, as :func:`resonances`. Default False (the model as given).
     fmin, fmax : float
         Band [Hz] of the real parts of the poles, ``0 < fmin < fmax``.
     df : float, optional
@@ -335,5 +354,5 @@ def resonances_over_speeds(
         poles = np.asarray(found[0], dtype=complex)
         velocity = pole_velocity(prev, m, poles)
         prev = (m, poles, np.array(found[1], dtype=complex).reshape(poles.size, m.vehicle.n_wheels))
-        out.append(_result(m, poles, found[1], None, undamped, box))
+        out.append(_result(m, poles, found[1], None, undamped or _has_no_damping(m), box))
     return (out, stats) if info else out

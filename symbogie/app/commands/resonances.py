@@ -36,7 +36,12 @@ def add_parser(sub, parents) -> None:
         "fit the memory budget is refused up front with the estimate.",
     )
     p.add_argument("model", metavar="MODEL", help=MODEL_HELP)
-    p.add_argument("--undamped", action="store_true", help="set every track damping to zero first")
+    p.add_argument(
+        "--undamped",
+        action="store_true",
+        help="set every damping (track and suspension) to zero first; default: the model as given, damped, "
+        "as symbogie.resonances(model) (the table header and the JSON field 'undamped' say which)",
+    )
     p.add_argument("--fmin", default="5", metavar="F", help="lowest frequency searched [Hz] (default 5)")
     p.add_argument("--fmax", default="200", metavar="F", help="highest frequency searched [Hz] (default 200)")
     p.add_argument("--json", action="store_true", help="JSON output (full precision; complex numbers as [re, im])")
@@ -80,10 +85,13 @@ def run(args) -> str:
         import json
 
         return json.dumps(result_dict(res), indent=1)
-    kind = "undamped" if args.undamped else "damped"
-    lines = [f"Resonances of the {kind} coupled system, {fmin:g}-{fmax:g} Hz (V = {model.speed:g} m/s):"]
+    given = "; the model as given, --undamped for the undamped system"
+    other = "" if args.undamped else (given if not res.undamped else "; the model has no damping")
+    lines = [f"Resonances of the {res.damping_label} coupled system, {fmin:g}-{fmax:g} Hz "
+             f"(V = {model.speed:g} m/s{other}):"]
     if len(res.frequency_hz):
-        lines.append(format_table(["f [Hz]"], [[f] for f in res.frequency_hz], fmt="{:.4f}").rstrip())
+        header = f"f [Hz], {res.damping_label}"
+        lines.append(format_table([header], [[f] for f in res.frequency_hz], fmt="{:.4f}").rstrip())
     else:
         lines.append("  none")
     lines += _pole_lines(model, res, args.undamped)
@@ -105,11 +113,14 @@ def _pole_lines(model, res, undamped: bool) -> list:
     if poles.size:
         lines.append("Poles f = w / 2 pi [Hz] (Im > 0 decaying) and damping ratios:")
         labels = list(res.labels) or [""] * poles.size  # which bodies move most (modal participation)
+        wide = max([len("mode")] + [len(lab) for lab in labels])
+        labels = [lab.ljust(wide) for lab in labels]  # text reads left-aligned
         rows = [[p.real, p.imag, z, lab] for p, z, lab in zip(poles, np.asarray(res.damping_ratio), labels)]
-        lines.append(format_table(["Re f [Hz]", "Im f [Hz]", "damping ratio", "mode"], rows, fmt="{:.6g}").rstrip())
+        table = format_table(["Re f [Hz]", "Im f [Hz]", "damping ratio", "mode".ljust(wide)], rows, fmt="{:.6g}")
+        lines += [line.rstrip() for line in table.rstrip().splitlines()]
         growing = poles.imag < 0
         if growing.any():
-            m = model.with_damping_scaled(0.0) if undamped else model
+            m = model.without_damping() if undamped else model  # as resonances(undamped=True) searched
             err = pole_error_hz(m, poles[growing])
             for p, e in zip(poles[growing], err):
                 lines.append(
