@@ -5,6 +5,12 @@ The kernel is the interpreter running the tests (jupyter_client's native
 caches go to a private directory. Notebooks are committed without outputs;
 that is checked too.
 
+Every figure a notebook draws is checked in the same execution, as tests/test_figures.py checks
+the figures of ``reproduce`` (every text inside the figure, no legend over plotted points):
+a first cell installs the check in the kernel (tests/notebook_figures.py), which runs after
+every cell on the figures that cell created; a last cell reports the problems. Both cells are
+removed from the executed notebook before its outputs are read.
+
 The notebooks are course material: each opens with its learning objectives,
 prerequisites and an estimated time and ends with two to four exercises that
 say what to hand in. Their worked solutions, ``notebooks/solutions/NN_name_solutions.ipynb``
@@ -13,6 +19,7 @@ say what to hand in. Their worked solutions, ``notebooks/solutions/NN_name_solut
 being true fails the suite.
 """
 
+import json
 import os
 import re
 import sys
@@ -95,6 +102,9 @@ def test_solutions_answer_every_exercise_with_a_check(path):
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tools"))
 import nbclient_slices  # noqa: E402  (jupyter/nbclient#312 workaround, shared with docs/conf.py)
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import notebook_figures  # noqa: E402  (the figure check run in the kernel; its MARK is read here)
+
 nbclient_slices.install()
 _Client = nbclient.NotebookClient
 
@@ -112,9 +122,40 @@ def _errors(nb) -> list[str]:
     return out
 
 
+_TESTS = Path(__file__).resolve().parent
+#: The first cell run in the kernel: the figure check of every cell (tests/notebook_figures.py).
+_INSTALL = (f"import sys\nsys.path.insert(0, {str(_TESTS)!r})\nimport notebook_figures\n"
+            "notebook_figures.install(get_ipython())")
+#: The last cell: the problems found, one JSON line.
+_REPORT = "import json\nprint(notebook_figures.MARK + json.dumps(notebook_figures.PROBLEMS))"
+
+
+def figure_problems(nb) -> list[str]:
+    """The figure problems the kernel reported (:data:`_REPORT`'s line), each naming its cell of ``nb``."""
+    found = None
+    for o in nb.metadata.get("figure_report", []):
+        for line in o.get("text", "").splitlines():
+            if line.startswith(notebook_figures.MARK):
+                found = json.loads(line[len(notebook_figures.MARK):])
+    if found is None:
+        return ["the figure check did not report (its first or last cell failed)"]
+    cell_of = {c.get("execution_count"): i for i, c in enumerate(nb.cells) if c.cell_type == "code"}
+    return [
+        f"cell {cell_of.get(p['execution_count'], '?')}: figure {p['title']!r}: texts outside the figure "
+        f"{p['texts_outside']}, legends over data {p['legends_over_data']}"
+        for p in found
+    ]
+
+
 def _execute(path, cache):
-    """The notebook executed in a fresh kernel, from its own folder (errors recorded, not raised)."""
+    """The notebook executed in a fresh kernel, from its own folder (errors recorded, not raised).
+
+    With the figure check of every cell (:data:`_INSTALL`, :data:`_REPORT`): the two cells are
+    taken out again, the report's output kept in ``nb.metadata["figure_report"]``.
+    """
     nb = nbformat.read(path, as_version=4)
+    nb.cells.insert(0, nbformat.v4.new_code_cell(_INSTALL))
+    nb.cells.append(nbformat.v4.new_code_cell(_REPORT))
     env_backup = os.environ.get("MPLBACKEND")
     os.environ.pop("MPLBACKEND", None)  # the notebook's own (inline) backend
     try:
@@ -129,6 +170,10 @@ def _execute(path, cache):
     finally:
         if env_backup is not None:
             os.environ["MPLBACKEND"] = env_backup
+    install, report = nb.cells.pop(0), nb.cells.pop()
+    nb.metadata["figure_report"] = list(report.get("outputs", [])) + [
+        o for o in install.get("outputs", []) if o.get("output_type") == "error"
+    ]
     return nb
 
 
@@ -141,6 +186,8 @@ def test_notebook_executes(path, tmp_path, _private_cache):
     # figures are shown with the notebook's default backend (none forced): some cell displays a PNG
     kinds = {k for cell in nb.cells for o in cell.get("outputs", []) for k in o.get("data", {})}
     assert "image/png" in kinds, f"{path.name}: no figure was displayed"
+    problems = figure_problems(nb)
+    assert not problems, f"{path.name}: " + "\n".join(problems)
 
 
 @pytest.mark.slow
@@ -150,3 +197,26 @@ def test_solutions_execute_and_their_checks_hold(path, _private_cache):
     nb = _execute(path, _private_cache)
     errors = _errors(nb)
     assert not errors, "\n".join(errors)
+    problems = figure_problems(nb)
+    assert not problems, f"{path.name}: " + "\n".join(problems)
+
+
+@pytest.mark.slow
+def test_the_figure_check_in_the_kernel_finds_a_cut_label_and_a_covering_legend(tmp_path, _private_cache):
+    """The check can fail: one cell draws a figure with no room for its labels and a legend over its points."""
+    nb = nbformat.v4.new_notebook()
+    nb.cells = [
+        nbformat.v4.new_code_cell("import matplotlib.pyplot as plt\nimport numpy as np"),
+        nbformat.v4.new_code_cell(
+            "fig = plt.figure(figsize=(4, 3))\nax = fig.add_axes((0.0, 0.0, 1.0, 1.0))\n"
+            "ax.plot(np.linspace(0, 1, 50), np.linspace(0, 1, 50), 'o', label='points')\n"
+            "ax.set_ylabel('a y label with units [m]')\nax.legend(loc='center')\nplt.show()"
+        ),
+        nbformat.v4.new_code_cell("fig, ax = plt.subplots(layout='constrained')\nax.plot([0, 1], [0, 1])\n"
+                                  "ax.set_xlabel('x [m]')\nplt.show()"),
+    ]
+    path = tmp_path / "bad_figure.ipynb"
+    nbformat.write(nb, path)
+    problems = figure_problems(_execute(path, _private_cache))
+    assert len(problems) == 1 and problems[0].startswith("cell 1: "), problems  # the second figure is clean
+    assert "a y label with units [m]" in problems[0] and "legends over data []" not in problems[0]
