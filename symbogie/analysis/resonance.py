@@ -60,8 +60,8 @@ applied to ``det A det D_c`` (``D_c`` the vehicle's dynamic stiffness over the s
 frames and body), because ``det A`` alone also has poles, the modes of the vehicle in the air.
 Every pole is labelled by its modal participation
 (:func:`symbogie.analysis.modes.mode_participation`, :func:`symbogie.analysis.modes.mode_label`):
-the shares of the vehicle's kinetic energy, ``'body bounce'``, ``'frame 1 pitch'``,
-``'wheel 2 on track (P2-type)'``.
+the shares of the vehicle's kinetic energy and the phases of the motion, ``'body bounce'``,
+``'frame 1 pitch'``, ``'wheels + - + (kinetic energy 30/49/21 %) on track (P2-type)'``.
 
 Where each step lives:
 
@@ -123,9 +123,9 @@ class Resonances:
     band_hz : tuple
         ``(fmin, fmax, im_max)`` of the search rectangle [Hz].
     labels : list of str
-        For each pole of ``poles_hz``, which bodies move most (:func:`symbogie.analysis.modes.mode_label`):
-        ``'body bounce'``, ``'frame 1 pitch'``, ``'wheel 2 on track (P2-type)'``, ...
-        (suppressed poles carry theirs under the key ``"label"``).
+        For each pole of ``poles_hz``, which bodies move most and how (:func:`symbogie.analysis.modes.mode_labels`):
+        ``'body bounce'``, ``'frame 1 pitch'``, ``'wheels + 0 - (kinetic energy 44/0/56 %) on track
+        (P2-type)'`` (the wheels' phase pattern), ... (suppressed poles carry theirs under the key ``"label"``).
     participation : list of dict
         For each pole of ``poles_hz``, ``{coordinate: share of the vehicle's kinetic
         energy}`` (:func:`symbogie.analysis.modes.mode_participation`).
