@@ -61,8 +61,8 @@ applied to ``det A det D_c`` (``D_c`` the vehicle's dynamic stiffness over the s
 frames and body), because ``det A`` alone also has poles, the modes of the vehicle in the air.
 Every pole is labelled by its modal participation
 (:func:`symbogie.analysis.modes.mode_participation`, :func:`symbogie.analysis.modes.mode_label`):
-the shares of the vehicle's kinetic energy, ``'body bounce'``, ``'frame 1 pitch'``,
-``'wheel 2 on track (P2-type)'``.
+the shares of the vehicle's kinetic energy and the phases of the motion, ``'body bounce'``,
+``'frame 1 pitch'``, ``'wheels + - + (kinetic energy 30/49/21 %) on track (P2-type)'``.
 
 Where each step lives:
 
@@ -118,13 +118,15 @@ class Resonances:
         Poles in the search rectangle by the argument principle (None if it
         could not be evaluated).
     undamped : bool
-        Whether the dampings were set to zero.
+        Whether these are the resonances of the undamped system: the dampings were set to zero
+        (``resonances(model, undamped=True)``) or the model has none. :attr:`damping_label` says
+        it in a word, for titles and tables.
     band_hz : tuple
         ``(fmin, fmax, im_max)`` of the search rectangle [Hz].
     labels : list of str
-        For each pole of ``poles_hz``, which bodies move most (:func:`symbogie.analysis.modes.mode_label`):
-        ``'body bounce'``, ``'frame 1 pitch'``, ``'wheel 2 on track (P2-type)'``, ...
-        (suppressed poles carry theirs under the key ``"label"``).
+        For each pole of ``poles_hz``, which bodies move most and how (:func:`symbogie.analysis.modes.mode_labels`):
+        ``'body bounce'``, ``'frame 1 pitch'``, ``'wheels + 0 - (kinetic energy 44/0/56 %) on track
+        (P2-type)'`` (the wheels' phase pattern), ... (suppressed poles carry theirs under the key ``"label"``).
     participation : list of dict
         For each pole of ``poles_hz``, ``{coordinate: share of the vehicle's kinetic
         energy}`` (:func:`symbogie.analysis.modes.mode_participation`).
@@ -157,6 +159,11 @@ class Resonances:
             "labels": list(self.labels),
             "participation": [{k: float(x) for k, x in d.items()} for d in self.participation],
         }
+
+    @property
+    def damping_label(self) -> str:
+        """``'undamped'`` or ``'damped'``: which system these resonances are of (:attr:`undamped`), for titles."""
+        return "undamped" if self.undamped else "damped"
 
     def __array__(self, dtype=None, copy=None):
         """``numpy.asarray(resonances)``: the frequencies ``frequency_hz`` [Hz], ascending."""
@@ -195,7 +202,7 @@ class Resonances:
 @with_blas_single_thread
 def resonances(
     model: Model,
-    undamped: bool = True,
+    undamped: bool = False,
     *,
     fmin: float = 5.0,
     fmax: float = 200.0,
@@ -210,8 +217,12 @@ def resonances(
     model : Model
         Track and vehicle (any number of wheels; any speed ``V``, including 0).
     undamped : bool
-        If True (default) all dampings are set to zero first: the track's and the
-        suspension's (:meth:`~symbogie.model.vehicle.Model.without_damping`).
+        False (default): the resonances of the model as given, with its track and suspension
+        damping (what ``symbogie resonances MODEL`` prints too). True: all dampings are set to
+        zero first, the track's and the suspension's
+        (:meth:`~symbogie.model.vehicle.Model.without_damping`): the undamped resonances, such
+        as the paper's printed 43.1, 44.2 and 44.9 Hz. The result says which
+        (:attr:`Resonances.undamped`, :attr:`Resonances.damping_label`).
     fmin, fmax : float
         Band [Hz] of the real parts of the poles searched, ``0 < fmin < fmax``.
     im_max : float, optional
@@ -239,7 +250,15 @@ def resonances(
     box = SearchBox(fmin, fmax, default_im_max(m, fmax) if im_max is None else check_positive("im_max", im_max))
     check_resonance_search(m, fmin, fmax, df)  # the memory budget and the valid band, up front
     poles, pmodes, f, gain, count = find_poles(m, box, df, check)
-    return _result(m, poles, pmodes, count, undamped, box)
+    return _result(m, poles, pmodes, count, undamped or _has_no_damping(model), box)
+
+
+def _has_no_damping(model: Model) -> bool:
+    """True if ``model`` has no damping at all (its undamped copy is the model itself)."""
+    try:
+        return bool(model.without_damping() == model)
+    except (TypeError, ValueError):  # a field that does not compare (a user's equations): say damped
+        return False
 
 
 def _result(m: Model, poles, pmodes, count, undamped: bool, box: SearchBox) -> Resonances:
@@ -269,7 +288,7 @@ def _result(m: Model, poles, pmodes, count, undamped: bool, box: SearchBox) -> R
 def resonances_over_speeds(
     model: Model,
     speeds,
-    undamped: bool = True,
+    undamped: bool = False,
     *,
     fmin: float = 5.0,
     fmax: float = 200.0,
@@ -298,7 +317,7 @@ def resonances_over_speeds(
     speeds : array_like, shape (n_V,)
         ``V`` [m/s], finite; neighbouring speeds should be close (a sweep).
     undamped : bool
-        Set all dampings to zero first, as :func:`resonances`. Default True.
+        Set all dampings to zero first, as :func:`resonances`. Default False (the model as given).
     fmin, fmax : float
         Band [Hz] of the real parts of the poles, ``0 < fmin < fmax``.
     df : float, optional
@@ -336,5 +355,5 @@ def resonances_over_speeds(
         poles = np.asarray(found[0], dtype=complex)
         velocity = pole_velocity(prev, m, poles)
         prev = (m, poles, np.array(found[1], dtype=complex).reshape(poles.size, m.vehicle.n_wheels))
-        out.append(_result(m, poles, found[1], None, undamped, box))
+        out.append(_result(m, poles, found[1], None, undamped or _has_no_damping(m), box))
     return (out, stats) if info else out
