@@ -10,13 +10,15 @@ The package is layered; each floor imports only the floors below it:
 6. :mod:`symbogie.app` -- command line, ``reproduce``, plotting, widgets.
 
 :mod:`symbogie.config` (floor 0) holds the package's settings (:class:`options`, docs/options.md); every floor reads it.
+:mod:`symbogie.results` (floor 0) is the base of every result (the one JSON encoding, ``to_dict()`` from
+declared units, one plotting function per diagram); every result type is exported here.
 The numeric floors never import SymPy at module level (a new support chain's
 kernel is generated once, through a lazy import).
 """
 
 from .analysis.damping import DampingStudy, damping_study
 from .analysis.dispersion import CriticalSpeeds, Dispersion, SpeedSweep, critical_speeds, dispersion, speed_sweep
-from .analysis.frf import FRF, deflection, frf
+from .analysis.frf import FRF, Deflection, deflection, frf
 from .analysis.resonance import Resonances, resonances
 from .config import get_option, options
 from .model import presets
@@ -24,6 +26,7 @@ from .model.io import load_model, save_model
 from .model.track import Mass, Rail, Spring, Track
 from .model.vehicle import Body, Bogie, Model, Vehicle
 from .numeric.receptance import receptance
+from .numeric.results import Poles, Receptance
 
 __version__ = "0.2.0"
 
@@ -34,9 +37,12 @@ __all__ = [
     "Dispersion",
     "FRF",
     "DampingStudy",
+    "Deflection",
     "Mass",
     "Model",
+    "Poles",
     "Rail",
+    "Receptance",
     "Resonances",
     "SpeedSweep",
     "Spring",

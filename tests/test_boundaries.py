@@ -49,7 +49,7 @@ def test_ruff_is_clean():
 
 
 #: The floors of the package (docs: the layout); a module imports only from its own floor or below.
-FLOORS = {"config": 0, "model": 1, "symbolic": 2, "numeric": 3, "analysis": 4, "": 5, "app": 6}
+FLOORS = {"config": 0, "results": 0, "model": 1, "symbolic": 2, "numeric": 3, "analysis": 4, "": 5, "app": 6}
 #: Packages apart from the floors, and the floor each may import up to. Only the application floor
 #: imports them (the rule stated in the module docstring).
 APART = {"timedomain": 1, "sweep": 5}

@@ -1,15 +1,18 @@
-"""Every figure symbogie draws reads cleanly: no text cut off, no legend over the data (issue 10).
+"""Every figure symbogie draws reads cleanly: no text cut off, no legend over the data (issues 10, 22).
 
-Each figure of ``symbogie reproduce`` (symbogie.app.plotting, from the same computations
-reproduce makes, on coarser grids) and the widget figure (symbogie.app.widgets.draw) is
-rendered with Agg. Then
+The figures checked: each figure of ``symbogie reproduce`` (symbogie.app.reproduce.make_figures,
+from the same computations reproduce makes, on coarser grids), each figure the CLI's ``--plot``
+writes (``critical``, ``sweep-speed``; ``simulate --plot`` is the time domain's), the ``plot()``
+of every result type on the family's base (in a figure of its own, and for the ones that take
+options, with them), and the widget figure (symbogie.app.widgets.draw). Each is rendered with Agg.
+Then
 
 * every visible text (titles, axis labels, tick labels, legend entries, colour-bar label)
   has its bounding box inside the figure (1 px slack for antialiasing);
-* every legend either lies outside its axes, or contains none of the plotted points of
-  that axes (the vertices of its data lines and the offsets of its scatter collections, in
-  display coordinates). Reference lines spanning the axes (``axvline``/``axhline``, drawn
-  in axes coordinates) are not data points.
+* every legend (of an axes or of the figure) either lies outside the axes, or contains none of
+  the plotted points of that axes (the vertices of its data lines and the offsets of its
+  scatter collections, in display coordinates). Reference lines spanning the axes
+  (``axvline``/``axhline``, drawn in axes coordinates) are not data points.
 """
 
 import matplotlib
@@ -22,12 +25,14 @@ from matplotlib.collections import PathCollection  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.text import Text  # noqa: E402
 
+import symbogie  # noqa: E402
 from symbogie.analysis.audit import candidate_model  # noqa: E402
 from symbogie.analysis.damping import damping_study  # noqa: E402
 from symbogie.analysis.frf import deflection, frf  # noqa: E402
 from symbogie.analysis.peaks import frf_peaks  # noqa: E402
+from symbogie.analysis.pole_search import coupled_poles  # noqa: E402
 from symbogie.analysis.resonance import resonances  # noqa: E402
-from symbogie.app import plotting, widgets  # noqa: E402
+from symbogie.app import plotting, reproduce, widgets  # noqa: E402
 from symbogie.app.reproduce import single_wheel  # noqa: E402
 from symbogie.model import presets  # noqa: E402
 
@@ -106,23 +111,24 @@ def _data_points(ax) -> np.ndarray:
 
 
 def legend_problems(fig) -> list:
-    """Legends inside their axes that cover plotted points: [(axes title, n points covered)]."""
+    """Legends (of an axes, or of the figure) that cover plotted points of an axes: [(axes title, n covered)]."""
     _agg(fig).canvas.draw()
     renderer = fig.canvas.get_renderer()
     out = []
     for ax in fig.axes:
-        leg = ax.get_legend()
-        if leg is None or not leg.get_visible():
-            continue
-        lb = leg.get_window_extent(renderer)
-        ab = ax.bbox
-        overlaps = lb.x0 < ab.x1 and lb.x1 > ab.x0 and lb.y0 < ab.y1 and lb.y1 > ab.y0
-        if not overlaps:
-            continue  # outside the axes: covers nothing
-        pts = _data_points(ax)
-        covered = (pts[:, 0] >= lb.x0) & (pts[:, 0] <= lb.x1) & (pts[:, 1] >= lb.y0) & (pts[:, 1] <= lb.y1)
-        if covered.any():
-            out.append((ax.get_title() or ax.get_ylabel(), int(covered.sum())))
+        legends = [ax.get_legend(), *fig.legends]
+        for leg in legends:
+            if leg is None or not leg.get_visible():
+                continue
+            lb = leg.get_window_extent(renderer)
+            ab = ax.bbox
+            overlaps = lb.x0 < ab.x1 and lb.x1 > ab.x0 and lb.y0 < ab.y1 and lb.y1 > ab.y0
+            if not overlaps:
+                continue  # outside the axes: covers nothing
+            pts = _data_points(ax)
+            covered = (pts[:, 0] >= lb.x0) & (pts[:, 0] <= lb.x1) & (pts[:, 1] >= lb.y0) & (pts[:, 1] <= lb.y1)
+            if covered.any():
+                out.append((ax.get_title() or ax.get_ylabel(), int(covered.sum())))
     return out
 
 
@@ -162,40 +168,29 @@ def computed():
 
 
 def _reproduce_figures(c):
-    """The figures of symbogie.app.reproduce.run, with the same titles."""
-    return {
-        "fig2_deflection": plotting.deflection_figure(
-            c["x"],
-            c["curves"],
-            c["model"].vehicle.positions,
-            title="Rail deflection under the static loads (paper Fig. 2, printed parameters)",
-        ),
-        "fig3_undamped_frf": plotting.undamped_frf_figure(
-            c["r0"],
-            c["res"].frequency_hz,
-            c["audit"]["printed"]["paper_resonances_hz"],
-            title="Undamped track, V = 60 m/s (paper Fig. 3): computed vs printed resonances",
-        ),
-        "fig4_damped_frf": plotting.damped_frf_figure(
-            c["r1"], frf_peaks(c["f"], c["r1"].wheel), title="Damped track, V = 60 m/s (paper Fig. 4)"
-        ),
-        "root_locus": plotting.root_locus_figure(c["study"]),
-        "audit": plotting.audit_figure(c["audit"], c["audit_frfs"]),
-    }
+    """The figures of symbogie.app.reproduce.run: its own figure function, on the fixture's data."""
+    return reproduce.make_figures(
+        c["model"], c["curves"], c["r0"], c["res"], c["audit"]["printed"]["paper_resonances_hz"], c["r1"],
+        frf_peaks(c["f"], c["r1"].wheel), c["study"], c["audit"], c["audit_frfs"], positions_m=c["x"],
+    )
 
 
 NAMES = ["fig2_deflection", "fig3_undamped_frf", "fig4_damped_frf", "root_locus", "audit"]
 
 
+def test_reproduce_draws_these_figures(computed):
+    assert sorted(_reproduce_figures(computed)) == sorted(f"{n}.png" for n in NAMES)
+
+
 @pytest.mark.parametrize("name", NAMES)
 def test_reproduce_figure_text_inside_the_figure(computed, name):
-    fig = _reproduce_figures(computed)[name]
+    fig = _reproduce_figures(computed)[f"{name}.png"]
     assert text_overflows(fig) == []
 
 
 @pytest.mark.parametrize("name", NAMES)
 def test_reproduce_figure_legends_cover_no_data(computed, name):
-    fig = _reproduce_figures(computed)[name]
+    fig = _reproduce_figures(computed)[f"{name}.png"]
     assert legend_problems(fig) == []
 
 
@@ -251,3 +246,75 @@ def test_notebook_02_candidate_figure_reads_cleanly(index):
     )
     assert text_overflows(fig) == []
     assert legend_problems(fig) == []
+
+
+# ----------------------------------------------------------------- the CLI's --plot figures
+
+
+@pytest.fixture
+def cli_figures(monkeypatch):
+    """Run the CLI and keep the figures its ``--plot`` would write (the drawing is the command's own)."""
+    from symbogie.app import cli, output
+    from symbogie.app.commands import sweep_speed
+
+    kept = []
+    monkeypatch.setattr(output, "save_png", lambda fig, path, field="--plot": kept.append(fig))
+    monkeypatch.setattr(sweep_speed, "save_png", lambda fig, path, field="--plot": kept.append(fig))
+
+    def run(*args):
+        assert cli.main([*args, "--plot", "unused.png"]) == 0
+        assert len(kept) == 1
+        return kept.pop()
+
+    return run
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ("critical", "mazilu-gheti"),
+        ("critical", "mazilu-gheti-one-layer"),
+        ("sweep-speed", "mazilu-gheti-one-layer", "--vmax", "300", "--n", "7"),
+        ("sweep-speed", "mazilu-gheti-one-layer", "--vmax", "1600", "--n", "9"),
+        ("sweep-speed", "mazilu-gheti-one-layer", "--vmax", "300", "--n", "3", "--resonances", "--fmax", "120"),
+    ],
+    ids=lambda a: " ".join(a),
+)
+def test_cli_plot_figures_read_cleanly(cli_figures, args, capsys):
+    fig = cli_figures(*args)
+    capsys.readouterr()
+    assert text_overflows(fig) == []
+    assert legend_problems(fig) == []
+
+
+# ----------------------------------------------------------------- every result's plot()
+
+PAPER = presets.mazilu_gheti()
+PLOTS = {
+    "frf": lambda: symbogie.frf(PAPER, np.linspace(20.0, 120.0, 201)).plot(),
+    "frf wheel": lambda: symbogie.frf(PAPER, np.linspace(20.0, 120.0, 201)).plot(quantity="wheel"),
+    "receptance": lambda: symbogie.receptance(PAPER, np.linspace(10.0, 500.0, 50), [-1.0, 0.0, 1.0]).plot(),
+    "receptance one x": lambda: symbogie.receptance(PAPER, np.linspace(10.0, 500.0, 50), [0.0]).plot(),
+    "deflection": lambda: symbogie.deflection(PAPER, np.linspace(-8.0, 4.0, 61)).plot(),
+    "resonances": lambda: symbogie.resonances(PAPER, fmin=40.0, fmax=110.0).plot(),
+    "resonances damped": lambda: symbogie.resonances(PAPER, False, fmin=40.0, fmax=110.0).plot(),
+    "coupled_poles": lambda: coupled_poles(PAPER, 40.0, 110.0).plot(),
+    "damping_study": lambda: symbogie.damping_study(PAPER, [0.0, 0.5, 1.0], fmin=40.0, fmax=110.0, n_freq=100).plot(),
+    "dispersion": lambda: symbogie.dispersion(PAPER.track, np.linspace(0.0, 3.0, 31)).plot(),
+    "dispersion speeds": lambda: symbogie.dispersion(PAPER.track, np.linspace(0.0, 3.0, 31)).plot(speeds=[60, 1378]),
+    "critical_speeds": lambda: symbogie.critical_speeds(PAPER.track).plot(),
+    "critical_speeds track": lambda: symbogie.critical_speeds(PAPER.track).plot(track=PAPER.track),
+    "speed_sweep": lambda: symbogie.speed_sweep(PAPER, [0.0, 100.0, 200.0], resonances=False).plot(),
+    "speed_sweep resonances": lambda: symbogie.speed_sweep(PAPER, [0.0, 200.0], resonances=True, fmax=120.0).plot(),
+}
+
+
+@pytest.mark.parametrize("name", sorted(PLOTS))
+def test_every_result_plot_reads_cleanly(name):
+    import matplotlib.pyplot as plt
+
+    out = PLOTS[name]()
+    fig = (out[0] if isinstance(out, list) else out).figure
+    assert text_overflows(fig) == []
+    assert legend_problems(fig) == []
+    plt.close(fig)

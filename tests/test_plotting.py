@@ -1,4 +1,9 @@
-"""Figure functions: they draw exactly the data they are given, with labelled axes and units."""
+"""Figure functions: they draw exactly the data they are given, with labelled axes and units.
+
+The ``plot_*`` functions of symbogie.app.plotting are the diagrams of symbogie.results (one per
+diagram, shared with the results' ``plot()``); the figures of Fig. 3 and 4 add a zoom on a
+crowded cluster of resonances.
+"""
 
 import subprocess
 import sys
@@ -124,7 +129,7 @@ def test_figures_save_as_png(tmp_path, paper_frf):
         "locus": plotting.root_locus_figure(study),
         "audit": plotting.audit_figure(audit, {"printed": paper_frf}),
     }
-    n_axes = {"defl": 1, "fig3": 1, "fig4": 3, "locus": 3, "audit": 2}
+    n_axes = {"defl": 1, "fig3": 1, "fig4": 6, "locus": 3, "audit": 2}  # fig4: the peaks crowd, a zoom column
     for name, fig in figs.items():
         assert len(fig.axes) == n_axes[name], name
         for ax in fig.axes:
@@ -159,3 +164,56 @@ def test_audit_figure_names_candidates_in_words_whatever_the_callers_label():
     assert not any("support[" in t or "vehicle." in t for t in texts)
     ticks = [t.get_text() for t in fig.axes[0].get_yticklabels()]
     assert ticks == ["printed parameters", "wheel mass M = 2628 kg", "ballast stiffness k2 = 70.2 MN/m^2"]
+
+
+def _reference_lines(ax):
+    """The axvline/axhline of ``ax`` (drawn in axes coordinates, not data)."""
+    return [ln for ln in ax.get_lines() if ln.get_transform() != ax.transData]
+
+
+def test_app_plotters_are_the_diagrams_of_the_results(paper_frf):
+    from symbogie import results
+
+    fig, (a, b) = plt.subplots(1, 2)
+    plotting.plot_frf(a, paper_frf, "rail")
+    results.plot_frf(b, paper_frf.frequency_hz, paper_frf.rail, "rail")
+    assert [ln.get_label() for ln in a.get_lines()] == [ln.get_label() for ln in b.get_lines()]
+    assert (a.get_xlabel(), a.get_ylabel()) == (b.get_xlabel(), b.get_ylabel())
+    for la, lb in zip(a.get_lines(), b.get_lines()):
+        np.testing.assert_array_equal(la.get_ydata(), lb.get_ydata())
+    ax = paper_frf.plot(quantity="rail")  # the result's own plot: the same diagram
+    assert (ax.get_xlabel(), ax.get_ylabel()) == (a.get_xlabel(), a.get_ylabel())
+    fig, (c, d) = plt.subplots(1, 2)
+    study = fake_study()
+    plotting.plot_poles(c, study, colorbar=False)
+    results.plot_poles(d, study.poles_hz[-1])
+    assert (c.get_xlabel(), c.get_ylabel()) == (d.get_xlabel(), d.get_ylabel()) == results.POLE_LABELS
+    plt.close("all")
+
+
+def test_fig3_zooms_on_crowded_resonances_with_thin_marks(paper_frf):
+    res = [68.52, 70.07, 71.62]
+    fig = plotting.undamped_frf_figure(paper_frf, res, [43.1, 44.2, 44.9])
+    full, zoom = fig.axes
+    assert zoom.get_xlim() == (64.0, 76.0)  # floor(68.52 - 4), ceil(71.62 + 4)
+    for ax in (full, zoom):
+        marks = [ln for ln in _reference_lines(ax) if ln.get_color() in ("k", "0.25")]
+        assert sorted(ln.get_xdata()[0] for ln in marks) == res
+        assert all(ln.get_linewidth() <= 1.0 and ln.get_linestyle() != "-" for ln in marks)  # no solid bars
+    shown = np.concatenate([ln.get_xdata() for ln in zoom.get_lines() if ln.get_label().startswith("wheel")])
+    assert shown.min() >= 64.0 and shown.max() <= 76.0
+    assert [t.get_text() for t in zoom.texts] == ["68.52", "70.07", "71.62"]
+    plt.close(fig)
+
+
+def test_fig4_zoom_marks_the_damped_poles_and_spread_resonances_get_no_zoom(paper_frf):
+    poles = np.array([68.53 + 2.4j, 70.08 + 2.4j, 71.65 + 2.4j])
+    fig = plotting.damped_frf_figure(paper_frf, [[68.4], [68.2, 73.9], [69.8]], poles_hz=poles)
+    assert len(fig.axes) == 6
+    zooms = fig.axes[1::2]
+    for ax in zooms:
+        assert ax.get_xlim() == (64.0, 76.0)
+        assert sorted(ln.get_xdata()[0] for ln in _reference_lines(ax)) == list(poles.real)
+    assert len(fig.legends) == 1 and all(ax.get_legend() is None for ax in fig.axes)
+    assert len(plotting.undamped_frf_figure(paper_frf, [20.0, 68.5, 140.0]).axes) == 1  # not crowded: one panel
+    plt.close("all")

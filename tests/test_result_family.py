@@ -5,6 +5,13 @@ finite results), complex numbers appear only as ``[re, im]`` pairs (never ``{"re
 or strings), grids are arrays (never ``[start, stop, n]`` triples where an array belongs), and
 ``plot()`` returns the matplotlib axes with both axes labelled and a unit in brackets. A new
 analysis that returns a bare array or a result without these methods fails here.
+
+The results on the family's base (:mod:`symbogie.results`: every type but the time domain's,
+which joins it separately) are also checked for the base's contract: ``to_dict()`` is built
+from the declared fields in their order, carries a ``units`` table, and every number in it has
+its unit (in the key's name or in the table); an array result is a NumPy array of its values
+(one array-like protocol), a record is not an array; and every type is exported from
+``symbogie``.
 """
 
 from __future__ import annotations
@@ -37,6 +44,7 @@ def _frf_estimate():
 
 RESULTS = {
     "frf": lambda: symbogie.frf(PAPER, np.linspace(20.0, 120.0, 41)),
+    "resonances_damped": lambda: symbogie.resonances(PAPER, False, fmin=40.0, fmax=110.0),
     "receptance": lambda: symbogie.receptance(PAPER, [50.0, 500.0], [-1.0, 0.0, 1.0]),
     "deflection": lambda: symbogie.deflection(PAPER, np.linspace(-8.0, 4.0, 25)),
     "resonances": lambda: symbogie.resonances(PAPER, fmin=40.0, fmax=110.0),
@@ -116,3 +124,103 @@ def test_array_results_stay_arrays(result):
     if name in ("resonances", "critical_speeds"):
         a = np.asarray(r)  # the frequencies [Hz], the speeds [m/s]
         assert a.ndim == 1 and np.all(np.diff(a) >= 0) and np.isrealobj(a)
+
+
+#: The results on the family's base (the time domain's join it separately).
+BASED = sorted(set(RESULTS) - {"simulate", "frf_estimate"})
+#: Array results: NumPy arrays of their values; the others are records.
+ARRAYS = {"receptance", "deflection", "coupled_poles", "resonances", "resonances_damped", "critical_speeds"}
+#: Key suffixes that name a unit.
+UNIT_SUFFIXES = ("_hz", "_m", "_n", "_s", "_m_per_s")
+#: Keys whose numbers are counts or indices, without a unit.
+COUNTS = {"n_wheels", "count", "branch", "flat_branches"}
+
+
+@pytest.fixture(scope="module", params=BASED)
+def based(request):
+    return request.param, RESULTS[request.param]()
+
+
+def _has_numbers(value) -> bool:
+    if isinstance(value, dict):
+        return any(_has_numbers(v) for v in value.values())
+    if isinstance(value, list):
+        return any(_has_numbers(v) for v in value)
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def test_to_dict_is_built_from_the_declared_fields_with_units(based):
+    from symbogie.results import Result
+
+    name, r = based
+    assert isinstance(r, Result), f"{name}: {type(r).__name__} is not on the family's base"
+    d = r.to_dict()
+    expected = [r.KEYS.get(f, f) for f in r.FIELDS if not (f in r.OPTIONAL and getattr(r, f) is None)]
+    assert list(d) == expected
+    assert d["units"] == r.units and d["units"], f"{name}: no units table"
+    _check_units(name, d, d["units"], r.NESTED)
+
+
+def _check_units(name, d, units, nested=()):
+    """Every key of ``d`` with numbers has a unit; so has every key of a list of records in it."""
+    for key, value in d.items():
+        if key == "units" or key in COUNTS or key in nested or key in units or key.endswith(UNIT_SUFFIXES):
+            continue
+        if not _has_numbers(value):
+            continue
+        if isinstance(value, list) and value and all(isinstance(v, dict) for v in value):
+            for v in value:
+                _check_units(f"{name}.{key}[]", v, units)
+            continue
+        raise AssertionError(f"{name}.{key}: a number without a unit")
+
+
+def test_one_array_protocol_and_every_type_exported(based):
+    from symbogie.results import ArrayResult
+
+    name, r = based
+    assert type(r).__name__ in symbogie.__all__ and getattr(symbogie, type(r).__name__) is type(r)
+    if name in ARRAYS:
+        assert isinstance(r, ArrayResult) and isinstance(r, np.ndarray)
+        bare = np.asarray(r)
+        assert type(bare) is np.ndarray and np.array_equal(bare, r.values)
+        assert np.array_equal(np.asarray(r.to_dict()[r.KEYS.get(r.VALUES, r.VALUES)]).shape[: bare.ndim], bare.shape)
+    else:
+        assert not isinstance(r, np.ndarray) and not hasattr(r, "__array__")
+
+
+def test_array_results_keep_their_metadata_through_pickling_and_slicing(based):
+    import pickle
+
+    name, r = based
+    if name not in ARRAYS:
+        return
+    back = pickle.loads(pickle.dumps(r))
+    assert type(back) is type(r) and np.array_equal(np.asarray(back), np.asarray(r))
+    assert json.dumps(back.to_dict()) == json.dumps(r.to_dict())
+    part = r[:1]
+    assert all(getattr(part, m) is getattr(r, m) for m in r.META)
+
+
+def test_resonance_results_say_whether_damped_when_printed_and_plotted(based):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    name, r = based
+    if name not in ("resonances", "resonances_damped", "coupled_poles"):
+        return
+    kind = "damped" if name != "resonances" else "undamped"
+    ax = r.plot()
+    assert f"{kind} coupled system" in ax.get_title()
+    if name != "coupled_poles":
+        assert repr(r).startswith(f"Resonances({kind}") and str(r) == repr(r)
+    plt.close("all")
+
+
+def test_the_base_refuses_a_result_without_units():
+    from symbogie.results import Result
+
+    with pytest.raises(TypeError, match="units"):
+        type("NoUnits", (Result,), {"FIELDS": ("x",)})

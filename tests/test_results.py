@@ -133,3 +133,56 @@ def test_band_arguments_are_fmin_then_fmax_by_keyword_only():
         assert params["fmin"].kind is params["fmax"].kind is inspect.Parameter.KEYWORD_ONLY
     with pytest.raises(TypeError):
         symbogie.resonances(m, True, 100.0, 20.0)  # the order of 0.1, (model, undamped, fmax, fmin): gone
+
+
+def test_one_encoder_for_every_floor():
+    import symbogie.results as base
+    from symbogie.app import output
+    from symbogie.numeric import results as numeric_results
+
+    assert numeric_results.jsonable is base.jsonable and numeric_results.ArrayResult is base.ArrayResult
+    data = {"z": np.array([1 + 2j]), "n": np.int64(3)}
+    assert output.jsonable(data) == base.jsonable(data) == {"z": [[1.0, 2.0]], "n": 3}
+
+
+def test_resonances_plot_shows_a_near_zero_imaginary_part_as_zero():
+    """Undamped, Im p ~ 1e-7 Hz (round-off): no offset on the axis, every pole on the line Im p = 0."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    res = symbogie.resonances(presets.mazilu_gheti(), fmin=40.0, fmax=110.0)
+    p = np.asarray(res.poles_hz)
+    assert np.max(np.abs(p.imag)) < 1e-5  # the case of the issue: nearly, not exactly, zero
+    ax = res.plot()
+    ax.figure.canvas.draw()
+    lo, hi = ax.get_ylim()
+    assert hi >= 0.02 * np.max(np.abs(p))  # a damping ratio of 2 % fits: 1e-7 Hz looks like 0
+    assert np.all(np.abs(p.imag - 0.0) < 0.01 * (hi - lo))
+    assert ax.yaxis.get_offset_text().get_text() == "" and ax.xaxis.get_offset_text().get_text() == ""
+    ticks = [t.get_text() for t in ax.get_yticklabels() if t.get_text()]
+    assert ticks and not any("e" in t or "×" in t for t in ticks)
+    assert "undamped" in ax.get_title()
+    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert len(legend) == p.size and all(lab in text for lab, text in zip(res.labels, legend))
+    plt.close("all")
+
+
+def test_resonances_are_an_array_of_frequencies_that_says_whether_damped():
+    m = presets.mazilu_gheti()
+    und = symbogie.resonances(m, fmin=40.0, fmax=110.0)
+    dam = symbogie.resonances(m, False, fmin=40.0, fmax=110.0)
+    assert isinstance(und, np.ndarray) and und.shape == (3,) and und.frequency_hz is not None
+    np.testing.assert_array_equal(np.asarray(und), und.frequency_hz)
+    assert repr(und).startswith("Resonances(undamped, 40-110 Hz: [68.5184, ") and "damped" in str(dam)
+    assert not str(dam).startswith("Resonances(undamped") and dam.kind == "damped" and und.kind == "undamped"
+    d = dam.to_dict()
+    assert d["units"]["frequency_hz"] == "Hz" and d["units"]["damping_ratio"] == "-"
+    assert np.all(np.asarray(d["poles_hz"])[:, 1] > 1.0)  # damped: Im p of a few Hz
+
+
+def test_critical_speeds_are_an_array_of_speeds():
+    c = symbogie.critical_speeds(presets.mazilu_gheti().track)
+    assert isinstance(c, np.ndarray) and len(c) == c.speed.size and list(c) == list(c.speed)
+    assert c.lowest == c[0] and c.to_dict()["units"]["speed"] == "m/s"

@@ -9,12 +9,13 @@ each mode; the FRF can merge them into one peak).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
 from ..model.vehicle import Model, check_model
 from ..numeric.parallel import with_blas_single_thread
-from ..numeric.results import axes
+from ..results import Result, plot_root_locus
 from .box import SearchBox, check_band, default_im_max
 from .frf import frf
 from .peaks import frf_peaks, shows_as_peak
@@ -25,8 +26,11 @@ __all__ = ["DampingStudy", "damping_study"]
 
 
 @dataclass(frozen=True)
-class DampingStudy:
+class DampingStudy(Result):
     """Poles and damped FRF peaks as all track dampings are scaled.
+
+    A record of the result family (:class:`symbogie.results.Result`): ``to_dict()`` with units
+    (complex poles as ``[re, im]``, the FRF grid as an array), ``plot()`` the root locus.
 
     Attributes
     ----------
@@ -45,24 +49,13 @@ class DampingStudy:
     peak_frequency_hz: list
     frequency_hz: np.ndarray
 
-    def to_dict(self) -> dict:
-        """JSON-ready: complex poles as ``[re, im]`` [Hz]; the FRF grid as an array [Hz].
-
-        Returns
-        -------
-        dict
-            ``units``, ``scales``, ``poles_hz``, ``peak_frequency_hz``, ``frequency_hz``.
-        """
-        return {
-            "units": {"scales": "-", "poles_hz": "Hz", "peak_frequency_hz": "Hz", "frequency_hz": "Hz"},
-            "scales": [float(s) for s in self.scales],
-            "poles_hz": [[[float(p.real), float(p.imag)] for p in row] for row in self.poles_hz],
-            "peak_frequency_hz": [[[float(v) for v in w] for w in row] for row in self.peak_frequency_hz],
-            "frequency_hz": [float(f) for f in self.frequency_hz],
-        }
+    FIELDS: ClassVar[tuple] = ("units", "scales", "poles_hz", "peak_frequency_hz", "frequency_hz")
+    UNITS: ClassVar[dict] = {"scales": "-", "poles_hz": "Hz", "peak_frequency_hz": "Hz", "frequency_hz": "Hz"}
 
     def plot(self, ax=None):
         """The root locus: every pole's path in the complex plane as the damping grows.
+
+        Drawn by :func:`symbogie.results.plot_root_locus` (points coloured by the damping scale).
 
         Parameters
         ----------
@@ -74,14 +67,8 @@ class DampingStudy:
         matplotlib.axes.Axes
             With labelled axes and units.
         """
-        ax = axes(ax)
-        for k in range(self.poles_hz.shape[1]):
-            path = self.poles_hz[:, k]
-            ax.plot(path.real, path.imag, marker=".", label=f"pole {k + 1}")
-        ax.set_xlabel("Re p [Hz]")
-        ax.set_ylabel("Im p [Hz] (decay rate)")
-        ax.set_title(f"damping scaled {self.scales[0]:g}..{self.scales[-1]:g} x nominal")
-        ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize="small")
+        ax = plot_root_locus(ax, self.scales, self.poles_hz)
+        ax.set_title(f"poles as the track damping is scaled {self.scales[0]:g}..{self.scales[-1]:g} x nominal")
         return ax
 
 

@@ -35,6 +35,7 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 
@@ -43,6 +44,15 @@ from ..model.validate import InputTypeError, check_positive
 from ..model.vehicle import Model, check_model
 from ..numeric import wavenumber as _wn
 from ..numeric.receptance import as_positions, as_real_1d
+from ..results import (
+    ArrayResult,
+    Result,
+    plot_amplification,
+    plot_dispersion,
+    plot_phase_speeds,
+    plot_speed_resonances,
+)
+from ..results import axes as results_axes
 from .frf import deflection
 from .resonance import resonances as _resonances
 
@@ -103,8 +113,10 @@ def _flat_explanation(track: Track) -> str:
 
 # ------------------------------------------------------------------ dispersion
 @dataclass(frozen=True)
-class Dispersion:
+class Dispersion(Result):
     """Dispersion branches of the undamped track at rest.
+
+    A record of the result family (:class:`symbogie.results.Result`).
 
     Attributes
     ----------
@@ -129,7 +141,9 @@ class Dispersion:
     signature: str
     explanation: str = ""
 
-    units = {"wavenumber": "1/m", "frequency_hz": "Hz", "phase_speed": "m/s"}
+    #: ``to_dict()``: ``wavenumber`` [1/m], ``frequency_hz`` [Hz] (rows per wavenumber), units and flags.
+    FIELDS: ClassVar[tuple] = ("signature", "fields", "units", "wavenumber", "frequency_hz", "flat", "explanation")
+    UNITS: ClassVar[dict] = {"wavenumber": "1/m", "frequency_hz": "Hz", "phase_speed": "m/s"}
 
     @property
     def n_branches(self) -> int:
@@ -142,20 +156,10 @@ class Dispersion:
         with np.errstate(divide="ignore", invalid="ignore"):
             return TWO_PI * self.frequency_hz / np.abs(self.wavenumber)[:, None]
 
-    def to_dict(self) -> dict:
-        """JSON-ready: ``wavenumber`` [1/m], ``frequency_hz`` [Hz] (rows per wavenumber), units and flags."""
-        return {
-            "signature": self.signature,
-            "fields": list(self.fields),
-            "units": dict(self.units),
-            "wavenumber": self.wavenumber.tolist(),
-            "frequency_hz": self.frequency_hz.tolist(),
-            "flat": [bool(f) for f in self.flat],
-            "explanation": self.explanation,
-        }
-
     def plot(self, ax=None, speeds=None):
         """Draw the branches ``f_n(q)`` [Hz] and, optionally, kinematic lines ``Om = V q``.
+
+        Drawn by :func:`symbogie.results.plot_dispersion`.
 
         Parameters
         ----------
@@ -169,27 +173,7 @@ class Dispersion:
         -------
         matplotlib.axes.Axes
         """
-        if ax is None:
-            import matplotlib.pyplot as plt
-
-            _, ax = plt.subplots(figsize=(7, 4.5))
-        q = self.wavenumber
-        for n in range(self.n_branches):
-            kind = "flat branch" if self.flat[n] else "branch"
-            ax.plot(q, self.frequency_hz[:, n], lw=1.4, label=f"{kind} {n + 1}")
-        if speeds is not None:
-            top = float(np.nanmax(self.frequency_hz))
-            for V in np.atleast_1d(np.asarray(speeds, dtype=float)):
-                ax.plot(q, V * q / TWO_PI, "--", lw=0.9, color="0.4")
-                qt = min(float(q[-1]), TWO_PI * top / V) if V > 0 else float(q[-1])
-                ax.annotate(f"V = {V:.0f} m/s", (qt, V * qt / TWO_PI), fontsize="small", color="0.3")
-            ax.set_ylim(0, 1.05 * top)
-        ax.set_xlabel("wavenumber q [1/m]")
-        ax.set_ylabel("frequency [Hz]")
-        ax.set_title(f"dispersion of the undamped track ({self.signature})")
-        ax.legend(fontsize="small")
-        ax.grid(True, alpha=0.3)
-        return ax
+        return plot_dispersion(ax, self.wavenumber, self.frequency_hz, self.flat, speeds, self.signature)
 
 
 def _as_wavenumbers(wavenumber) -> np.ndarray:
@@ -231,9 +215,18 @@ def dispersion(track, wavenumber) -> Dispersion:
 
 
 # ------------------------------------------------------------------ critical speeds
-@dataclass(frozen=True)
-class CriticalSpeeds:
-    """Critical speeds of the undamped track; behaves as an array of the speeds [m/s].
+class CriticalSpeeds(ArrayResult):
+    """Critical speeds of the undamped track: an array of the speeds [m/s] that carries their waves.
+
+    An array result (:class:`symbogie.results.ArrayResult`): ``numpy.asarray(critical)``,
+    ``len``, indexing and iteration are over ``speed``.
+
+    Parameters
+    ----------
+    speed : array_like
+        The values, as below.
+    wavenumber, frequency_hz, branch, flat_branches, radiates_at_any_speed, explanation, signature, near_tangencies
+        As below (positional after ``speed``, or by keyword).
 
     Attributes
     ----------
@@ -262,54 +255,30 @@ class CriticalSpeeds:
         damped track's deflection peaks near them.
     """
 
-    speed: np.ndarray
-    wavenumber: np.ndarray
-    frequency_hz: np.ndarray
-    branch: np.ndarray
-    flat_branches: tuple = ()
-    radiates_at_any_speed: bool = False
-    explanation: str = ""
-    signature: str = ""
-    near_tangencies: tuple = ()
+    VALUES = "speed"
+    META = ("wavenumber", "frequency_hz", "branch", "flat_branches", "radiates_at_any_speed", "explanation",
+            "signature", "near_tangencies")
+    DEFAULTS = {"flat_branches": (), "radiates_at_any_speed": False, "explanation": "", "signature": "",
+                "near_tangencies": ()}
+    #: ``to_dict()``: lists of ``speed`` [m/s], ``wavenumber`` [1/m], ``frequency_hz`` [Hz], ``branch``, flags.
+    FIELDS = ("signature", "units", "speed", "wavenumber", "frequency_hz", "branch", "flat_branches",
+              "radiates_at_any_speed", "explanation", "near_tangencies")
+    UNITS = {"speed": "m/s", "wavenumber": "1/m", "frequency_hz": "Hz", "slope": "-"}
 
-    units = {"speed": "m/s", "wavenumber": "1/m", "frequency_hz": "Hz"}
-
-    def __array__(self, dtype=None, copy=None):
-        return np.asarray(self.speed, dtype=dtype)
-
-    def __len__(self) -> int:
-        return len(self.speed)
-
-    def __getitem__(self, i):
-        return self.speed[i]
-
-    def __iter__(self):
-        return iter(self.speed)
+    @property
+    def speed(self) -> np.ndarray:
+        """The critical speeds [m/s], ascending: the bare array (``numpy.asarray(self)``)."""
+        return np.asarray(self)
 
     @property
     def lowest(self) -> float:
         """The lowest critical speed [m/s] (``nan`` if there is none)."""
         return float(self.speed[0]) if len(self.speed) else math.nan
 
-    def to_dict(self) -> dict:
-        """JSON-ready: lists of ``speed`` [m/s], ``wavenumber`` [1/m], ``frequency_hz`` [Hz], ``branch``, flags."""
-        return {
-            "signature": self.signature,
-            "units": dict(self.units),
-            "speed": self.speed.tolist(),
-            "wavenumber": self.wavenumber.tolist(),
-            "frequency_hz": self.frequency_hz.tolist(),
-            "branch": [int(b) for b in self.branch],
-            "flat_branches": [int(b) for b in self.flat_branches],
-            "radiates_at_any_speed": bool(self.radiates_at_any_speed),
-            "explanation": self.explanation,
-            "near_tangencies": [
-                {k: (int(v) if k == "branch" else float(v)) for k, v in d.items()} for d in self.near_tangencies
-            ],
-        }
-
     def plot(self, ax=None, track=None, wavenumber=None):
         """Phase speeds ``Om_n/q`` [m/s] of the branches with the critical speeds marked.
+
+        Drawn by :func:`symbogie.results.plot_phase_speeds`.
 
         Parameters
         ----------
@@ -324,35 +293,13 @@ class CriticalSpeeds:
         -------
         matplotlib.axes.Axes
         """
-        if ax is None:
-            import matplotlib.pyplot as plt
-
-            _, ax = plt.subplots(figsize=(7, 4.5))
+        curves = None
         if track is not None:
             if wavenumber is None:
                 centre = float(np.median(self.wavenumber)) if len(self.wavenumber) else 1.0
                 wavenumber = np.logspace(math.log10(centre) - 2, math.log10(centre) + 1.5, 600)
-            d = dispersion(track, wavenumber)
-            c = d.phase_speed
-            for n in range(d.n_branches):
-                ax.loglog(d.wavenumber, c[:, n], lw=1.3, ls=":" if d.flat[n] else "-",
-                          label=f"{'flat ' if d.flat[n] else ''}branch {n + 1}")
-        for V, q, n in zip(self.speed, self.wavenumber, self.branch):
-            ax.plot([q], [V], "o", color="C3")
-            ax.axhline(V, color="C3", ls="--", lw=0.8)
-            ax.annotate(f"V_cr = {V:.1f} m/s (branch {n + 1})", (q, V), textcoords="offset points",
-                        xytext=(6, 6), fontsize="small", color="C3")
-        for d in self.near_tangencies:
-            ax.plot([d["wavenumber"]], [d["speed"]], "s", mfc="none", color="C2")
-            ax.annotate(f"shoulder {d['speed']:.0f} m/s", (d["wavenumber"], d["speed"]), textcoords="offset points",
-                        xytext=(6, -12), fontsize="small", color="C2")
-        ax.set_xlabel("wavenumber q [1/m]")
-        ax.set_ylabel("phase speed Om/q [m/s]")
-        ax.set_title("critical speeds: minima of the phase speed")
-        if track is not None:
-            ax.legend(fontsize="small")
-        ax.grid(True, which="both", alpha=0.3)
-        return ax
+            curves = dispersion(track, wavenumber)
+        return plot_phase_speeds(ax, self, curves)
 
 
 def critical_speeds(track) -> CriticalSpeeds:
@@ -407,8 +354,10 @@ def critical_speeds(track) -> CriticalSpeeds:
 
 # ------------------------------------------------------------------ speed sweep
 @dataclass(frozen=True)
-class SpeedSweep:
+class SpeedSweep(Result):
     """Dead-load deflection and undamped resonances of a vehicle at a range of speeds.
+
+    A record of the result family (:class:`symbogie.results.Result`).
 
     Attributes
     ----------
@@ -455,7 +404,13 @@ class SpeedSweep:
     resonance_hz: list | None = None
     band_hz: tuple = field(default_factory=tuple)
 
-    units = {
+    #: ``to_dict()``: the sweep, the track's critical speeds (their own document) and, last, the profiles.
+    FIELDS: ClassVar[tuple] = (
+        "units", "speed", "peak", "peak_position", "amplification", "wheel_deflection", "wheel_amplification",
+        "static_peak", "static_wheel_deflection", "critical_speeds", "resonance_hz", "band_hz", "x", "deflection",
+    )
+    NESTED: ClassVar[tuple] = ("critical_speeds",)
+    UNITS: ClassVar[dict] = {
         "speed": "m/s",
         "x": "m",
         "deflection": "m",
@@ -463,6 +418,7 @@ class SpeedSweep:
         "peak": "m",
         "peak_position": "m",
         "static_peak": "m",
+        "static_wheel_deflection": "m",
         "amplification": "-",
         "wheel_amplification": "-",
         "resonance_hz": "Hz",
@@ -474,33 +430,22 @@ class SpeedSweep:
         Parameters
         ----------
         profiles : bool, optional
-            Include the full deflection profiles ``deflection`` (n_V x n_x). Default True.
+            Include the full deflection profiles ``deflection`` (n_V x n_x) and their ``x``. Default True.
 
         Returns
         -------
         dict
         """
-        out = {
-            "units": dict(self.units),
-            "speed": self.speed.tolist(),
-            "peak": self.peak.tolist(),
-            "peak_position": self.peak_position.tolist(),
-            "amplification": self.amplification.tolist(),
-            "wheel_deflection": self.wheel_deflection.tolist(),
-            "wheel_amplification": self.wheel_amplification.tolist(),
-            "static_peak": float(self.static_peak),
-            "static_wheel_deflection": self.static_wheel_deflection.tolist(),
-            "critical_speeds": self.critical_speeds.to_dict(),
-            "resonance_hz": None if self.resonance_hz is None else [r.tolist() for r in self.resonance_hz],
-            "band_hz": [float(b) for b in self.band_hz],
-        }
-        if profiles:
-            out["x"] = self.x.tolist()
-            out["deflection"] = self.deflection.tolist()
+        out = super().to_dict()
+        if not profiles:
+            del out["x"], out["deflection"]
         return out
 
     def plot(self, ax=None):
-        """Amplification factor against speed (and the resonances on a second panel if computed).
+        """Amplification factor against speed (and the undamped resonances on a second panel if computed).
+
+        Drawn by :func:`symbogie.results.plot_amplification` and
+        :func:`symbogie.results.plot_speed_resonances`.
 
         Parameters
         ----------
@@ -514,34 +459,15 @@ class SpeedSweep:
         """
         two = self.resonance_hz is not None
         if ax is None:
-            import matplotlib.pyplot as plt
-
-            _, axes = plt.subplots(1, 2 if two else 1, figsize=(12 if two else 7, 4.5), squeeze=False)
-            axes = list(axes[0])
+            axes = results_axes(None, figsize=(12 if two else 7, 4.5), ncols=2 if two else 1)
+            axes = axes if two else [axes]
         else:
             axes = list(ax) if isinstance(ax, (list, tuple, np.ndarray)) else [ax]
-        a = axes[0]
-        a.plot(self.speed, self.amplification, "-", lw=1.5, label="peak / static peak")
-        for V in self.critical_speeds.speed:
-            for b in axes[: 2 if two else 1]:
-                b.axvline(V, color="C3", ls="--", lw=0.9)
-            a.annotate(f"V_cr = {V:.0f} m/s", (V, 1.0), textcoords="offset points", xytext=(4, 4),
-                       fontsize="small", color="C3")
-        a.set_xlabel("speed V [m/s]")
-        a.set_ylabel("dynamic amplification factor [-]")
-        a.set_title("dead-load deflection against speed")
-        a.grid(True, alpha=0.3)
-        a.legend(fontsize="small")
+        crit = np.asarray(self.critical_speeds.speed)
+        plot_amplification(axes[0], self.speed, self.amplification, crit)
         if two and len(axes) > 1:
-            b = axes[1]
-            for V, f in zip(self.speed, self.resonance_hz):
-                if len(f):
-                    b.plot(np.full(len(f), V), f, ".", color="C0", ms=4)
-            b.set_xlabel("speed V [m/s]")
-            b.set_ylabel("undamped resonance [Hz]")
-            b.set_title("resonances of the coupled system")
-            b.grid(True, alpha=0.3)
-        return axes if len(axes) > 1 else a
+            plot_speed_resonances(axes[1], self.speed, self.resonance_hz, crit)
+        return axes if len(axes) > 1 else axes[0]
 
 
 #: Relative distance to a critical speed within which an undamped static response is refused.

@@ -27,6 +27,7 @@ Free wheels (no bogies) give exactly today's ``H_v = diag(-1/(w^2 M_i))``.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -34,8 +35,8 @@ from ..model.vehicle import Model, check_model
 from ..numeric.green import green, track_roots
 from ..numeric.limits import check_limits
 from ..numeric.receptance import as_frequencies, as_positions
-from ..numeric.results import ArrayResult, axes, jsonable
 from ..numeric.vehicle import wheel_receptance
+from ..results import QUANTITIES, ArrayResult, Result, frf_legend_outside, plot_deflection, plot_frf
 
 __all__ = [
     "FRF",
@@ -50,8 +51,11 @@ __all__ = [
 
 
 @dataclass(frozen=True)
-class FRF:
+class FRF(Result):
     """Frequency response functions of the wheels per unit roughness amplitude.
+
+    A record of the result family (:class:`symbogie.results.Result`): ``to_dict()`` with units,
+    ``plot()``; it unpacks as ``f, contact_force, wheel, rail = frf(...)``.
 
     Attributes
     ----------
@@ -73,36 +77,25 @@ class FRF:
     rail: np.ndarray
     speed: float | None = None
 
+    #: Units of the fields, written in ``to_dict()["units"]``.
+    UNITS: ClassVar[dict] = {"frequency_hz": "Hz", "wheel": "m/m", "rail": "m/m", "contact_force": "N/m"}
+    #: ``to_dict()``: ``n_wheels``, ``units``, ``speed_m_per_s`` (if known), the grid and the responses
+    #: (each ``(n_freq, n_wheels, 2)``); the same document as the CLI's ``frf --json``.
+    FIELDS: ClassVar[tuple] = ("n_wheels", "units", "speed", "frequency_hz", "wheel", "rail", "contact_force")
+    KEYS: ClassVar[dict] = {"speed": "speed_m_per_s"}
+    OPTIONAL: ClassVar[tuple] = ("speed",)
+
     @property
     def n_wheels(self) -> int:
         """Number of wheels (columns of each response array)."""
         return self.contact_force.shape[1]
 
-    #: Units of the fields, also written in ``to_dict()["units"]``.
-    UNITS = {"frequency_hz": "Hz", "wheel": "m/m", "rail": "m/m", "contact_force": "N/m"}
-
     def __iter__(self):
         """``f, contact_force, wheel, rail = frf(...)``: the fields in that order."""
         return iter((self.frequency_hz, self.contact_force, self.wheel, self.rail))
 
-    def to_dict(self) -> dict:
-        """JSON-ready (the same document as the CLI's ``frf --json``): complex as ``[re, im]``.
-
-        Returns
-        -------
-        dict
-            ``n_wheels``, ``units``, ``speed_m_per_s``, ``frequency_hz`` (the grid as an array), ``wheel``,
-            ``rail``, ``contact_force`` (each ``(n_freq, n_wheels, 2)``).
-        """
-        out = {"n_wheels": int(self.n_wheels), "units": dict(self.UNITS)}
-        if self.speed is not None:
-            out["speed_m_per_s"] = float(self.speed)
-        for key in self.UNITS:
-            out[key] = jsonable(getattr(self, key))
-        return out
-
     def plot(self, ax=None, quantity: str = "contact_force"):
-        """Magnitude of one response against frequency, one line per wheel.
+        """Magnitude of one response against frequency, one line per wheel (:func:`symbogie.results.plot_frf`).
 
         Parameters
         ----------
@@ -121,16 +114,12 @@ class FRF:
         ValueError
             For an unknown ``quantity``.
         """
-        if quantity not in ("contact_force", "wheel", "rail"):
+        if quantity not in QUANTITIES:
             raise ValueError(f"quantity: expected 'contact_force', 'wheel' or 'rail', got {quantity!r}")
-        ax = axes(ax)
-        names = {"contact_force": "contact force |dQ/r0|", "wheel": "wheel |z/r0|", "rail": "rail |w/r0|"}
-        values = np.abs(getattr(self, quantity))
-        for i in range(self.n_wheels):
-            ax.semilogy(self.frequency_hz, values[:, i], label=f"wheel {i + 1}")
-        ax.set_xlabel("frequency f [Hz]")
-        ax.set_ylabel(f"{names[quantity]} [{self.UNITS[quantity]}]")
-        ax.legend(loc="best", fontsize="small")
+        ax = plot_frf(ax, self.frequency_hz, getattr(self, quantity), quantity, legend=False)
+        frf_legend_outside(ax, ncol=min(self.n_wheels, 4))
+        if self.speed is not None:
+            ax.set_title(f"response to unit roughness, V = {float(self.speed):g} m/s")
         return ax
 
 
@@ -141,8 +130,8 @@ class Deflection(ArrayResult):
     ----------
     values : array_like
         Deflection [m], shape (n_x,), positive downward.
-    **meta
-        ``x``, ``wheel_positions``, ``static_load``, ``speed`` as below.
+    x, wheel_positions, static_load, speed
+        As below (positional after ``values``, or by keyword).
 
     Attributes
     ----------
@@ -156,14 +145,16 @@ class Deflection(ArrayResult):
         ``V`` [m/s].
     """
 
-    KIND = "deflection"
-    UNIT = "m"
+    VALUES = "deflection"
     META = ("x", "wheel_positions", "static_load", "speed")
-    META_KEYS = {"x": "x_m", "wheel_positions": "wheel_positions_m", "static_load": "static_load_n",
-                 "speed": "speed_m_per_s"}
+    UNITS = {"deflection": "m"}
+    KEYS = {"x": "x_m", "wheel_positions": "wheel_positions_m", "static_load": "static_load_n",
+            "speed": "speed_m_per_s"}
 
     def plot(self, ax=None):
         """The deflection against position, downward drawn down, the wheels marked.
+
+        Drawn by :func:`symbogie.results.plot_deflection`.
 
         Parameters
         ----------
@@ -175,13 +166,9 @@ class Deflection(ArrayResult):
         matplotlib.axes.Axes
             With labelled axes and units.
         """
-        ax = axes(ax)
-        ax.plot(self.x, 1e3 * np.asarray(self), label=f"V = {float(self.speed):g} m/s")
-        for xw in np.atleast_1d(self.wheel_positions):
-            ax.axvline(float(xw), color="0.6", lw=0.8, ls=":")
-        ax.invert_yaxis()
-        ax.set_xlabel("position x [m] (ahead of the leading wheel > 0)")
-        ax.set_ylabel("rail deflection w [mm] (down)")
+        ax = plot_deflection(ax, self.x, {f"V = {float(self.speed):g} m/s": np.asarray(self)},
+                             self.wheel_positions)
+        ax.set_title("rail deflection under the static wheel loads")
         return ax
 
 

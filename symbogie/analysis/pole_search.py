@@ -333,11 +333,13 @@ def coupled_poles(model: Model, fmin: float = 5.0, fmax: float = 200.0, im_max: 
     Poles
         A complex array (:class:`symbogie.numeric.results.Poles`) of the poles
         ``p = w / 2 pi`` [Hz], sorted by real part, with multiplicity; ``Im p > 0``
-        decays (``exp(i w t)``). It carries ``speed``, ``band_hz`` and ``im_max_hz``
-        and has ``to_dict()`` and ``plot()``.
+        decays (``exp(i w t)``). It carries ``speed``, ``band_hz``, ``im_max_hz`` and
+        ``undamped`` (the model has no damping) and has ``to_dict()`` and ``plot()``.
     """
     check_model(model)
     fmin, fmax = check_band(fmin, fmax)
     im_max = default_im_max(model, fmax) if im_max is None else check_positive("im_max", im_max)
     poles = find_poles(model, SearchBox(fmin, fmax, im_max))[0]
-    return Poles(poles, speed=float(model.speed), band_hz=(float(fmin), float(fmax)), im_max_hz=float(im_max))
+    undamped = model.track.undamped and model.vehicle.with_damping_scaled(0.0) == model.vehicle
+    return Poles(poles, speed=float(model.speed), band_hz=(float(fmin), float(fmax)), im_max_hz=float(im_max),
+                 undamped=bool(undamped))

@@ -80,14 +80,12 @@ Where each step lives:
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 import numpy as np
 
 from ..model.validate import check_positive
 from ..model.vehicle import Model, check_model
 from ..numeric.parallel import with_blas_single_thread
-from ..numeric.results import axes
+from ..results import ArrayResult, plot_poles
 from .box import SearchBox, check_band, default_im_max
 from .continuation import continued_poles, pole_velocity
 from .modes import mode_labels
@@ -98,9 +96,19 @@ from .tolerance import check_resonance_search, zero_within_error
 __all__ = ["Resonances", "resonances", "resonances_over_speeds"]
 
 
-@dataclass(frozen=True)
-class Resonances:
-    """Resonances of the coupled system.
+class Resonances(ArrayResult):
+    """Resonances of the coupled system: an array of their frequencies [Hz] that carries the poles.
+
+    An array result (:class:`symbogie.results.ArrayResult`): ``numpy.asarray(resonances)`` is
+    ``frequency_hz``; the poles, damping ratios, labels and the search are attributes. Printed, it
+    says whether the system was damped.
+
+    Parameters
+    ----------
+    frequency_hz : array_like
+        The values, as below.
+    poles_hz, damping_ratio, suppressed, count, undamped, band_hz, labels, participation
+        As below (positional after ``frequency_hz``, or by keyword).
 
     Attributes
     ----------
@@ -129,41 +137,34 @@ class Resonances:
         energy}`` (:func:`symbogie.analysis.modes.mode_participation`).
     """
 
-    frequency_hz: np.ndarray
-    poles_hz: np.ndarray
-    damping_ratio: np.ndarray
-    suppressed: list = field(default_factory=list)
-    count: int | None = None
-    undamped: bool = True
-    band_hz: tuple = ()
-    labels: list = field(default_factory=list)
-    participation: list = field(default_factory=list)
+    VALUES = "frequency_hz"
+    META = ("poles_hz", "damping_ratio", "suppressed", "count", "undamped", "band_hz", "labels", "participation")
+    DEFAULTS = {"suppressed": [], "count": None, "undamped": True, "band_hz": (), "labels": [], "participation": []}
+    #: ``to_dict()``: complex numbers as ``[re, im]`` pairs, the units of the numbers in ``units``.
+    FIELDS = ("units", "frequency_hz", *META)
+    UNITS = {"frequency_hz": "Hz", "poles_hz": "Hz", "damping_ratio": "-", "band_hz": "Hz", "participation": "-"}
 
-    def to_dict(self) -> dict:
-        """JSON-ready: complex numbers as ``[re, im]`` pairs."""
-        return {
-            "frequency_hz": [float(v) for v in self.frequency_hz],
-            "poles_hz": [[float(p.real), float(p.imag)] for p in self.poles_hz],
-            "damping_ratio": [float(z) for z in self.damping_ratio],
-            "suppressed": [
-                {"pole_hz": [float(s["pole_hz"].real), float(s["pole_hz"].imag)], "reason": s["reason"]}
-                | ({"label": s["label"]} if "label" in s else {})
-                for s in self.suppressed
-            ],
-            "count": self.count,
-            "undamped": self.undamped,
-            "band_hz": [float(b) for b in self.band_hz],
-            "labels": list(self.labels),
-            "participation": [{k: float(x) for k, x in d.items()} for d in self.participation],
-        }
+    @property
+    def frequency_hz(self) -> np.ndarray:
+        """``Re p`` [Hz] of the resonances, ascending: the bare array (``numpy.asarray(self)``)."""
+        return np.asarray(self)
 
-    def __array__(self, dtype=None, copy=None):
-        """``numpy.asarray(resonances)``: the frequencies ``frequency_hz`` [Hz], ascending."""
-        a = np.asarray(self.frequency_hz, dtype=float if dtype is None else dtype)
-        return a.copy() if copy else a
+    @property
+    def kind(self) -> str:
+        """``'undamped'`` or ``'damped'``: whether the dampings were set to zero first."""
+        return "undamped" if self.undamped else "damped"
+
+    def __repr__(self) -> str:
+        f = ", ".join(f"{v:.4f}" for v in np.asarray(self).ravel())
+        band = f", {self.band_hz[0]:g}-{self.band_hz[1]:g} Hz" if len(self.band_hz or ()) >= 2 else ""
+        return f"Resonances({self.kind}{band}: [{f}] Hz)"
+
+    __str__ = __repr__
 
     def plot(self, ax=None):
-        """The poles in the complex frequency plane, each with its mode label.
+        """The poles in the complex frequency plane, numbered, each with its mode in the legend.
+
+        Drawn by :func:`symbogie.results.plot_poles`; the title says whether the system is damped.
 
         Parameters
         ----------
@@ -175,20 +176,9 @@ class Resonances:
         matplotlib.axes.Axes
             With labelled axes and units.
         """
-        ax = axes(ax)
-        p = np.atleast_1d(self.poles_hz)
-        ax.plot(p.real, p.imag, "o", label="resonances")
-        for i, pole in enumerate(p):
-            if i < len(self.labels):
-                ax.annotate(self.labels[i], (pole.real, pole.imag), textcoords="offset points", xytext=(4, 4),
-                            fontsize="x-small")
-        sup = [s["pole_hz"] for s in self.suppressed]
-        if sup:
-            ax.plot(np.real(sup), np.imag(sup), "x", color="0.5", label="suppressed")
-        ax.set_xlabel("Re p [Hz]")
-        ax.set_ylabel("Im p [Hz] (decay rate)")
-        ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize="small")
-        return ax
+        band = f", {self.band_hz[0]:g}-{self.band_hz[1]:g} Hz" if len(self.band_hz or ()) >= 2 else ""
+        return plot_poles(ax, self.poles_hz, labels=self.labels, suppressed=[s["pole_hz"] for s in self.suppressed],
+                          title=f"resonances of the {self.kind} coupled system{band}")
 
 
 @with_blas_single_thread

@@ -15,6 +15,8 @@ import time
 from contextlib import contextmanager
 from pathlib import Path
 
+from ..results import jsonable as encode
+
 __all__ = [
     "Progress",
     "AtomicFiles",
@@ -301,7 +303,7 @@ def jsonable(obj):
 
     Arrays become (nested) lists, NumPy scalars Python numbers, and every complex number the pair
     ``[re, im]``, so a complex array of shape ``S`` becomes nested lists of shape ``S + (2,)``.
-    The implementation is :func:`symbogie.numeric.results.jsonable` (below the app floor, so that
+    The implementation is :func:`symbogie.results.jsonable` (the result family's base, so that
     the result objects' ``to_dict()`` use the same one); this name is the application's entry.
 
     Parameters
@@ -314,8 +316,6 @@ def jsonable(obj):
     object
         The same structure made of JSON types.
     """
-    from ..numeric.results import jsonable as encode
-
     return encode(obj)
 
 

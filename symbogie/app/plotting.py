@@ -1,10 +1,12 @@
-"""Figures: the paper's Fig. 2-4, the damping root locus and the audit.
+"""Figures: the paper's Fig. 2-4, the damping root locus, the audit, and the CLI's ``--plot`` figures.
 
-Each ``plot_*`` function draws into a given matplotlib ``Axes`` and returns it;
-each ``*_figure`` function builds a complete figure (with
-:func:`matplotlib.pyplot.figure`, so it shows inline in notebooks) from data
-computed elsewhere, and returns it. Nothing here computes physics beyond
-taking magnitudes, and nothing here selects a matplotlib backend: the command
+Each ``*_figure`` function builds a complete figure (with :func:`matplotlib.pyplot.figure` and
+constrained layout, so it shows inline in notebooks and keeps every label inside) from data
+computed elsewhere, and returns it. Each diagram in them is drawn by the one plotting function
+of that diagram in :mod:`symbogie.results` (:func:`~symbogie.results.plot_frf`,
+:func:`~symbogie.results.plot_root_locus`, ...), the same the results' ``plot()`` methods call;
+the ``plot_*`` functions here are those, taking the result objects. Nothing here computes
+physics beyond taking magnitudes, and nothing here selects a matplotlib backend: the command
 line selects ``Agg`` itself (:mod:`symbogie.app.cli`).
 
 Units: positions [m], deflection shown in [mm] (positive downward, axis
@@ -18,6 +20,9 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
+from .. import results
+from ..results import QUANTITIES, plot_deflection
+
 __all__ = [
     "QUANTITIES",
     "plot_deflection",
@@ -29,15 +34,10 @@ __all__ = [
     "damped_frf_figure",
     "root_locus_figure",
     "audit_figure",
+    "critical_speeds_figure",
+    "speed_sweep_figure",
     "parameter_label",
 ]
-
-#: FRF quantities: attribute of :class:`symbogie.analysis.frf.FRF` -> (axis label with units, symbol).
-QUANTITIES = {
-    "wheel": (r"wheel $|z_i / r_0|$ [m/m]", "z"),
-    "rail": (r"rail under wheel $|w_i / r_0|$ [m/m]", "w"),
-    "contact_force": (r"contact force $|\Delta Q_i / r_0|$ [N/m]", r"\Delta Q"),
-}
 
 
 #: Field (last part of a dotted path) -> (engineering unit, factor from SI) for :func:`parameter_label`.
@@ -115,49 +115,17 @@ def _figure(**kwargs):
     return plt.figure(**kwargs)
 
 
-def _check_quantity(quantity: str) -> None:
-    if quantity not in QUANTITIES:
-        raise ValueError(f"quantity: expected one of {', '.join(QUANTITIES)}, got {quantity!r}")
-
-
-# -- axes-level ---------------------------------------------------------------------------------
-def plot_deflection(ax, x, curves, wheel_positions=None):
-    """Rail deflection under the static loads (paper Fig. 2).
-
-    Parameters
-    ----------
-    ax : matplotlib.axes.Axes
-    x : array_like
-        Positions [m] relative to the leading wheel, positive ahead.
-    curves : mapping of str to array_like
-        Label -> deflection ``w(x)`` [m], positive downward.
-    wheel_positions : sequence of float, optional
-        Wheel positions ``x_i = -a_i`` [m], marked on the axis.
-    """
-    x = np.asarray(x, dtype=float)
-    styles = ("-", "--", "-.", ":")
-    for k, (label, w) in enumerate(curves.items()):
-        ax.plot(x, 1e3 * np.asarray(w, dtype=float), ls=styles[k % len(styles)], label=label)
-    if wheel_positions is not None:
-        for i, xi in enumerate(wheel_positions):
-            ax.axvline(xi, color="0.6", lw=0.8, ls=":", label="wheel positions" if i == 0 else None)
-    if not ax.yaxis_inverted():
-        ax.invert_yaxis()
-    ax.set_xlabel("position x relative to the leading wheel [m] (positive ahead)")
-    ax.set_ylabel("rail deflection w [mm] (positive downward)")
-    ax.grid(True, alpha=0.3)
-    ax.legend()
-    return ax
-
-
+# -- axes-level: the diagrams of symbogie.results, taking the result objects ----------------------
 def plot_frf(ax, frf_result, quantity: str = "wheel", wheels=None, label: str | None = None, **kwargs):
     """Magnitude of one FRF quantity for each wheel, log scale (paper Figs. 3-4).
+
+    :func:`symbogie.results.plot_frf` of ``frf_result``'s grid and ``quantity``.
 
     Parameters
     ----------
     ax : matplotlib.axes.Axes
     frf_result : symbogie.analysis.frf.FRF
-        From :func:`symbogie.frf`.
+        From :func:`symbogie.frf` (or anything with ``frequency_hz`` and the quantity).
     quantity : {'wheel', 'rail', 'contact_force'}
         ``z_i / r0`` [m/m], ``w_i / r0`` [m/m] or ``dQ_i / r0`` [N/m].
     wheels : sequence of int, optional
@@ -166,23 +134,19 @@ def plot_frf(ax, frf_result, quantity: str = "wheel", wheels=None, label: str | 
         Prefix of the legend entries.
     **kwargs
         Passed to :meth:`~matplotlib.axes.Axes.semilogy`.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
     """
-    _check_quantity(quantity)
-    values = np.abs(getattr(frf_result, quantity))
-    f = np.asarray(frf_result.frequency_hz)
-    wheels = range(values.shape[1]) if wheels is None else wheels
-    for i in wheels:
-        name = f"wheel {i + 1}" if label is None else f"{label}, wheel {i + 1}"
-        ax.semilogy(f, values[:, i], label=name, **kwargs)
-    ax.set_xlabel("frequency f [Hz]")
-    ax.set_ylabel(QUANTITIES[quantity][0])
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize="small")
-    return ax
+    if quantity not in QUANTITIES:
+        raise ValueError(f"quantity: expected one of {', '.join(QUANTITIES)}, got {quantity!r}")
+    return results.plot_frf(ax, frf_result.frequency_hz, getattr(frf_result, quantity), quantity, wheels=wheels,
+                            label=label, **kwargs)
 
 
 def plot_poles(ax, study, colorbar: bool = True):
-    """Poles of the coupled system in the complex frequency plane as damping is scaled.
+    """The root locus of a damping study: :func:`symbogie.results.plot_root_locus` of its poles.
 
     Each pole is drawn as its track from the undamped system (scale 0, open
     circle) through the nominal damping (scale 1, filled square) to the
@@ -196,55 +160,16 @@ def plot_poles(ax, study, colorbar: bool = True):
         frequencies ``w / 2 pi`` [Hz] with ``Im > 0`` decaying (``exp(i w t)``).
     colorbar : bool
         Add a colour bar of the damping scale.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
     """
-    scales = np.asarray(study.scales, dtype=float)
-    poles = np.asarray(study.poles_hz, dtype=complex)
-    if poles.ndim == 1:
-        poles = poles[:, None]
-    sc = None
-    nominal = int(np.argmin(np.abs(scales - 1.0)))
-    for j in range(poles.shape[1]):
-        p = poles[:, j]
-        ok = np.isfinite(p)
-        ax.plot(p[ok].real, p[ok].imag, color="0.5", lw=0.8, zorder=1)
-        sc = ax.scatter(
-            p[ok].real, p[ok].imag, c=scales[ok], cmap="viridis", s=12, zorder=2, vmin=scales.min(), vmax=scales.max()
-        )
-        if ok[0]:
-            ax.plot(
-                p[0].real,
-                p[0].imag,
-                "o",
-                mfc="none",
-                mec="k",
-                ms=8,
-                zorder=3,
-                label="undamped (scale 0)" if j == 0 else None,
-            )
-        if ok[nominal]:
-            ax.plot(
-                p[nominal].real,
-                p[nominal].imag,
-                "s",
-                color="C3",
-                ms=7,
-                zorder=3,
-                label=f"nominal damping (scale {scales[nominal]:g})" if j == 0 else None,
-            )
-    if colorbar and sc is not None:
-        ax.figure.colorbar(sc, ax=ax, label="damping scale (x nominal track damping)")
-    ax.set_xlabel("Re f_pole [Hz] (oscillation frequency)")
-    ax.set_ylabel("Im f_pole [Hz] (decay rate, > 0 decaying)")
-    ax.grid(True, alpha=0.3)
-    # below the axes: the poles rise from the real axis into every corner of the plot
-    ax.legend(fontsize="small", loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2)
-    return ax
+    return results.plot_root_locus(ax, study.scales, study.poles_hz, colorbar=colorbar)
 
 
 def plot_peak_tracks(ax, study, band_hz=None):
-    """Damped FRF peak frequencies of each wheel against the damping scale.
-
-    Shows where separate resonance peaks merge into one as damping grows.
+    """Damped FRF peak frequencies of each wheel against the damping scale: :func:`symbogie.results.plot_peak_tracks`.
 
     Parameters
     ----------
@@ -255,26 +180,12 @@ def plot_peak_tracks(ax, study, band_hz=None):
     band_hz : tuple of float, optional
         ``(lo, hi)`` [Hz]: keep only peaks inside (e.g. the band of the coupled
         resonances; small ripples elsewhere are left out).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
     """
-    scales = np.asarray(study.scales, dtype=float)
-    n_wheels = max((len(per) for per in study.peak_frequency_hz), default=0)
-    markers = "o^sDvP*X"
-    for i in range(n_wheels):
-        xs, ys = [], []
-        for k, per in enumerate(study.peak_frequency_hz):
-            if i < len(per):
-                peaks = np.atleast_1d(np.asarray(per[i], dtype=float))
-                if band_hz is not None:
-                    peaks = peaks[(peaks >= band_hz[0]) & (peaks <= band_hz[1])]
-                xs += [scales[k]] * peaks.size
-                ys += list(peaks)
-        ax.plot(xs, ys, markers[i % len(markers)], ms=4, mfc="none", label=f"wheel {i + 1}")
-    ax.axvline(1.0, color="C3", lw=0.8, ls="--", label="nominal damping")
-    ax.set_xlabel("damping scale (x nominal track damping)")
-    ax.set_ylabel("peak frequency of |z_i / r0| [Hz]")
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize="small", loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=4)  # below: covers no peak
-    return ax
+    return results.plot_peak_tracks(ax, study.scales, study.peak_frequency_hz, band_hz)
 
 
 # -- figure-level -------------------------------------------------------------------------------
@@ -303,9 +214,38 @@ def deflection_figure(x, curves: Mapping, wheel_positions=None, title: str | Non
     return fig
 
 
-def _mark(ax, freqs, color, ls, label):
-    for k, f in enumerate(freqs):
-        ax.axvline(f, color=color, ls=ls, lw=0.9, label=label if k == 0 else None)
+def _short_label(quantity: str) -> str:
+    """The y label of a zoom panel: the symbol and the unit (the full name is on the panel beside)."""
+    full = QUANTITIES[quantity][0]
+    return full[full.index("$"):]
+
+
+def _zoom_panel(ax, frf_result, quantity: str, band, marks=(), title: str | None = None, mark_label=None):
+    """The FRF of ``quantity`` over ``band`` [Hz] only, thin lines at ``marks`` [Hz], named above when titled."""
+    from matplotlib.ticker import LogFormatter
+
+    f = np.asarray(frf_result.frequency_hz)
+    sel = (f >= band[0]) & (f <= band[1])
+    values = getattr(frf_result, quantity)[sel]
+    results.plot_frf(ax, f[sel], values, quantity, legend=False)
+    ax.set_ylabel(_short_label(quantity))
+    ax.set_xlim(*band)
+    for axis_formatter in (ax.yaxis.set_major_formatter, ax.yaxis.set_minor_formatter):
+        axis_formatter(LogFormatter(labelOnlyBase=False))  # '4', '6', '2e+09': no 4x10^0 in a narrow range
+    marks = np.atleast_1d(np.asarray(marks, dtype=float))
+    results.mark_frequencies(ax, marks, mark_label, color="0.25", ls=":", lw=0.8)
+    if title is not None:
+        close = marks.size > 1 and np.min(np.diff(np.sort(marks))) < 0.1 * (band[1] - band[0])
+        for k, fm in enumerate(np.sort(marks)):
+            ax.annotate(f"{fm:.2f}", (fm, 1.0), xycoords=("data", "axes fraction"), textcoords="offset points",
+                        xytext=(0, 2 + 9 * (k % 2) * close), ha="center", va="bottom", fontsize="x-small",
+                        color="0.25")
+        ax.set_title(title, pad=(22 if close else 13) if marks.size else 6, fontsize="medium")
+    return ax
+
+
+def _zoom_span(ax, band) -> None:
+    ax.axvspan(band[0], band[1], color="0.88", zorder=0, label=f"zoom {band[0]:g}-{band[1]:g} Hz (right)")
 
 
 def undamped_frf_figure(
@@ -313,60 +253,96 @@ def undamped_frf_figure(
 ):
     """Paper Fig. 3 equivalent: undamped wheel FRFs ``|z_i / r0|`` (log) with resonances marked.
 
+    The resonances are marked by thin dotted lines, the paper's by dashed ones. When the
+    computed resonances crowd into a narrow band (the printed set's three are 1.5 Hz apart), a
+    second panel shows that band (:func:`symbogie.results.cluster_band`, about 64-76 Hz), each
+    resonance named above it.
+
     Parameters
     ----------
     frf_result : symbogie.analysis.frf.FRF
         FRF of the undamped model.
     resonances_hz : sequence of float
-        Computed resonances [Hz] (solid lines).
+        Computed resonances [Hz].
     paper_hz : sequence of float
-        Resonances printed in the paper [Hz] (dashed lines), for comparison.
+        Resonances printed in the paper [Hz], for comparison.
     title : str, optional
         Figure title.
 
     Returns
     -------
     matplotlib.figure.Figure
+        One axes, or the full range and the zoom.
     """
-    fig = _figure(figsize=(8, 4.5), layout="constrained")
-    ax = fig.add_subplot()
-    plot_frf(ax, frf_result, "wheel")
-    _mark(ax, resonances_hz, "k", "-", "computed resonances")
-    _mark(ax, paper_hz, "C3", "--", "printed in the paper")
-    ax.legend(fontsize="small")
+    f = np.asarray(frf_result.frequency_hz)
+    band = results.cluster_band(resonances_hz, (float(f.min()), float(f.max())))
+    fig = _figure(figsize=(11, 4.8) if band else (8, 4.5), layout="constrained")
+    if band:
+        ax, zoom = fig.subplots(1, 2, width_ratios=[1.6, 1.0])
+    else:
+        ax, zoom = fig.add_subplot(), None
+    plot_frf(ax, frf_result, "wheel", legend=False)
+    results.mark_frequencies(ax, resonances_hz, "computed resonances", "k", ":", 0.9)
+    results.mark_frequencies(ax, paper_hz, "printed in the paper", "C3", "--", 0.9)
+    if band:
+        _zoom_span(ax, band)
+        _zoom_panel(zoom, frf_result, "wheel", band, resonances_hz,
+                    title="zoom: the computed resonances [Hz]")
+    results.frf_legend_outside(ax, ncol=3)
     ax.set_title(title or "Undamped track: wheel response to unit roughness")
     return fig
 
 
-def damped_frf_figure(frf_result, peaks_hz=None, title: str | None = None):
+def damped_frf_figure(frf_result, peaks_hz=None, title: str | None = None, poles_hz=None):
     """Paper Fig. 4 equivalent: damped FRFs of wheels, rail and contact forces (three log panels).
+
+    When the poles (or, without them, the peaks) crowd into a narrow band, a second column
+    shows that band (:func:`symbogie.results.cluster_band`) for each quantity, with the poles'
+    ``Re p`` as thin dotted lines.
 
     Parameters
     ----------
     frf_result : symbogie.analysis.frf.FRF
     peaks_hz : list over wheels of array_like, optional
-        Peak frequencies [Hz] of ``|z_i / r0|`` to mark in the wheel panel.
+        Peak frequencies [Hz] of ``|z_i / r0|`` to mark in the wheel panels.
     title : str, optional
         Title of the top panel.
+    poles_hz : array_like of complex, optional
+        Poles of the damped system [Hz]: their ``Re p`` is marked in the zoom.
 
     Returns
     -------
     matplotlib.figure.Figure
+        Three axes, or three rows of the full range and the zoom.
     """
-    fig = _figure(figsize=(8, 10), layout="constrained")
-    axes = fig.subplots(3, 1, sharex=True)
-    for ax, quantity in zip(axes, ("wheel", "rail", "contact_force")):
-        plot_frf(ax, frf_result, quantity)
-        if ax is not axes[-1]:
-            ax.set_xlabel("")
+    f = np.asarray(frf_result.frequency_hz)
+    marks = np.sort(np.asarray(poles_hz, dtype=complex).real) if poles_hz is not None else ()
+    around = marks if len(marks) else ([] if peaks_hz is None else np.concatenate([np.atleast_1d(p) for p in peaks_hz]))
+    band = results.cluster_band(around, (float(f.min()), float(f.max())))
+    fig = _figure(figsize=(11, 10) if band else (8, 10), layout="constrained")
+    grid = fig.subplots(3, 2 if band else 1, sharex="col", squeeze=False, width_ratios=[1.6, 1.0] if band else None)
+    for row, quantity in enumerate(("wheel", "rail", "contact_force")):
+        plot_frf(grid[row, 0], frf_result, quantity, legend=False)
+        if band:
+            _zoom_span(grid[row, 0], band)
+            zoom_title = "zoom: Re p of the damped poles [Hz]" if len(marks) else f"zoom {band[0]:g}-{band[1]:g} Hz"
+            _zoom_panel(grid[row, 1], frf_result, quantity, band, marks, title=zoom_title if row == 0 else None,
+                        mark_label="Re p of the damped poles" if row == 0 and len(marks) else None)
+        if row < 2:
+            for a in grid[row]:
+                a.set_xlabel("")
     if peaks_hz is not None:
         z = np.abs(frf_result.wheel)
-        f = np.asarray(frf_result.frequency_hz)
-        for i, peaks in enumerate(peaks_hz):
-            peaks = np.atleast_1d(np.asarray(peaks, dtype=float))
-            axes[0].plot(peaks, np.interp(peaks, f, z[:, i]), "kx", ms=7, label="peaks" if i == 0 else None)
-        axes[0].legend(fontsize="small")
-    axes[0].set_title(title or "Damped track: response to unit roughness")
+        for a in grid[0]:
+            for i, peaks in enumerate(peaks_hz):
+                peaks = np.atleast_1d(np.asarray(peaks, dtype=float))
+                a.plot(peaks, np.interp(peaks, f, z[:, i]), "kx", ms=7, label="peaks" if i == 0 else None)
+    handles, labels = grid[0, 0].get_legend_handles_labels()
+    if band:
+        extra = [(h, lab) for h, lab in zip(*grid[0, 1].get_legend_handles_labels()) if lab not in labels]
+        handles, labels = handles + [h for h, _ in extra], labels + [lab for _, lab in extra]
+    fig.legend(handles, labels, loc="outside lower center", ncol=len(labels), fontsize="small")
+    grid[0, 0].set_title(title or "Damped track: response to unit roughness")
     return fig
 
 
@@ -431,7 +407,7 @@ def audit_figure(audit: Mapping, frfs: Mapping | None = None):
     ax = axes[0]
     for k, (_name, res) in enumerate(rows):
         ax.plot(res, [k] * len(res), "o", color="k" if k == 0 else f"C{k % 10}")
-    _mark(ax, printed["paper_resonances_hz"], "C3", "--", "printed in the paper")
+    results.mark_frequencies(ax, printed["paper_resonances_hz"], "printed in the paper", "C3", "--", 0.9)
     ax.set_yticks(range(len(rows)), [name for name, _ in rows])
     ax.set_ylim(len(rows) - 0.5, -0.5)
     ax.set_xlabel("undamped resonance frequency [Hz]")
@@ -441,20 +417,52 @@ def audit_figure(audit: Mapping, frfs: Mapping | None = None):
     if frfs:
         ax = axes[1]
         for k, (name, r) in enumerate(frfs.items()):
-            z = np.abs(r.wheel)
-            for i in range(z.shape[1]):
-                ax.semilogy(
-                    r.frequency_hz,
-                    z[:, i],
-                    color=f"C{k % 10}",
-                    lw=1.0,
-                    ls=["-", "--", ":"][i % 3],
-                    label=f"{_human_name(name, labels)}, wheel {i + 1}",
-                )
-        _mark(ax, printed["paper_resonances_hz"], "C3", "--", None)
-        ax.set_xlabel("frequency f [Hz]")
-        ax.set_ylabel(QUANTITIES["wheel"][0])
+            for i in range(np.shape(r.wheel)[1]):
+                plot_frf(ax, r, "wheel", wheels=[i], label=_human_name(name, labels), legend=False,
+                         color=f"C{k % 10}", lw=1.0, ls=["-", "--", ":"][i % 3])
+        results.mark_frequencies(ax, printed["paper_resonances_hz"], None, "C3", "--", 0.9)
         ax.set_title("Damped wheel FRFs (nominal damping)")
-        ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize="x-small", ncol=3, loc="upper center", bbox_to_anchor=(0.5, -0.14))  # below: covers no curve
+    return fig
+
+
+def critical_speeds_figure(branches, critical, phase_speeds=None):
+    """``symbogie critical --plot``: the dispersion branches with the kinematic lines, beside the phase speeds.
+
+    Parameters
+    ----------
+    branches : symbogie.analysis.dispersion.Dispersion
+        The branches on a linear wavenumber grid around the critical wavenumbers.
+    critical : symbogie.analysis.dispersion.CriticalSpeeds
+        The critical speeds [m/s], marked on both panels.
+    phase_speeds : symbogie.analysis.dispersion.Dispersion, optional
+        The branches on a logarithmic grid, for the phase-speed curves.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig = _figure(figsize=(13, 4.8), layout="constrained")
+    a, b = fig.subplots(1, 2)
+    branches.plot(ax=a, speeds=list(np.asarray(critical)))
+    if len(critical):
+        a.plot(critical.wavenumber, critical.frequency_hz, "o", color="C3")
+    results.plot_phase_speeds(b, critical, phase_speeds)
+    return fig
+
+
+def speed_sweep_figure(sweep):
+    """``symbogie sweep-speed --plot``: the amplification against speed (and the undamped resonances beside).
+
+    Parameters
+    ----------
+    sweep : symbogie.analysis.dispersion.SpeedSweep
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    two = sweep.resonance_hz is not None
+    fig = _figure(figsize=(12, 4.8) if two else (7, 4.8), layout="constrained")
+    sweep.plot(ax=list(fig.subplots(1, 2)) if two else fig.add_subplot())
     return fig

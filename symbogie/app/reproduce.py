@@ -6,9 +6,11 @@
 - ``fig2_deflection``: dead-load rail deflection [m] at V = 60 m/s, at V = 0, and
   under a single wheel at V = 60 m/s (paper Fig. 2);
 - ``fig3_undamped_frf``: wheel FRFs ``|z_i / r0|`` [m/m] of the undamped track with the
-  computed resonances and the paper's printed ones marked (paper Fig. 3);
+  computed resonances and the paper's printed ones marked (paper Fig. 3), and a zoom on the
+  three coupled resonances;
 - ``fig4_damped_frf``: damped FRFs of wheels, rail [m/m] and contact forces [N/m]
-  (paper Fig. 4), with the damped wheel peaks;
+  (paper Fig. 4), with the damped wheel peaks, and a zoom on the coupled resonances with the
+  damped poles (the damping study's at the nominal scale);
 - ``root_locus``: coupled poles as all dampings are scaled 0 -> 2, and the damped FRF
   peaks against the scale (:func:`symbogie.analysis.damping.damping_study`);
 - ``audit``: :func:`symbogie.analysis.audit.audit` and the FRFs of its candidates;
@@ -31,7 +33,8 @@ import numpy as np
 
 from .output import AtomicFiles, Progress, result_dict
 
-__all__ = ["run", "format_summary", "format_audit", "FREQUENCIES_HZ", "POSITIONS_M"]
+__all__ = ["run", "format_summary", "format_audit", "make_figures", "nominal_poles", "single_wheel", "FREQUENCIES_HZ",
+           "POSITIONS_M"]
 
 #: Frequency grid of the FRF figures [Hz].
 FREQUENCIES_HZ = np.linspace(1.0, 150.0, 2981)
@@ -130,7 +133,7 @@ def run(out_dir="symbogie-output", progress=True) -> dict:
             result, audit_frfs = _audit_step(files, r1)
             bar.step("figures")
             paper = result["printed"]["paper_resonances_hz"]
-            figures = _figures(model, curves, r0, res, paper, r1, peaks, study, result, audit_frfs)
+            figures = make_figures(model, curves, r0, res, paper, r1, peaks, study, result, audit_frfs)
             for name, fig in figures.items():
                 fig.savefig(files.path(name), dpi=110, format="png")
             bar.step("writing")
@@ -203,13 +206,41 @@ def _audit_step(files, r1):
     return result, audit_frfs
 
 
-def _figures(model, curves, r0, res, paper, r1, peaks, study, result, audit_frfs) -> dict:
-    """The five figures by file name."""
+def make_figures(model, curves, r0, res, paper, r1, peaks, study, result, audit_frfs, positions_m=None) -> dict:
+    """The five figures of :func:`run` by file name, from its computations.
+
+    Parameters
+    ----------
+    model : Model
+        The printed parameter set.
+    curves : dict
+        Label -> dead-load deflection [m] on :data:`POSITIONS_M`.
+    r0, r1 : FRF
+        Undamped and damped FRFs.
+    res : Resonances
+        The undamped resonances.
+    paper : sequence of float
+        The resonances printed in the paper [Hz].
+    peaks : list
+        Damped wheel peaks [Hz] per wheel.
+    study : DampingStudy
+        The damping study (its nominal-scale poles are marked in Fig. 4).
+    result : dict
+        The audit.
+    audit_frfs : dict
+        Label -> damped FRF of the audit's candidates.
+    positions_m : array_like, optional
+        The positions [m] of ``curves``; default :data:`POSITIONS_M`.
+
+    Returns
+    -------
+    dict of str to matplotlib.figure.Figure
+    """
     from . import plotting
 
     return {
         "fig2_deflection.png": plotting.deflection_figure(
-            POSITIONS_M,
+            POSITIONS_M if positions_m is None else positions_m,
             curves,
             model.vehicle.positions,
             title="Rail deflection under the static loads (paper Fig. 2, printed parameters)",
@@ -220,10 +251,27 @@ def _figures(model, curves, r0, res, paper, r1, peaks, study, result, audit_frfs
             paper,
             title="Undamped track, V = 60 m/s (paper Fig. 3): computed vs printed resonances",
         ),
-        "fig4_damped_frf.png": plotting.damped_frf_figure(r1, peaks, title="Damped track, V = 60 m/s (paper Fig. 4)"),
+        "fig4_damped_frf.png": plotting.damped_frf_figure(
+            r1, peaks, title="Damped track, V = 60 m/s (paper Fig. 4)", poles_hz=nominal_poles(study)
+        ),
         "root_locus.png": plotting.root_locus_figure(study),
         "audit.png": plotting.audit_figure(result, audit_frfs),
     }
+
+
+def nominal_poles(study) -> np.ndarray:
+    """The poles [Hz] of a damping study at the scale nearest 1 (the nominal damping), lost ones left out.
+
+    Parameters
+    ----------
+    study : symbogie.analysis.damping.DampingStudy
+
+    Returns
+    -------
+    complex ndarray
+    """
+    row = np.asarray(study.poles_hz)[int(np.argmin(np.abs(np.asarray(study.scales) - 1.0)))]
+    return row[np.isfinite(row)]
 
 
 def _summary(model, res, paper, peaks, result, files, out_dir) -> dict:
@@ -254,8 +302,9 @@ def format_audit(result: dict) -> str:
     """
     p = result["printed"]
     lines = [
-        "Paper audit: printed resonances " + ", ".join(f"{v:g}" for v in p["paper_resonances_hz"]) + " Hz; "
-        "the printed parameters give "
+        "Paper audit (undamped resonances): printed resonances "
+        + ", ".join(f"{v:g}" for v in p["paper_resonances_hz"])
+        + " Hz; the printed parameters give "
         + ", ".join(f"{v:.2f}" for v in p["resonances_hz"])
         + " Hz"
         + (" (one merged damped peak)" if p["merged_damped_peak"] else " (no single merged damped peak)"),
@@ -273,7 +322,7 @@ def format_audit(result: dict) -> str:
             )
             for c in result["candidates"]
         ]
-        header = ("change", "resonances [Hz]", "one merged damped peak", "model-file field [SI]")
+        header = ("change", "undamped resonances [Hz]", "one merged damped peak", "model-file field [SI]")
         widths = [max(len(str(r[i])) for r in [header, *rows]) for i in range(4)]
         for r in [header, *rows]:
             lines.append(("  " + "  ".join(str(c).ljust(w) for c, w in zip(r, widths))).rstrip())

@@ -105,18 +105,13 @@ def _draw(track, c, plot) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     import numpy as np
 
     from ...analysis.dispersion import dispersion
     from ..output import save_png
+    from ..plotting import critical_speeds_figure
 
     centre = float(np.median(c.wavenumber)) if len(c) else 1.0
-    fig, (a, b) = plt.subplots(1, 2, figsize=(12, 4.5))
-    d = dispersion(track, np.linspace(1e-3 * centre, 2.5 * centre, 500))
-    d.plot(ax=a, speeds=list(c.speed))
-    if len(c):
-        a.plot(c.wavenumber, c.frequency_hz, "o", color="C3")
-    c.plot(ax=b, track=track, wavenumber=np.logspace(np.log10(centre) - 2, np.log10(centre) + 1.5, 600))
-    fig.tight_layout()
-    save_png(fig, plot)
+    branches = dispersion(track, np.linspace(1e-3 * centre, 2.5 * centre, 500))
+    phase = dispersion(track, np.logspace(np.log10(centre) - 2, np.log10(centre) + 1.5, 600))
+    save_png(critical_speeds_figure(branches, c, phase), plot)

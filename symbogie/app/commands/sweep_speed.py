@@ -108,8 +108,9 @@ def run(args) -> str:
             import matplotlib
 
             matplotlib.use("Agg")
-            axes = s.plot()
-            save_png((axes[0] if isinstance(axes, list) else axes).figure, plot)
+            from ..plotting import speed_sweep_figure
+
+            save_png(speed_sweep_figure(s), plot)
     n_w = s.wheel_deflection.shape[1]
     if args.json:
         return json.dumps(jsonable(s.to_dict(profiles=False)), indent=1)
@@ -128,7 +129,7 @@ def run(args) -> str:
     header = ["V [m/s]", "peak [m]", "at x [m]", "DAF [-]"]
     rows = [[v, p, x, a] for v, p, x, a in zip(s.speed, s.peak, s.peak_position, s.amplification)]
     if res is not None:
-        header.append("resonances [Hz]")
+        header.append("undamped resonances [Hz]")
         rows = [r + [" ".join(f"{f:.2f}" for f in fr) or "-"] for r, fr in zip(rows, res)]
     lines.append(format_table(header, rows).rstrip())
     if s.critical_speeds.radiates_at_any_speed:
