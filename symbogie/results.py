@@ -48,6 +48,7 @@ __all__ = [
     "FREQUENCY_LABEL",
     "QUANTITIES",
     "POLE_LABELS",
+    "place_legend",
     "frf_legend_outside",
     "plot_frf",
     "cluster_band",
@@ -134,7 +135,18 @@ class Result:
         return dict(self.UNITS)
 
     def field_value(self, name: str):
-        """The value ``to_dict()`` writes for the attribute ``name`` (before encoding)."""
+        """The value ``to_dict()`` writes for the attribute ``name`` (before encoding).
+
+        Parameters
+        ----------
+        name : str
+            An entry of :attr:`FIELDS`.
+
+        Returns
+        -------
+        object
+            ``getattr(self, name)``.
+        """
         return getattr(self, name)
 
     def to_dict(self) -> dict:
@@ -224,7 +236,18 @@ class ArrayResult(Result, np.ndarray):
         return np.asarray(self)
 
     def field_value(self, name: str):
-        """The bare values for :attr:`VALUES`, else the attribute ``name``."""
+        """The bare values for :attr:`VALUES`, else the attribute ``name``.
+
+        Parameters
+        ----------
+        name : str
+            An entry of :attr:`FIELDS`.
+
+        Returns
+        -------
+        object
+            ``numpy.asarray(self)`` or ``getattr(self, name)``.
+        """
         return np.asarray(self) if name == self.VALUES else getattr(self, name)
 
 
@@ -266,6 +289,42 @@ def _no_offset(axis) -> None:
     axis.set_major_formatter(fmt)
 
 
+def place_legend(ax, where: str = "below", ncol: int = 1, **kwargs):
+    """The legend of ``ax`` outside the axes (``'below'`` or ``'right'``), where it covers no data.
+
+    Outside only when the figure has a layout engine (constrained or tight layout, as every
+    figure symbogie makes), which keeps the legend inside the figure; on axes of a figure
+    without one, matplotlib's best place inside the axes.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    where : {'below', 'right'}
+        Side of the axes.
+    ncol : int
+        Columns of the legend (below).
+    **kwargs
+        Passed to :meth:`~matplotlib.axes.Axes.legend`.
+
+    Returns
+    -------
+    matplotlib.legend.Legend
+    """
+    from matplotlib.transforms import ScaledTranslation
+
+    kwargs.setdefault("fontsize", "small")
+    if ax.figure.get_layout_engine() is None:
+        return ax.legend(**kwargs)
+    if where == "right":
+        return ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), **kwargs)
+    below = ax.transAxes + ScaledTranslation(0.0, -LEGEND_DROP_IN, ax.figure.dpi_scale_trans)  # under the x label
+    return ax.legend(loc="upper center", bbox_to_anchor=(0.5, 0.0), bbox_transform=below, ncol=ncol, **kwargs)
+
+
+#: How far below its axes [inch] a legend below starts: under the tick labels and the x label.
+LEGEND_DROP_IN = 0.55
+
+
 #: The frequency axis of every diagram against frequency.
 FREQUENCY_LABEL = "frequency f [Hz]"
 
@@ -283,8 +342,15 @@ def _check_quantity(quantity: str) -> None:
 
 
 def frf_legend_outside(ax, ncol: int = 4) -> None:
-    """The legend of an FRF axes below it, where it covers no curve."""
-    ax.legend(fontsize="small", loc="upper center", bbox_to_anchor=(0.5, -0.18), ncol=ncol)
+    """The legend of an FRF axes below it, where it covers no curve.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    ncol : int
+        Columns of the legend.
+    """
+    place_legend(ax, "below", ncol=ncol)
 
 
 # ------------------------------------------------------------------ FRF magnitude
@@ -360,7 +426,23 @@ def cluster_band(frequencies_hz, span_hz, margin_hz: float = 4.0, share: float =
 
 
 def mark_frequencies(ax, frequencies_hz, label: str | None = None, color="k", ls=":", lw: float = 0.8):
-    """Thin vertical lines at ``frequencies_hz`` [Hz] (resonances, poles' ``Re p``), one legend entry."""
+    """Thin vertical lines at ``frequencies_hz`` [Hz] (resonances, poles' ``Re p``), one legend entry.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    frequencies_hz : array_like
+        Where [Hz].
+    label : str, optional
+        The legend entry of the first line.
+    color, ls, lw
+        Colour, line style and width [pt] of the lines (thin and dotted by default, so that they
+        hide no peak).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+    """
     for k, f in enumerate(np.atleast_1d(np.asarray(frequencies_hz, dtype=float))):
         ax.axvline(f, color=color, ls=ls, lw=lw, label=label if k == 0 else None)
     return ax
@@ -439,7 +521,7 @@ def plot_poles(ax, poles_hz, labels=None, suppressed=(), title: str | None = Non
     if title:
         ax.set_title(title)
     if p.size or sup.size:
-        ax.legend(fontsize="small", loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=1)
+        place_legend(ax, "below")
     return ax
 
 
@@ -487,7 +569,7 @@ def plot_root_locus(ax, scales, poles_hz, colorbar: bool = True):
         ax.figure.colorbar(sc, ax=ax, label="damping scale (x nominal track damping)")
     pole_axes(ax, poles)
     # below the axes: the poles rise from the real axis into every corner of the plot
-    ax.legend(fontsize="small", loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2)
+    place_legend(ax, "below", ncol=2)
     return ax
 
 
@@ -503,7 +585,7 @@ def plot_peak_tracks(ax, scales, peak_frequency_hz, band_hz=None):
     peak_frequency_hz : list (n_scales) of list (n_wheels) of array_like
         Peaks [Hz] of wheel ``i``'s ``|z_i / r0|`` at each scale.
     band_hz : (float, float), optional
-        Keep only peaks inside (small ripples elsewhere are left out).
+        ``(lo, hi)`` [Hz]: keep only peaks inside (small ripples elsewhere are left out).
 
     Returns
     -------
@@ -528,7 +610,7 @@ def plot_peak_tracks(ax, scales, peak_frequency_hz, band_hz=None):
     ax.set_ylabel(r"peak frequency of $|z_i / r_0|$ [Hz]")
     _no_offset(ax.yaxis)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize="small", loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=4)  # below: covers no peak
+    place_legend(ax, "below", ncol=4)
     return ax
 
 
@@ -599,7 +681,7 @@ def plot_receptance(ax, frequency_hz, receptance, x, speed=None):
     if speed is not None:
         ax.set_title(f"rail receptance, load moving at V = {float(speed):g} m/s")
     if g.shape[1] > 1:
-        ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0))
+        place_legend(ax, "right")
     return ax
 
 
@@ -643,7 +725,7 @@ def plot_dispersion(ax, wavenumber, frequency_hz, flat, speeds=None, signature: 
     ax.set_xlabel("wavenumber q [1/m]")
     ax.set_ylabel("frequency f [Hz]")
     ax.set_title("dispersion of the undamped track" + (f" ({signature})" if signature else ""))
-    ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    place_legend(ax, "right")
     ax.grid(True, alpha=0.3)
     return ax
 
@@ -683,7 +765,7 @@ def plot_phase_speeds(ax, critical, curves=None):
     ax.set_ylabel(r"phase speed $\Omega_n / q$ [m/s]")
     ax.set_title("critical speeds: minima of the phase speed")
     if curves is not None:
-        ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0))
+        place_legend(ax, "right")
     ax.grid(True, which="both", alpha=0.3)
     return ax
 
@@ -729,7 +811,7 @@ def plot_amplification(ax, speed, amplification, critical_speeds=()):
     ax.set_ylabel("dynamic amplification factor [-]")
     ax.set_title("dead-load deflection against speed")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize="small", loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2)
+    place_legend(ax, "below", ncol=2)
     return ax
 
 
@@ -764,5 +846,5 @@ def plot_speed_resonances(ax, speed, resonance_hz, critical_speeds=()):
     ax.set_title("undamped resonances of the coupled system")
     _no_offset(ax.yaxis)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize="small", loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2)
+    place_legend(ax, "below", ncol=2)
     return ax

@@ -35,6 +35,7 @@ MODULES = [
     "symbogie.numeric.receptance",
     "symbogie.numeric.green",
     "symbogie.numeric.results",
+    "symbogie.results",
     "symbogie.numeric.roots",
     "symbogie.analysis.frf",
     "symbogie.analysis.reference",
