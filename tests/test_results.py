@@ -186,3 +186,11 @@ def test_critical_speeds_are_an_array_of_speeds():
     c = symbogie.critical_speeds(presets.mazilu_gheti().track)
     assert isinstance(c, np.ndarray) and len(c) == c.speed.size and list(c) == list(c.speed)
     assert c.lowest == c[0] and c.to_dict()["units"]["speed"] == "m/s"
+
+
+def test_a_single_number_from_an_array_result_is_a_scalar():
+    res = symbogie.resonances(presets.mazilu_gheti(), fmin=40.0, fmax=110.0)
+    assert type(res.max()) is np.float64 and res.max() == np.asarray(res).max()
+    g = symbogie.receptance(presets.mazilu_gheti(), [50.0, 60.0], [0.0, 1.0])
+    assert type(abs(g).max()) is np.float64
+    assert type(g.sum(axis=0)) is type(g) and list(g.sum(axis=0).x) == [0.0, 1.0]  # arrays keep their metadata

@@ -1,54 +1,28 @@
-"""The result family's base: the one JSON encoding, ``to_dict()`` from declared units, one plotter per diagram.
+"""One plotting function per diagram of the result family, with one set of axis labels and units.
 
-Every analysis of symbogie returns a result of one family (after python-control's
-``FrequencyResponseData``): named fields with units, ``to_dict()`` in the one JSON encoding
-(:func:`jsonable`) with a ``units`` table, and ``plot(ax=None)``, which draws the result with
-the one plotting function of its diagram (below) and returns the axes. This module holds what
-they share and imports nothing but NumPy (matplotlib only inside the plotting functions), so
-that every floor of the package, :mod:`symbogie.timedomain` included, can use it.
-
-Two kinds of result, one protocol each:
-
-* **array results** (:class:`ArrayResult`) *are* NumPy arrays (a subclass of
-  :class:`numpy.ndarray`) of their main values, carrying their grid and metadata as
-  attributes: the receptance, the dead-load deflection, the coupled poles, the resonances
-  (``numpy.asarray(resonances)`` is the frequencies [Hz]) and the critical speeds (the
-  speeds [m/s]). Indexing, arithmetic, ``len`` and iteration are NumPy's; ``numpy.asarray``
-  gives the bare array. No result is array-like in any other way.
-* **records** (:class:`Result` on a frozen dataclass): the FRF, the damping study, the
-  dispersion, the speed sweep. They are not arrays; the FRF unpacks as the tuple of its
-  fields, ``f, contact_force, wheel, rail = frf(...)``.
-
-The JSON encoding (docs: conventions): arrays become nested lists, every complex number the
-pair ``[re, im]`` (a complex array of shape ``S`` becomes nested lists of shape ``S + (2,)``),
-grids are arrays (never ``[start, stop, n]``), and every key carries its unit, in its name
-(``x_m``, ``speed_m_per_s``) or in the ``units`` table of the document.
-
-The diagrams, one function each, with one set of axis labels and units: :func:`plot_frf`
-(FRF magnitude), :func:`plot_poles` (pole map), :func:`plot_root_locus` (poles as the damping
-grows), :func:`plot_peak_tracks`, :func:`plot_deflection`, :func:`plot_receptance`,
-:func:`plot_dispersion`, :func:`plot_phase_speeds`, :func:`plot_amplification` and
-:func:`plot_speed_resonances`. The result types themselves live with the analyses that make
-them and are all exported from :mod:`symbogie`.
+Every result's ``plot()`` and every figure of :mod:`symbogie.app.plotting` draws through these:
+the FRF magnitude (:func:`plot_frf`), the pole map (:func:`plot_poles`, :func:`pole_axes`), the
+root locus (:func:`plot_root_locus`), the damped peaks against the damping (:func:`plot_peak_tracks`),
+the dead-load deflection (:func:`plot_deflection`), the receptance (:func:`plot_receptance`),
+the dispersion (:func:`plot_dispersion`), the phase speeds (:func:`plot_phase_speeds`) and the
+speed sweep (:func:`plot_amplification`, :func:`plot_speed_resonances`). Each draws into the
+given axes (or a new figure with constrained layout) and returns them; matplotlib is imported
+only inside. Nothing here computes physics beyond magnitudes.
 """
 
 from __future__ import annotations
 
-import copy
 import math
-from typing import ClassVar
 
 import numpy as np
 
 __all__ = [
-    "jsonable",
-    "Result",
-    "ArrayResult",
     "axes",
+    "place_legend",
+    "LEGEND_DROP_IN",
     "FREQUENCY_LABEL",
     "QUANTITIES",
     "POLE_LABELS",
-    "place_legend",
     "frf_legend_outside",
     "plot_frf",
     "cluster_band",
@@ -64,191 +38,6 @@ __all__ = [
     "plot_amplification",
     "plot_speed_resonances",
 ]
-
-
-# ------------------------------------------------------------------ the one JSON encoding
-def jsonable(obj):
-    """A JSON-ready copy of ``obj``: the one JSON encoding of symbogie's results.
-
-    Arrays become (nested) lists, NumPy scalars Python numbers, and every complex number the pair
-    ``[re, im]``, so a complex array of shape ``S`` becomes nested lists of shape ``S + (2,)``.
-
-    Parameters
-    ----------
-    obj : object
-        Nested dicts, lists, tuples, NumPy arrays and scalars.
-
-    Returns
-    -------
-    object
-        The same structure made of JSON types.
-    """
-    if isinstance(obj, dict):
-        return {str(k): jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        a = np.asarray(obj)
-        if np.iscomplexobj(a):
-            return np.stack([a.real, a.imag], axis=-1).tolist()
-        return a.tolist()
-    if isinstance(obj, complex | np.complexfloating):
-        return [float(obj.real), float(obj.imag)]
-    if isinstance(obj, np.generic):
-        return obj.item()
-    return obj
-
-
-# ------------------------------------------------------------------ the base of every result
-class Result:
-    """Mixin of every result: ``to_dict()`` built from the declared fields and units.
-
-    A result class declares, as class attributes:
-
-    * :attr:`FIELDS` -- the attributes ``to_dict()`` writes, in order; the entry ``"units"``
-      marks where the units table goes (every result writes one);
-    * :attr:`UNITS` -- the units table, ``{key: unit}`` (``"-"`` for a ratio);
-    * :attr:`KEYS` -- JSON keys that differ from the attribute, with the unit in the name
-      (``{"speed": "speed_m_per_s"}``);
-    * :attr:`OPTIONAL` -- attributes left out when they are None;
-    * :attr:`NESTED` -- attributes that are results themselves, written as their own
-      ``to_dict()`` (with their own units).
-
-    Every other value goes through :func:`jsonable` (an array result among them as its bare
-    array).
-    """
-
-    FIELDS: ClassVar[tuple] = ()
-    UNITS: ClassVar[dict] = {}
-    KEYS: ClassVar[dict] = {}
-    OPTIONAL: ClassVar[tuple] = ()
-    NESTED: ClassVar[tuple] = ()
-
-    def __init_subclass__(cls, **kwargs) -> None:
-        super().__init_subclass__(**kwargs)
-        if cls.FIELDS and "units" not in cls.FIELDS:
-            raise TypeError(f"{cls.__name__}.FIELDS: every result writes its units table; add 'units'")
-
-    @property
-    def units(self) -> dict:
-        """The units table of ``to_dict()``: ``{key: unit}``."""
-        return dict(self.UNITS)
-
-    def field_value(self, name: str):
-        """The value ``to_dict()`` writes for the attribute ``name`` (before encoding).
-
-        Parameters
-        ----------
-        name : str
-            An entry of :attr:`FIELDS`.
-
-        Returns
-        -------
-        object
-            ``getattr(self, name)``.
-        """
-        return getattr(self, name)
-
-    def to_dict(self) -> dict:
-        """JSON-ready: the declared fields (unit in the key or in ``units``), complex as ``[re, im]``.
-
-        The same document the command line writes with ``--json``.
-
-        Returns
-        -------
-        dict
-            JSON types only, in the order of :attr:`FIELDS`.
-        """
-        out = {}
-        for name in self.FIELDS:
-            if name == "units":
-                out["units"] = self.units
-                continue
-            value = self.field_value(name)
-            if value is None and name in self.OPTIONAL:
-                continue
-            out[self.KEYS.get(name, name)] = value.to_dict() if name in self.NESTED else jsonable(value)
-        return out
-
-
-class ArrayResult(Result, np.ndarray):
-    """An array that knows what it is: its values, plus named metadata with units.
-
-    Subclasses set :attr:`VALUES` (the name of the values: their key in ``to_dict()`` and the
-    first argument of the constructor), :attr:`META` (the metadata names, the further
-    arguments, positional or by keyword), :attr:`DEFAULTS` (of metadata not given; else None),
-    and the :class:`Result` declarations (``FIELDS`` defaults to the metadata, ``units``, the
-    values). Slicing keeps the metadata (it describes the full result); arithmetic returns the
-    same class, ``numpy.asarray`` the bare array; pickling keeps the metadata.
-
-    Parameters
-    ----------
-    values : array_like
-        The values (also by the keyword :attr:`VALUES`).
-    *meta, **meta
-        The metadata named in :attr:`META`, in that order or by name.
-    """
-
-    VALUES: ClassVar[str] = "values"
-    META: ClassVar[tuple] = ()
-    DEFAULTS: ClassVar[dict] = {}
-
-    def __init_subclass__(cls, **kwargs) -> None:
-        if "FIELDS" not in cls.__dict__:
-            cls.FIELDS = (*cls.META, "units", cls.VALUES)
-        super().__init_subclass__(**kwargs)
-
-    def __new__(cls, *args, **kwargs):
-        names = (cls.VALUES, *cls.META)
-        if len(args) > len(names):
-            raise TypeError(f"{cls.__name__}: takes at most {len(names)} arguments ({', '.join(names)})")
-        given = dict(zip(names, args))
-        for name, value in kwargs.items():
-            if name not in names:
-                raise TypeError(f"{cls.__name__}: unexpected argument {name!r} (expected {', '.join(names)})")
-            if name in given:
-                raise TypeError(f"{cls.__name__}: argument {name!r} given twice")
-            given[name] = value
-        if cls.VALUES not in given:
-            raise TypeError(f"{cls.__name__}: missing the values {cls.VALUES!r}")
-        obj = np.asarray(given[cls.VALUES]).view(cls)
-        for name in cls.META:
-            setattr(obj, name, given[name] if name in given else copy.copy(cls.DEFAULTS.get(name)))
-        return obj
-
-    def __array_finalize__(self, obj) -> None:
-        for name in self.META:
-            setattr(self, name, getattr(obj, name, None))
-
-    def __reduce__(self):  # pickling (worker processes) keeps the metadata
-        base = super().__reduce__()
-        return base[0], base[1], (base[2], {n: getattr(self, n) for n in self.META})
-
-    def __setstate__(self, state) -> None:
-        nd_state, meta = state
-        super().__setstate__(nd_state)
-        for name, value in meta.items():
-            setattr(self, name, value)
-
-    @property
-    def values(self) -> np.ndarray:
-        """The bare array (``numpy.asarray(self)``)."""
-        return np.asarray(self)
-
-    def field_value(self, name: str):
-        """The bare values for :attr:`VALUES`, else the attribute ``name``.
-
-        Parameters
-        ----------
-        name : str
-            An entry of :attr:`FIELDS`.
-
-        Returns
-        -------
-        object
-            ``numpy.asarray(self)`` or ``getattr(self, name)``.
-        """
-        return np.asarray(self) if name == self.VALUES else getattr(self, name)
 
 
 # ------------------------------------------------------------------ figures and axes
