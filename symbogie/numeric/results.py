@@ -12,7 +12,7 @@ import numpy as np
 
 from ..results import ArrayResult, axes, jsonable, plot_poles, plot_receptance
 
-__all__ = ["jsonable", "axes", "ArrayResult", "Receptance", "Poles"]
+__all__ = ["jsonable", "axes", "Receptance", "Poles"]  # ArrayResult is documented in symbogie.results
 
 
 class Receptance(ArrayResult):

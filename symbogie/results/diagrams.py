@@ -546,10 +546,12 @@ def plot_phase_speeds(ax, critical, curves=None):
         ax.axhline(V, color="C3", ls="--", lw=0.8)
         ax.annotate(rf"$V_{{cr}}$ = {V:.1f} m/s (branch {n + 1})", (0.02, V), xycoords=("axes fraction", "data"),
                     textcoords="offset points", xytext=(0, 3), fontsize="small", color="C3")
-    for d in critical.near_tangencies:
+    for d in critical.near_tangencies:  # left below: off the falling curve of its branch
         ax.plot([d["wavenumber"]], [d["speed"]], "s", mfc="none", color="C2")
         ax.annotate(f"shoulder {d['speed']:.0f} m/s", (d["wavenumber"], d["speed"]), textcoords="offset points",
                     xytext=(-8, -12), ha="right", fontsize="small", color="C2")
+    if curves is None:  # the points alone: room around them for their names
+        ax.margins(0.3)
     ax.set_xlabel("wavenumber q [1/m]")
     ax.set_ylabel(r"phase speed $\Omega_n / q$ [m/s]")
     ax.set_title("critical speeds: minima of the phase speed")
