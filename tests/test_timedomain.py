@@ -565,17 +565,16 @@ def test_result_to_dict_csv_npz_and_plot(tmp_path):
     np.testing.assert_allclose(ax.lines[0].get_ydata(), res.contact_force[:, 0] / 1e3)
 
 
-def test_the_local_json_encoder_equals_the_numeric_one():
-    """timedomain may not import symbogie.numeric: its encoder must give the same JSON on the same data."""
-    from symbogie.numeric.results import jsonable as numeric_jsonable
+def test_the_time_domain_encodes_json_with_the_result_family_base():
+    """One encoder: the time domain's results are written by the base's jsonable, complex as [re, im]."""
+    from symbogie.results import jsonable as base_jsonable
     from symbogie.timedomain.results import jsonable
 
-    data = {"z": np.array([[1 + 2j, -3.5j], [0.25, 1e-300 - 1e300j]]), "x": np.linspace(0.0, 1.0, 5),
-            "n": np.int64(7), "f": np.float32(0.5), "c": complex(1.0, -2.0), "nc": np.complex64(3 - 4j),
-            "nested": [(1, np.arange(3)), {"k": np.array(2.0 + 0j)}], "s": "text", "none": None, 3: True,
+    assert jsonable is base_jsonable
+    data = {"z": np.array([[1 + 2j, -3.5j]]), "n": np.int64(7), "nc": np.complex64(3 - 4j), 3: True,
             "empty": np.zeros((0, 2), dtype=complex)}
-    assert jsonable(data) == numeric_jsonable(data)
-    assert json.dumps(jsonable(data), allow_nan=False) == json.dumps(numeric_jsonable(data), allow_nan=False)
+    assert jsonable(data) == {"z": [[[1.0, 2.0], [0.0, -3.5]]], "n": 7, "nc": [3.0, -4.0], "3": True, "empty": []}
+    json.dumps(jsonable(data), allow_nan=False)
 
 
 def test_frf_estimate_to_dict_has_the_frf_document_and_plots_labelled():

@@ -4,9 +4,8 @@
 :class:`FRFEstimate` what :func:`~symbogie.timedomain.steady_state.frf_estimate` fits to
 such runs, with its :class:`Sidebands` on discrete supports; :class:`SleeperPassingEstimate`
 the contact-force harmonics of a smooth rail on discrete supports
-(:func:`~symbogie.timedomain.steady_state.sleeper_passing_estimate`). :func:`jsonable` is the
-package's own copy of symbogie's JSON encoding of results (the package apart imports only
-:mod:`symbogie.model`).
+(:func:`~symbogie.timedomain.steady_state.sleeper_passing_estimate`). :func:`jsonable` is symbogie's one JSON encoding of results, from the result family's base
+(:mod:`symbogie.results`).
 """
 
 from __future__ import annotations
@@ -14,6 +13,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from ..results.base import jsonable
 
 __all__ = ["SimulationResult", "FRFEstimate", "Sidebands", "SleeperPassingEstimate", "jsonable"]
 
@@ -260,40 +261,6 @@ class SimulationResult:
             return line, dots, title
 
         return FuncAnimation(fig, frame, frames=len(steps), interval=interval, blit=False)
-
-
-def jsonable(obj):
-    """A JSON-ready copy of ``obj`` in symbogie's one encoding of results (docs: conventions).
-
-    The same encoding as :func:`symbogie.numeric.results.jsonable`, which this package apart may
-    not import (it imports only :mod:`symbogie.model`): arrays become (nested) lists, NumPy
-    scalars Python numbers, and every complex number the pair ``[re, im]``, so a complex array of
-    shape ``S`` becomes nested lists of shape ``S + (2,)`` (tests/test_timedomain.py checks that
-    both give the same output).
-
-    Parameters
-    ----------
-    obj : object
-        Nested dicts, lists, tuples, NumPy arrays and scalars.
-
-    Returns
-    -------
-    object
-        The same structure made of JSON types.
-    """
-    if isinstance(obj, dict):
-        return {str(k): jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        if np.iscomplexobj(obj):
-            return np.stack([obj.real, obj.imag], axis=-1).tolist()
-        return obj.tolist()
-    if isinstance(obj, (complex, np.complexfloating)):
-        return [float(obj.real), float(obj.imag)]
-    if isinstance(obj, np.generic):
-        return obj.item()
-    return obj
 
 
 @dataclass(frozen=True)
