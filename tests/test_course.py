@@ -184,7 +184,8 @@ def test_phase_patterns_and_labels_of_single_bodies():
     assert phase_pattern([1.0, 1j]) == ["+", "~"]  # a quarter period apart
     assert phase_pattern([0.0, 0.0]) == ["0", "0"]
     d = {"frame 1 bounce": 0.5, "frame 2 bounce": 0.5}
-    assert mode_label(d, {"frame 1 bounce": 1.0, "frame 2 bounce": -1.0}) == "frame 1 bounce + frame 2 bounce in anti-phase"
+    anti = mode_label(d, {"frame 1 bounce": 1.0, "frame 2 bounce": -1.0})
+    assert anti == "frame 1 bounce + frame 2 bounce in anti-phase"
     assert mode_label({"wheel 1": 1.0}, {"wheel 1": 1.0}) == "wheel 1 on track (P2-type)"
     body = resolve_model("mazilu-gheti-bogie-body")
     assert wheel_groups(body.vehicle) == [[0, 1, 2], [3, 4, 5]]
@@ -276,7 +277,8 @@ def test_the_default_duration_covers_every_wheel_over_the_dip_and_the_decay():
     dip = td.RailDip(2e-3, 0.3, position=5.0)
     # the paper's bogie: wheelbase 2.10 + 2.25 m, 60 m/s; the last wheel leaves the dip at (5.3 + 4.35) / 60 s
     assert default_duration(PAPER, dip) == pytest.approx((5.3 + 4.35) / 60.0 + SETTLE_TIME_S, rel=1e-12)
-    assert default_duration(PAPER, td.Harmonic(0.6, 1e-5)) == 0.1 and default_duration(PAPER.with_speed(0.0), dip) == 0.1
+    assert default_duration(PAPER, td.Harmonic(0.6, 1e-5)) == 0.1
+    assert default_duration(PAPER.with_speed(0.0), dip) == 0.1
     flat = td.WheelFlat(5e-4, 0.05, wheel=1, position=1.0)  # two strikes of the second wheel (a_2 = 2.1 m)
     assert default_duration(PAPER, flat) == pytest.approx((1.0 + 2 * np.pi * 0.46 + 0.05 + 2.1) / 60.0 + 0.05)
     near = td.RailDip(2e-3, 0.3, position=0.5)
@@ -306,7 +308,6 @@ def test_simulation_figures_keep_their_labels_and_legends_off_the_data():
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-
     from test_figures import legend_problems, text_overflows
 
     res = td.simulate(PAPER, 0.1, dt=5e-4, excitation=td.RailDip(2e-3, 0.3, position=0.5), element_length=0.2,

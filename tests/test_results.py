@@ -152,7 +152,7 @@ def test_resonances_plot_shows_a_near_zero_imaginary_part_as_zero():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    res = symbogie.resonances(presets.mazilu_gheti(), fmin=40.0, fmax=110.0)
+    res = symbogie.resonances(presets.mazilu_gheti(), undamped=True, fmin=40.0, fmax=110.0)
     p = np.asarray(res.poles_hz)
     assert np.max(np.abs(p.imag)) < 1e-5  # the case of the issue: nearly, not exactly, zero
     ax = res.plot()
@@ -171,8 +171,8 @@ def test_resonances_plot_shows_a_near_zero_imaginary_part_as_zero():
 
 def test_resonances_are_an_array_of_frequencies_that_says_whether_damped():
     m = presets.mazilu_gheti()
-    und = symbogie.resonances(m, fmin=40.0, fmax=110.0)
-    dam = symbogie.resonances(m, False, fmin=40.0, fmax=110.0)
+    und = symbogie.resonances(m, undamped=True, fmin=40.0, fmax=110.0)
+    dam = symbogie.resonances(m, fmin=40.0, fmax=110.0)  # the default: the model as given, damped
     assert isinstance(und, np.ndarray) and und.shape == (3,) and und.frequency_hz is not None
     np.testing.assert_array_equal(np.asarray(und), und.frequency_hz)
     assert repr(und).startswith("Resonances(undamped, 40-110 Hz: [68.5184, ") and "damped" in str(dam)
@@ -189,7 +189,7 @@ def test_critical_speeds_are_an_array_of_speeds():
 
 
 def test_a_single_number_from_an_array_result_is_a_scalar():
-    res = symbogie.resonances(presets.mazilu_gheti(), fmin=40.0, fmax=110.0)
+    res = symbogie.resonances(presets.mazilu_gheti(), undamped=True, fmin=40.0, fmax=110.0)
     assert type(res.max()) is np.float64 and res.max() == np.asarray(res).max()
     g = symbogie.receptance(presets.mazilu_gheti(), [50.0, 60.0], [0.0, 1.0])
     assert type(abs(g).max()) is np.float64

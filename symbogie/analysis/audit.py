@@ -228,7 +228,18 @@ def _start(model: Model):
 
 
 def damped_poles(model: Model) -> np.ndarray:
-    """The poles [Hz] of the damped model below :data:`VERIFY_FMAX_HZ`, with and without a peak of their own."""
+    """The poles [Hz] of the damped model below :data:`VERIFY_FMAX_HZ`, with and without a peak of their own.
+
+    Parameters
+    ----------
+    model : Model
+        Track (with its damping) and vehicle; ``vehicle.speed`` must be > 0.
+
+    Returns
+    -------
+    ndarray of complex
+        ``p`` [Hz], sorted: the resonances' poles and the suppressed ones.
+    """
     r = resonances(model, fmax=VERIFY_FMAX_HZ)
     return np.sort_complex(np.concatenate([r.poles_hz, [complex(s["pole_hz"]) for s in r.suppressed]]))
 

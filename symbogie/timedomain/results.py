@@ -4,7 +4,8 @@
 :class:`FRFEstimate` what :func:`~symbogie.timedomain.steady_state.frf_estimate` fits to
 such runs, with its :class:`Sidebands` on discrete supports; :class:`SleeperPassingEstimate`
 the contact-force harmonics of a smooth rail on discrete supports
-(:func:`~symbogie.timedomain.steady_state.sleeper_passing_estimate`). :func:`jsonable` is symbogie's one JSON encoding of results, from the result family's base
+(:func:`~symbogie.timedomain.steady_state.sleeper_passing_estimate`). :func:`jsonable` is
+symbogie's one JSON encoding of results, from the result family's base
 (:mod:`symbogie.results`).
 """
 
