@@ -672,6 +672,10 @@ def derive(chain) -> Derivation:
         ``'M'`` (the message names ``chain``), or the string does not
         alternate or end in a spring (the message names ``support[i].kind``).
     """
+    if isinstance(chain, Track) and chain.is_discrete:  # supports every d: the periodic derivation
+        from .periodic import derive_periodic
+
+        return derive_periodic(chain)
     spec = resolve_chain(chain)
     return Derivation(
         topology=spec.topology,

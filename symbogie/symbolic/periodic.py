@@ -1,0 +1,491 @@
+"""Symbolic derivation for a rail on discrete supports (SymPy): the periodic track of docs/periodic.md.
+
+Every step is a function that returns SymPy objects, printable with :func:`sympy.latex`
+(:meth:`PeriodicDerivation.latex` collects them); :func:`kernel_source` turns the first two into
+the NumPy kernels that :mod:`symbogie.numeric.lattice` evaluates.
+
+1. :func:`rail_operator` -- the free rail's fixed-frame equations (the rail's part of
+   :func:`symbogie.symbolic.derivation.builtin_spec`, no support) and, with fields
+   ``~ exp(i (w t - k x'))``, its operator matrix ``L(k, w)``;
+2. :func:`wavenumber_receptance` -- ``ghat(k, w) = adj(L)_00 / det L``, a ratio of polynomials in
+   ``s = k^2`` (docs/periodic.md, :ref:`eq-ghat`);
+3. :func:`support_stiffness` -- the dynamic stiffness ``K_s(w)`` at the top of one support's
+   spring/mass chain, by elimination of its masses (:ref:`eq-support-stiffness`);
+4. :func:`lattice_sum` -- the Poisson lattice sum ``S(b, w) = (1/d) sum_n ghat(b + 2 pi n/d, w)`` in
+   closed form: partial fractions of ``ghat`` in ``s`` and the cotangent sum
+   ``sum_n 1/(z + n pi) = cot z`` (:ref:`eq-lattice-sum`); :func:`cotangent_pair_identity` is the
+   trigonometric step, which SymPy proves;
+5. :func:`floquet_polynomial` -- ``1 + K_s S = 0`` as a polynomial in ``c = cos(b d)``
+   (:ref:`eq-floquet`);
+6. :func:`moving_load_harmonic` -- the moving-load amplitude ``a_n`` as an integral over the
+   wavenumber ``beta`` (:ref:`eq-moving-an`).
+
+Symbols: ``k`` wavenumber [1/m], ``s = k^2``, ``b`` Floquet (Bloch) wavenumber [1/m], ``beta`` the
+moving load's wavenumber [1/m], ``d`` spacing [m], ``omega`` circular frequency [rad/s] (fixed
+frame), ``W`` the load's own frequency, ``V`` its speed, ``x0`` its position at ``t = 0``; the
+rail's ``EI``, ``m1`` (``kGA``, ``rhoI``, ``N_a``) and the chain's ``k1, c1, m2, k2, c2, ...``
+(values per support: [N/m], [N s/m], [kg]). The loss factor enters as a complex ``EI``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+
+import sympy as sp
+from sympy.printing.pycode import PythonCodePrinter
+
+from ..model.track import Track, split_signature
+from ..model.validate import InputTypeError
+from .derivation import builtin_spec, omega, t, xp
+
+__all__ = [
+    "PeriodicDerivation",
+    "derive_periodic",
+    "rail_operator",
+    "wavenumber_receptance",
+    "support_stiffness",
+    "lattice_sum",
+    "cotangent_pair_identity",
+    "floquet_polynomial",
+    "moving_load_harmonic",
+    "kernel_source",
+    "k",
+    "s",
+    "b",
+    "beta",
+    "d",
+    "c",
+]
+
+k = sp.Symbol("k", real=True)
+s = sp.Symbol("s")
+b = sp.Symbol("b", real=True)
+beta = sp.Symbol("beta", real=True)
+d = sp.Symbol("d", positive=True)
+c = sp.Symbol("c")
+W = sp.Symbol("W", real=True)
+V = sp.Symbol("V", nonnegative=True)
+x0 = sp.Symbol("x_0", real=True)
+n = sp.Symbol("n", integer=True)
+
+RAIL_CODES = ("EB", "EBN", "T", "TN")
+
+
+def _rail_code(rail) -> str:
+    code = rail.code if hasattr(rail, "code") else rail
+    if code not in RAIL_CODES:
+        raise ValueError(f"rail: expected a Rail or one of {list(RAIL_CODES)}, got {rail!r}")
+    return code
+
+
+def _topology(chain) -> str:
+    topo = chain.topology if isinstance(chain, Track) else chain
+    if not isinstance(topo, str) or not topo or set(topo) - {"S", "M"}:
+        raise InputTypeError(f"chain: expected a Track or a topology string like 'SMS', got {chain!r}")
+    builtin_spec(topo)  # alternation and the final spring, with the model's messages
+    return topo
+
+
+def _harmonic(expr, fields, amps, phase):
+    for f, a in zip(fields, amps):
+        expr = expr.subs(f(xp, t), a * phase)
+    out = sp.expand(expr.doit() / phase)  # every term carries the phase: it cancels as it is built
+    return sp.expand(sp.powsimp(out)) if out.has(sp.exp) else out
+
+
+@cache
+def rail_operator(rail) -> tuple:
+    """The free rail's fixed-frame equations and its operator matrix ``L(k, w)`` (no support).
+
+    The rail's equations of :func:`symbogie.symbolic.derivation.builtin_spec` with the
+    support spring removed (docs/periodic.md, :ref:`eq-ghat`): Euler-Bernoulli
+    ``m1 w_tt + EI w'''' - N_a w'' = q``; Timoshenko ``m1 w_tt - kGA (w'' - psi') - N_a w'' = q``,
+    ``rhoI psi_tt - EI psi'' - kGA (w' - psi) = 0``. With every field ``~ exp(i (w t - k x'))``
+    they become ``L(k, w) A = (Q, 0, ...)``.
+
+    Parameters
+    ----------
+    rail : Rail or str
+        The rail, or its code ``'EB'``, ``'EBN'``, ``'T'``, ``'TN'`` (``N``: axial force).
+
+    Returns
+    -------
+    equations : tuple of sympy.Expr
+        The fixed-frame equations ``expr = 0`` in ``(x', t)``, without the load.
+    L : sympy.Matrix
+        The operator matrix, polynomial in ``k`` and ``omega``.
+    parameters : tuple of sympy.Symbol
+        ``EI, m1`` [, ``kGA, rhoI``] [, ``N_a``], in kernel argument order.
+
+    Raises
+    ------
+    ValueError
+        For an unknown rail code.
+    """
+    code = _rail_code(rail)
+    spec = builtin_spec(f"{code}-S")
+    params = {str(p): p for p in spec.parameters}
+    eqs = tuple(sp.expand(e.subs({params["k1"]: 0, params["c1"]: 0})) for e in spec.equations)
+    amps = sp.symbols(f"A1:{len(eqs) + 1}")
+    phase = sp.exp(sp.I * (omega * t - k * xp))
+    rows = [_harmonic(e, spec.fields, amps, phase) for e in eqs]
+    L = sp.Matrix([[sp.expand(r.coeff(a)) for a in amps] for r in rows])
+    return eqs, L, tuple(p for p in spec.parameters if str(p) not in ("k1", "c1"))
+
+
+@cache
+def wavenumber_receptance(rail) -> tuple:
+    """The free rail's wavenumber receptance ``ghat(k, w) = N(s) / D(s)``, ``s = k^2`` (:ref:`eq-ghat`).
+
+    Cramer's rule on :func:`rail_operator`: ``ghat = adj(L)_00 / det L``. Euler-Bernoulli:
+    ``ghat = 1 / (EI k^4 + N_a k^2 - m1 w^2)``; Timoshenko ``ghat = B / ((kGA k^2 + N_a k^2 - m1 w^2) B
+    - kGA^2 k^2)`` with ``B = EI k^2 + kGA - rhoI w^2``. Both are even in ``k``, so polynomials in
+    ``s``; the loss factor enters through a complex ``EI``.
+
+    Parameters
+    ----------
+    rail : Rail or str
+        The rail or its code.
+
+    Returns
+    -------
+    numerator, denominator : sympy.Poly
+        ``N(s)`` and ``D(s)``, polynomials in :data:`s` with coefficients in ``omega`` and the
+        rail's parameters.
+    """
+    _, L, _ = rail_operator(rail)
+    det = sp.expand(L.det())
+    adj = sp.expand(L.extract(list(range(1, L.shape[0])), list(range(1, L.shape[0]))).det()) if L.shape[0] > 1 else 1
+    num, den = (sp.expand(sp.sympify(e).subs(k, sp.sqrt(s))) for e in (adj, det))
+    if num.has(sp.sqrt(s)) or den.has(sp.sqrt(s)):  # pragma: no cover - the built-in rails are even in k
+        raise ValueError(f"rail: the operator of {rail!r} is not even in the wavenumber")
+    return sp.Poly(num, s), sp.Poly(den, s)
+
+
+@cache
+def support_stiffness(chain) -> sp.Expr:
+    """Dynamic stiffness ``K_s(w)`` [N/m] at the top of one support's chain, by elimination of its masses.
+
+    The chain's equations of :func:`symbogie.symbolic.derivation.builtin_spec` at one point (no
+    ``x'`` dependence, no rail): spring ``j`` (``kj`` [N/m], ``cj`` [N s/m]) between node ``j`` and
+    node ``j+1``, point mass ``m(j+1)`` [kg], the last spring to rigid ground. With ``exp(i w t)``
+    the force needed at the top is ``K_s`` times its displacement (:ref:`eq-support-stiffness`):
+    for ``'SMS'``, ``K_s = Kp (Kb - w^2 m2) / (Kp + Kb - w^2 m2)``, ``Kp = k1 + i w c1``,
+    ``Kb = k2 + i w c2``.
+
+    Parameters
+    ----------
+    chain : Track or str
+        A track (its :attr:`~symbogie.Track.topology`) or a topology such as ``'SMS'``.
+
+    Returns
+    -------
+    sympy.Expr
+        ``K_s`` as a ratio of polynomials in ``omega`` and the chain's parameters.
+
+    Raises
+    ------
+    ValueError
+        For a topology that does not alternate or end in a spring.
+    """
+    topo = _topology(chain)
+    spec = builtin_spec(topo)
+    p = {str(q): q for q in spec.parameters}
+    eqs = [e.subs({p["EI"]: 0, p["m1"]: 0}) for e in spec.equations]
+    amps = sp.symbols(f"A1:{len(eqs) + 1}")
+    phase = sp.exp(sp.I * omega * t)
+    L = sp.Matrix([[sp.expand(_harmonic(e, spec.fields, amps, phase).coeff(a)) for a in amps] for e in eqs])
+    if L.shape[0] == 1:
+        return sp.expand(L[0, 0])
+    rest = L.extract(list(range(1, L.shape[0])), list(range(1, L.shape[0])))
+    return sp.expand(L.det(method="berkowitz")) / sp.expand(rest.det(method="berkowitz"))  # the Schur complement
+
+
+def lattice_sum(rail=None) -> sp.Expr:
+    """The Poisson lattice sum ``S(b, w) = (1/d) sum_n ghat(b + 2 pi n / d, w)`` in closed form (:ref:`eq-lattice-sum`).
+
+    With partial fractions of ``ghat`` in ``s = k^2``, ``ghat = sum_p A_p / (k^2 - s_p)`` over the
+    roots ``s_p`` of ``D(s)`` (``A_p = N(s_p) / D'(s_p)``), and per pair ``kappa_p = sqrt(s_p)``,
+    ``1/(k^2 - kappa^2) = (1/(2 kappa)) (1/(k - kappa) - 1/(k + kappa))`` and the cotangent sum
+    ``sum_n 1/(z + n pi) = cot z`` give
+
+    .. math::
+
+        S(b,\\omega) = \\sum_p \\frac{A_p \\sin(\\kappa_p d)}{2\\kappa_p\\,(\\cos\\kappa_p d - \\cos b d)} .
+
+    Parameters
+    ----------
+    rail : Rail or str, optional
+        With a rail, the pairs are its: the Euler-Bernoulli rail has two (``s = +-sqrt(m1 w^2 / EI)``
+        without axial force), the Timoshenko rail two as well. Without, the formula over abstract
+        pairs ``p = 1..P``.
+
+    Returns
+    -------
+    sympy.Expr
+        ``S`` as a sum over the pairs (an unevaluated :class:`sympy.Sum` without a rail).
+    """
+    if rail is None:
+        pp = sp.Symbol("p", integer=True)
+        P = sp.Symbol("P", integer=True, positive=True)
+        Ap = sp.Indexed(sp.IndexedBase("A"), pp)
+        kp = sp.Indexed(sp.IndexedBase(r"\kappa"), pp)
+        return sp.Sum(Ap * sp.sin(kp * d) / (2 * kp * (sp.cos(kp * d) - sp.cos(b * d))), (pp, 1, P))
+    num, den = wavenumber_receptance(rail)
+    roots = sp.roots(den, s)
+    terms = []
+    for root, mult in roots.items():
+        if mult != 1:  # pragma: no cover - the built-in rails have simple roots for w != 0
+            raise ValueError("rail: repeated roots of D(s) have no simple pair formula")
+        A = num.as_expr().subs(s, root) / sp.diff(den.as_expr(), s).subs(s, root)
+        kap = sp.sqrt(root)
+        terms.append(A * sp.sin(kap * d) / (2 * kap * (sp.cos(kap * d) - sp.cos(b * d))))
+    return sp.Add(*terms)
+
+
+def cotangent_pair_identity() -> tuple:
+    """The trigonometric step of :func:`lattice_sum`, and SymPy's proof that it holds.
+
+    ``(1/d) sum_n 1/((b_n)^2 - kappa^2)`` with ``b_n = b + 2 pi n/d`` is, by the cotangent sum,
+    ``(1/(4 kappa)) [cot((b - kappa) d/2) - cot((b + kappa) d/2)]``; this equals
+    ``sin(kappa d) / (2 kappa (cos kappa d - cos b d))`` (:ref:`eq-lattice-sum`).
+
+    Returns
+    -------
+    lhs, rhs : sympy.Expr
+        The cotangent form and the closed form.
+    difference : sympy.Expr
+        ``lhs - rhs`` after :func:`sympy.simplify` of its rewrite in exponentials: ``0``.
+    """
+    kap = sp.Symbol("kappa")
+    lhs = (sp.cot((b - kap) * d / 2) - sp.cot((b + kap) * d / 2)) / (4 * kap)
+    rhs = sp.sin(kap * d) / (2 * kap * (sp.cos(kap * d) - sp.cos(b * d)))
+    diff = sp.simplify((lhs - rhs).rewrite(sp.exp))
+    return lhs, rhs, diff
+
+
+def floquet_polynomial(n_pairs: int = 2) -> sp.Expr:
+    """``1 + K_s S = 0`` multiplied out: a polynomial of degree ``P`` in ``c = cos(b d)`` (:ref:`eq-floquet`).
+
+    With ``alpha_p = A_p sin(kappa_p d) / (2 kappa_p)`` and ``gamma_p = cos(kappa_p d)``,
+    ``S = sum_p alpha_p / (gamma_p - c)``, so the free waves of the periodic track solve
+
+    .. math::
+
+        Q(c) = \\prod_p (\\gamma_p - c) + K_s \\sum_p \\alpha_p \\prod_{q \\ne p} (\\gamma_q - c) = 0 .
+
+    Parameters
+    ----------
+    n_pairs : int, optional
+        ``P``, the number of pairs of the free rail (2 for the built-in rails). Default 2.
+
+    Returns
+    -------
+    sympy.Poly
+        ``Q(c)`` over symbols ``alpha_p``, ``gamma_p``, ``K_s``.
+    """
+    alphas = sp.symbols(f"alpha1:{n_pairs + 1}")
+    gammas = sp.symbols(f"gamma1:{n_pairs + 1}")
+    Ks = sp.Symbol("K_s")
+    Q = sp.Mul(*[g - c for g in gammas])
+    for i, a in enumerate(alphas):
+        Q += Ks * a * sp.Mul(*[g - c for j, g in enumerate(gammas) if j != i])
+    return sp.Poly(sp.expand(Q), c)
+
+
+def moving_load_harmonic() -> sp.Expr:
+    """The amplitude ``a_n`` of a moving harmonic load as an integral over ``beta`` (:ref:`eq-moving-an`).
+
+    A force ``F exp(i W t)`` at ``x' = x0 + V t`` makes the rail under it move
+    ``u(t) = F exp(i W t) sum_n a_n exp(i 2 pi n V t / d)`` with
+
+    .. math::
+
+        a_n = \\delta_{n0}\\,\\frac{1}{2\\pi}\\int \\hat g(\\beta, \\omega)\\,d\\beta
+        - \\frac{e^{i 2\\pi n x_0/d}}{2\\pi d} \\int \\frac{K_s(\\omega)\\,\\hat g(\\beta,\\omega)\\,
+        \\hat g(\\beta - 2\\pi n/d,\\omega)}{1 + K_s(\\omega)\\,S(\\beta,\\omega)}\\,d\\beta,
+        \\qquad \\omega = W + V\\beta .
+
+    Returns
+    -------
+    sympy.Expr
+        ``a_n`` with ``ghat``, ``K_s`` and ``S`` as undefined functions, integrals unevaluated.
+    """
+    g = sp.Function(r"\hat{g}")
+    Ks = sp.Function("K_s")
+    S = sp.Function("S")
+    w = W + V * beta
+    free = sp.KroneckerDelta(n, 0) * sp.Integral(g(beta, w), (beta, -sp.oo, sp.oo)) / (2 * sp.pi)
+    support = sp.Integral(Ks(w) * g(beta, w) * g(beta - 2 * sp.pi * n / d, w) / (1 + Ks(w) * S(beta, w)),
+                          (beta, -sp.oo, sp.oo))
+    return free - sp.exp(sp.I * 2 * sp.pi * n * x0 / d) * support / (2 * sp.pi * d)
+
+
+@dataclass(frozen=True)
+class PeriodicDerivation:
+    """Every step of the derivation for a track on discrete supports, printable with :meth:`latex`.
+
+    Built by :func:`derive_periodic` (and :func:`symbogie.symbolic.derivation.derive` for a
+    discrete track).
+
+    Attributes
+    ----------
+    signature : str
+        The track's :attr:`~symbogie.Track.signature` (rail and chain).
+    spacing : float
+        ``d`` [m].
+    rail_equations : tuple of sympy.Expr
+        The free rail's fixed-frame equations (:func:`rail_operator`).
+    operator : sympy.Matrix
+        ``L(k, w)`` of the free rail.
+    receptance : tuple of sympy.Poly
+        ``(N(s), D(s))`` of :func:`wavenumber_receptance`.
+    support_stiffness : sympy.Expr
+        ``K_s(w)`` of :func:`support_stiffness`.
+    lattice_sum : sympy.Expr
+        The closed form of :func:`lattice_sum` for this rail.
+    floquet : sympy.Poly
+        :func:`floquet_polynomial`.
+    moving_load : sympy.Expr
+        :func:`moving_load_harmonic`.
+    """
+
+    signature: str
+    spacing: float
+    rail_equations: tuple
+    operator: sp.Matrix
+    receptance: tuple
+    support_stiffness: sp.Expr
+    lattice_sum: sp.Expr
+    floquet: sp.Poly
+    moving_load: sp.Expr
+
+    @property
+    def topology(self) -> str:
+        """The support chain's topology (``'SMS'``)."""
+        return "".join(code[0] for code in split_signature(self.signature)[1])
+
+    def latex(self) -> str:
+        """A LaTeX fragment with every step."""
+        num, den = self.receptance
+        ghat = sp.Function(r"\hat{g}")(k, omega)
+        parts = [rf"\textbf{{Free rail, fixed frame (supports every }} d = {self.spacing:g}\text{{ m}}):"]
+        parts += [sp.latex(sp.Eq(e, 0)) for e in self.rail_equations]
+        parts += [r"\textbf{Operator } L(k,\omega):", "L = " + sp.latex(self.operator)]
+        parts += [r"\textbf{Wavenumber receptance } (s = k^2):",
+                  sp.latex(ghat) + " = " + sp.latex(num.as_expr() / den.as_expr())]
+        parts += [r"\textbf{Support stiffness:}", "K_s = " + sp.latex(self.support_stiffness)]
+        parts += [r"\textbf{Lattice sum:}", r"S(b,\omega) = " + sp.latex(lattice_sum())]
+        parts += [r"\textbf{Floquet waves } (c = \cos b d):", "0 = " + sp.latex(self.floquet.as_expr())]
+        parts += [r"\textbf{Moving harmonic load:}", "a_n = " + sp.latex(self.moving_load)]
+        return "\n\n".join(parts)
+
+
+def derive_periodic(track: Track) -> PeriodicDerivation:
+    """Run every step of the periodic derivation for a track on discrete supports.
+
+    Parameters
+    ----------
+    track : Track
+        A track with a :attr:`~symbogie.Track.spacing`.
+
+    Returns
+    -------
+    PeriodicDerivation
+        Rail equations, operator, ``ghat``, ``K_s``, lattice sum, Floquet polynomial, ``a_n``.
+
+    Raises
+    ------
+    ValueError
+        If ``track`` is not a Track on discrete supports.
+    """
+    if not isinstance(track, Track) or not track.is_discrete:
+        raise ValueError(f"track: expected a Track on discrete supports (with a spacing), got {track!r}")
+    eqs, L, _ = rail_operator(track.rail)
+    return PeriodicDerivation(
+        signature=track.signature,
+        spacing=float(track.spacing),
+        rail_equations=eqs,
+        operator=L,
+        receptance=wavenumber_receptance(track.rail),
+        support_stiffness=support_stiffness(track.topology),
+        lattice_sum=lattice_sum(track.rail),
+        floquet=floquet_polynomial(),
+        moving_load=moving_load_harmonic(),
+    )
+
+
+# ------------------------------------------------------------------ code generation
+class _Printer(PythonCodePrinter):
+    def _print_ImaginaryUnit(self, expr):  # noqa: N802 - SymPy's naming
+        return "1j"
+
+
+def _module(header: str, constants: dict, signature: str, doc: list, assignments, returns: str) -> str:
+    lines = [f'"""{header} Generated by symbogie.symbolic.periodic; do not edit."""', "", "import numpy as np", ""]
+    lines += [f"{name} = {value!r}" for name, value in constants.items()]
+    lines += ["", "", f"def {signature}:", '    """' + doc[0]] + [f"    {line}" if line else "" for line in doc[1:]]
+    lines += ['    """']
+    lines += [f"    {sym} = {expr}" for sym, expr in assignments]
+    lines += [f"    return {returns}", ""]
+    return "\n".join(lines)
+
+
+def kernel_source(kind: str, key: str, generator_version: str) -> str:
+    """Python source of a NumPy kernel of the periodic track: a free rail or a support chain.
+
+    Parameters
+    ----------
+    kind : str
+        ``'rail'`` (``key`` a rail code: ``'EB'``, ``'EBN'``, ``'T'``, ``'TN'``) or ``'support'``
+        (``key`` a topology such as ``'SMS'``).
+    key : str
+        See ``kind``.
+    generator_version : str
+        Written into the module; the numeric floor loads a kernel only if it equals its own.
+
+    Returns
+    -------
+    str
+        A module with ``polynomials(omega, EI, m1, ...)`` returning the coefficients of ``N(s)`` and
+        ``D(s)`` in descending powers of ``s`` (rail), or ``stiffness(omega, k1, c1, ...)`` returning
+        ``K_s`` (support). Deterministic.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``kind`` or ``key``.
+    """
+    printer = _Printer({"fully_qualified_modules": False})
+    if kind == "rail":
+        num, den = wavenumber_receptance(key)
+        names = ("omega",) + tuple(str(p) for p in rail_operator(key)[2])
+        exprs = [sp.expand(e) for e in num.all_coeffs()] + [sp.expand(e) for e in den.all_coeffs()]
+        repl, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("x"), optimizations="basic")
+        out = [printer.doprint(e) for e in reduced]
+        nn = len(num.all_coeffs())
+        zero = f"np.zeros(np.broadcast({', '.join(names)}).shape, dtype=complex)"
+        assign = [(str(a), printer.doprint(e)) for a, e in repl] + [("_zero", zero)]
+        assign += [("N", "np.stack((" + ", ".join(f"_zero + ({o})" for o in out[:nn]) + ",))"),
+                   ("D", "np.stack((" + ", ".join(f"_zero + ({o})" for o in out[nn:]) + ",))")]
+        doc = [f"Coefficients of N(s) and D(s), ghat = N/D, s = k^2, descending powers (rail {key!r}).", "",
+               f"Arguments: {', '.join(names)} (EI may be complex: EI (1 + i eta sign(omega))).", ""]
+        consts = {"RAIL": key, "GENERATOR_VERSION": generator_version, "ARGUMENTS": names,
+                  "DEGREE_N": num.degree(), "DEGREE_D": den.degree()}
+        return _module(f"NumPy kernel of the free rail {key!r}: ghat(k, omega) = N(k^2) / D(k^2).", consts,
+                       f"polynomials({', '.join(names)})", doc, assign, "N, D")
+    if kind == "support":
+        Ks = support_stiffness(key)
+        names = ("omega",) + tuple(str(p) for p in builtin_spec(key).parameters if str(p) not in ("EI", "m1"))
+        numer, denom = sp.fraction(sp.together(Ks))
+        repl, reduced = sp.cse([sp.expand(numer), sp.expand(denom)], symbols=sp.numbered_symbols("x"),
+                               optimizations="basic")
+        assign = [(str(a), printer.doprint(e)) for a, e in repl]
+        assign += [("top", printer.doprint(reduced[0])), ("bottom", printer.doprint(reduced[1]))]
+        doc = [f"Dynamic stiffness K_s(omega) [N/m] at the top of one support {key!r}.", "",
+               f"Arguments: {', '.join(names)} (values per support: [N/m], [N s/m], [kg]).", ""]
+        consts = {"TOPOLOGY": key, "GENERATOR_VERSION": generator_version, "ARGUMENTS": names}
+        return _module(f"NumPy kernel of the support chain {key!r}: K_s(omega).", consts,
+                       f"stiffness({', '.join(names)})", doc, assign, "top / bottom")
+    raise ValueError(f"kind: expected 'rail' or 'support', got {kind!r}")
