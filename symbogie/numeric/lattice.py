@@ -50,6 +50,8 @@ __all__ = [
     "wavenumber_receptance",
     "support_stiffness",
     "free_green",
+    "polyval",
+    "poly_roots",
     "lattice_sum",
     "floquet",
     "stationary_receptance",
@@ -217,15 +219,40 @@ def rail_polynomials(track: Track, omega) -> tuple:
     return rail_kernel(track.rail.code).polynomials(*rail_arguments(track, omega))
 
 
-def _polyval(coeffs: np.ndarray, x: np.ndarray) -> np.ndarray:
+def polyval(coeffs: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Horner's rule for a batch: ``coeffs`` (deg + 1, ...) descending, broadcast against ``x``.
+
+    Parameters
+    ----------
+    coeffs : ndarray, shape (deg + 1, ...)
+        Coefficients, highest power first.
+    x : ndarray
+        Points, broadcastable with ``coeffs[0]``.
+
+    Returns
+    -------
+    ndarray
+    """
     out = coeffs[0] * np.ones_like(x)
     for a in coeffs[1:]:
         out = out * x + a
     return out
 
 
-def _poly_roots(D: np.ndarray) -> np.ndarray:
-    """Roots of a batch of polynomials (descending coefficients, (deg + 1, n)) -> (deg, n)."""
+def poly_roots(D: np.ndarray) -> np.ndarray:
+    """Roots of a batch of polynomials: descending coefficients (deg + 1, n) -> roots (deg, n).
+
+    Degree 2 by the cancellation-free quadratic formula, higher degrees as companion eigenvalues.
+
+    Parameters
+    ----------
+    D : ndarray, shape (deg + 1, n)
+        Coefficients, highest power first (the leading one nonzero).
+
+    Returns
+    -------
+    complex ndarray, shape (deg, n)
+    """
     deg = D.shape[0] - 1
     if deg == 1:
         return (-D[1] / D[0])[None]
@@ -271,7 +298,7 @@ class RailPoles:
     def ghat(self, k) -> np.ndarray:
         """``ghat(k, w)`` [m/N per 1/m] at wavenumbers ``k`` (shape (n,) or broadcastable)."""
         s2 = np.asarray(k) ** 2
-        return _polyval(self.N, s2) / _polyval(self.D, s2)
+        return polyval(self.N, s2) / polyval(self.D, s2)
 
     def select(self, index) -> RailPoles:
         """The poles at a subset of the frequencies (``index`` into the last axis)."""
@@ -284,7 +311,7 @@ def _kappa(s: np.ndarray) -> np.ndarray:
     return np.where(kap.imag > 0.0, -kap, kap)
 
 
-def rail_poles(track: Track, omega) -> RailPoles:
+def rail_poles(track: Track, omega, outgoing: bool = True) -> RailPoles:
     """The free rail's pole pairs ``s_p, A_p, kappa_p`` at frequencies ``omega`` (:ref:`eq-free-green`).
 
     Parameters
@@ -294,27 +321,31 @@ def rail_poles(track: Track, omega) -> RailPoles:
     omega : array_like, shape (n,)
         ``w`` [rad/s], real and nonzero (at ``w = 0`` the pairs of a rail without axial force
         coincide at ``s = 0``).
+    outgoing : bool, optional
+        Decide the sign of an undamped ``kappa_p`` by limiting absorption (default). The lattice
+        sums are even in ``kappa_p`` and do not need it (False saves the work).
 
     Returns
     -------
     RailPoles
-        With ``Im kappa_p < 0``; a wave without damping (``Im kappa_p = 0``) takes the side it
-        moves to under ``w -> w - i 0`` (limiting absorption: it carries energy away from the load).
+        With ``Im kappa_p <= 0``; with ``outgoing``, a wave without damping (``Im kappa_p = 0``) takes
+        the side it moves to under ``w -> w - i 0`` (limiting absorption: it carries energy away
+        from the load).
     """
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
     N, D = rail_polynomials(track, omega)
-    s = _poly_roots(D)
+    s = poly_roots(D)
     dD = np.stack([(D.shape[0] - 1 - i) * D[i] for i in range(D.shape[0] - 1)])
-    A = _polyval(N, s) / _polyval(dD, s)
+    A = polyval(N, s) / polyval(dD, s)
     kap = _kappa(s)
     undamped = np.abs(kap.imag) <= UNDAMPED_RTOL * np.abs(kap)
-    if undamped.any():  # limiting absorption: the root's side at w - i 0
+    if outgoing and undamped.any():  # limiting absorption: the root's side at w - i 0
         cols = np.flatnonzero(undamped.any(axis=0))
         w = omega[cols]
         args = list(rail_arguments(track, w))
         args[0] = w * (1.0 - 1e-7j)
         _, Dp = rail_kernel(track.rail.code).polynomials(*args)
-        sp_ = _poly_roots(Dp)
+        sp_ = poly_roots(Dp)
         kp = _kappa(sp_)
         for i in range(s.shape[0]):
             sub = kap[i, cols]
@@ -345,7 +376,7 @@ def wavenumber_receptance(track: Track, wavenumber, omega) -> np.ndarray:
     k_, w_ = np.broadcast_arrays(np.asarray(wavenumber, dtype=float), np.asarray(omega, dtype=float))
     N, D = rail_polynomials(track, w_.ravel())
     s2 = (k_.ravel() ** 2)
-    return (_polyval(N, s2) / _polyval(D, s2)).reshape(k_.shape)
+    return (polyval(N, s2) / polyval(D, s2)).reshape(k_.shape)
 
 
 def support_stiffness(track: Track, omega) -> np.ndarray:
@@ -457,7 +488,7 @@ def _floquet_at(track: Track, omega: np.ndarray, poles: RailPoles | None = None)
     Ks = support_stiffness(track, omega)
     q, beta_p = _pair_factors(poles, Ks, track.spacing)
     Q = _floquet_poly(q, beta_p, Ks)
-    cf = _poly_roots(Q[::-1])
+    cf = poly_roots(Q[::-1])
     return poles, Ks, q, beta_p, Q, cf, _multiplier(cf)
 
 

@@ -5,6 +5,8 @@ The periodic track of docs/periodic.md. Modules: :mod:`.results` (the result obj
 harmonic load), :mod:`.harmonic_balance` (the vehicle: FRF with sidebands, sleeper passing).
 """
 
+from .harmonic_balance import frf, resonances, sleeper_passing
+from .moving import moving_receptance
 from .results import FloquetDispersion, MovingReceptance, PeriodicFRF, Sidebands, SleeperPassing, StationaryReceptance
 from .stationary import dispersion, receptance
 
@@ -16,5 +18,9 @@ __all__ = [
     "SleeperPassing",
     "StationaryReceptance",
     "dispersion",
+    "frf",
+    "moving_receptance",
     "receptance",
+    "resonances",
+    "sleeper_passing",
 ]

@@ -369,8 +369,8 @@ class SleeperPassing:
     mean_power : ndarray, shape (n_wheels,)
         Mean power [W] each contact force feeds into the track (``> 0`` into a damped track).
     truncation_change : float
-        Largest change of ``P_{i,n}`` [N] between ``H`` and ``H - 1`` harmonics, relative to the
-        largest dynamic harmonic.
+        Largest change of ``P_{i,n}``, ``0 < |n| <= H - 1``, between ``H - 1`` and ``H`` harmonics,
+        relative to the largest of them.
     """
 
     harmonics: np.ndarray

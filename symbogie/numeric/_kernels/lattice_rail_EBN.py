@@ -19,3 +19,16 @@ def polynomials(omega, EI, m1, N_a):
     N = np.stack((_zero + (1),))
     D = np.stack((_zero + (EI), _zero + (N_a), _zero + (-m1*omega**2),))
     return N, D
+
+
+def moving(W, V, EI, m1, N_a):
+    """N(beta^2, W + V beta) and D(beta^2, W + V beta) in descending powers of beta.
+
+    The free rail on the line omega = W + V beta of a moving load (EI fixed on each side
+    of beta = -W/V).
+
+    """
+    _zero = np.zeros(np.broadcast(W, V, EI, m1, N_a).shape, dtype=complex)
+    N = np.stack((_zero + (1),))
+    D = np.stack((_zero + (EI), _zero + (0), _zero + (N_a - V**2*m1), _zero + (-2*V*W*m1), _zero + (-W**2*m1),))
+    return N, D

@@ -21,3 +21,24 @@ def polynomials(omega, EI, m1, kGA, rhoI):
     N = np.stack((_zero + (EI), _zero + (x1),))
     D = np.stack((_zero + (EI*kGA), _zero + (-x0*(EI*m1 + kGA*rhoI)), _zero + (-m1*x0*x1),))
     return N, D
+
+
+def moving(W, V, EI, m1, kGA, rhoI):
+    """N(beta^2, W + V beta) and D(beta^2, W + V beta) in descending powers of beta.
+
+    The free rail on the line omega = W + V beta of a moving load (EI fixed on each side
+    of beta = -W/V).
+
+    """
+    x0 = V**2
+    x1 = rhoI*x0
+    x2 = 2*V*W
+    x3 = -kGA
+    x4 = W**2
+    x5 = rhoI*x4
+    x6 = x3 + x5
+    x7 = EI*m1
+    _zero = np.zeros(np.broadcast(W, V, EI, m1, kGA, rhoI).shape, dtype=complex)
+    N = np.stack((_zero + (EI - x1), _zero + (-rhoI*x2), _zero + (-x6),))
+    D = np.stack((_zero + (EI*kGA + V**4*m1*rhoI - kGA*x1 - x0*x7), _zero + (x2*(-kGA*rhoI + 2*m1*rhoI*x0 - x7)), _zero + (-kGA*m1*x0 - kGA*x5 + 6*m1*rhoI*x0*x4 - x4*x7), _zero + (m1*x2*(x3 + 2*x5)), _zero + (m1*x4*x6),))
+    return N, D

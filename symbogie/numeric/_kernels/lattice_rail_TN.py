@@ -23,3 +23,24 @@ def polynomials(omega, EI, m1, kGA, rhoI, N_a):
     N = np.stack((_zero + (EI), _zero + (x2),))
     D = np.stack((_zero + (EI*(N_a + kGA)), _zero + (-EI*x3 + N_a*kGA - N_a*x1 - kGA*x1), _zero + (-x2*x3),))
     return N, D
+
+
+def moving(W, V, EI, m1, kGA, rhoI, N_a):
+    """N(beta^2, W + V beta) and D(beta^2, W + V beta) in descending powers of beta.
+
+    The free rail on the line omega = W + V beta of a moving load (EI fixed on each side
+    of beta = -W/V).
+
+    """
+    x0 = V**2
+    x1 = rhoI*x0
+    x2 = 2*V*W
+    x3 = -kGA
+    x4 = W**2
+    x5 = rhoI*x4
+    x6 = x3 + x5
+    x7 = EI*m1
+    _zero = np.zeros(np.broadcast(W, V, EI, m1, kGA, rhoI, N_a).shape, dtype=complex)
+    N = np.stack((_zero + (EI - x1), _zero + (-rhoI*x2), _zero + (-x6),))
+    D = np.stack((_zero + (EI*N_a + EI*kGA - N_a*x1 + V**4*m1*rhoI - kGA*x1 - x0*x7), _zero + (x2*(-N_a*rhoI - kGA*rhoI + 2*m1*rhoI*x0 - x7)), _zero + (N_a*kGA - N_a*x5 - kGA*m1*x0 - kGA*x5 + 6*m1*rhoI*x0*x4 - x4*x7), _zero + (m1*x2*(x3 + 2*x5)), _zero + (m1*x4*x6),))
+    return N, D
