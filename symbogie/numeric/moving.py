@@ -404,11 +404,13 @@ def _transfer_chunk(track: Track, W, V, H, offsets, rtol, slopes):
     row, a, b = initial_panels(W, V, B, d)
     smax = offsets[np.argmax(np.abs(offsets))]
 
-    def indicators(r, beta):
+    others = np.flatnonzero(shifts != 0)
+
+    def indicators(r, beta):  # every diagonal term and the source harmonic 0's row (its diagonal is E)
         K, g, pg, E = node_values(track, W[r] + V * beta, beta, shifts)
-        off = (K / d)[:, None] * pg[:, [H]] * g
+        off = (K / d)[:, None] * pg[:, [H]] * g[:, others]
         phase = np.exp(-1j * (beta[:, None] - TWO_PI * shifts[None, :] / d) * smax)
-        return np.concatenate([E, off, E * phase, off * phase], axis=1) / TWO_PI
+        return np.concatenate([E, off, E * phase, off * phase[:, others]], axis=1) / TWO_PI
 
     q = integrate_rows(indicators, row, a, b, W.size, rtol=0.0, atol=0.5 * tol)
     part = _assemble(track, W, V, shifts, offsets, q, B, slopes)
@@ -439,7 +441,9 @@ def _assemble(track: Track, W, V, shifts, offsets, q, B, slopes):
                 out[key][i, rows] += np.add.reduceat(ww[:, None] * E * ph * factor, first, axis=0) / TWO_PI
                 gkey = "Gamma" if key == "D" else "dGamma"
                 left = (ww * K / (TWO_PI * d))[:, None] * g * ph * factor  # receiver harmonic k
-                out[gkey][i, rows] += np.add.reduceat(left[:, :, None] * pg[:, None, :], first, axis=0)
+                prod = left[:, :, None] * pg[:, None, :]
+                prod[:, np.arange(J), np.arange(J)] = 0.0  # K psi ghat_k^2 is singular at ghat_k's poles; unused
+                out[gkey][i, rows] += np.add.reduceat(prod, first, axis=0)
     for i, s in enumerate(offsets):
         for j, k in enumerate(shifts):
             Wk, lo, hi = W + k * V * TWO_PI / d, -B - TWO_PI * k / d, B - TWO_PI * k / d
