@@ -73,6 +73,15 @@ MODULES = [
     "symbogie.sweep.runner",
     "symbogie.sweep.plotting",
     "symbogie.app.commands.sweep",
+    "symbogie.periodic",
+    "symbogie.analysis.periodic.results",
+    "symbogie.analysis.periodic.stationary",
+    "symbogie.analysis.periodic.moving",
+    "symbogie.analysis.periodic.harmonic_balance",
+    "symbogie.numeric.lattice",
+    "symbogie.numeric.moving",
+    "symbogie.numeric.quadrature",
+    "symbogie.symbolic.periodic",
 ]
 
 #: Parameter names that carry a physical quantity: the documentation must give
@@ -121,8 +130,19 @@ IMPLEMENTS_EQUATION = [
     "symbogie.analysis.dispersion.dispersion",
     "symbogie.analysis.dispersion.critical_speeds",
     "symbogie.analysis.dispersion.speed_sweep",
+    "symbogie.analysis.periodic.stationary.receptance",
+    "symbogie.analysis.periodic.stationary.dispersion",
+    "symbogie.analysis.periodic.moving.moving_receptance",
+    "symbogie.analysis.periodic.harmonic_balance.frf",
+    "symbogie.analysis.periodic.harmonic_balance.sleeper_passing",
+    "symbogie.numeric.lattice.lattice_sum",
+    "symbogie.numeric.lattice.stationary_receptance",
+    "symbogie.numeric.lattice.floquet",
+    "symbogie.numeric.moving.transfer_harmonics",
+    "symbogie.symbolic.periodic.wavenumber_receptance",
+    "symbogie.symbolic.periodic.lattice_sum",
 ]
-CITATION = re.compile(r"\beqs?\b\.?\s*\(?\d|notes sec|\bsec\.\s*\d|\.\. math::|:math:")
+CITATION = re.compile(r"\beqs?\b\.?\s*\(?\d|notes sec|\bsec\.\s*\d|\.\. math::|:math:|:eq:`eq-")
 
 #: Items known to be incomplete while their owners are still writing them, with
 #: the reason. Each is an expected failure (strict: once fixed, the entry must go).

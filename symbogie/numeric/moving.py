@@ -1,14 +1,14 @@
 """A harmonic load moving over a rail on discrete supports: the harmonic transfer integrals (NumPy only).
 
 A force ``F exp(i W t)`` at ``x' = x0 + V t`` makes a receiver riding at offset ``s`` from it move
-``F exp(i W t) sum_n a_n(s) exp(i n w_d t)``, ``w_d = 2 pi V / d`` (docs/periodic.md, :ref:`eq-moving-an`):
+``F exp(i W t) sum_n a_n(s) exp(i n w_d t)``, ``w_d = 2 pi V / d`` (docs/periodic.md, :eq:`eq-moving-an`):
 
     a_n(s) = delta_n0 g_mov(s) - exp(i 2 pi n x0 / d) / (2 pi d) int K_s ghat(beta) ghat(beta - 2 pi n/d)
              exp(-i (beta - 2 pi n/d) s) / (1 + K_s S(beta)) d beta,        omega = W + V beta .
 
 A force harmonic ``m`` (frequency ``W + m w_d``) shifts ``beta`` by ``2 pi m / d``, and ``S`` is periodic
 in ``beta`` at fixed ``omega``, so every entry of the harmonic-balance matrix at output frequency
-``W`` is an integral over ONE ``beta`` line with one denominator (:ref:`eq-harmonic-matrix`):
+``W`` is an integral over ONE ``beta`` line with one denominator (:eq:`eq-harmonic-matrix`):
 
     T_km(s) = delta_km D_k(s) - (1 - delta_km) exp(i 2 pi (k - m) x0 / d) Gamma_km(s),
     Gamma_km(s) = (1 / (2 pi d)) int K_s psi ghat_m ghat_k exp(-i beta_k s) d beta,
@@ -66,7 +66,7 @@ def lattice_sum_without(poles: lattice.RailPoles, beta, spacing: float, k: int) 
     """``S(beta) - ghat(beta - 2 pi k/d) / d`` without cancellation when that term is near its pole.
 
     Per pair, ``(A_p / (4 kappa_p)) [phi(u_- - k pi) - phi(u_+ - k pi)]`` with ``u_-+ = (beta -+ kappa_p) d/2``
-    and ``phi(v) = cot v - 1/v`` (the cotangent sum of :ref:`eq-lattice-sum` without its ``k``-th term).
+    and ``phi(v) = cot v - 1/v`` (the cotangent sum of :eq:`eq-lattice-sum` without its ``k``-th term).
 
     Parameters
     ----------
@@ -90,7 +90,7 @@ def lattice_sum_without(poles: lattice.RailPoles, beta, spacing: float, k: int) 
 
 
 def node_values(track: Track, omega, beta, shifts) -> tuple:
-    """The integrands' factors at points ``(beta, omega)`` of the moving-load line (:ref:`eq-harmonic-matrix`).
+    """The integrands' factors at points ``(beta, omega)`` of the moving-load line (:eq:`eq-harmonic-matrix`).
 
     Parameters
     ----------
@@ -303,7 +303,7 @@ def _scale(track: Track, W, x0: float) -> np.ndarray:
 
 
 def moving_harmonics(track: Track, W, V: float, x0: float, H: int, rtol: float) -> tuple:
-    """``a_n``, ``n = -H..H``, of a unit force ``exp(i W t)`` at ``x' = x0 + V t`` (:ref:`eq-moving-an`), ``V > 0``.
+    """``a_n``, ``n = -H..H``, of a unit force ``exp(i W t)`` at ``x' = x0 + V t`` (:eq:`eq-moving-an`), ``V > 0``.
 
     Parameters
     ----------
@@ -352,7 +352,7 @@ def moving_harmonics(track: Track, W, V: float, x0: float, H: int, rtol: float) 
 
 
 def transfer_harmonics(track: Track, W, V: float, H: int, offsets, rtol: float, slopes: bool = False) -> dict:
-    """The transfer integrals ``D_k(s)``, ``Gamma_km(s)`` for receiver offsets ``s`` (:ref:`eq-harmonic-matrix`).
+    """The transfer integrals ``D_k(s)``, ``Gamma_km(s)`` for receiver offsets ``s`` (:eq:`eq-harmonic-matrix`).
 
     Parameters
     ----------

@@ -8,17 +8,17 @@ the NumPy kernels that :mod:`symbogie.numeric.lattice` evaluates.
    :func:`symbogie.symbolic.derivation.builtin_spec`, no support) and, with fields
    ``~ exp(i (w t - k x'))``, its operator matrix ``L(k, w)``;
 2. :func:`wavenumber_receptance` -- ``ghat(k, w) = adj(L)_00 / det L``, a ratio of polynomials in
-   ``s = k^2`` (docs/periodic.md, :ref:`eq-ghat`);
+   ``s = k^2`` (docs/periodic.md, :eq:`eq-ghat`);
 3. :func:`support_stiffness` -- the dynamic stiffness ``K_s(w)`` at the top of one support's
-   spring/mass chain, by elimination of its masses (:ref:`eq-support-stiffness`);
+   spring/mass chain, by elimination of its masses (:eq:`eq-support-stiffness`);
 4. :func:`lattice_sum` -- the Poisson lattice sum ``S(b, w) = (1/d) sum_n ghat(b + 2 pi n/d, w)`` in
    closed form: partial fractions of ``ghat`` in ``s`` and the cotangent sum
-   ``sum_n 1/(z + n pi) = cot z`` (:ref:`eq-lattice-sum`); :func:`cotangent_pair_identity` is the
+   ``sum_n 1/(z + n pi) = cot z`` (:eq:`eq-lattice-sum`); :func:`cotangent_pair_identity` is the
    trigonometric step, which SymPy proves;
 5. :func:`floquet_polynomial` -- ``1 + K_s S = 0`` as a polynomial in ``c = cos(b d)``
-   (:ref:`eq-floquet`);
+   (:eq:`eq-floquet`);
 6. :func:`moving_load_harmonic` -- the moving-load amplitude ``a_n`` as an integral over the
-   wavenumber ``beta`` (:ref:`eq-moving-an`).
+   wavenumber ``beta`` (:eq:`eq-moving-an`).
 
 Symbols: ``k`` wavenumber [1/m], ``s = k^2``, ``b`` Floquet (Bloch) wavenumber [1/m], ``beta`` the
 moving load's wavenumber [1/m], ``d`` spacing [m], ``omega`` circular frequency [rad/s] (fixed
@@ -99,7 +99,7 @@ def rail_operator(rail) -> tuple:
     """The free rail's fixed-frame equations and its operator matrix ``L(k, w)`` (no support).
 
     The rail's equations of :func:`symbogie.symbolic.derivation.builtin_spec` with the
-    support spring removed (docs/periodic.md, :ref:`eq-ghat`): Euler-Bernoulli
+    support spring removed (docs/periodic.md, :eq:`eq-ghat`): Euler-Bernoulli
     ``m1 w_tt + EI w'''' - N_a w'' = q``; Timoshenko ``m1 w_tt - kGA (w'' - psi') - N_a w'' = q``,
     ``rhoI psi_tt - EI psi'' - kGA (w' - psi) = 0``. With every field ``~ exp(i (w t - k x'))``
     they become ``L(k, w) A = (Q, 0, ...)``.
@@ -136,7 +136,7 @@ def rail_operator(rail) -> tuple:
 
 @cache
 def wavenumber_receptance(rail) -> tuple:
-    """The free rail's wavenumber receptance ``ghat(k, w) = N(s) / D(s)``, ``s = k^2`` (:ref:`eq-ghat`).
+    """The free rail's wavenumber receptance ``ghat(k, w) = N(s) / D(s)``, ``s = k^2`` (:eq:`eq-ghat`).
 
     Cramer's rule on :func:`rail_operator`: ``ghat = adj(L)_00 / det L``. Euler-Bernoulli:
     ``ghat = 1 / (EI k^4 + N_a k^2 - m1 w^2)``; Timoshenko ``ghat = B / ((kGA k^2 + N_a k^2 - m1 w^2) B
@@ -170,7 +170,7 @@ def support_stiffness(chain) -> sp.Expr:
     The chain's equations of :func:`symbogie.symbolic.derivation.builtin_spec` at one point (no
     ``x'`` dependence, no rail): spring ``j`` (``kj`` [N/m], ``cj`` [N s/m]) between node ``j`` and
     node ``j+1``, point mass ``m(j+1)`` [kg], the last spring to rigid ground. With ``exp(i w t)``
-    the force needed at the top is ``K_s`` times its displacement (:ref:`eq-support-stiffness`):
+    the force needed at the top is ``K_s`` times its displacement (:eq:`eq-support-stiffness`):
     for ``'SMS'``, ``K_s = Kp (Kb - w^2 m2) / (Kp + Kb - w^2 m2)``, ``Kp = k1 + i w c1``,
     ``Kb = k2 + i w c2``.
 
@@ -203,7 +203,7 @@ def support_stiffness(chain) -> sp.Expr:
 
 
 def lattice_sum(rail=None) -> sp.Expr:
-    """The Poisson lattice sum ``S(b, w) = (1/d) sum_n ghat(b + 2 pi n / d, w)`` in closed form (:ref:`eq-lattice-sum`).
+    """The Poisson lattice sum ``S(b, w) = (1/d) sum_n ghat(b + 2 pi n / d, w)`` in closed form (:eq:`eq-lattice-sum`).
 
     With partial fractions of ``ghat`` in ``s = k^2``, ``ghat = sum_p A_p / (k^2 - s_p)`` over the
     roots ``s_p`` of ``D(s)`` (``A_p = N(s_p) / D'(s_p)``), and per pair ``kappa_p = sqrt(s_p)``,
@@ -249,7 +249,7 @@ def cotangent_pair_identity() -> tuple:
 
     ``(1/d) sum_n 1/((b_n)^2 - kappa^2)`` with ``b_n = b + 2 pi n/d`` is, by the cotangent sum,
     ``(1/(4 kappa)) [cot((b - kappa) d/2) - cot((b + kappa) d/2)]``; this equals
-    ``sin(kappa d) / (2 kappa (cos kappa d - cos b d))`` (:ref:`eq-lattice-sum`).
+    ``sin(kappa d) / (2 kappa (cos kappa d - cos b d))`` (:eq:`eq-lattice-sum`).
 
     Returns
     -------
@@ -266,7 +266,7 @@ def cotangent_pair_identity() -> tuple:
 
 
 def floquet_polynomial(n_pairs: int = 2) -> sp.Expr:
-    """``1 + K_s S = 0`` multiplied out: a polynomial of degree ``P`` in ``c = cos(b d)`` (:ref:`eq-floquet`).
+    """``1 + K_s S = 0`` multiplied out: a polynomial of degree ``P`` in ``c = cos(b d)`` (:eq:`eq-floquet`).
 
     With ``alpha_p = A_p sin(kappa_p d) / (2 kappa_p)`` and ``gamma_p = cos(kappa_p d)``,
     ``S = sum_p alpha_p / (gamma_p - c)``, so the free waves of the periodic track solve
@@ -295,7 +295,7 @@ def floquet_polynomial(n_pairs: int = 2) -> sp.Expr:
 
 
 def moving_load_harmonic() -> sp.Expr:
-    """The amplitude ``a_n`` of a moving harmonic load as an integral over ``beta`` (:ref:`eq-moving-an`).
+    """The amplitude ``a_n`` of a moving harmonic load as an integral over ``beta`` (:eq:`eq-moving-an`).
 
     A force ``F exp(i W t)`` at ``x' = x0 + V t`` makes the rail under it move
     ``u(t) = F exp(i W t) sum_n a_n exp(i 2 pi n V t / d)`` with

@@ -4,7 +4,7 @@ The wheels pass a support every ``d / V`` seconds, so the track they see is peri
 a contact force at ``W`` moves the rail at ``W + n w_d`` (``w_d = 2 pi V / d``) too. With the contact
 forces ``Q_{j,m}`` at ``W + m w_d``, ``|m| <= H`` (wheel ``j`` at ``x' = x0 - a_j + V t``), the rail under
 wheel ``i`` at ``W + k w_d`` is ``sum_{j,m} A^{ij}_{km} Q_{j,m}`` with ``A^{ij}_{km} = a_{k-m}(W + m w_d)`` of
-a load at ``x0 - a_j`` received at offset ``a_j - a_i`` (:ref:`eq-harmonic-balance`), and the wheels close
+a load at ``x0 - a_j`` received at offset ``a_j - a_i`` (:eq:`eq-harmonic-balance`), and the wheels close
 the system as in the continuous FRF:
 
 .. math::
@@ -44,7 +44,7 @@ def _model(model) -> Model:
 
 
 def track_blocks(model: Model, W, H: int, x0: float, rtol: float, slopes: bool = False):
-    """The track's harmonic receptance matrix ``A`` of the wheels at frequencies ``W`` (:ref:`eq-harmonic-balance`).
+    """The track's harmonic receptance matrix ``A`` of the wheels at frequencies ``W`` (:eq:`eq-harmonic-balance`).
 
     Parameters
     ----------
@@ -131,7 +131,7 @@ def _truncated(H: int, Hs: int, nw: int) -> np.ndarray:
 
 
 def frf(model, frequency_hz, load_position=0.0, *, harmonics=None, rtol=DEFAULT_RTOL) -> PeriodicFRF:
-    """Wheel/rail response to harmonic roughness on discrete supports, by harmonic balance (:ref:`eq-harmonic-balance`).
+    """Wheel/rail response to harmonic roughness on discrete supports, by harmonic balance (:eq:`eq-harmonic-balance`).
 
     Roughness ``r(x') = r0 exp(i 2 pi f x' / V)``: wheel ``i`` meets ``r0 exp(i 2 pi f t) exp(-i 2 pi f a_i / V)``
     (phase zero at the leading wheel), the leading wheel being at ``x' = load_position`` (from support 0)
@@ -236,7 +236,7 @@ def sleeper_passing(model, harmonics=3, load_position=0.0, *, rtol=DEFAULT_RTOL)
     Passing a support every ``d / V`` seconds, the wheels see a stiffness periodic in time: even on a
     smooth rail the contact force of wheel ``i`` is ``P_i(t) = sum_n P_{i,n} exp(i 2 pi n V t / d)``, two
     sided, ``P_{i,-n} = conj(P_{i,n})``, ``P_{i,0}`` its static load (the parametric excitation,
-    :ref:`eq-sleeper-passing`). At ``t = 0`` the leading wheel is at ``x' = load_position``.
+    :eq:`eq-sleeper-passing`). At ``t = 0`` the leading wheel is at ``x' = load_position``.
 
     Parameters
     ----------

@@ -1,7 +1,7 @@
 """A harmonic load moving over a rail on discrete supports: the amplitudes ``a_n`` (docs/periodic.md).
 
 For a force ``F exp(i 2 pi f t)`` at ``x' = x0 + V t`` (``x0`` from support 0 at ``t = 0``), the rail
-under the load moves ``u(t) = F exp(i 2 pi f t) sum_n a_n exp(i 2 pi n V t / d)`` (:ref:`eq-moving-an`).
+under the load moves ``u(t) = F exp(i 2 pi f t) sum_n a_n exp(i 2 pi n V t / d)`` (:eq:`eq-moving-an`).
 """
 
 from __future__ import annotations
@@ -87,7 +87,7 @@ def check_speed_on_sleepers(name: str, speed, track) -> float:
     name : str
         The field (``'speed'``, ``'vehicle.speed'``).
     speed : object
-        The speed.
+        The speed ``V`` [m/s].
     track : Track
         On discrete supports.
 
@@ -112,7 +112,7 @@ def moving_receptance(track, frequency_hz, speed, load_position=0.0, harmonics=3
 
     For a force ``F exp(i 2 pi f t)`` at ``x' = x0 + V t`` (``x0 = load_position`` from support 0 at
     ``t = 0``), the rail under the load moves ``u(t) = F exp(i 2 pi f t) sum_n a_n exp(i 2 pi n V t / d)``
-    (docs/periodic.md, :ref:`eq-moving-an`): ``|a_n|`` does not depend on ``x0``, which enters as the
+    (docs/periodic.md, :eq:`eq-moving-an`): ``|a_n|`` does not depend on ``x0``, which enters as the
     phase ``exp(+i 2 pi n x0 / d)``. At ``V = 0``, ``a_0 = G(x0, x0)`` (the stationary receptance) and
     ``a_n = 0`` for ``n != 0``; as ``V -> 0+`` the ``a_n`` tend instead to the Fourier coefficients of
     ``G(x, x)`` over a bay (the load passes the supports slowly), see the docs.

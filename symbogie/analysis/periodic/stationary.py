@@ -1,6 +1,6 @@
 """A track on discrete supports at rest: the stationary receptance and the free (Floquet) waves.
 
-The closed forms of docs/periodic.md (:ref:`eq-stationary`, :ref:`eq-floquet`) evaluated by
+The closed forms of docs/periodic.md (:eq:`eq-stationary`, :eq:`eq-floquet`) evaluated by
 :mod:`symbogie.numeric.lattice`.
 """
 
@@ -87,7 +87,7 @@ def receptance(model, frequency_hz, x, load_position: float = 0.0, speed=None) -
 
     The rail at ``x`` under a unit harmonic force at ``x0``, both measured from support 0 (supports
     at ``x = j d``; ``x0 = 0`` over a support, ``d/2`` at midspan). Closed form of docs/periodic.md
-    (:ref:`eq-stationary`): the support displacements are geometric in the support index, so no
+    (:eq:`eq-stationary`): the support displacements are geometric in the support index, so no
     quadrature is needed; ``G(x + d, x0 + d) = G(x, x0) = G(x0, x)``.
 
     Parameters
@@ -135,7 +135,7 @@ def _propagating(track: Track, f: np.ndarray) -> np.ndarray:
 def stop_bands(track: Track, fmax: float, fmin: float = 0.0) -> tuple:
     """The stop bands [Hz] of the undamped track between ``fmin`` and ``fmax``: no wave propagates.
 
-    The number of propagating Floquet waves (a root ``c = cos(b d)`` of :ref:`eq-floquet` real in
+    The number of propagating Floquet waves (a root ``c = cos(b d)`` of :eq:`eq-floquet` real in
     ``[-1, 1]``) is scanned on a logarithmic grid (``SCAN_PER_OCTAVE`` per octave from 1 Hz) and each
     change is bisected to ``EDGE_RTOL``.
 
@@ -183,7 +183,7 @@ def stop_bands(track: Track, fmax: float, fmin: float = 0.0) -> tuple:
 def pinned_pinned_frequency(track: Track) -> float:
     """The pinned-pinned frequency [Hz]: the undamped free rail's lowest wave of wavenumber ``pi/d``.
 
-    The root in ``w`` of ``D((pi/d)^2, w) = 0`` (:ref:`eq-ghat`; the wave has nodes at every
+    The root in ``w`` of ``D((pi/d)^2, w) = 0`` (:eq:`eq-ghat`; the wave has nodes at every
     support, so the supports do not enter): for an Euler-Bernoulli rail without axial force
     ``(pi / (2 d^2)) sqrt(EI / m1)``; lower for a Timoshenko rail. Found on a logarithmic scan from
     1 Hz to 1 MHz and bisected to full precision.
@@ -225,7 +225,7 @@ def pinned_pinned_frequency(track: Track) -> float:
 
 
 def dispersion(track, frequency_hz) -> FloquetDispersion:
-    """The free (Floquet) waves of a track on discrete supports at each frequency (:ref:`eq-floquet`).
+    """The free (Floquet) waves of a track on discrete supports at each frequency (:eq:`eq-floquet`).
 
     A free wave has ``w(x + d) = exp(-i b d) w(x)``: ``cos(b d)`` is a root of ``1 + K_s S = 0``,
     a polynomial in ``cos(b d)`` (degree 2 for the built-in rails). Each wave's wavenumber in the
