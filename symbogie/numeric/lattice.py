@@ -416,8 +416,13 @@ def support_stiffness(track: Track, omega) -> np.ndarray:
         ``K_s``; e.g. ``Kp (Kb - w^2 m2) / (Kp + Kb - w^2 m2)`` for pad, sleeper, ballast.
     """
     omega = np.asarray(omega, dtype=float)
-    values = [v for f, v in zip(track.parameter_fields(), track.parameter_values()) if f.startswith("support")]
-    return support_kernel(track.topology).stiffness(omega + 0j, *values)
+    return support_kernel(track.topology).stiffness(omega + 0j, *_support_values(track))
+
+
+@cache
+def _support_values(track: Track) -> tuple:
+    """The chain's values in the support kernel's argument order (cached per track)."""
+    return tuple(v for f, v in zip(track.parameter_fields(), track.parameter_values()) if f.startswith("support"))
 
 
 # ------------------------------------------------------------------ lattice sums
@@ -461,9 +466,10 @@ def lattice_sum(poles: RailPoles, b, spacing: float) -> np.ndarray:
     complex ndarray, shape (n,)
         ``S`` [m/N].
     """
-    q = np.exp(-1j * poles.kappa * spacing)
-    cb = np.cos(np.asarray(b, dtype=float) * spacing)
-    terms = poles.A * (1.0 - q * q) / (2j * poles.kappa * (1.0 + q * q - 2.0 * q * cb))
+    q = np.exp(-1j * spacing * poles.kappa)
+    q2 = q * q
+    cb = np.cos(spacing * np.asarray(b, dtype=float))
+    terms = (poles.A * (1.0 - q2)) / ((2j * poles.kappa) * ((1.0 + q2) - (2.0 * cb) * q))
     return terms.sum(axis=0)
 
 

@@ -187,7 +187,7 @@ def _at(coeffs, x):
 def expint_e1(z) -> np.ndarray:
     """The exponential integral ``E1(z) = int_z^inf exp(-u)/u du`` (principal branch) for complex ``z``.
 
-    The power series for ``|z| < 1.5``, else the continued fraction (modified Lentz, 120 terms).
+    The power series for ``|z| < 1.5``, else the continued fraction (modified Lentz, to full precision).
 
     Parameters
     ----------
@@ -207,17 +207,20 @@ def expint_e1(z) -> np.ndarray:
         term = term * (-zs) / k
         acc = acc + term / k
     series = -EULER_GAMMA - np.log(zs) - acc
-    zb = np.where(small, 2.0, z)
+    zb = np.where(small, 20j, z)  # a placeholder where the series is used: the fraction converges fast there
     b = zb + 1.0
     c = np.full_like(zb, 1e300)
     dd = 1.0 / b
     h = dd
-    for i in range(1, 120):
+    for i in range(1, 200):  # modified Lentz; converges in a few terms for large |z|
         an = -float(i * i)
         b = b + 2.0
         dd = 1.0 / (an * dd + b)
         c = b + an / c
-        h = h * c * dd
+        step = c * dd
+        h = h * step
+        if np.all(np.abs(step - 1.0) < 1e-15):
+            break
     return np.where(small, series, h * np.exp(-zb))
 
 
@@ -279,15 +282,24 @@ def free_tail(track: Track, W, V: float, lo, hi, s=0.0, slope: bool = False) -> 
     """
     W, lo, hi = (np.atleast_1d(np.asarray(v, dtype=float)) for v in (W, lo, hi))
     s = np.broadcast_to(np.asarray(s, dtype=float), W.shape)[None]
+    return _tails((_line_poles(track, W, V, 1.0), _line_poles(track, W, V, -1.0)), W, V, lo, hi, s, slope)
+
+
+def _tails(lines, W, V, lo, hi, s, slope):
+    """:func:`free_tail` for given line poles (``plus``, ``minus``), offsets ``s`` (1, n)."""
+    plus, minus = lines
     bb = -W / V
-    plus, minus = _line_poles(track, W, V, 1.0), _line_poles(track, W, V, -1.0)
     mid_r, mid_l = np.maximum(bb, hi), np.minimum(bb, lo)
-    right = np.where(bb <= hi, _ray(plus, hi, s, True, slope),
-                     _ray(minus, hi, s, True, slope) - _ray(minus, mid_r, s, True, slope)
-                     + _ray(plus, mid_r, s, True, slope))
-    left = np.where(bb >= lo, _ray(minus, lo, s, False, slope),
-                    _ray(plus, lo, s, False, slope) - _ray(plus, mid_l, s, False, slope)
-                    + _ray(minus, mid_l, s, False, slope))
+    right = _ray(plus, mid_r, s, True, slope)  # beyond -W/V (if it lies on the ray) omega > 0
+    inner = bb > hi  # the segment [hi, -W/V] has omega < 0
+    if inner.any():
+        seg = _ray(minus, hi, s, True, slope) - _ray(minus, mid_r, s, True, slope)
+        right = right + np.where(inner, seg, 0.0)
+    left = _ray(minus, mid_l, s, False, slope)
+    inner = bb < lo
+    if inner.any():
+        seg = _ray(plus, lo, s, False, slope) - _ray(plus, mid_l, s, False, slope)
+        left = left + np.where(inner, seg, 0.0)
     return right + left
 
 
@@ -405,51 +417,59 @@ def _transfer_chunk(track: Track, W, V, H, offsets, rtol, slopes):
     smax = offsets[np.argmax(np.abs(offsets))]
 
     others = np.flatnonzero(shifts != 0)
+    shift_phase = np.exp(1j * TWO_PI * shifts * smax / d)
 
     def indicators(r, beta):  # every diagonal term and the source harmonic 0's row (its diagonal is E)
         K, g, pg, E = node_values(track, W[r] + V * beta, beta, shifts)
         off = (K / d)[:, None] * pg[:, [H]] * g[:, others]
-        phase = np.exp(-1j * (beta[:, None] - TWO_PI * shifts[None, :] / d) * smax)
-        return np.concatenate([E, off, E * phase, off * phase[:, others]], axis=1) / TWO_PI
+        phase = np.exp(-1j * smax * beta)[:, None] * shift_phase[None, :]  # exp(-i beta_k s_max)
+        f = np.concatenate([E, off, E * phase, off * phase[:, others]], axis=1) / TWO_PI
+        return f, np.concatenate([K[:, None], g, pg, E], axis=1)
 
-    q = integrate_rows(indicators, row, a, b, W.size, rtol=0.0, atol=0.5 * tol)
+    q = integrate_rows(indicators, row, a, b, W.size, rtol=0.0, atol=0.5 * tol, store=True)
     part = _assemble(track, W, V, shifts, offsets, q, B, slopes)
     part["error"] = q.error + 0.25 * tol
     return part
 
 
 def _assemble(track: Track, W, V, shifts, offsets, q, B, slopes):
-    """Every D_k(s), Gamma_km(s) (and their s-derivatives) from the final nodes of the adaptive quadrature."""
+    """Every D_k(s), Gamma_km(s) (and their s-derivatives) from the final nodes' stored values."""
     d = float(track.spacing)
     J = shifts.size
     r, x, w = q.nodes()
     order = np.argsort(r, kind="stable")
-    r, x, w = r[order], x[order], w[order]
+    r, x, w, data = r[order], x[order], w[order], q.data[order]
     names = ["D", "Gamma"] + (["dD", "dGamma"] if slopes else [])
     out = {n: np.zeros((offsets.size, W.size) + ((J,) if n.endswith("D") else (J, J)), dtype=complex)
            for n in names}
     chunk = 20000
+    ns = offsets.size
+    kphase = np.exp(1j * TWO_PI * shifts[None, :] * offsets[:, None] / d)  # exp(+i 2 pi k s/d), (n_s, J)
     for start in range(0, x.size, chunk):
-        rr, xx, ww = r[start:start + chunk], x[start:start + chunk], w[start:start + chunk]
-        K, g, pg, E = node_values(track, W[rr] + V * xx, xx, shifts)
+        sl = slice(start, start + chunk)
+        rr, xx, ww, dd = r[sl], x[sl], w[sl], data[sl]
+        K, g, pg, E = dd[:, 0], dd[:, 1:J + 1], dd[:, J + 1:2 * J + 1], dd[:, 2 * J + 1:]
+        ph = np.exp(-1j * xx[:, None] * offsets[None, :])[:, :, None] * kphase[None]  # exp(-i beta_k s), (n, n_s, J)
         bk = xx[:, None] - TWO_PI * shifts[None, :] / d
         first = np.flatnonzero(np.r_[True, rr[1:] != rr[:-1]])
-        rows = rr[first]
+        ends = np.r_[first[1:], rr.size]
+        terms = (("D", "Gamma", ph),) + ((("dD", "dGamma", ph * (-1j * bk)[:, None, :]),) if slopes else ())
+        for dkey, gkey, weight in terms:
+            out[dkey][:, rr[first]] += np.moveaxis(np.add.reduceat((ww[:, None, None] * E[:, None, :]) * weight,
+                                                                   first, axis=0), 1, 0) / TWO_PI
+            left = ((ww * K / (TWO_PI * d))[:, None, None] * g[:, None, :] * weight).reshape(rr.size, ns * J)
+            for a0, a1, row_id in zip(first, ends, rr[first]):  # receiver harmonic k, source m: BLAS per row
+                out[gkey][:, row_id] += (left[a0:a1].T @ pg[a0:a1]).reshape(ns, J, J)
+    for key in ("Gamma", "dGamma") if slopes else ("Gamma",):
+        out[key][..., np.arange(J), np.arange(J)] = 0.0  # K psi ghat_k^2 is singular at ghat_k's poles; unused
+    for j, k in enumerate(shifts):  # the free rail beyond the quadrature, each shift's poles once
+        Wk, lo, hi = W + k * V * TWO_PI / d, -B - TWO_PI * k / d, B - TWO_PI * k / d
+        lines = (_line_poles(track, Wk, V, 1.0), _line_poles(track, Wk, V, -1.0))
         for i, s in enumerate(offsets):
-            ph = np.exp(-1j * bk * s)
-            for key, factor in (("D", 1.0), ("dD", -1j * bk)) if slopes else (("D", 1.0),):
-                out[key][i, rows] += np.add.reduceat(ww[:, None] * E * ph * factor, first, axis=0) / TWO_PI
-                gkey = "Gamma" if key == "D" else "dGamma"
-                left = (ww * K / (TWO_PI * d))[:, None] * g * ph * factor  # receiver harmonic k
-                prod = left[:, :, None] * pg[:, None, :]
-                prod[:, np.arange(J), np.arange(J)] = 0.0  # K psi ghat_k^2 is singular at ghat_k's poles; unused
-                out[gkey][i, rows] += np.add.reduceat(prod, first, axis=0)
-    for i, s in enumerate(offsets):
-        for j, k in enumerate(shifts):
-            Wk, lo, hi = W + k * V * TWO_PI / d, -B - TWO_PI * k / d, B - TWO_PI * k / d
-            out["D"][i, :, j] += free_tail(track, Wk, V, lo, hi, s) / TWO_PI
+            sa = np.full((1, W.size), s)
+            out["D"][i, :, j] += _tails(lines, Wk, V, lo, hi, sa, False) / TWO_PI
             if slopes:
-                out["dD"][i, :, j] += free_tail(track, Wk, V, lo, hi, s, slope=True) / TWO_PI
+                out["dD"][i, :, j] += _tails(lines, Wk, V, lo, hi, sa, True) / TWO_PI
     return out
 
 

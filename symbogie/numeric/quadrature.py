@@ -2,9 +2,9 @@
 
 Each *row* (one output frequency, say) has its own integrand, a vector of ``n_out`` complex
 values per point, over a union of panels. All panels of all rows are evaluated together as one
-flat batch of 15-point Kronrod nodes (the 7-point Gauss rule is embedded); a panel whose error
-estimate exceeds its share of the row's tolerance is bisected, the others are kept, until every
-row meets ``max(atol, rtol * max_j |I_j|)`` or a limit is hit. The error estimate of a panel is
+flat batch of 15-point Kronrod nodes (the 7-point Gauss rule is embedded); in every row that misses
+its tolerance ``max(atol, rtol * max_j |I_j|)`` the worst panels, the fewest whose errors add up to
+the excess, are bisected, until every row meets it or a limit is hit. The error estimate of a panel is
 QUADPACK's (Piessens et al., *QUADPACK*, Springer 1983, sec. 2.2.3): ``|K15 - G7|`` scaled as
 ``resasc min(1, (200 |K15 - G7| / resasc)^1.5)``, taken over the largest output.
 """
@@ -49,12 +49,16 @@ class Quadrature:
         Whether the row met its tolerance.
     panels : tuple of ndarray
         ``(row, a, b)`` of the final panels (each row's union), for re-use of the nodes.
+    data : ndarray or None
+        With ``store``: what ``evaluate`` returned beside the integrand at the final panels' nodes,
+        shape (15 n_panels, ...), in the order of :meth:`nodes`.
     """
 
     integral: np.ndarray
     error: np.ndarray
     converged: np.ndarray
     panels: tuple
+    data: np.ndarray | None = None
 
     def nodes(self):
         """The final Kronrod nodes: ``(row, x, weight)`` flat arrays (15 per panel)."""
@@ -66,7 +70,7 @@ class Quadrature:
 
 
 def integrate_rows(evaluate, row, a, b, n_rows: int, rtol: float, atol=0.0, max_iter: int = 60,
-                   max_panels: int = 200_000) -> Quadrature:
+                   max_panels: int = 200_000, store: bool = False) -> Quadrature:
     """Integrate vector-valued integrands of many rows over their panels, adaptively and all at once.
 
     Parameters
@@ -85,6 +89,9 @@ def integrate_rows(evaluate, row, a, b, n_rows: int, rtol: float, atol=0.0, max_
         Most bisection rounds. Default 60.
     max_panels : int, optional
         Most panels in flight at once; beyond, refinement stops (the rows are reported unconverged).
+    store : bool, optional
+        ``evaluate`` returns ``(f, data)``: per-point data (n, ...) kept for the final panels'
+        nodes (:attr:`Quadrature.data`), so that they need not be evaluated again. Default False.
 
     Returns
     -------
@@ -97,9 +104,10 @@ def integrate_rows(evaluate, row, a, b, n_rows: int, rtol: float, atol=0.0, max_
     done_I = None
     done_E = np.zeros(n_rows)
     kept = [[], [], []]
+    kept_data = []
     converged = np.zeros(n_rows, dtype=bool)
     for it in range(max_iter):
-        K, G, scale = _panel_rules(evaluate, row, a, b)
+        K, G, scale, data = _panel_rules(evaluate, row, a, b, store)
         if done_I is None:
             done_I = np.zeros((n_rows, K.shape[1]), dtype=complex)
         diff = np.abs(K - G).max(axis=1)
@@ -111,11 +119,7 @@ def integrate_rows(evaluate, row, a, b, n_rows: int, rtol: float, atol=0.0, max_
         np.add.at(total_E, row, err)
         tol = np.maximum(atol, rtol * np.abs(total_I).max(axis=1))
         converged = total_E <= tol
-        width = b - a
-        row_width = np.zeros(n_rows)
-        np.add.at(row_width, row, width)
-        share = tol[row] * width / np.maximum(row_width[row], 1e-300)
-        split = (~converged[row]) & (err > 0.5 * share)
+        split = _worst(row, err, total_E, tol, converged)
         if not split.any() or row.size + split.sum() > max_panels or it == max_iter - 1:
             break
         keep = ~split
@@ -123,22 +127,50 @@ def integrate_rows(evaluate, row, a, b, n_rows: int, rtol: float, atol=0.0, max_
         np.add.at(done_E, row[keep], err[keep])
         for lst, arr in zip(kept, (row[keep], a[keep], b[keep])):
             lst.append(arr)
+        if store:
+            kept_data.append(data[keep].reshape((-1,) + data.shape[2:]))
         mid = 0.5 * (a[split] + b[split])
         row = np.concatenate([row[split], row[split]])
         a, b = np.concatenate([a[split], mid]), np.concatenate([mid, b[split]])
     for lst, arr in zip(kept, (row, a, b)):
         lst.append(arr)
     panels = tuple(np.concatenate(lst) for lst in kept)
-    return Quadrature(total_I, total_E, converged, panels)
+    if store:
+        kept_data.append(data.reshape((-1,) + data.shape[2:]))
+    return Quadrature(total_I, total_E, converged, panels, np.concatenate(kept_data) if store else None)
 
 
-def _panel_rules(evaluate, row, a, b):
-    """The 15-point Kronrod and 7-point Gauss integrals of every panel, and QUADPACK's resasc."""
+def _worst(row, err, total_E, tol, converged):
+    """In each unconverged row, the fewest panels (the worst first) whose errors add up to the row's excess.
+
+    Their bisection is expected to remove their error (a Kronrod panel's error falls by orders of
+    magnitude when halved), so the row's estimate then falls below half its tolerance.
+    """
+    order = np.lexsort((-err, row))  # by row, then by error descending
+    r, e = row[order], err[order]
+    first = np.r_[0, np.flatnonzero(r[1:] != r[:-1]) + 1]
+    csum = np.cumsum(e)
+    before = np.repeat(csum[first] - e[first], np.diff(np.r_[first, r.size]))  # sum before each row's start
+    running = csum - before - e  # the row's error in the panels ranked above this one
+    excess = total_E[r] - 0.5 * tol[r]
+    pick = (~converged[r]) & (running < excess) & (e > 0)
+    out = np.zeros(row.size, dtype=bool)
+    out[order] = pick
+    return out
+
+
+def _panel_rules(evaluate, row, a, b, store):
+    """The 15-point Kronrod and 7-point Gauss integrals of every panel, QUADPACK's resasc, the stored data."""
     half = 0.5 * (b - a)
     x = (0.5 * (a + b))[:, None] + half[:, None] * KRONROD_NODES[None, :]
-    f = evaluate(np.repeat(row, 15), x.ravel()).reshape(row.size, 15, -1)
+    f = evaluate(np.repeat(row, 15), x.ravel())
+    data = None
+    if store:
+        f, data = f
+        data = data.reshape((row.size, 15) + data.shape[1:])
+    f = f.reshape(row.size, 15, -1)
     K = np.einsum("pjk,j->pk", f, KRONROD_WEIGHTS) * half[:, None]
     G = np.einsum("pjk,j->pk", f, GAUSS_WEIGHTS) * half[:, None]
     mean = K / np.where(half == 0, 1.0, 2.0 * half)[:, None]
     resasc = np.einsum("pjk,j->pk", np.abs(f - mean[:, None, :]), KRONROD_WEIGHTS) * half[:, None]
-    return K, G, resasc.max(axis=1)
+    return K, G, resasc.max(axis=1), data

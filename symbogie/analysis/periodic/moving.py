@@ -25,7 +25,7 @@ TWO_PI = 2.0 * math.pi
 #: about a decade each on ballasted track, so 16 is far beyond what any result needs.
 MAX_HARMONICS = 16
 #: Default tolerance of the wavenumber integrals, relative to ``|G(x0, x0)|`` at rest.
-DEFAULT_RTOL = 1e-8
+DEFAULT_RTOL = 1e-6
 
 
 def check_harmonics(name: str, value, minimum: int = 0) -> int:
