@@ -314,7 +314,7 @@ def _scale(track: Track, W, x0: float) -> np.ndarray:
     return np.abs(lattice.stationary_receptance(track, w, np.array([x0]), x0)[:, 0])
 
 
-def moving_harmonics(track: Track, W, V: float, x0: float, H: int, rtol: float) -> tuple:
+def moving_harmonics(track: Track, W, V: float, x0: float, H: int, rtol: float, beta_max=None) -> tuple:
     """``a_n``, ``n = -H..H``, of a unit force ``exp(i W t)`` at ``x' = x0 + V t`` (:eq:`eq-moving-an`), ``V > 0``.
 
     Parameters
@@ -331,6 +331,9 @@ def moving_harmonics(track: Track, W, V: float, x0: float, H: int, rtol: float) 
         Highest harmonic, >= 0.
     rtol : float
         Tolerance relative to ``|G(x0, x0)|`` at rest.
+    beta_max : float, optional
+        Integrate the support correction over ``|beta| <= beta_max`` [1/m] only (the free rail's
+        term still over all ``beta``), instead of the automatic truncation: for checks.
 
     Returns
     -------
@@ -347,7 +350,7 @@ def moving_harmonics(track: Track, W, V: float, x0: float, H: int, rtol: float) 
     for start in range(0, W.size, ROW_CHUNK):
         Wc = W[start:start + ROW_CHUNK]
         tol = rtol * _scale(track, Wc, x0)
-        B = truncation(track, Wc, V, H, 0.25 * tol * TWO_PI * d)
+        B = truncation(track, Wc, V, H, 0.25 * tol * TWO_PI * d) if beta_max is None else np.full(Wc.size, beta_max)
         row, a, b = initial_panels(Wc, V, B, d)
 
         def evaluate(r, beta, Wc=Wc):

@@ -27,35 +27,58 @@ EB = Track(Rail(6.38043e6, 60.2, axial_force=-1.0e6, loss_factor=0.02), CHAIN, s
 class _Reference:
     """a_n of docs/periodic.md by mpmath's quadrature (its float context ``fp``, 15 digits).
 
-    The free rail, K_s and S = (1/d) sum_n ghat(b + 2 pi n/d) are written out here; the lattice
-    sum is summed directly over |n| <= 30, and beyond by its leading term 1/(EI* k^4) summed with
-    the Hurwitz zeta function; the remainder is O(k^-6) and below 1e-13 of S here. For n = 0 the free
-    rail's own term and its support correction are integrated together, ghat_0 (1 - (K_s/d) ghat_0 psi),
+    The free rail (Euler-Bernoulli or Timoshenko), K_s and S = (1/d) sum_n ghat(b + 2 pi n/d) are
+    written out here; the lattice sum is summed directly over |n| <= 30, and beyond by the first
+    terms of ghat's expansion, alpha/k^2 + beta4/k^4 + beta6/k^6, summed with the Hurwitz zeta
+    function; the remainder is O(k^-8) and below 1e-14 of S here. For n = 0 the free rail's own
+    term and its support correction are integrated together, ghat_0 (1 - (K_s/d) ghat_0 psi),
     finite at ghat_0's poles.
     """
 
     def __init__(self, track, W, V, M=30):
         self.ctx = mp.fp
         self.r, self.d, self.W, self.V, self.M = track.rail, track.spacing, W, V, M
-        self.kp, self.cp = CHAIN[0].stiffness, CHAIN[0].damping
-        self.ms, self.kb, self.cb = CHAIN[1].mass, CHAIN[2].stiffness, CHAIN[2].damping
+        ch = track.support
+        self.kp, self.cp = ch[0].stiffness, ch[0].damping
+        self.ms, self.kb, self.cb = ch[1].mass, ch[2].stiffness, ch[2].damping
         self.cache = {}
 
     def EI(self, w):
         return self.r.bending_stiffness * (1 + 1j * self.r.loss_factor * (1 if w > 0 else -1))
 
     def ghat(self, k, w):
-        return 1 / (self.EI(w) * k**4 + self.r.axial_force * k**2 - self.r.mass * w**2)
+        r = self.r
+        if r.kind == "timoshenko":
+            B = self.EI(w) * k**2 + r.shear_stiffness - r.rotary_inertia * w**2
+            A = (r.shear_stiffness + r.axial_force) * k**2 - r.mass * w**2
+            return B / (A * B - r.shear_stiffness**2 * k**2)
+        return 1 / (self.EI(w) * k**4 + r.axial_force * k**2 - r.mass * w**2)
+
+    def expansion(self, w):
+        """ghat = alpha/k^2 + beta4/k^4 + beta6/k^6 + O(k^-8).
+
+        Timoshenko: 1/ghat = a k^2 - e1 + e2/k^2 - ..., a = kGA + N, e1 = m w^2 + kGA^2/EI,
+        e2 = kGA^2 (kGA - rhoI w^2)/EI^2, so alpha = 1/a, beta4 = e1/a^2, beta6 = e1^2/a^3 - e2/a^2.
+        Euler-Bernoulli: alpha = 0, beta4 = 1/EI, beta6 = -N/EI^2.
+        """
+        r, EI = self.r, self.EI(w)
+        if r.kind != "timoshenko":
+            return 0.0, 1 / EI, -r.axial_force / EI**2
+        a = r.shear_stiffness + r.axial_force
+        e1 = r.mass * w**2 + r.shear_stiffness**2 / EI
+        e2 = r.shear_stiffness**2 * (r.shear_stiffness - r.rotary_inertia * w**2) / EI**2
+        return 1 / a, e1 / a**2, e1**2 / a**3 - e2 / a**2
 
     def Ks(self, w):
         Kp, Kb = self.kp + 1j * w * self.cp, self.kb + 1j * w * self.cb
         return Kp * (Kb - w**2 * self.ms) / (Kp + Kb - w**2 * self.ms)
 
     def S(self, b, w):
-        d, EI, c = self.d, self.EI(w), self.ctx
+        d, c = self.d, self.ctx
         direct = c.fsum(self.ghat(b + 2 * c.pi * n / d, w) for n in range(-self.M, self.M + 1))
-        a = b * d / (2 * c.pi)  # sum_{|n| > M} 1/b_n^4 = (d/2pi)^4 [zeta(4, M+1+a) + zeta(4, M+1-a)] (Hurwitz)
-        tail = (d / (2 * c.pi)) ** 4 * (c.zeta(4, self.M + 1 + a) + c.zeta(4, self.M + 1 - a)) / EI
+        a = b * d / (2 * c.pi)  # sum_{|n| > M} 1/b_n^p = (d/2pi)^p [zeta(p, M+1+a) + zeta(p, M+1-a)] (Hurwitz)
+        tail = sum(coef * (d / (2 * c.pi)) ** p * (c.zeta(p, self.M + 1 + a) + c.zeta(p, self.M + 1 - a))
+                   for p, coef in zip((2, 4, 6), self.expansion(w)))
         return (direct + tail) / d
 
     def integrand(self, n, beta, s=0.0):
@@ -136,6 +159,38 @@ def test_the_transfer_to_a_receiver_behind_the_load_equals_the_mpmath_quadrature
     ref = _Reference(EB, 2 * math.pi * f, V)
     values = np.array([ref.a(k, 0.0, 110.0, s) for k in n])
     assert np.abs(mine - values).max() <= 1e-9 * np.abs(values).max(), (mine, values)
+
+
+@pytest.mark.slow
+def test_on_a_timoshenko_rail_the_amplitudes_equal_the_mpmath_quadrature_over_the_same_range():
+    """The preset's Timoshenko rail (loss factor 0.02), 500 Hz, V = 60 m/s: a_n, |n| <= 2, 1e-9 normwise.
+
+    The support correction of a Timoshenko rail decays only like beta^-3, so both sides integrate it
+    over |beta| <= 60 (``beta_max``; the free rail's term over all beta): this checks the
+    integrand, the quadrature and the free rail's closed-form tail. The truncation itself is
+    checked by :func:`test_the_truncation_of_a_timoshenko_rail_is_within_its_estimate`.
+    """
+    from symbogie.numeric.moving import moving_harmonics
+
+    t, f, V, L = presets.ballasted_sleepers_track(), 500.0, 60.0, 60.0
+    a, err = moving_harmonics(t, np.array([2 * math.pi * f]), V, 0.3, 2, 1e-11, beta_max=L)
+    ref = _Reference(t, 2 * math.pi * f, V)
+    values = np.array([ref.a(n, 0.3, L) for n in range(-2, 3)])
+    assert np.abs(a[0] - values).max() <= 1e-9 * np.abs(values).max(), (a[0], values)
+
+
+def test_the_truncation_of_a_timoshenko_rail_is_within_its_estimate():
+    """a_n at rtol 1e-7 against the same with four times the range: within the reported error."""
+    from symbogie.numeric.moving import moving_harmonics, truncation
+
+    t, V = presets.ballasted_sleepers_track(), 60.0
+    W = 2 * math.pi * np.array([150.0, 900.0])
+    a, err = moving_harmonics(t, W, V, 0.0, 2, 1e-7)
+    tol = 1e-7 * np.abs(a[:, 2])
+    B = truncation(t, W, V, 2, 0.25 * tol * 2 * math.pi * t.spacing)
+    wide = np.array([moving_harmonics(t, W[[i]], V, 0.0, 2, 1e-9, beta_max=4 * B[i])[0][0] for i in range(2)])
+    assert np.all(np.abs(a - wide).max(axis=1) <= err), (np.abs(a - wide).max(axis=1), err)
+    assert np.all(err < 2e-7 * np.abs(a[:, 2]))
 
 
 def test_at_rest_the_moving_receptance_is_the_stationary_one():
