@@ -100,3 +100,24 @@ def test_derive_takes_a_discrete_track_and_prints_every_step():
     tex = der.latex()
     for piece in (r"\cos", "K_s", "a_n", r"\hat{g}", "kGA"):
         assert piece in tex
+
+
+def test_a_new_chain_is_generated_once_and_cached(tmp_path, monkeypatch):
+    """Four layers ('SMSMSMS'): the support kernel is generated into the cache and agrees with the recursion."""
+    monkeypatch.setenv("SYMBOGIE_CACHE_DIR", str(tmp_path))
+    from symbogie import Mass, Rail, Spring, Track
+
+    lattice._cached.cache_clear()
+    layers = (Spring(2e8, 2e4), Mass(150.0), Spring(1e8, 4e4), Mass(300.0), Spring(8e7, 5e4), Mass(500.0),
+              Spring(6e7, 6e4))
+    t = Track(Rail(6.4e6, 60.0), layers, spacing=0.6)
+    w = np.array([2 * np.pi * 37.0])
+    Ks = lattice.support_stiffness(t, w)[0]
+    assert (tmp_path / f"lattice_support_SMSMSMS_v{lattice.GENERATOR_VERSION}.py").exists()
+    K = layers[-1].stiffness + 1j * w[0] * layers[-1].damping
+    for m, spring in ((layers[5], layers[4]), (layers[3], layers[2]), (layers[1], layers[0])):
+        K = K - w[0] ** 2 * m.mass
+        Kt = spring.stiffness + 1j * w[0] * spring.damping
+        K = Kt * K / (Kt + K)
+    assert abs(Ks / K - 1) < 1e-13
+    lattice._cached.cache_clear()
