@@ -99,6 +99,17 @@ IMPLEMENTS_EQUATION = [
     "symbogie.analysis.dispersion.dispersion",
     "symbogie.analysis.dispersion.critical_speeds",
     "symbogie.analysis.dispersion.speed_sweep",
+    "symbogie.analysis.periodic.stationary.receptance",
+    "symbogie.analysis.periodic.stationary.dispersion",
+    "symbogie.analysis.periodic.moving.moving_receptance",
+    "symbogie.analysis.periodic.harmonic_balance.frf",
+    "symbogie.analysis.periodic.harmonic_balance.sleeper_passing",
+    "symbogie.numeric.lattice.lattice_sum",
+    "symbogie.numeric.lattice.stationary_receptance",
+    "symbogie.numeric.lattice.floquet",
+    "symbogie.numeric.moving.transfer_harmonics",
+    "symbogie.symbolic.periodic.wavenumber_receptance",
+    "symbogie.symbolic.periodic.lattice_sum",
 ]
 CITATION = re.compile(r"\beqs?\b\.?\s*\(?\d|notes sec|\bsec\.\s*\d|\.\. math::|:math:|:eq:`|:ref:`")
 
