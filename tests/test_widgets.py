@@ -626,13 +626,16 @@ def test_numpy_asarray_of_resonances_gives_the_frequencies():
 
 def test_update_hands_over_the_curves_before_it_follows_the_poles(nominal, monkeypatch):
     events = []
-    follow = widget_state.follow_poles
 
-    def recording_follow(*a, **k):
-        events.append("poles")
-        return follow(*a, **k)
+    def recording(pole_function):  # the poles are followed in one jump (newton) or along the path
+        def recorded(*a, **k):
+            events.append("poles")
+            return pole_function(*a, **k)
 
-    monkeypatch.setattr(widget_state, "follow_poles", recording_follow)
+        return recorded
+
+    monkeypatch.setattr(widget_state, "follow_poles", recording(widget_state.follow_poles))
+    monkeypatch.setattr(widget_state, "newton", recording(widget_state.newton))
 
     def on_curves(state, frequency_hz, magnitude, ylabel, peaks_hz):
         events.append(("curves", state, frequency_hz, magnitude, ylabel, peaks_hz))

@@ -20,14 +20,15 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ...analysis.bogie import FRF, frf
-from ...analysis.poles import follow_poles, pole_modes
+from ...analysis.poles import MERGE_HZ, follow_poles, newton, pole_modes
 from ...analysis.resonance import coupled_poles, frf_peaks
 from ...model.validate import InputTypeError, check_type
 from ...model.validate import check_real as _real
 from ...model.vehicle import Model
+from ...numeric.parallel import blas_single_thread
 from .sets import INITIAL_POLES_HZ, PRINTED, QUANTITIES, build_model
 
-__all__ = ["State", "PlotData", "check_state", "fresh_poles", "track_poles", "update"]
+__all__ = ["State", "PlotData", "check_state", "fresh_poles", "track_poles", "jump_poles", "update"]
 
 
 # --------------------------------------------------------------------------- poles
@@ -101,6 +102,67 @@ def track_poles(previous_model: Model, previous_poles, model: Model, max_depth: 
         raise ValueError("model: tracking needs the same support chain and number of wheels as previous_model")
     out, _ = follow_poles((previous_model, model), previous_poles, max_depth=max_depth)
     return np.sort_complex(out)
+
+
+def _nearest_other(p: np.ndarray) -> np.ndarray:
+    """Distance [Hz] from each pole to its nearest other one (inf for a single pole)."""
+    if p.size < 2:
+        return np.full(p.size, np.inf)
+    d = np.abs(p[:, None] - p[None, :])
+    np.fill_diagonal(d, np.inf)
+    return d.min(axis=1)
+
+
+def jump_poles(model: Model, poles_hz, modes, maxit: int = 12) -> tuple[np.ndarray, np.ndarray]:
+    """Poles [Hz] of ``model`` by Newton straight from known poles of a nearby model, in one jump.
+
+    A predictor-corrector step: the first Newton step on ``model`` from each known pole
+    (:func:`symbogie.analysis.poles.newton`, on the eigenvalue branch whose eigenvector
+    overlaps most with ``modes``) is the first-order prediction of where it moved; Newton then
+    corrects it. The jump is accepted when every corrector converged and moved each pole by
+    less than half the distance to its nearest other pole (and less than 20 % of its ``|p|``),
+    and no two poles fell onto one (:data:`~symbogie.analysis.poles.MERGE_HZ`): then no
+    corrector can have crossed over to a neighbour's branch. A slider move of the app that
+    passes costs two or three evaluations of ``A``; :func:`track_poles` bisects the path of the
+    parameters instead (a sub-step wherever a pole moves farther than half its distance to its
+    neighbour, each converged to the full tolerance), which for a large move of the damping
+    slider takes seven times as many.
+
+    Parameters
+    ----------
+    model : Model
+        The new model (same support chain and number of wheels as the one whose poles are known).
+    poles_hz : array_like of complex, shape (n,)
+        The known poles [Hz].
+    modes : array_like of complex, shape (n, n_wheels)
+        Their eigenvectors (:attr:`PlotData.modes`).
+    maxit : int
+        Largest number of corrector steps.
+
+    Returns
+    -------
+    poles : complex ndarray, shape (n,)
+        [Hz], in the order of ``poles_hz``.
+    modes : complex ndarray, shape (n, n_wheels)
+
+    Raises
+    ------
+    RuntimeError
+        If the jump is not accepted (the caller follows the path in sub-steps instead).
+    """
+    p0 = np.atleast_1d(np.asarray(poles_hz, dtype=complex))
+    if p0.size == 0:
+        return p0.copy(), np.asarray(modes, dtype=complex)
+    predicted, x_predicted, _ = newton(model, p0, modes=modes, maxit=1)
+    p, x, ok = newton(model, predicted, modes=x_predicted, quadratic=True, patience=4, maxit=maxit)
+    if not np.all(ok):
+        raise RuntimeError("jump_poles: the corrector did not converge")
+    gap = _nearest_other(p)
+    if np.any(gap < MERGE_HZ) and not np.any(_nearest_other(p0) < MERGE_HZ):
+        raise RuntimeError("jump_poles: two poles fell onto one")
+    if np.any(np.abs(p - predicted) > np.minimum(0.5 * gap, 0.2 * np.abs(p))):
+        raise RuntimeError("jump_poles: a corrector moved a pole towards its neighbour")
+    return p, x
 
 
 def _compatible(a: Model, b: Model) -> bool:
@@ -299,6 +361,18 @@ def _shipped_poles(state: State):
     return (p, x) if np.all((p.real >= state.fmin) & (p.real <= state.fmax)) else None
 
 
+def _followed(previous: PlotData, state: State, model: Model):
+    """(poles, modes) of ``state`` from those of ``previous``: one jump, else the path in sub-steps, else None."""
+    try:
+        return jump_poles(model, previous.poles_hz, previous.modes)
+    except RuntimeError:
+        pass
+    try:  # a few sub-steps at most; a long way round is slower than a fresh search
+        return follow_poles(_state_path(previous.state, state), previous.poles_hz, previous.modes, max_depth=3)
+    except RuntimeError:
+        return None
+
+
 def _poles(state: State, model: Model, previous: PlotData | None):
     """(poles, modes, how, note): followed from ``previous`` where that is safe, else a fresh search."""
     shipped = _shipped_poles(state) if previous is None else None
@@ -307,13 +381,10 @@ def _poles(state: State, model: Model, previous: PlotData | None):
         return shipped[0][order], shipped[1][order], "refined", ""
     followable = previous is not None and previous.modes is not None and previous.poles_hz.size > 0
     if followable and _followable(previous.state, state):
-        try:  # a few sub-steps at most; a long way round is slower than a fresh search
-            p, x = follow_poles(_state_path(previous.state, state), previous.poles_hz, previous.modes, max_depth=3)
-        except RuntimeError:
-            p = None
-        if p is not None and np.all((p.real >= state.fmin) & (p.real <= state.fmax)):
-            order = np.argsort(p.real)
-            return p[order], x[order], "followed", ""
+        p = _followed(previous, state, model)
+        if p is not None and np.all((p[0].real >= state.fmin) & (p[0].real <= state.fmax)):
+            order = np.argsort(p[0].real)
+            return p[0][order], p[1][order], "followed", ""
     p, note = _quiet_poles(model, state.fmin, state.fmax)
     return p, pole_modes(model, p), "fresh", note
 
@@ -364,7 +435,8 @@ def update(state: State, previous: PlotData | None = None, on_curves=None) -> Pl
     if reuse:
         poles, modes, how, note = previous.poles_hz, previous.modes, "reused", previous.note
     else:
-        poles, modes, how, note = _poles(state, model, previous)
+        with blas_single_thread():  # one BLAS limit for all the Newton calls inside (each would set its own)
+            poles, modes, how, note = _poles(state, model, previous)
     return PlotData(
         state=state,
         model=model,
