@@ -86,6 +86,8 @@ MODULES = [
     "symbogie.app.widgets.state",
     "symbogie.app.widgets.static",
     "symbogie.app.widgets.live",
+    "symbogie.app.widgets.marks",
+    "symbogie.app.widgets.speed",
 ]
 
 #: Parameter names that carry a physical quantity: the documentation must give

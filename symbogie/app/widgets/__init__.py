@@ -22,7 +22,11 @@ Everything a callback does is a plain function with a unit test, in four modules
   from that data with matplotlib (static pictures);
 * :mod:`~symbogie.app.widgets.live` -- :class:`Throttle` (at most one update at a time,
   always for the newest values) and :func:`make_app`, the ipywidgets UI (imports
-  ipywidgets and bqplot only when called).
+  ipywidgets and bqplot only when called);
+* :mod:`~symbogie.app.widgets.marks` -- what the live apps share to keep a move cheap in the
+  browser: float32 arrays, unchanged data not sent again, axis limits that stay put;
+* :mod:`~symbogie.app.widgets.speed` -- notebook 05's live app, :func:`speed_app` (the
+  kinematic line, the deflection and the amplification against speed).
 
 The poles are the resonance analysis' own (:func:`symbogie.analysis.resonance.coupled_poles`,
 followed by :func:`symbogie.analysis.poles.follow_poles`); the peaks are
@@ -46,7 +50,8 @@ from .sets import (
     parameter_sets,
     scale_to_damping_slider,
 )
-from .state import PlotData, State, fresh_poles, track_poles, update
+from .speed import speed_app
+from .state import PlotData, State, fresh_poles, jump_poles, track_poles, update
 from .static import draw, make_axes
 
 __all__ = [
@@ -64,10 +69,12 @@ __all__ = [
     "base_model",
     "build_model",
     "track_poles",
+    "jump_poles",
     "fresh_poles",
     "update",
     "frf_peaks",
     "make_axes",
     "draw",
     "make_app",
+    "speed_app",
 ]

@@ -16,11 +16,12 @@ import numpy as np
 
 from ...model.validate import InputTypeError, check_type
 from ...model.validate import check_real as _real
+from .marks import log_limits, round_ticks, send_xy, set_limits
 from .sets import QUANTITIES, damping_slider_to_scale, parameter_sets, scale_to_damping_slider
 from .state import PlotData, State, check_state, update
 from .static import pole_limits
 
-__all__ = ["Throttle", "make_app", "COLORS", "TEXT_DEBOUNCE_S", "APP_MAX_WHEELS"]
+__all__ = ["Throttle", "make_app", "COLORS", "APP_MAX_WHEELS"]
 
 # --------------------------------------------------------------------------- throttling
 
@@ -74,7 +75,8 @@ class Throttle:
         self.calls = 0
 
     @staticmethod
-    def _loop_call_later():
+    def loop_call_later():
+        """The running asyncio loop's ``call_later`` (a Jupyter kernel's), or None outside a loop."""
         import asyncio
 
         try:
@@ -87,7 +89,7 @@ class Throttle:
         self._pending = args
         if self._timer is not None:
             return
-        later = self._call_later or self._loop_call_later()
+        later = self._call_later or self.loop_call_later()
         wait = self._last_end + self.interval - self.clock()
         if later is None or (wait <= 0 and not self.defer):
             self._run()
@@ -112,8 +114,6 @@ class Throttle:
 
 #: Line colours of wheels 1-8 (matplotlib's C0-C7, as in :func:`draw`).
 COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f")
-#: [s] the sliders rest before the table of poles and peaks under the figures is rewritten.
-TEXT_DEBOUNCE_S = 0.25
 #: Most wheels the app's slider offers (more if the starting state has more).
 APP_MAX_WHEELS = 4
 
@@ -184,15 +184,6 @@ def _controls(state: State, sets: dict, max_wheels: int, fixed_wheels: bool) -> 
     }
 
 
-def _round_ticks(lo: float, hi: float) -> np.ndarray:
-    """Tick positions [Hz] at round numbers (1, 2 or 5 times a power of ten) inside ``[lo, hi]``, at most 10."""
-    for step in (10.0 ** k * m for k in range(-3, 6) for m in (1.0, 2.0, 5.0)):
-        ticks = np.arange(math.ceil(lo / step) * step, hi + 1e-9 * step, step)
-        if ticks.size <= 10:
-            return ticks
-    return np.array([lo, hi])
-
-
 def _live_figures(state: State) -> dict:
     """The two bqplot figures and their marks, drawn in the browser (:func:`_draw_curves`, :func:`_draw_poles`)."""
     import bqplot as bq
@@ -213,7 +204,7 @@ def _live_figures(state: State) -> dict:
     frf_fig = bq.Figure(
         marks=[vlines, lines, peaks],
         axes=[
-            bq.Axis(scale=xs, label="frequency f [Hz]", tick_values=_round_ticks(state.fmin, state.fmax)),
+            bq.Axis(scale=xs, label="frequency f [Hz]", tick_values=round_ticks(state.fmin, state.fmax)),
             bq.Axis(scale=ys, orientation="vertical", label="", tick_format=".3~g", label_offset="70px"),
         ],
         fig_margin=margin, animation_duration=0, layout=W.Layout(width="640px", height="380px"),
@@ -244,39 +235,13 @@ def _live_figures(state: State) -> dict:
 # --------------------------------------------------------------------------- the app: drawing
 
 
-def _log_limits(values, current=None) -> tuple:
-    """Whole-decade limits of a log axis for positive ``values``; ``current`` kept while it still fits.
-
-    Keeping the limits while a slider moves means the browser redraws only the curves, not
-    the axis and every mark on it. The limits change when the data leave them or when they
-    are more than one decade too wide on either side.
-    """
-    v = np.asarray(values, dtype=float)
-    v = v[np.isfinite(v) & (v > 0)]
-    if v.size == 0:
-        return current if current is not None else (1.0, 10.0)
-    lo, hi = float(v.min()), float(v.max())
-    if current is not None:
-        clo, chi = current
-        if clo <= lo and hi <= chi and lo < 10.0 * clo and chi < 10.0 * hi:
-            return current
-    return 10.0 ** math.floor(math.log10(lo)), 10.0 ** math.ceil(math.log10(hi))
-
-
 def _draw_curves(parts: dict, state: State, frequency_hz, magnitude, ylabel: str, peaks_hz) -> None:
     """Send the FRF curves and their peaks to the bqplot marks of :func:`_live_figures` (one message a mark)."""
     f32 = np.float32
     ys = parts["y_axis"].scale
     current = (ys.min, ys.max) if ys.min is not None and ys.max is not None else None
-    lo, hi = _log_limits(magnitude, current)
-    if (lo, hi) != current:
-        with ys.hold_sync():
-            ys.min, ys.max = float(lo), float(hi)
-    x = frequency_hz.astype(f32)
-    with parts["lines"].hold_sync():
-        if np.shape(parts["lines"].x) != x.shape or not np.array_equal(parts["lines"].x, x):
-            parts["lines"].x = x  # the grid only changes with the band: not sent again per move
-        parts["lines"].y = magnitude.T.astype(f32)
+    set_limits(ys, log_limits(magnitude, current))
+    send_xy(parts["lines"], x=frequency_hz, y=magnitude.T)  # the grid only changes with the band: not re-sent
     fp = [np.asarray(v, dtype=float) for v in peaks_hz]
     yp = [np.interp(v, frequency_hz, magnitude[:, i]) for i, v in enumerate(fp)]
     with parts["peaks"].hold_sync():  # one mark for all wheels: colours repeat per point, in wheel order
@@ -299,12 +264,8 @@ def _draw_poles(parts: dict, data: PlotData, trail=()) -> None:
             if np.shape(parts["vlines"].y) != vx.shape:
                 parts["vlines"].y = np.tile(np.array([0.0, 1.0], f32), (vx.shape[0], 1))
             parts["vlines"].visible = bool(p.size)
-    (xlo, xhi), (ylo, yhi) = pole_limits(data)
-    pxs, pys = parts["pole_scales"]
-    with pxs.hold_sync():
-        pxs.min, pxs.max = float(xlo), float(xhi)
-    with pys.hold_sync():
-        pys.min, pys.max = float(ylo), float(yhi)
+    for scale, limits in zip(parts["pole_scales"], pole_limits(data), strict=True):
+        set_limits(scale, limits)
     earlier = [np.asarray(t) for t in trail if np.shape(t) == p.shape]
     paths = np.stack(earlier + [p], axis=1) if earlier and p.size else np.zeros((1, 2), complex)  # (pole, time)
     with parts["trail"].hold_sync():
@@ -342,7 +303,6 @@ class _App:
     def __init__(self, box, state: State, sets: dict, controls: dict, parts: dict, html: dict, throttle_s: float):
         self.box, self.base, self.sets, self.controls, self.parts, self.html = box, state, sets, controls, parts, html
         self.throttle = Throttle(self.refresh, throttle_s, defer=True)
-        self._text_timer = None
 
     def state(self) -> State:
         c, n = self.controls, self.controls["n_wheels"].value
@@ -377,7 +337,7 @@ class _App:
         try:  # the curves go to the browser as soon as they are known, the poles follow
             data = update(st, box.last, on_curves=lambda *curves: _draw_curves(self.parts, *curves))
         except (ValueError, RuntimeError) as exc:  # shown, not raised inside a callback
-            self._show_text(f"<span style='color:#a00'>cannot update: {exc}</span>", 0.0)
+            self.html["status"].value = f"<span style='color:#a00'>cannot update: {exc}</span>"
             return
         t1 = time.perf_counter()
         if data.how in ("fresh", "refined"):
@@ -386,33 +346,14 @@ class _App:
         box.trail = (box.trail + [data.poles_hz])[-30:]
         box.last = data
         note = f" &nbsp;|&nbsp; <span style='color:#a60'>{data.note}</span>" if data.note else ""
-        text = (  # one message for the legend and the status line
+        # the table of poles and peaks goes with the pole marks (one message for it and the status
+        # line), so what it says is what the figure shows; its box has a fixed height, so a new
+        # text does not move the page below it
+        self.html["status"].value = (
             _legend_html(data)
             + f"<div style='color:#555'>poles {data.how}; update {1e3 * (t1 - t0):.0f} ms (curves sent on the way), "
             + f"poles sent in {1e3 * (time.perf_counter() - t1):.0f} ms{note}</div>"
         )
-        self._show_text(text, TEXT_DEBOUNCE_S)
-
-    def _show_text(self, text: str, delay: float) -> None:
-        """The table of poles and peaks under the figures, once the slider has rested ``delay`` [s].
-
-        Numbers that change on every move of a drag cannot be read anyway, and re-laying
-        out the page for them takes the browser time the figures need. Without an event
-        loop (tests, plain Python) the text is set at once.
-        """
-        if self._text_timer is not None:
-            self._text_timer.cancel()
-            self._text_timer = None
-        later = Throttle._loop_call_later() if delay > 0 else None
-
-        def show():
-            self._text_timer = None
-            self.html["status"].value = text
-
-        if later is None:
-            show()
-        else:
-            self._text_timer = later(delay, show)
 
 
 def make_app(initial: State | None = None, include_candidates: bool = True, throttle_s: float = 0.015):
@@ -462,7 +403,9 @@ def make_app(initial: State | None = None, include_candidates: bool = True, thro
     from ipywidgets.widgets.widget_string import HTMLStyle
 
     plain, text_style = W.Layout(), HTMLStyle()  # shared: fewer widget models to create in the browser
-    html = {"damping": W.HTML(layout=plain, style=text_style), "status": W.HTML(layout=plain, style=text_style)}
+    rows = max(APP_MAX_WHEELS, state.n_wheels) + 4  # legend, table head, a pole per wheel, status line
+    status = W.HTML(layout=W.Layout(height=f"{1.6 * rows:.1f}em", overflow="auto"), style=text_style)
+    html = {"damping": W.HTML(layout=plain, style=text_style), "status": status}
     box = W.VBox(layout=plain)
     app = _App(box, state, sets, controls, parts, html, throttle_s)
     for name in ("damping", "speed", "n_wheels", "spacings", "quantity", "parameter_set"):
