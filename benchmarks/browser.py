@@ -548,7 +548,7 @@ def _errors_on(page) -> bool:
     return "Traceback" in text or "cannot update" in text or stderr > 0
 
 
-def _ready(page, setup: dict, timeout_ms: float):
+def wait_ready(page, setup: dict, timeout_ms: float):
     """Wait for the slider handle and the drawn figure; returns the handle."""
     handle = slider_handle(page, setup["slider_text"])
     handle.wait_for(state="visible", timeout=timeout_ms)
@@ -576,7 +576,7 @@ def _page(browser, url: str, frontend: str, setup: dict, opts: dict) -> dict:
             out["kernel_idle_s"] = time.monotonic() - t0
             t0 = time.monotonic()
             run_all(page, timeout)
-        handle = _ready(page, setup, timeout)
+        handle = wait_ready(page, setup, timeout)
         t_ready = time.monotonic()
         out["page_ready_s" if frontend == "voila" else "run_all_ready_s"] = t_ready - t0
         out["notebook_done_s"] = None
@@ -591,6 +591,11 @@ def _page(browser, url: str, frontend: str, setup: dict, opts: dict) -> dict:
         out["moves"] = moves(page, handle, opts["moves"], opts["gestures"], opts["dx"], opts["quiet_ms"])
         out["error_output"] = _errors_on(page)
         out["_t_request"], out["_t_ready"] = t0, t_ready
+    except Exception:
+        shot = Path(tempfile.mkdtemp(prefix="browser-bench-")) / "failed.png"
+        page.screenshot(path=str(shot))
+        print(f"  (a screenshot of the failed page: {shot})", file=sys.stderr)
+        raise
     finally:
         page.context.close()
     return out

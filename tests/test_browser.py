@@ -1,4 +1,4 @@
-"""End to end in a real browser: notebooks 03 and 05 served by Voila, driven by headless Chromium.
+"""End to end in a real browser: notebooks 03 and 05 in Voila and in JupyterLab, driven by headless Chromium.
 
 Voila runs the notebook in a kernel and serves its widgets on 127.0.0.1 (a
 free port) from ``notebooks/``, so with ``notebooks/voila.json``: pre-heated
@@ -7,18 +7,23 @@ kernels, the notebook run in a kernel of the pool before the page is requested
 waits for that run); Playwright for Python drives Debian's Chromium
 (``/usr/bin/chromium``, not a Playwright download).
 
-* Notebook 03: the test waits for the widgets and the bqplot figures, drags the damping
+* Notebook 03 in Voila: the test waits for the widgets and the bqplot figures, drags the damping
   slider three times with the latency measurement of ``benchmarks/browser.py`` running (its
   numbers are checked to exist, not timed: speed is the benchmark's business), and asserts
   that the curves changed, that every text of the figures lies inside them and that the
   page shows no error output. Voila's log must show that the page got a pre-heated kernel
   (voila.json is in effect), and a second page, opened after the drags, gets the kernel the
-  pool was refilled with and draws the figure too.
-* Notebook 05: the test drags the speed slider (description "V") of the kinematic-line
-  figure, with the same observer, and asserts that the figure (a matplotlib PNG in an
-  ``Output`` widget) changed and that the page shows no error output.
+  pool was refilled with and draws the figure too. On that page the speed slider is flicked
+  five times in quick succession, without waiting for the figure: the figure's title and the
+  table of poles under it must then show a fresh computation of the last speed (no update lost).
+* Notebook 03 in JupyterLab, as a student opens it: the notebook's URL, "Run All Cells" from the
+  Run menu, then a flick and a drag of the damping slider: the curves change, and no cell shows
+  error output.
+* Notebook 05 in Voila: the test drags the speed slider (description "V") of the kinematic-line
+  app, with the same observer, and asserts that its figures (bqplot) changed and that the page
+  shows no error output.
 
-They are skipped, with the reason, when Chromium, Playwright or Voila is missing.
+They are skipped, with the reason, when Chromium, Playwright, Voila or JupyterLab is missing.
 """
 
 import contextlib
@@ -40,7 +45,7 @@ PAGE_TIMEOUT_MS = 120_000  # the page waits for the kernel to run the whole note
 STEP_TIMEOUT_MS = 30_000
 
 
-def _requirements():
+def _requirements(lab: bool = False):
     if _benchmark().chromium() is None:
         pytest.skip(f"no Chromium at {CHROMIUM} or on PATH (Debian: apt-get install chromium); browser test not run")
     try:
@@ -51,6 +56,8 @@ def _requirements():
         import voila  # noqa: F401
     except ImportError:
         pytest.skip("Voila is not installed (pip install voila); browser test not run")
+    if lab and importlib.util.find_spec("jupyterlab") is None:
+        pytest.skip("JupyterLab is not installed (pip install jupyterlab); browser test not run")
 
 
 def _wait_for_pool(log: Path, proc: subprocess.Popen, timeout: float) -> None:
@@ -96,14 +103,27 @@ def speed_server(tmp_path, _private_cache):
         yield url
 
 
+@pytest.fixture
+def lab_server(tmp_path, _private_cache):
+    """JupyterLab on a free port of 127.0.0.1, serving a copy of notebook 03: yields the notebook's URL."""
+    _requirements(lab=True)
+    bench = _benchmark()
+    log = open(tmp_path / "lab.log", "wb")
+    proc, url = bench.start_lab(NOTEBOOK, tmp_path, bench.free_port(), log, {"SYMBOGIE_CACHE_DIR": str(_private_cache)})
+    try:
+        yield url
+    finally:
+        bench.stop(proc)  # by its pid; the server shuts down the kernel it started
+        log.close()
+
+
 @contextlib.contextmanager
 def _browser(bench):
     """Headless Chromium (the benchmark's binary and flags), closed on leaving."""
     from playwright.sync_api import sync_playwright
 
     with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=bench.chromium(), args=bench.CHROMIUM_ARGS,
-                                    timeout=STEP_TIMEOUT_MS)
+        browser = p.chromium.launch(executable_path=bench.chromium(), args=bench.CHROMIUM_ARGS, timeout=STEP_TIMEOUT_MS)
         try:
             yield browser
         finally:
@@ -206,9 +226,43 @@ def test_dragging_the_damping_slider_redraws_the_figure(voila_server, tmp_path):
         second.wait_for_function(f"({CURVE_JS})().length > 1000", timeout=PAGE_TIMEOUT_MS)
         second.get_by_text(bench.WAIT_TEXT).first.wait_for(state="attached", timeout=PAGE_TIMEOUT_MS)
         _no_error_output(second, second_errors)
+        _quick_flicks_end_on_a_fresh_computation(second, bench)
+        _no_error_output(second, second_errors)
     log = (tmp_path / f"voila-{NOTEBOOK.stem}.log").read_text(errors="replace")
     used = bench.PREHEATED.findall(log)
     assert len(used) == 2 and used[0] != used[1], f"each page should get its own pre-heated kernel: {used}"
+
+
+def _pole_text(q: complex) -> str:
+    """A pole as the table under the figures writes it."""
+    return f"{q.real:.2f} {'+' if q.imag >= 0 else '-'} {abs(q.imag):.3f}i Hz"
+
+
+def _quick_flicks_end_on_a_fresh_computation(page, bench) -> None:
+    """Five flicks of the speed slider, 30 ms apart: the figure ends on a fresh update of the last speed."""
+    from symbogie.app import widgets as w
+
+    slider = page.locator(".widget-slider").filter(has_text="speed V").first
+    handle = slider.locator(".noUi-handle").first
+    before = slider.locator(".widget-readout").first.inner_text(timeout=STEP_TIMEOUT_MS)
+    for dx in (40.0, -15.0, 30.0, -25.0, 20.0):
+        bench.flick(page, handle, dx)
+        page.wait_for_timeout(30)
+    speed = float(slider.locator(".widget-readout").first.inner_text(timeout=STEP_TIMEOUT_MS))
+    assert speed != float(before)
+    # the page's own damping slider sits at nominal damping (its position rounded to the slider's float)
+    fresh = w.update(w.State(speed=speed, damping_scale=w.damping_slider_to_scale(w.scale_to_damping_slider(1.0))))
+    title = f"damping x1, V = {speed:.0f} m/s"
+    page.wait_for_function(
+        f"() => Array.from(document.querySelectorAll('.bqplot .mainheading')).some((t) => t.textContent === {title!r})",
+        timeout=STEP_TIMEOUT_MS,
+    )
+    page.wait_for_timeout(1000)  # nothing for an earlier value may come after it
+    titles = page.locator(".bqplot .mainheading").all_text_contents()  # SVG text: no inner text
+    assert title in titles, titles
+    text = page.inner_text("body", timeout=STEP_TIMEOUT_MS)
+    missing = [_pole_text(q) for q in fresh.poles_hz if _pole_text(q) not in text]
+    assert not missing, (missing, text[text.find("pole 1") - 300 : text.find("pole 1") + 500])
 
 
 def _no_error_output(page, console_errors) -> None:
@@ -220,9 +274,9 @@ def _no_error_output(page, console_errors) -> None:
     assert not console_errors, console_errors
 
 
-#: The PNG of the Output widget that notebook 05's speed slider redraws.
-SPEED_FIGURE_JS = """() => { const img = document.querySelector('.widget-output img');
-  return img === null ? '' : (img.getAttribute('src') || ''); }"""
+#: Every curve of notebook 05's bqplot figures, joined: changes when any of them is redrawn.
+SPEED_FIGURE_JS = """() => Array.from(document.querySelectorAll('.bqplot path.line'))
+  .map((p) => p.getAttribute('d') || '').join('|')"""
 
 
 @pytest.mark.slow
@@ -234,18 +288,17 @@ def test_dragging_the_speed_slider_of_notebook_05_redraws_its_figure(speed_serve
         slider = page.locator(".widget-slider").filter(has_text="V [m/s]").first
         handle = slider.locator(".noUi-handle").first
         handle.wait_for(state="visible", timeout=PAGE_TIMEOUT_MS)
-        page.wait_for_function(f"({SPEED_FIGURE_JS})().startsWith('data:image/png')", timeout=PAGE_TIMEOUT_MS)
+        page.wait_for_function(bench.READY_JS, timeout=PAGE_TIMEOUT_MS)  # the branches and the deflection drawn
+        page.get_by_text("estimated error").first.wait_for(state="attached", timeout=PAGE_TIMEOUT_MS)
+        page.evaluate("() => { window.__bench.selector = '.bqplot'; }")
+        bench.settle(page, 0, 600.0, timeout_ms=STEP_TIMEOUT_MS, need_change=False)
         before = page.evaluate(SPEED_FIGURE_JS)
         readout_before = slider.locator(".widget-readout").first.inner_text(timeout=STEP_TIMEOUT_MS)
-        page.evaluate("() => { window.__bench.selector = '.widget-output'; }")
 
         n_frames = page.evaluate("() => window.__bench.frames.length")
         n_release = page.evaluate("() => window.__bench.release.length")
         bench.drag(page, handle, 80.0)  # faster: the bow wave and the amplification move
-        page.wait_for_function(
-            f"({SPEED_FIGURE_JS})() !== {before!r} && ({SPEED_FIGURE_JS})().startsWith('data:image/png')",
-            timeout=PAGE_TIMEOUT_MS,
-        )
+        page.wait_for_function(f"({SPEED_FIGURE_JS})() !== {before!r}", timeout=PAGE_TIMEOUT_MS)
         frames = bench.settle(page, n_frames, 600.0, timeout_ms=STEP_TIMEOUT_MS)
         release = page.evaluate(f"() => window.__bench.release[{n_release}]")
         assert frames and release is not None and frames[-1] > release  # the latency was measured
@@ -253,5 +306,34 @@ def test_dragging_the_speed_slider_of_notebook_05_redraws_its_figure(speed_serve
         readout_after = slider.locator(".widget-readout").first.inner_text(timeout=STEP_TIMEOUT_MS)
         assert readout_after != readout_before
         assert float(readout_after) > float(readout_before)
+        assert f"V = {float(readout_after):.0f} m/s" in page.inner_text("body", timeout=STEP_TIMEOUT_MS)
         page.screenshot(path=str(tmp_path / "voila-05.png"))
+        _no_error_output(page, console_errors)
+
+
+@pytest.mark.slow
+def test_jupyterlab_run_all_then_moving_the_damping_slider_redraws_the_figure(lab_server, tmp_path):
+    bench = _benchmark()
+    setup = bench.notebook_setup(NOTEBOOK)
+    with _browser(bench) as browser:
+        page, console_errors = _open(browser, bench, lab_server)
+        page.locator(".jp-Notebook .jp-Cell").first.wait_for(state="visible", timeout=PAGE_TIMEOUT_MS)
+        page.wait_for_function(bench.LAB_IDLE_JS, timeout=PAGE_TIMEOUT_MS, polling=100)  # the kernel is ready
+        bench.run_all(page, STEP_TIMEOUT_MS)
+        handle = bench.wait_ready(page, setup, PAGE_TIMEOUT_MS)  # the slider and a drawn FRF
+        outputs = page.locator(".jp-OutputArea-output")  # the last cell's output, not its source
+        outputs.get_by_text(bench.WAIT_TEXT).first.wait_for(state="attached", timeout=PAGE_TIMEOUT_MS)
+        page.wait_for_function(bench.LAB_IDLE_JS, timeout=PAGE_TIMEOUT_MS, polling=100)  # every cell has run
+        page.evaluate("() => { window.__bench.selector = '.bqplot'; }")
+        bench.settle(page, 0, 600.0, timeout_ms=STEP_TIMEOUT_MS, need_change=False)
+        before = _curve(page)
+        for gesture, dx in (("flick", -60.0), ("drag", 40.0)):
+            n_frames = page.evaluate("() => window.__bench.frames.length")
+            bench.GESTURES[gesture](page, handle, dx)
+            frames = bench.settle(page, n_frames, 600.0, timeout_ms=STEP_TIMEOUT_MS)
+            assert frames, f"the figure did not change after a {gesture}"
+        after = _curve(page)
+        assert len(after) > 1000 and after != before
+        assert "poles followed" in page.inner_text("body", timeout=STEP_TIMEOUT_MS)  # the status line, updated
+        page.screenshot(path=str(tmp_path / "lab.png"))
         _no_error_output(page, console_errors)

@@ -649,3 +649,159 @@ def test_update_hands_over_the_curves_before_it_follows_the_poles(nominal, monke
     np.testing.assert_array_equal(f, d.frequency_hz)
     np.testing.assert_array_equal(mag, d.magnitude)
     assert all(np.array_equal(a, b) for a, b in zip(peaks, d.peaks_hz, strict=True))
+
+
+# ----------------------------------------------------------------- a slider move: one jump, nothing lost
+
+
+@pytest.mark.parametrize(
+    "target",
+    [{"damping_scale": 0.0}, {"damping_scale": 2.0}, {"speed": 5.0}, {"speed": 150.0, "damping_scale": 0.3}],
+    ids=["undamped", "twice-damped", "slow", "fast-light"],
+)
+def test_a_large_slider_move_jumps_to_the_poles_of_a_fresh_search(nominal, target, monkeypatch):
+    state = w.State(**target)
+
+    def no_path(*a, **k):
+        raise AssertionError("followed along the bisected path instead of one jump")
+
+    monkeypatch.setattr(widget_state, "follow_poles", no_path)
+    d = w.update(state, nominal)
+    assert d.how == "followed"
+    # coupled_poles: a search of the rectangle counted by the argument principle, no following
+    np.testing.assert_allclose(d.poles_hz, w.fresh_poles(state.model()), rtol=0, atol=1e-7)
+
+
+def test_jump_poles_refuses_a_move_onto_another_branch_and_the_update_goes_round(nominal):
+    state = w.State(spacings=(0.5, 0.5))  # the wheels' modes change completely: no safe single jump
+    with pytest.raises(RuntimeError, match="jump_poles"):
+        w.jump_poles(state.model(), nominal.poles_hz, nominal.modes)
+    d = w.update(state, nominal)
+    np.testing.assert_allclose(d.poles_hz, w.fresh_poles(state.model()), rtol=0, atol=1e-7)
+    empty, _ = w.jump_poles(state.model(), np.zeros(0, complex), np.zeros((0, 3), complex))
+    assert empty.size == 0
+
+
+def _in_a_loop(body):
+    """Run ``body()`` (a coroutine function) in a fresh asyncio loop, as a kernel runs the callbacks."""
+    import asyncio
+
+    return asyncio.run(body())
+
+
+def _marks(app):
+    frf_fig, pole_fig = app.figures
+    lines = next(m for m in frf_fig.marks if len(np.shape(m.y)) == 2 and np.shape(m.y)[1] == 2000)
+    crosses = next(m for m in pole_fig.marks if getattr(m, "marker", None) == "cross")
+    return lines, crosses
+
+
+def test_quick_moves_end_on_the_last_value_with_the_status_line_beside_the_poles():
+    pytest.importorskip("bqplot")
+    positions = np.linspace(0.88, 0.35, 15)  # a quick drag: a value every 2 ms, faster than an update
+
+    async def body():
+        import asyncio
+
+        app = w.make_app(include_candidates=False)
+        status = app.children[-1]
+        lines, crosses = _marks(app)
+        events = []
+        crosses.observe(lambda ch: events.append("poles"), names="x")
+        status.observe(lambda ch: events.append("status"), names="value")
+        for p in positions:
+            app.controls["damping"].value = float(p)
+            await asyncio.sleep(0.002)
+        for _ in range(200):  # until the trailing update for the last value has run
+            await asyncio.sleep(0.02)
+            if app.last.state.damping_scale == w.damping_slider_to_scale(positions[-1]):
+                break
+        await asyncio.sleep(0.4)  # and nothing comes after it
+        return app, status, lines, crosses, events
+
+    app, status, lines, crosses, events = _in_a_loop(body)
+    last = w.State(damping_scale=w.damping_slider_to_scale(positions[-1]))
+    assert app.last.state == last
+    fresh = w.update(last)  # a fresh computation of the last value, without the slider's history
+    np.testing.assert_allclose(lines.y, fresh.magnitude.T, rtol=1e-6)  # float32 on the way to the browser
+    np.testing.assert_allclose(crosses.x + 1j * crosses.y, fresh.poles_hz, rtol=1e-6)
+    assert all(f"{q.real:.2f}" in status.value and f"{abs(q.imag):.3f}" in status.value for q in fresh.poles_hz)
+    # the throttle dropped values (fewer updates than moves), and each update set the status line
+    # right after its pole marks: no status line of an earlier state after the figure, none later
+    n = events.count("poles")
+    assert 1 <= n < len(positions)
+    assert events == ["poles", "status"] * n
+
+
+def test_speed_app_draws_the_slider_speed():
+    pytest.importorskip("bqplot")
+    from symbogie.analysis.bogie import deflection
+    from symbogie.analysis.dispersion import critical_speeds, dispersion
+
+    model = mazilu_gheti()
+    app = w.speed_app(model)
+    assert app.last["speed"] == 800.0 and app.last["damping_scale"] == 0.3
+    _, middle, right = app.figures
+    curve = next(m for m in middle.marks if np.shape(m.y) == (441,))
+    amp = right.marks[0]
+    app.controls["speed"].value = 1000.0
+    x = np.linspace(-14.0, 8.0, 441)
+    np.testing.assert_allclose(curve.y, 1e3 * deflection(model.with_speed(1000.0).with_damping_scaled(0.3), x),
+                               rtol=1e-6)  # fmt: skip
+    assert "V = 1000 m/s" in app.status.value and "V = 1000 m/s" in middle.title
+    # at a speed of the sweep, the amplification of the status line is the sweep's (peak over static peak)
+    app.controls["speed"].value = 800.0
+    sweep = app.sweeps[0.3]
+    k = int(np.argmin(np.abs(sweep.speed - 800.0)))
+    assert f"amplification {sweep.amplification[k]:.3f}" in app.status.value
+    app.controls["damping"].value = 1.0
+    np.testing.assert_allclose(amp.y, app.sweeps[1.0].amplification, rtol=1e-6)
+    # the kinematic line f = V q / 2 pi touches the upper branch at the critical speed: its slope
+    # is the smallest phase speed / 2 pi of that branch (within the wavenumber grid)
+    v_cr = critical_speeds(model.track).lowest
+    q, f = w.speed.kinematic_line(v_cr, 6.0, 1e4)
+    d = dispersion(model.track, np.linspace(0.05, 6.0, 4000))
+    slope_upper = np.min(d.frequency_hz[:, -1] / d.wavenumber)
+    assert (f[1] - f[0]) / (q[1] - q[0]) == pytest.approx(slope_upper, rel=1e-4)
+
+
+def test_speed_app_quick_moves_end_on_the_last_speed_and_the_other_sweeps_are_prefetched():
+    pytest.importorskip("bqplot")
+    from symbogie.analysis.bogie import deflection
+
+    model = mazilu_gheti()
+    speeds = [820.0, 860.0, 900.0, 960.0, 1020.0, 1100.0, 1200.0]
+
+    async def body():
+        import asyncio
+
+        app = w.speed_app(model)
+        for v in speeds:
+            app.controls["speed"].value = v
+            await asyncio.sleep(0.001)
+        for _ in range(400):  # the trailing update, then the two sweeps of the other dampings
+            await asyncio.sleep(0.02)
+            if app.last["speed"] == speeds[-1] and 0.1 in app.sweeps and 1.0 in app.sweeps:
+                break
+        return app
+
+    app = _in_a_loop(body)
+    curve = next(m for m in app.figures[1].marks if np.shape(m.y) == (441,))
+    x = np.linspace(-14.0, 8.0, 441)
+    np.testing.assert_allclose(curve.y, 1e3 * deflection(model.with_speed(1200.0).with_damping_scaled(0.3), x),
+                               rtol=1e-6)  # fmt: skip
+    assert 0.1 in app.sweeps and 1.0 in app.sweeps
+
+
+def test_speed_app_rejects_bad_starts():
+    pytest.importorskip("bqplot")
+    from symbogie.model.validate import InputTypeError
+
+    with pytest.raises(InputTypeError, match="model"):
+        w.speed_app("paper")
+    with pytest.raises(ValueError, match="damping_scale"):
+        w.speed_app(mazilu_gheti(), damping_scale=0.5)
+    with pytest.raises(ValueError, match="speed"):
+        w.speed_app(mazilu_gheti(), speed=2500.0)
+    with pytest.raises(ValueError, match="speed"):
+        w.speed.kinematic_line(-1.0, 6.0, 1000.0)

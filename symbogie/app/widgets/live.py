@@ -96,6 +96,11 @@ class Throttle:
         else:
             self._timer = later(max(wait, 0.0), self._fire)
 
+    @property
+    def idle(self) -> bool:
+        """No call waiting to run."""
+        return self._timer is None and self._pending is None
+
     def _fire(self) -> None:
         self._timer = None
         if self._pending is not None:
@@ -304,11 +309,25 @@ class _App:
         self.box, self.base, self.sets, self.controls, self.parts, self.html = box, state, sets, controls, parts, html
         self.throttle = Throttle(self.refresh, throttle_s, defer=True)
 
+    def damping_scale(self) -> float:
+        """The damping slider's scale; the starting damping itself while the slider is on its starting step.
+
+        The browser rounds a slider's value to its step and sends it back when the page
+        shows the slider: the starting position of a damping of 1 (0.8998) comes back as 0.9.
+        That step still means the starting damping, so the page's first figure is not
+        recomputed for a rounding.
+        """
+        slider = self.controls["damping"]
+        start = scale_to_damping_slider(self.base.damping_scale)
+        if abs(slider.value - start) <= 0.5 * slider.step:
+            return self.base.damping_scale
+        return damping_slider_to_scale(slider.value)
+
     def state(self) -> State:
         c, n = self.controls, self.controls["n_wheels"].value
         return State(
             parameter_set=self.sets[c["parameter_set"].value],
-            damping_scale=damping_slider_to_scale(c["damping"].value),
+            damping_scale=self.damping_scale(),
             speed=c["speed"].value,
             n_wheels=n,
             spacings=tuple(sl.value for sl in c["spacings"][: n - 1]),
@@ -325,8 +344,10 @@ class _App:
             sl.disabled = i >= c["n_wheels"].value - 1
 
     def changed(self, *_) -> None:
-        """Any widget moved: enable the spacings in use now, update through the throttle."""
+        """Any widget moved: enable the spacings in use now, update through the throttle (if the state changed)."""
         self.enable_spacings()
+        if self.box.last is not None and self.state() == self.box.last.state and self.throttle.idle:
+            return  # a value the browser rounded to the slider's step, nothing to draw
         self.throttle()
 
     def refresh(self) -> None:
