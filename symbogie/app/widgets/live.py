@@ -2,9 +2,12 @@
 
 Speed. The live figure is drawn in the browser by bqplot: a slider move sends the
 new curves (float32 arrays, binary) and the browser redraws them; the kernel spends
-a few tens of milliseconds on an update (FRFs of three wheels at 2000 frequencies plus
-the poles) and nothing on drawing. The measurement is ``benchmarks/browser.py``
-(``docs/performance.md``). ipywidgets and bqplot are imported only when :func:`make_app` is called.
+a few tens of milliseconds on an update (FRFs of three wheels at 2000 frequencies, then
+the poles in one jump, :func:`~symbogie.app.widgets.state.jump_poles`) and nothing on
+drawing. The curves are sent as soon as they are known, the pole marks and the table of
+poles and peaks under the figures together once the poles are. The measurement is
+``benchmarks/browser.py`` (``docs/performance.md``). ipywidgets and bqplot are imported
+only when :func:`make_app` is called.
 """
 
 from __future__ import annotations

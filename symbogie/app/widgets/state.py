@@ -5,10 +5,13 @@ coupled system matrix ``A(w) = G(w) + diag(G_H + G_w,i)`` (model notes sec. 6,
 :func:`symbogie.analysis.bogie.system_matrix`) is singular; ``Im f > 0`` is a decaying
 mode for ``exp(i w t)``. The widgets compute no pole of their own: a fresh start is
 :func:`symbogie.analysis.resonance.coupled_poles` over the frequency band, and a slider
-move follows the previous poles with :func:`symbogie.analysis.poles.follow_poles` (Newton
-on the eigenvalue branches of ``A``, as the resonance search does), along the straight
-path between the old and the new widget values, bisected where a step is not safe. The
-peaks are :func:`symbogie.analysis.resonance.frf_peaks`.
+move carries the previous poles over by Newton on the eigenvalue branches of ``A``
+(:func:`symbogie.analysis.poles.newton`, as the resonance search does): in one
+predictor-corrector jump where that is safe (:func:`jump_poles`, two or three evaluations
+of ``A``, however far the slider moved), else with
+:func:`symbogie.analysis.poles.follow_poles` along the straight path between the old and
+the new widget values, bisected where a step is not safe. The peaks are
+:func:`symbogie.analysis.resonance.frf_peaks`.
 """
 
 from __future__ import annotations
