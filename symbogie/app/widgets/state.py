@@ -23,7 +23,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ...analysis.bogie import FRF, frf
-from ...analysis.poles import MERGE_HZ, follow_poles, newton, pole_modes
+from ...analysis.poles import MERGE_HZ, STEP_TOL_HZ, follow_poles, newton, pole_modes
 from ...analysis.resonance import coupled_poles, frf_peaks
 from ...model.validate import InputTypeError, check_type
 from ...model.validate import check_real as _real
@@ -129,7 +129,8 @@ def jump_poles(model: Model, poles_hz, modes, maxit: int = 12) -> tuple[np.ndarr
     passes costs two or three evaluations of ``A``; :func:`track_poles` bisects the path of the
     parameters instead (a sub-step wherever a pole moves farther than half its distance to its
     neighbour, each converged to the full tolerance), which for a large move of the damping
-    slider takes seven times as many.
+    slider takes seven times as many. A small move costs two evaluations (the corrector stops
+    on the contraction of its first step, as :func:`~symbogie.analysis.poles.newton` does).
 
     Parameters
     ----------
@@ -156,16 +157,41 @@ def jump_poles(model: Model, poles_hz, modes, maxit: int = 12) -> tuple[np.ndarr
     p0 = np.atleast_1d(np.asarray(poles_hz, dtype=complex))
     if p0.size == 0:
         return p0.copy(), np.asarray(modes, dtype=complex)
-    predicted, x_predicted, _ = newton(model, p0, modes=modes, maxit=1)
-    p, x, ok = newton(model, predicted, modes=x_predicted, quadratic=True, patience=4, maxit=maxit)
-    if not np.all(ok):
-        raise RuntimeError("jump_poles: the corrector did not converge")
+    p, x, predicted = _newton_steps(model, p0, np.asarray(modes, dtype=complex), maxit)
     gap = _nearest_other(p)
     if np.any(gap < MERGE_HZ) and not np.any(_nearest_other(p0) < MERGE_HZ):
         raise RuntimeError("jump_poles: two poles fell onto one")
     if np.any(np.abs(p - predicted) > np.minimum(0.5 * gap, 0.2 * np.abs(p))):
         raise RuntimeError("jump_poles: a corrector moved a pole towards its neighbour")
     return p, x
+
+
+def _newton_steps(model: Model, p0: np.ndarray, x0: np.ndarray, maxit: int):
+    """Newton from ``p0`` one step per :func:`~symbogie.analysis.poles.newton` call: (poles, modes, first iterates).
+
+    Each pole stops as :func:`~symbogie.analysis.poles.newton` with ``quadratic=True`` stops
+    it (a step below the tolerance, or a quadratically contracting one whose error left,
+    ``|s_k|^3 / |s_(k-1)|^2``, is), so a small move costs two evaluations of ``A`` and a large
+    one three; the first iterates are the predictions :func:`jump_poles` checks against.
+    """
+    p, x = p0.copy(), x0.copy()
+    done, last, predicted = np.zeros(p.size, dtype=bool), np.full(p.size, np.inf), None
+    for _ in range(maxit):
+        idx = np.where(~done)[0]
+        if idx.size == 0:
+            break
+        q, xq, converged = newton(model, p[idx], modes=x[idx], maxit=1)
+        step, b = np.abs(q - p[idx]), last[idx]
+        limit = STEP_TOL_HZ * np.maximum(1.0, np.abs(q))
+        with np.errstate(invalid="ignore"):
+            contracted = np.isfinite(b) & (step < 0.01 * b) & (step**3 < limit * b**2)
+        p[idx], x[idx], last[idx] = q, xq, step
+        done[idx] = converged | contracted
+        if predicted is None:
+            predicted = p.copy()
+    if not np.all(done):
+        raise RuntimeError("jump_poles: the corrector did not converge")
+    return p, x, predicted
 
 
 def _compatible(a: Model, b: Model) -> bool:
