@@ -587,6 +587,7 @@ def _page(browser, url: str, frontend: str, setup: dict, opts: dict) -> dict:
         if frontend == "lab":
             page.wait_for_function(LAB_IDLE_JS, timeout=timeout, polling=100)
         page.evaluate(f"() => {{ window.__bench.selector = {json.dumps(setup['figure'])}; }}")
+        handle.scroll_into_view_if_needed()  # the app in view, as a student has it (JupyterLab draws what is shown)
         settle(page, 0, opts["quiet_ms"], need_change=False)  # the first drawing has finished
         out["moves"] = moves(page, handle, opts["moves"], opts["gestures"], opts["dx"], opts["quiet_ms"])
         out["error_output"] = _errors_on(page)
