@@ -8,7 +8,7 @@ A force ``F exp(i W t)`` at ``x' = x0 + V t`` makes a receiver riding at offset 
 
 A force harmonic ``m`` (frequency ``W + m w_d``) shifts ``beta`` by ``2 pi m / d``, and ``S`` is periodic
 in ``beta`` at fixed ``omega``, so every entry of the harmonic-balance matrix at output frequency
-``W`` is an integral over ONE ``beta`` line with one denominator (:eq:`eq-harmonic-matrix`):
+``W`` is an integral over ONE ``beta`` line with one denominator (docs/periodic.md, :eq:`eq-harmonic-matrix`):
 
     T_km(s) = delta_km D_k(s) - (1 - delta_km) exp(i 2 pi (k - m) x0 / d) Gamma_km(s),
     Gamma_km(s) = (1 / (2 pi d)) int K_s psi ghat_m ghat_k exp(-i beta_k s) d beta,
@@ -66,7 +66,8 @@ def lattice_sum_without(poles: lattice.RailPoles, beta, spacing: float, k: int) 
     """``S(beta) - ghat(beta - 2 pi k/d) / d`` without cancellation when that term is near its pole.
 
     Per pair, ``(A_p / (4 kappa_p)) [phi(u_- - k pi) - phi(u_+ - k pi)]`` with ``u_-+ = (beta -+ kappa_p) d/2``
-    and ``phi(v) = cot v - 1/v`` (the cotangent sum of :eq:`eq-lattice-sum` without its ``k``-th term).
+    and ``phi(v) = cot v - 1/v`` (the cotangent sum of docs/periodic.md, :eq:`eq-lattice-sum` without its ``k``-th
+    term).
 
     Parameters
     ----------
@@ -90,7 +91,8 @@ def lattice_sum_without(poles: lattice.RailPoles, beta, spacing: float, k: int) 
 
 
 def node_values(track: Track, omega, beta, shifts) -> tuple:
-    """The integrands' factors at points ``(beta, omega)`` of the moving-load line (:eq:`eq-harmonic-matrix`).
+    """The integrands' factors at points ``(beta, omega)`` of the moving-load line (docs/periodic.md,
+    :eq:`eq-harmonic-matrix`).
 
     Parameters
     ----------
@@ -315,7 +317,8 @@ def _scale(track: Track, W, x0: float) -> np.ndarray:
 
 
 def moving_harmonics(track: Track, W, V: float, x0: float, H: int, rtol: float, beta_max=None) -> tuple:
-    """``a_n``, ``n = -H..H``, of a unit force ``exp(i W t)`` at ``x' = x0 + V t`` (:eq:`eq-moving-an`), ``V > 0``.
+    """``a_n``, ``n = -H..H``, of a unit force ``exp(i W t)`` at ``x' = x0 + V t`` (docs/periodic.md,
+    :eq:`eq-moving-an`), ``V > 0``.
 
     Parameters
     ----------
@@ -367,7 +370,8 @@ def moving_harmonics(track: Track, W, V: float, x0: float, H: int, rtol: float, 
 
 
 def transfer_harmonics(track: Track, W, V: float, H: int, offsets, rtol: float, slopes: bool = False) -> dict:
-    """The transfer integrals ``D_k(s)``, ``Gamma_km(s)`` for receiver offsets ``s`` (:eq:`eq-harmonic-matrix`).
+    """The transfer integrals ``D_k(s)``, ``Gamma_km(s)`` for receiver offsets ``s`` (docs/periodic.md,
+    :eq:`eq-harmonic-matrix`).
 
     Parameters
     ----------

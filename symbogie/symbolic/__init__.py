@@ -7,7 +7,6 @@ never does, except to generate the kernel of a chain that has none yet.
 from .derivation import (  # noqa: F401
     Derivation,
     characteristic_polynomial,
-    derive,
     fixed_frame_equations,
     greens_function,
     moving_frame_equations,
@@ -15,3 +14,4 @@ from .derivation import (  # noqa: F401
     rail_cofactor,
     symbols_for,
 )
+from .dispatch import derive  # noqa: F401

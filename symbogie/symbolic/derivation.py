@@ -630,10 +630,11 @@ def derive(chain) -> Derivation:
         ``'M'`` (the message names ``chain``), or the string does not
         alternate or end in a spring (the message names ``support[i].kind``).
     """
-    if isinstance(chain, Track) and chain.is_discrete:  # supports every d: the periodic derivation
-        from .periodic import derive_periodic
-
-        return derive_periodic(chain)
+    if isinstance(chain, Track) and chain.is_discrete:
+        raise ValueError(
+            f"track.spacing: {chain.spacing!r} m makes the supports discrete; their derivation is "
+            "symbogie.symbolic.derive (which dispatches to symbogie.symbolic.periodic.derive_periodic)"
+        )
     spec = resolve_chain(chain)
     return Derivation(
         topology=spec.topology,

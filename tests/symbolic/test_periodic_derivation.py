@@ -10,8 +10,9 @@ import sympy as sp
 
 from symbogie import presets
 from symbogie.numeric import lattice
+from symbogie.symbolic import derive
 from symbogie.symbolic import periodic as P
-from symbogie.symbolic.derivation import derive, omega
+from symbogie.symbolic.derivation import omega
 
 
 def _sym(name, **kw):

@@ -11,8 +11,9 @@ import numbers
 
 import numpy as np
 
-from ...model.validate import InputTypeError, check_real, check_speed
+from ...model.validate import InputTypeError, check_real
 from ...numeric import lattice
+from ...numeric.limits import check_speed
 from ...numeric.moving import moving_harmonics
 from .results import MovingReceptance
 from .stationary import check_frequencies, discrete_track
@@ -79,7 +80,7 @@ def check_rtol(name: str, value) -> float:
 def check_speed_on_sleepers(name: str, speed, track) -> float:
     """``V`` [m/s] for a track on discrete supports: finite, >= 0, within the smeared track's speed limit.
 
-    The limit is the one of :func:`symbogie.model.validate.check_speed` for ``track.smeared()`` (twice
+    The limit is the one of :func:`symbogie.numeric.limits.check_speed` for ``track.smeared()`` (twice
     its lowest critical speed, at most a Timoshenko rail's wave speeds).
 
     Parameters

@@ -11,8 +11,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ...numeric.results import ArrayResult, axes, jsonable
-from ..bogie import FRF
+from ...results import ArrayResult, axes, jsonable
+from ..frf import FRF
 
 __all__ = ["StationaryReceptance", "FloquetDispersion", "MovingReceptance", "Sidebands", "PeriodicFRF",
            "SleeperPassing"]
@@ -300,7 +300,7 @@ class Sidebands:
 class PeriodicFRF(FRF):
     """The FRF of a vehicle on discrete supports: the excited harmonic, plus :attr:`sidebands`.
 
-    The fields of :class:`symbogie.analysis.bogie.FRF` keep their meaning at the excited frequency
+    The fields of :class:`symbogie.analysis.frf.FRF` keep their meaning at the excited frequency
     (the ``n = 0`` harmonic of :attr:`sidebands`).
 
     Attributes
