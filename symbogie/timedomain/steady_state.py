@@ -47,9 +47,13 @@ def _periodic_fit(time, series, settle: float, window: float, base_hz: float, pa
 
     Least squares on ``exp(i 2 pi n passing t)``, ``|n| <= H +`` :data:`EXTRA_HARMONICS`, over the
     ``round(window / dt)`` samples from ``settle`` (whole periods: the basis is orthogonal there);
-    shape ``(2H+1,) + series.shape[1:]``. With a ``base_hz`` that no fitted harmonic meets within one
-    cycle of the window, a constant of ``series`` (``exp(-i 2 pi base t)`` after demodulation) is
-    fitted too and dropped, as the continuous fit's ``c``: an undamped drift is not a sideband.
+    shape ``(2H+1,) + series.shape[1:]``. With a ``base_hz``, what of ``series`` does not follow the
+    excitation is fitted too and dropped: its components at the passing harmonics themselves,
+    ``m passing`` [Hz] (``exp(i 2 pi (m passing - base) t)`` after demodulation; ``m = 0`` is a
+    constant, as the continuous fit's ``c``, an undamped drift), each where no fitted sideband
+    meets it within one cycle of the window. They are the same in the cosine and the sine run, so
+    the complex response keeps them; a window that is not a whole number of periods of ``base``
+    would otherwise leak them into the sidebands.
     """
     dt = time[1] - time[0]
     i0 = int(round(settle / dt))
@@ -57,8 +61,10 @@ def _periodic_fit(time, series, settle: float, window: float, base_hz: float, pa
     t = time[sel]
     n = np.arange(-harmonics - EXTRA_HARMONICS, harmonics + EXTRA_HARMONICS + 1)
     basis = np.exp(2j * np.pi * passing_hz * np.outer(t, n))
-    if base_hz and np.min(np.abs(base_hz + n * passing_hz)) * window >= 1.0:
-        basis = np.column_stack([basis, np.exp(-2j * np.pi * base_hz * t)])
+    if base_hz:
+        offset = np.abs(base_hz + (n[None, :] - n[:, None]) * passing_hz)  # [m, n]: m passing vs base + n passing
+        m = n[np.min(offset, axis=1) * window >= 1.0]
+        basis = np.column_stack([basis, np.exp(2j * np.pi * np.outer(t, m * passing_hz - base_hz))])
     data = series[sel] * np.exp(-2j * np.pi * base_hz * t).reshape((-1,) + (1,) * (series.ndim - 1))
     coef, *_ = np.linalg.lstsq(basis, data, rcond=None)
     return coef[EXTRA_HARMONICS:EXTRA_HARMONICS + 2 * harmonics + 1]

@@ -46,14 +46,25 @@ def test_the_harmonic_balance_converges_with_the_number_of_harmonics():
     """The excited contact force for H = 1..4: the successive changes fall by an order each step or better."""
     m = Model(EB, BOGIE)
     f = np.array([95.0, 450.0])
-    forces = [frf(m, f, harmonics=H, rtol=1e-9).contact_force for H in (1, 2, 3, 4)]
+    forces = [frf(m, f, harmonics=H, rtol=1e-9, guard_harmonics=0).contact_force for H in (1, 2, 3, 4)]
     changes = [np.abs(b - a).max() / np.abs(b).max() for a, b in zip(forces[:-1], forces[1:])]
     assert changes[-1] < 1e-5
     assert changes[1] < 0.3 * changes[0] and changes[2] < 0.3 * changes[1], changes
     auto = frf(m, f, rtol=1e-9)
     assert auto.truncation_change <= 1e-4 and auto.harmonics_used >= 3
-    assert np.allclose(auto.contact_force, forces[auto.harmonics_used - 1] if auto.harmonics_used <= 4
-                       else forces[-1], rtol=1e-4)
+    assert np.allclose(auto.contact_force, forces[-1], rtol=1e-4)
+
+
+def test_the_reported_sidebands_are_converged_to_their_outermost():
+    """With the guard, n = -3..3 of H = 3 equal those of a balance of 12 harmonics to 2e-3 of each sideband
+    (a bare H = 3 is 4-7 % off in n = +-3 on the preset at 450 Hz)."""
+    m = presets.ballasted_sleepers()
+    f = [450.0]
+    ref = frf(m, f, harmonics=3, guard_harmonics=9).sidebands.contact_force
+    got = frf(m, f, harmonics=3).sidebands.contact_force
+    bare = frf(m, f, harmonics=3, guard_harmonics=0).sidebands.contact_force
+    assert np.all(np.abs(got - ref) <= 2e-3 * np.abs(ref)), np.abs(got / ref - 1)
+    assert np.max(np.abs(bare[..., [0, -1]] / ref[..., [0, -1]] - 1)) > 0.01  # the guard matters
 
 
 def test_the_frf_fields_and_the_zero_frequency_limit():

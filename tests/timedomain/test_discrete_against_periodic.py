@@ -4,13 +4,18 @@ Two routes that share no formula: the fixed-frame finite elements stepped in tim
 periodic Green's function with harmonic balance. They are skipped while ``symbogie.periodic`` is not in
 the package (it is written in parallel) and run as soon as it is.
 
-Tolerances: the time domain's own error at h = 0.1 m, dt = 1e-4 s is ~3e-3 of the contact force (mostly the
-time step, ``tests/timedomain/test_discrete_supports.py``) and ~3e-4 of it in each sideband; the start's
-transient leaves ~3e-4 of it in the 50 Hz sideband after 0.3 s and ~8 times less after the 0.4 s used here.
-The rail's loss factor (0.02) is hysteretic in the frequency domain and a stiffness-proportional damping
-matched at the excited frequency here; at 150 Hz the loss factor changes the contact force by 3.8e-3 in all
-(and matching it at the pinned-pinned frequency instead by 3.3e-3), so the approximation's share is a fraction
-of that, inside the tolerances.
+Tolerances: the time domain's own error is mostly its time step's (the HHT scheme's period error grows as
+``(w dt)^2``): against the periodic FRF of the 3-wheel bogie its contact force is 0.4 % off at 150 Hz with
+dt = 1e-4 s, and at 450 Hz 2 % with dt = 1e-4 s, 0.56 % with 5e-5 s and 0.1 % with 2.5e-5 s (measured; the
+quartering per halving shows the periodic result is the limit). The sidebands up to f + 3 V/d = 750 Hz need
+finer still (n = +1..+3 at 450 Hz: 2.4-5.8 % off with 5e-5 s, 1.2 % and less with 2.5e-5 s), so the FRF checks
+use 2.5e-5 s. In each
+sideband it is ~3e-4 of the contact force; the start's transient leaves ~3e-4 of it in the 50 Hz sideband
+after 0.3 s and ~8 times less after the 0.4 s used here. The rail's loss factor (0.02) is hysteretic in the
+frequency domain and a stiffness-proportional damping matched at the excited frequency here; at 150 Hz the
+loss factor changes the contact force by 3.8e-3 in all (and matching it at the pinned-pinned frequency
+instead by 3.3e-3), so the approximation's share is a fraction of that, inside the tolerances (without
+loss factor in both the moving load's a_n differ from the time domain's as much as with it, measured).
 """
 
 from __future__ import annotations
@@ -39,24 +44,31 @@ def _common(ref_harmonics, harmonics):
     return [ref_harmonics.index(n) for n in shared], [harmonics.index(n) for n in shared], shared
 
 
-def _compare_sidebands(est, ref, relative=0.02, floor=2e-4):
-    """Each sideband within ``relative`` of the reference where it is at least 1 % of the excited harmonic, else
-    within ``floor`` of the excited harmonic (the time domain's absolute accuracy)."""
+def _compare_sidebands(est, ref, relative=0.02, floor=5e-4, big_share=0.03):
+    """Each sideband within ``relative`` of the reference where it is at least ``big_share`` of the excited harmonic,
+    else within ``floor`` of the excited harmonic.
+
+    The time domain's absolute accuracy in a sideband is 2-4e-4 of the excited harmonic at dt = 2.5e-5 s
+    (measured at 450 Hz, n = +2, +3 against the periodic result converged in its harmonics; halving dt
+    halves it, not quarters: the element length's share), so 2 % can be checked where 2 % is at least
+    twice that: sidebands of 3 % of the excited harmonic and more; the smaller ones to ``floor``.
+    """
     i_ref, i_est, shared = _common(ref.harmonics, est.harmonics)
     assert {-1, 0, 1} <= set(shared)
     R = np.asarray(ref.contact_force)[..., i_ref]
     E = np.asarray(est.contact_force)[..., i_est]
     main = np.abs(R[..., [shared.index(0)]])
-    big = np.abs(R) >= 0.01 * main
+    big = np.abs(R) >= big_share * main
     err = np.abs(E - R)
     assert np.all(err[big] <= relative * np.abs(R[big])), (err / np.abs(R))[big]
     assert np.all(err[~big] <= (floor * main * np.ones_like(err))[~big])
 
 
+@pytest.mark.slow
 def test_frf_estimate_matches_the_periodic_frf_and_its_sidebands():
     """The paper's bogie on the ballasted-sleepers preset: contact force 1 % (0.01 rad), sidebands 2 %."""
     model = presets.ballasted_sleepers()
-    est = td.frf_estimate(model, F_TEST, settle=0.4, window=0.03, **QUICK)
+    est = td.frf_estimate(model, F_TEST, dt=2.5e-5, settle=0.4, window=0.03, **QUICK)
     ref = periodic.frf(model, F_TEST, load_position=0.0)
     ratio = est.contact_force / np.asarray(ref.contact_force)
     assert np.all(np.abs(np.abs(ratio) - 1) < 0.01), np.abs(ratio) - 1
@@ -68,7 +80,7 @@ def test_frf_estimate_matches_the_periodic_frf_at_midspan():
     """The same for one wheel starting at midspan (``load_position = d/2``)."""
     base = presets.ballasted_sleepers()
     model = replace(base, vehicle=replace(base.vehicle, axle_spacing=(), static_load=100e3))
-    est = td.frf_estimate(model, F_TEST[:1], load_position=0.3, settle=0.4, window=0.03, **QUICK)
+    est = td.frf_estimate(model, F_TEST[:1], dt=2.5e-5, load_position=0.3, settle=0.4, window=0.03, **QUICK)
     ref = periodic.frf(model, F_TEST[:1], load_position=0.3)
     ratio = est.contact_force / np.asarray(ref.contact_force)
     assert np.all(np.abs(ratio - 1) < 0.01), ratio

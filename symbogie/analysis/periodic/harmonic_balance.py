@@ -28,12 +28,16 @@ from .moving import DEFAULT_RTOL, MAX_HARMONICS, check_harmonics, check_rtol, ch
 from .results import PeriodicFRF, Sidebands, SleeperPassing
 from .stationary import check_frequencies, discrete_track
 
-__all__ = ["frf", "sleeper_passing", "resonances", "track_blocks", "HB_TOL", "BAY_POINTS"]
+__all__ = ["frf", "sleeper_passing", "resonances", "track_blocks", "HB_TOL", "GUARD_HARMONICS", "BAY_POINTS"]
 
 TWO_PI = 2.0 * math.pi
 #: The harmonic balance is converged when the excited contact forces change by less than this
 #: (relative to their largest value) from ``H - 1`` to ``H`` harmonics; ``frf`` raises ``H`` until then.
 HB_TOL = 1e-4
+#: Harmonics solved beyond the ``H`` reported by :func:`frf` and dropped: a truncated harmonic balance is
+#: least accurate in its outermost harmonics (on the preset at 450 Hz, ``n = +-3`` of ``H = 3`` were 4-7 %
+#: off the ``H = 7`` values, with three more they agree to 0.1 %), so the sidebands reported are converged.
+GUARD_HARMONICS = 3
 #: Points of the rail deflection over one bay in :func:`sleeper_passing`.
 BAY_POINTS = 121
 
@@ -132,7 +136,8 @@ def _truncated(H: int, Hs: int, nw: int) -> np.ndarray:
     return np.concatenate([i * J + np.arange(H - Hs, H + Hs + 1) for i in range(nw)])
 
 
-def frf(model, frequency_hz, load_position=0.0, *, harmonics=None, rtol=DEFAULT_RTOL) -> PeriodicFRF:
+def frf(model, frequency_hz, load_position=0.0, *, harmonics=None, rtol=DEFAULT_RTOL,
+        guard_harmonics=GUARD_HARMONICS) -> PeriodicFRF:
     """Wheel/rail response to harmonic roughness on discrete supports, by harmonic balance (docs/periodic.md,
     :eq:`eq-harmonic-balance`).
 
@@ -140,7 +145,9 @@ def frf(model, frequency_hz, load_position=0.0, *, harmonics=None, rtol=DEFAULT_
     (phase zero at the leading wheel), the leading wheel being at ``x' = load_position`` (from support 0)
     at ``t = 0``. The response holds every ``f + n V / d``; the FRF's fields are the excited harmonic
     (``n = 0``), :attr:`PeriodicFRF.sidebands` all of them. The truncation ``H`` is raised until the
-    excited contact forces change by less than ``HB_TOL`` from ``H - 1`` to ``H`` (or ``MAX_HARMONICS``).
+    excited contact forces change by less than ``HB_TOL`` from ``H - 1`` to ``H`` (or ``MAX_HARMONICS``);
+    each truncation ``H`` is solved with ``GUARD_HARMONICS`` more harmonics, dropped from the result, so that
+    the reported sidebands ``n = -H..H`` are converged too.
 
     Parameters
     ----------
@@ -154,6 +161,9 @@ def frf(model, frequency_hz, load_position=0.0, *, harmonics=None, rtol=DEFAULT_
         A fixed truncation ``H`` (1 to ``MAX_HARMONICS``); default None: chosen to converge, from 3.
     rtol : float, optional
         Tolerance of the wavenumber integrals (``[1e-12, 1e-2]``). Default ``DEFAULT_RTOL``.
+    guard_harmonics : int, optional
+        Harmonics solved beyond ``H`` and dropped (0 to ``MAX_HARMONICS``). Default ``GUARD_HARMONICS``;
+        0 shows the bare truncation's convergence.
 
     Returns
     -------
@@ -175,14 +185,16 @@ def frf(model, frequency_hz, load_position=0.0, *, harmonics=None, rtol=DEFAULT_
     x0 = check_real("load_position", load_position)
     H = 3 if harmonics is None else check_harmonics("harmonics", harmonics, minimum=1)
     rt = check_rtol("rtol", rtol)
+    G = 0 if guard_harmonics == 0 else check_harmonics("guard_harmonics", guard_harmonics, minimum=1)
     while True:
-        result, change = _frf_at(model, f, x0, H, rt)
+        result, change = _frf_at(model, f, x0, H + G, rt, report=H)
         if harmonics is not None or change <= HB_TOL or H >= MAX_HARMONICS:
             return result
         H = min(MAX_HARMONICS, H + 2)
 
 
-def _frf_at(model: Model, f, x0, H, rtol):
+def _frf_at(model: Model, f, x0, H, rtol, report=None):
+    """The harmonic balance truncated at ``H``; the result keeps the harmonics ``-report..report``."""
     W = TWO_PI * f
     nw, J = model.vehicle.n_wheels, 2 * H + 1
     V, d = float(model.speed), float(model.track.spacing)
@@ -218,10 +230,12 @@ def _frf_at(model: Model, f, x0, H, rtol):
     wheel[~moving, :] = 0.0
     wheel[np.flatnonzero(~moving)[:, None], (np.arange(nw) * J + H)[None, :]] = r0[~moving]
     shape = (f.size, nw, J)
-    sb = Sidebands(frequency_hz=f, harmonics=np.arange(-H, H + 1), contact_force=q.reshape(shape),
-                   wheel=wheel.reshape(shape), rail=rail.reshape(shape), speed=V, spacing=d)
+    R = H if report is None else report
+    keep = slice(H - R, H + R + 1)
+    sb = Sidebands(frequency_hz=f, harmonics=np.arange(-R, R + 1), contact_force=q.reshape(shape)[..., keep],
+                   wheel=wheel.reshape(shape)[..., keep], rail=rail.reshape(shape)[..., keep], speed=V, spacing=d)
     exc = np.arange(nw) * J + H
-    result = PeriodicFRF(f, q[:, exc], wheel[:, exc], rail[:, exc], speed=V, sidebands=sb, harmonics_used=H,
+    result = PeriodicFRF(f, q[:, exc], wheel[:, exc], rail[:, exc], speed=V, sidebands=sb, harmonics_used=R,
                          truncation_change=change)
     return result, change
 

@@ -318,10 +318,11 @@ class PeriodicFRF(FRF):
     sidebands : Sidebands
         Every harmonic ``f + n V/d``, ``|n| <= H``.
     harmonics_used : int
-        ``H``, the truncation of the harmonic balance.
+        ``H``, the harmonics reported (the balance is solved with ``GUARD_HARMONICS`` more,
+        :data:`symbogie.analysis.periodic.harmonic_balance.GUARD_HARMONICS`).
     truncation_change : float
-        Largest change of the contact forces [N/m], relative to their largest value, between ``H``
-        and ``H - 1`` harmonics: how well the truncation has converged.
+        Largest change of the excited contact forces [N/m], relative to their largest value, between
+        the balance's truncation and one harmonic fewer: how well the truncation has converged.
     """
 
     sidebands: Sidebands = None
