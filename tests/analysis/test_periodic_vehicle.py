@@ -80,7 +80,7 @@ def test_the_frf_fields_and_the_zero_frequency_limit():
 
 
 def test_sleeper_passing_is_two_sided_about_the_static_load_and_converges():
-    res = {H: sleeper_passing(Model(EB, BOGIE), harmonics=H, rtol=1e-9) for H in (2, 3, 4)}
+    res = {H: sleeper_passing(Model(EB, BOGIE), harmonics=H, rtol=1e-9, guard_harmonics=0) for H in (2, 3, 4)}
     P = res[4].contact_force
     assert np.allclose(P[:, 4], BOGIE.loads, rtol=0, atol=0)  # P_0 = the static load
     assert np.allclose(P[:, 3::-1], np.conj(P[:, 5:]), rtol=1e-6, atol=1e-6 * np.abs(P[:, 5]).max())
@@ -90,6 +90,14 @@ def test_sleeper_passing_is_two_sided_about_the_static_load_and_converges():
     assert np.abs(first[2] - first[1]).max() < 1e-5 * np.abs(first[2]).max()
     assert res[4].truncation_change < 5e-3  # the harmonics |n| <= 3 when the fourth is added
     assert res[4].rail_deflection.shape == (3, 121) and 5e-4 < res[4].rail_deflection.mean() < 2e-3
+
+
+def test_the_guard_makes_the_reported_sleeper_passing_harmonics_those_of_a_larger_balance():
+    """H = 3 with the guard against a bare H = 12 balance: every reported harmonic to 1e-4 of the first."""
+    m = Model(EB, BOGIE)
+    got = sleeper_passing(m, harmonics=3, rtol=1e-9).contact_force
+    big = sleeper_passing(m, harmonics=12, rtol=1e-9, guard_harmonics=0).contact_force[:, 9:16]
+    assert np.abs(got - big).max() < 1e-4 * np.abs(big[:, 4]).max()
 
 
 def test_the_mean_power_into_a_damped_track_is_positive():

@@ -247,7 +247,8 @@ def _solve_sub(model, W, H, A, rhs, active, sub):
     return _solve(model, W, H, A, rhs, act)
 
 
-def sleeper_passing(model, harmonics=3, load_position=0.0, *, rtol=DEFAULT_RTOL) -> SleeperPassing:
+def sleeper_passing(model, harmonics=3, load_position=0.0, *, rtol=DEFAULT_RTOL,
+                    guard_harmonics=GUARD_HARMONICS) -> SleeperPassing:
     """The steady state of a vehicle under its static loads on a smooth rail over discrete supports.
 
     Passing a support every ``d / V`` seconds, the wheels see a stiffness periodic in time: even on a
@@ -265,6 +266,9 @@ def sleeper_passing(model, harmonics=3, load_position=0.0, *, rtol=DEFAULT_RTOL)
         The leading wheel's position [m] at ``t = 0`` from support 0. Default 0.
     rtol : float, optional
         Tolerance of the wavenumber integrals (``[1e-12, 1e-2]``). Default ``DEFAULT_RTOL``.
+    guard_harmonics : int, optional
+        Harmonics solved beyond ``H`` (0 to ``MAX_HARMONICS``), left out of the reported harmonics but
+        kept in the bay's deflection and the mean power. Default ``GUARD_HARMONICS``.
 
     Returns
     -------
@@ -272,7 +276,8 @@ def sleeper_passing(model, harmonics=3, load_position=0.0, *, rtol=DEFAULT_RTOL)
         ``contact_force`` [N] (n_wheels, 2H + 1), ``frequency_hz`` = ``n V / d`` [Hz], the rail and wheel
         harmonics [m], the rail deflection under each wheel over one bay, ``mean_power`` [W] fed into
         the track by each contact force, ``truncation_change`` (the largest change of the harmonics
-        ``0 < |n| <= H - 1`` from ``H - 1`` to ``H``, relative to the largest of them).
+        ``0 < |n| <= H + G - 1`` from ``H + G - 1`` to ``H + G`` harmonics, ``G`` the guard, relative to the
+        largest of them).
 
     Raises
     ------
@@ -284,9 +289,11 @@ def sleeper_passing(model, harmonics=3, load_position=0.0, *, rtol=DEFAULT_RTOL)
     V = check_speed_on_sleepers("vehicle.speed", model.speed, model.track)
     if V <= 0:
         raise ValueError(f"vehicle.speed: sleeper passing needs a moving vehicle (V > 0), got {model.speed!r}")
-    H = check_harmonics("harmonics", harmonics, minimum=1)
+    report = check_harmonics("harmonics", harmonics, minimum=1)
     x0 = check_real("load_position", load_position)
     rt = check_rtol("rtol", rtol)
+    G = 0 if guard_harmonics == 0 else check_harmonics("guard_harmonics", guard_harmonics, minimum=1)
+    H = report + G
     nw, J = model.vehicle.n_wheels, 2 * H + 1
     W = np.zeros(1)
     A, dA, _ = track_blocks(model, W, H, x0, rt, slopes=True)
@@ -304,10 +311,10 @@ def sleeper_passing(model, harmonics=3, load_position=0.0, *, rtol=DEFAULT_RTOL)
     both = act_low[0]  # the dynamic harmonics of both truncations
     dyn = np.abs(P[0, both]).max() if both.any() else 0.0
     change = float(np.abs(P[0, both] - P_low[0, both]).max() / dyn) if dyn > 0 else 0.0
-    return _passing_result(model, H, x0, A, dA, P[0], change)
+    return _passing_result(model, H, x0, A, dA, P[0], change, report)
 
 
-def _passing_result(model: Model, H, x0, A, dA, P, change) -> SleeperPassing:
+def _passing_result(model: Model, H, x0, A, dA, P, change, report) -> SleeperPassing:
     nw, J, d, V = model.vehicle.n_wheels, 2 * H + 1, float(model.track.spacing), float(model.speed)
     wd = TWO_PI * V / d
     k = np.arange(-H, H + 1)
@@ -322,6 +329,8 @@ def _passing_result(model: Model, H, x0, A, dA, P, change) -> SleeperPassing:
     pos = x0 + np.linspace(0.0, d, BAY_POINTS)
     t = (pos - x0) / V
     defl = np.real(rail @ np.exp(1j * np.outer(k, wd * t)))
+    keep = slice(H - report, H + report + 1)
+    k, Pm, rail, wheel = k[keep], Pm[:, keep], rail[:, keep], wheel[:, keep]
     return SleeperPassing(harmonics=k, frequency_hz=k * V / d, contact_force=Pm, rail=rail, wheel=wheel,
                           position=pos, rail_deflection=defl, speed=V, spacing=d, load_position=x0,
                           mean_power=power, truncation_change=change)
