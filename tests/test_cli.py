@@ -17,12 +17,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers import ROOT
 
 from symbogie import deflection, frf, presets, receptance
 from symbogie.app import cli, output
 from symbogie.model import io
 
-ROOT = Path(__file__).resolve().parent.parent
 EXAMPLE = ROOT / "examples" / "mazilu_gheti.toml"
 
 

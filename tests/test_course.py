@@ -15,10 +15,10 @@ import json
 import subprocess
 import sys
 import warnings
-from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers import ROOT
 
 import symbogie
 from symbogie import presets
@@ -31,7 +31,6 @@ from symbogie.app import cli, widgets
 from symbogie.model.io import resolve_model
 from symbogie.model.validate import MissingExtraError, missing_extra
 
-ROOT = Path(__file__).resolve().parent.parent
 PAPER = presets.mazilu_gheti()
 
 

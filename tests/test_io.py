@@ -4,16 +4,14 @@ import copy
 import math
 import os
 from importlib import resources
-from pathlib import Path
 
 import pytest
+from helpers import EXAMPLES
 from hypothesis import given
 from hypothesis import strategies as st
 
 from symbogie import Mass, Model, Rail, Spring, Track, Vehicle, presets
 from symbogie.model import io
-
-EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
 
 def paper_dict():

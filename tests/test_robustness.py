@@ -19,10 +19,10 @@ import os
 import re
 import tracemalloc
 from dataclasses import replace
-from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers import ROOT
 from hypothesis import HealthCheck, assume, event, example, given, settings
 from hypothesis import strategies as st
 
@@ -33,7 +33,6 @@ from symbogie.model import io, presets
 from symbogie.model import validate as v
 from symbogie.numeric import limits
 
-ROOT = Path(__file__).resolve().parent.parent
 PAPER = presets.mazilu_gheti()
 FUZZ = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 

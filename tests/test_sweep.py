@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers import ROOT
 
 xr = pytest.importorskip("xarray")
 zarr = pytest.importorskip("zarr")
@@ -33,7 +34,6 @@ from symbogie import Model, Spring, Track, presets  # noqa: E402
 from symbogie.app import cli  # noqa: E402
 from symbogie.sweep import runner  # noqa: E402
 
-ROOT = Path(__file__).resolve().parent.parent
 BASE = presets.mazilu_gheti()
 
 

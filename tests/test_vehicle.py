@@ -14,11 +14,11 @@ import subprocess
 import sys
 import warnings
 from dataclasses import replace
-from pathlib import Path
 
 import mpmath as mp
 import numpy as np
 import pytest
+from helpers import ROOT
 
 from symbogie import Model, Vehicle, presets
 from symbogie.analysis.frf import frf, receptance_matrix, roughness_phase, system_matrix, vehicle_receptance
@@ -29,7 +29,6 @@ from symbogie.model.track import Rail, Spring, Track
 from symbogie.model.vehicle import Body, Bogie
 from symbogie.numeric.vehicle import matrices, rigid_track_frequencies, vehicle_response, wheel_receptance
 
-ROOT = Path(__file__).resolve().parent.parent
 PAPER = presets.mazilu_gheti()
 F = np.array([3.0, 12.0, 47.0, 70.0, 160.0, 480.0])  # [Hz]
 

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers import EXAMPLES
 
 from symbogie.analysis.frf import frf, system_matrix
 from symbogie.app import widgets as w
@@ -554,12 +555,11 @@ def test_build_model_keeps_bogies_and_body():
 
 def test_an_app_from_a_model_with_bogies_and_body_keeps_them_and_matches_resonances():
     pytest.importorskip("ipywidgets")
-    from pathlib import Path
 
     import symbogie
     from symbogie.model import io
 
-    path = Path(__file__).resolve().parent.parent / "examples" / "bogie_body.toml"
+    path = EXAMPLES / "bogie_body.toml"
     model = io.resolve_model(str(path))
     app = w.make_app(w.State.from_model(model), include_candidates=False)
     assert app.controls["n_wheels"].disabled and app.controls["n_wheels"].value == 6
