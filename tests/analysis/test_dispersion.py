@@ -17,11 +17,12 @@ import warnings
 import mpmath as mp
 import numpy as np
 import pytest
+from helpers import one_wheel
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import symbogie
-from symbogie import Mass, Model, Rail, Spring, Track, Vehicle, presets
+from symbogie import Mass, Rail, Spring, Track, presets
 from symbogie.analysis import reference as ref
 from symbogie.analysis.dispersion import critical_speeds, dispersion, speed_sweep
 from symbogie.numeric import precision
@@ -287,10 +288,6 @@ def test_critical_speeds_is_array_like_and_serialises():
 
 
 # ------------------------------------------------------------------ speed sweep
-def _one_wheel(track, load=1e5):
-    return Model(track, Vehicle(speed=0.0, wheel_mass=1000.0, static_load=load))
-
-
 def test_speed_sweep_daf_against_kenney():
     """One wheel on one lightly damped layer, below V_cr: w(0) = (P lambda / 2k)/sqrt(1 - alpha^2).
     Damping changes w(0) at second order (the damping term of 1/P is odd in q): the deviation
@@ -299,12 +296,13 @@ def test_speed_sweep_daf_against_kenney():
     zeta = track.support[0].damping / (2 * math.sqrt(K1 * M1))
     vcr = kenney(track)
     alpha = np.array([0.3, 0.6, 0.9, 0.95])
-    s = speed_sweep(_one_wheel(track), alpha * vcr, resonances=False)
+    s = speed_sweep(one_wheel(track, speed=0.0), alpha * vcr, resonances=False)
     lam = (K1 / (4 * EI)) ** 0.25
     assert abs(s.static_wheel_deflection[0] / (1e5 * lam / (2 * K1)) - 1) < 1e-12
     dev = np.abs(s.wheel_amplification[:, 0] * np.sqrt(1 - alpha**2) - 1)
     assert np.all(dev < 2 * zeta**2 / (1 - alpha**2) ** 2)
-    s2 = speed_sweep(_one_wheel(presets.one_layer().with_damping_scaled(0.005)), alpha * vcr, resonances=False)
+    lighter = one_wheel(presets.one_layer().with_damping_scaled(0.005), speed=0.0)
+    s2 = speed_sweep(lighter, alpha * vcr, resonances=False)
     dev2 = np.abs(s2.wheel_amplification[:, 0] * np.sqrt(1 - alpha**2) - 1)
     np.testing.assert_allclose(dev / dev2, 4.0, rtol=0.05)
 
@@ -313,19 +311,19 @@ def test_speed_sweep_peak_grows_to_vcr_falls_beyond_and_lags():
     track = presets.one_layer().with_damping_scaled(0.1)
     vcr = kenney(track)
     V = vcr * np.array([0.0, 0.5, 0.9, 0.98, 1.0, 1.2, 1.5, 2.0])
-    s = speed_sweep(_one_wheel(track), V, x=np.linspace(-6, 6, 1201), resonances=False)
+    s = speed_sweep(one_wheel(track, speed=0.0), V, x=np.linspace(-6, 6, 1201), resonances=False)
     i_max = int(np.argmax(s.peak))
     assert 3 <= i_max <= 5  # the largest deflection within 0.98-1.2 V_cr
     assert np.all(np.diff(s.peak[: i_max + 1]) > 0) and np.all(np.diff(s.peak[i_max:]) < 0)
     assert s.amplification[0] == 1.0 and s.peak_position[0] == 0.0
     assert np.all(s.peak_position[1:] < 0)  # damping: the peak lags behind the load
-    more = speed_sweep(_one_wheel(presets.one_layer().with_damping_scaled(0.3)), [0.9 * vcr],
+    more = speed_sweep(one_wheel(presets.one_layer().with_damping_scaled(0.3), speed=0.0), [0.9 * vcr],
                        x=np.linspace(-6, 6, 1201), resonances=False)
     assert more.peak_position[0] < s.peak_position[2]  # more damping, more lag
     # travel reversal mirrors the shape: w(x; -V) = w(-x; V)  (G(s; V) = G(-s; -V))
     x = np.linspace(-5, 5, 201)
-    a = speed_sweep(_one_wheel(track), [0.7 * vcr], x=x, resonances=False).deflection[0]
-    b = speed_sweep(_one_wheel(track), [-0.7 * vcr], x=-x, resonances=False).deflection[0]
+    a = speed_sweep(one_wheel(track, speed=0.0), [0.7 * vcr], x=x, resonances=False).deflection[0]
+    b = speed_sweep(one_wheel(track, speed=0.0), [-0.7 * vcr], x=-x, resonances=False).deflection[0]
     np.testing.assert_allclose(a, b, rtol=0, atol=1e-12 * np.max(np.abs(a)))
 
 
@@ -349,12 +347,12 @@ def test_undamped_at_exactly_vcr_refuses():
     track = presets.one_layer().with_damping_scaled(0.0)
     vcr = critical_speeds(track).speed[0]
     with pytest.raises(ValueError, match="V_cr"):
-        speed_sweep(_one_wheel(track), [0.5 * vcr, vcr], resonances=False)
+        speed_sweep(one_wheel(track, speed=0.0), [0.5 * vcr, vcr], resonances=False)
     with pytest.raises(ValueError, match=r"V = .* m/s is the critical speed V_cr"):
         R = track_roots(track, [0.0], vcr)  # raises here once track_roots calls refine_roots itself
         precision.refine_roots(track, [0.0], vcr, R)
     # just off it the undamped response is finite and is computed
-    s = speed_sweep(_one_wheel(track), [0.9 * vcr], resonances=False)
+    s = speed_sweep(one_wheel(track, speed=0.0), [0.9 * vcr], resonances=False)
     assert np.isfinite(s.peak[0]) and abs(s.wheel_amplification[0, 0] - 1 / math.sqrt(1 - 0.81)) < 1e-9
 
 
@@ -513,7 +511,7 @@ def test_near_tangency_of_the_papers_sleeper_branch():
     assert sh["branch"] == 0 and abs(sh["slope"] - slope[i]) < 1e-6
     # a flat maximum: its location only to ~1e-3 on this grid, the speed there to |slope| times that
     assert abs(sh["wavenumber"] / q[i] - 1) < 1e-3 and abs(sh["speed"] / low[i] - 1) < 0.35e-3
-    model = _one_wheel(t.with_damping_scaled(0.1))
+    model = one_wheel(t.with_damping_scaled(0.1), speed=0.0)
     V = np.linspace(500.0, 1000.0, 101)
     s = speed_sweep(model, V, resonances=False)
     assert abs(V[np.argmax(s.peak)] / sh["speed"] - 1) < 0.05

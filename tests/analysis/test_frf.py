@@ -6,53 +6,15 @@ chain, and the mpmath wavenumber integral), closed forms (Hetenyi), and
 mpmath linear algebra.
 """
 
-import mpmath as mp
 import numpy as np
 import pytest
+from helpers import frf_mpmath, hetenyi, one_wheel, rel
 
 from symbogie import Model, Vehicle, presets
 from symbogie.analysis.frf import deflection, frf, receptance_matrix, roughness_phase, system_matrix
-from symbogie.analysis.reference import green_from_roots, integral_green, reference_roots, residue_green
+from symbogie.analysis.reference import integral_green, residue_green
 
 RTOL = 1e-9  # the brief's bound; the fast kernel agrees with mpmath to ~1e-12 here
-
-
-def _one_wheel(track, V=60.0, M=1000.0, kH=1.5e9):
-    return Model(track, Vehicle(V, M, (), 100e3, kH))
-
-
-def _mp_solve(model, f, dps=30):
-    """dQ, rail, wheel per unit roughness by mpmath: residue roots + mp.lu_solve."""
-    with mp.workdps(dps):
-        w = 2 * mp.pi * mp.mpf(f)
-        V = model.speed
-        ref = reference_roots(model.track, w, V, dps)
-        x = [mp.mpf(v) for v in model.vehicle.positions]
-        a = [mp.mpf(v) for v in model.vehicle.offsets]
-        M = [mp.mpf(v) for v in model.vehicle.masses]
-        kH = mp.mpf(model.vehicle.contact_stiffness)
-        n = len(x)
-        cache = {}
-        G = mp.matrix(n, n)
-        for i in range(n):
-            for j in range(n):
-                key = round(float(x[i] - x[j]), 12)
-                if key not in cache:
-                    cache[key] = green_from_roots(ref, x[i] - x[j])
-                G[i, j] = cache[key]
-        A = G.copy()
-        for i in range(n):
-            A[i, i] += 1 / kH - 1 / (w**2 * M[i])
-        r = mp.matrix([-mp.exp(-1j * w * a[i] / V) for i in range(n)])
-        dQ = mp.lu_solve(A, r)
-        rail = G * dQ
-        wheel = [dQ[i] / (w**2 * M[i]) for i in range(n)]
-        to_np = lambda v: np.array([complex(v[i]) for i in range(n)])  # noqa: E731
-        return to_np(dQ), to_np(rail), np.array([complex(z) for z in wheel])
-
-
-def _rel(a, b):
-    return np.max(np.abs(a - b)) / np.max(np.abs(b))
 
 
 # ---------------------------------------------------------------- one wheel: closed form
@@ -61,7 +23,7 @@ def _rel(a, b):
 def test_one_wheel_closed_form(f, damping):
     """dQ = -r0 / (G(0) + 1/kH - 1/(w^2 M)) with G(0) from the mpmath residue reference."""
     track = presets.mazilu_gheti_track().with_damping_scaled(damping)
-    model = _one_wheel(track)
+    model = one_wheel(track)
     w = 2 * np.pi * f
     G0 = complex(residue_green(track, w, 60.0, 0, dps=30))
     dQ = -1.0 / (G0 + 1 / 1.5e9 - 1 / (w**2 * 1000.0))
@@ -93,22 +55,22 @@ def _five_wheels():
     ids=["3w-20Hz", "3w-69Hz", "3w-800Hz", "3w-undamped-70Hz", "5w-55Hz", "5w-310Hz"],
 )
 def test_n_wheels_against_mpmath_solve(model, f):
-    dQ, rail, wheel = _mp_solve(model, f)
+    dQ, rail, wheel = frf_mpmath(model, f)
     r = frf(model, [f])
-    assert _rel(r.contact_force[0], dQ) <= RTOL
-    assert _rel(r.rail[0], rail) <= RTOL
-    assert _rel(r.wheel[0], wheel) <= RTOL
+    assert rel(r.contact_force[0], dQ) <= RTOL
+    assert rel(r.rail[0], rail) <= RTOL
+    assert rel(r.wheel[0], wheel) <= RTOL
 
 
 def test_48_wheels_against_mpmath_solve():
     t = presets.mazilu_gheti_track()
     spacing = tuple(2.0 + 0.37 * (i % 5) for i in range(47))
     model = Model(t, Vehicle(30.0, 1000.0, spacing, 1e5, 1.5e9))
-    dQ, _, _ = _mp_solve(model, 120.0, dps=25)
+    dQ, _, _ = frf_mpmath(model, 120.0, dps=25)
     r = frf(model, [0.0, 120.0, 3000.0])
     assert r.contact_force.shape == (3, 48)
     assert np.all(np.isfinite(r.contact_force))
-    assert _rel(r.contact_force[1], dQ) <= RTOL
+    assert rel(r.contact_force[1], dQ) <= RTOL
 
 
 @pytest.mark.parametrize("n", [1, 2, 7, 48])
@@ -121,15 +83,6 @@ def test_any_number_of_wheels_runs(n):
 
 
 # ---------------------------------------------------------------- dead-load deflection
-def _hetenyi(track, x, xw, Q):
-    EI = track.rail.bending_stiffness
-    k = track.static_stiffness()
-    beta = (k / (4 * EI)) ** 0.25
-    s = np.asarray(x)[:, None] - np.asarray(xw)[None, :]
-    g = beta / (2 * k) * np.exp(-beta * np.abs(s)) * (np.cos(beta * s) + np.sin(beta * np.abs(s)))
-    return g @ np.asarray(Q)
-
-
 @pytest.mark.parametrize("V, rtol", [(0.0, 1e-9), (1e-3, 1e-6)])
 def test_deflection_is_hetenyi_superposition_at_rest(V, rtol):
     """V = 0 exactly: 1e-9. V = 1e-3 m/s with damping: the lag term is O(c V beta / k) ~ 1e-9 relative,
@@ -137,7 +90,8 @@ def test_deflection_is_hetenyi_superposition_at_rest(V, rtol):
     model = _five_wheels().with_speed(V)
     x = np.linspace(-20, 6, 261)
     got = deflection(model, x)
-    exact = _hetenyi(model.track, x, model.vehicle.positions, model.vehicle.loads)
+    s = np.asarray(x)[:, None] - np.asarray(model.vehicle.positions)[None, :]
+    exact = hetenyi(model.track, s) @ np.asarray(model.vehicle.loads)
     assert np.max(np.abs(got - exact)) <= rtol * np.max(np.abs(exact))
 
 
@@ -159,7 +113,7 @@ def test_deflection_lags_behind_a_moving_damped_load():
     distance ahead (the asymmetry is far above the reference's error).
     """
     track = presets.mazilu_gheti_track()
-    model = Model(track, Vehicle(60.0, 1000.0, (), 1e5, 1.5e9))
+    model = one_wheel(track)
     x = np.linspace(-0.5, 0.5, 1001)
     w = deflection(model, x)
     xm = x[np.argmax(w)]
@@ -228,7 +182,7 @@ def test_travel_reversal_mirrors_the_frfs():
 
 
 # ---------------------------------------------------------------- finiteness, power, bad input
-@pytest.mark.parametrize("model", [presets.mazilu_gheti(), _five_wheels(), _one_wheel(presets.thompson_track())])
+@pytest.mark.parametrize("model", [presets.mazilu_gheti(), _five_wheels(), one_wheel(presets.thompson_track())])
 def test_damped_frfs_stay_finite(model):
     f = np.concatenate([[0.0, 1e-6, 1e-3], np.linspace(0.0, 3000.0, 3001)])
     r = frf(model, f)

@@ -11,6 +11,7 @@ import warnings
 import mpmath as mp
 import numpy as np
 import pytest
+from helpers import one_wheel, train
 
 from symbogie import Model, Vehicle, presets
 from symbogie.analysis.counting import pole_count
@@ -81,7 +82,7 @@ def test_one_wheel_resonance_against_mpmath_findroot():
     cut-on there is no radiation at V = 0, so the pole is on the real axis.
     """
     track = presets.mazilu_gheti_track().with_damping_scaled(0.0)
-    model = Model(track, Vehicle(0.0, 1000.0, (), 1e5, 1.5e9))
+    model = one_wheel(track, speed=0.0)
     r = resonances(model, undamped=True)
     assert r.frequency_hz.shape == (1,)
 
@@ -289,15 +290,6 @@ def test_bogies_whose_pair_split_is_below_the_merge_radius_are_not_duplicated():
     assert pole_count(model.with_damping_scaled(0.0), 67.0, 73.0, 0.5) == 6
 
 
-def _train(n_wheels: int) -> Model:
-    """Four-axle cars (as benchmarks/run.py): bogie wheelbase 2.5 m, bogie centres 17.5 m, cars 25 m."""
-    pattern = [2.5, 15.0, 2.5, 5.0]
-    p = presets.mazilu_gheti(60.0)
-    v = p.vehicle
-    spacing = tuple(pattern[i % 4] for i in range(n_wheels - 1))
-    return Model(p.track, Vehicle(60.0, v.wheel_mass, spacing, v.static_load, v.contact_stiffness))
-
-
 @pytest.mark.slow
 def test_48_wheel_poles_are_zeros_of_det_A_and_independent_of_the_chunk_size(monkeypatch):
     """Issue 10: the 48-wheel train's default search. Every pole is a zero of det A (sigma_min / sigma_max
@@ -308,7 +300,7 @@ def test_48_wheel_poles_are_zeros_of_det_A_and_independent_of_the_chunk_size(mon
     from symbogie.analysis import scan
     from symbogie.analysis.frf import system_matrix
 
-    model = _train(48)
+    model = train(48)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         r = resonances(model, undamped=True)
@@ -331,7 +323,7 @@ def test_count_with_33_samples_per_edge_is_the_number_of_poles(monkeypatch):
     from symbogie.analysis import counting
 
     ten = Model(presets.mazilu_gheti_track(), Vehicle(60.0, 1000.0, (2.5,) * 9, 1e5, 1.5e9))
-    twelve = _train(12)
+    twelve = train(12)
     n_ten = resonances(ten, check=False, undamped=True).poles_hz.size
     n_twelve = coupled_poles(twelve, 5.0, 200.0).size
     assert (n_ten, n_twelve) == (10, 12)

@@ -18,7 +18,7 @@ from dataclasses import replace
 import mpmath as mp
 import numpy as np
 import pytest
-from helpers import ROOT
+from helpers import ROOT, rel
 
 from symbogie import Model, Vehicle, presets
 from symbogie.analysis.frf import frf, receptance_matrix, roughness_phase, system_matrix, vehicle_receptance
@@ -31,10 +31,6 @@ from symbogie.numeric.vehicle import matrices, rigid_track_frequencies, vehicle_
 
 PAPER = presets.mazilu_gheti()
 F = np.array([3.0, 12.0, 47.0, 70.0, 160.0, 480.0])  # [Hz]
-
-
-def _rel(a, b):
-    return np.max(np.abs(np.asarray(a) - np.asarray(b))) / np.max(np.abs(b))
 
 
 def _paper_with(bogies=(), body=None, **vehicle):
@@ -66,7 +62,7 @@ def test_sympy_matrices_equal_numeric_assembly(seed):
     w = 2 * np.pi * complex(37.0, 1.5)
     H_sym = np.array(d.wheel_receptance(w, numeric=True), dtype=complex)
     H_num = wheel_receptance(v, w)[0]
-    assert _rel(H_num, H_sym) < 1e-10  # double-precision solve of D (condition ~1e4)
+    assert rel(H_num, H_sym) < 1e-10  # double-precision solve of D (condition ~1e4)
 
 
 def test_sympy_free_wheels_give_minus_one_over_w2_m_exactly():
@@ -127,7 +123,7 @@ def test_soft_primary_gives_todays_free_wheels():
     m = _paper_with(bogies=tiny, body=Body(4e4, 2e6, 1e-6, 0.0))
     a, b = frf(PAPER, F), frf(m, F)
     for name in ("contact_force", "wheel", "rail"):
-        assert _rel(getattr(b, name), getattr(a, name)) < 1e-9, name
+        assert rel(getattr(b, name), getattr(a, name)) < 1e-9, name
 
 
 def test_heavy_frame_and_body_give_each_wheel_a_spring_to_ground():
@@ -143,14 +139,14 @@ def test_heavy_frame_and_body_give_each_wheel_a_spring_to_ground():
     Mi = np.array(PAPER.vehicle.masses)
     closed = 1.0 / (kp + 1j * w[:, None] * cp - w[:, None] ** 2 * Mi[None, :])
     H = vehicle_receptance(m, w)
-    assert _rel(np.diagonal(H, axis1=1, axis2=2), closed) < 1e-9
+    assert rel(np.diagonal(H, axis1=1, axis2=2), closed) < 1e-9
     assert np.max(np.abs(H - np.diagonal(H, axis1=1, axis2=2)[:, :, None] * np.eye(3))) < 1e-9 * np.max(np.abs(closed))
     r = frf(m, F)
     G = receptance_matrix(m, w)
     A = G + np.eye(3) / m.vehicle.contact_stiffness + closed[:, :, None] * np.eye(3)
     dQ = np.linalg.solve(A, -roughness_phase(m, w)[:, :, None])[:, :, 0]
-    assert _rel(r.contact_force, dQ) < 1e-9
-    assert _rel(r.wheel, -closed * dQ) < 1e-9
+    assert rel(r.contact_force, dQ) < 1e-9
+    assert rel(r.wheel, -closed * dQ) < 1e-9
 
 
 # ---------------------------------------------------------------- mpmath linear algebra
@@ -193,9 +189,9 @@ def test_bogies_and_body_against_mpmath(f):
     m = replace(m, vehicle=replace(m.vehicle, wheel_mass=(1000.0, 1050.0, 980.0, 1010.0, 990.0, 1020.0)))
     dQ, rail, wheel = _mp_coupled(m, f)
     r = frf(m, [f])
-    assert _rel(r.contact_force[0], dQ) < 1e-9
-    assert _rel(r.rail[0], rail) < 1e-9
-    assert _rel(r.wheel[0], wheel) < 1e-9
+    assert rel(r.contact_force[0], dQ) < 1e-9
+    assert rel(r.rail[0], rail) < 1e-9
+    assert rel(r.wheel[0], wheel) < 1e-9
 
 
 def test_partly_sprung_vehicle_against_mpmath():
@@ -204,7 +200,7 @@ def test_partly_sprung_vehicle_against_mpmath():
     m = Model(PAPER.track, replace(v, speed=60.0))
     dQ, rail, wheel = _mp_coupled(m, 55.0)
     r = frf(m, [55.0])
-    assert _rel(r.contact_force[0], dQ) < 1e-9 and _rel(r.wheel[0], wheel) < 1e-9
+    assert rel(r.contact_force[0], dQ) < 1e-9 and rel(r.wheel[0], wheel) < 1e-9
     # the free wheel obeys today's z = dQ / (w^2 M)
     w = 2 * np.pi * 55.0
     assert r.wheel[0, 2] == pytest.approx(r.contact_force[0, 2] / (w**2 * m.vehicle.masses[2]), rel=1e-12)
@@ -340,7 +336,7 @@ def test_system_matrix_uses_h_v():
     w = 2 * np.pi * np.array([4.0, 60.0 + 2.0j])
     A = system_matrix(m, w)
     expected = receptance_matrix(m, w) + wheel_receptance(m.vehicle, w) + np.eye(6) / m.vehicle.contact_stiffness
-    assert _rel(A, expected) < 1e-15
+    assert rel(A, expected) < 1e-15
 
 
 # ---------------------------------------------------------------- model files

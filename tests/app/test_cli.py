@@ -17,10 +17,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers import ROOT
+from helpers import ROOT, run_cli
 
 from symbogie import deflection, frf, presets, receptance
-from symbogie.app import cli, output
+from symbogie.app import output
 from symbogie.model import io
 
 EXAMPLE = ROOT / "examples" / "mazilu_gheti.toml"
@@ -39,14 +39,11 @@ def run_script(*args, cwd=None, timeout=120):
     return subprocess.run([script(), *args], capture_output=True, text=True, cwd=cwd, timeout=timeout)
 
 
-def run_main(capsys, *args):
-    rc = cli.main(list(args))
-    out, err = capsys.readouterr()
-    return rc, out, err
+
 
 
 def ok(capsys, *args):
-    rc, out, err = run_main(capsys, *args)
+    rc, out, err = run_cli(capsys, *args)
     assert rc == 0, err
     assert err == ""
     return out
@@ -81,7 +78,7 @@ PAPER = presets.mazilu_gheti()
     ],
 )
 def test_help_of_every_subcommand_gives_units(capsys, command, units):
-    rc, out, err = run_main(capsys, command, "--help")
+    rc, out, err = run_cli(capsys, command, "--help")
     assert rc == 0 and err == ""
     assert out.startswith(f"usage: symbogie {command}")
     for u in units:
@@ -91,7 +88,7 @@ def test_help_of_every_subcommand_gives_units(capsys, command, units):
 
 
 def test_top_level_help(capsys):
-    rc, out, _ = run_main(capsys, "--help")
+    rc, out, _ = run_cli(capsys, "--help")
     assert rc == 0
     for command in ("reproduce", "frf", "deflection", "resonances", "receptance", "derive", "audit"):
         assert command in out
@@ -153,7 +150,7 @@ def test_frf_of_six_wheels_from_the_example(capsys):
 
 def test_output_file_is_written_atomically(capsys, tmp_path):
     target = tmp_path / "frf.json"
-    rc, out, err = run_main(capsys, "frf", "mazilu-gheti", "--freq", "50", "--json", "-o", str(target))
+    rc, out, err = run_cli(capsys, "frf", "mazilu-gheti", "--freq", "50", "--json", "-o", str(target))
     assert rc == 0 and out == "" and err == ""
     assert os.listdir(tmp_path) == ["frf.json"]
     d = json.loads(target.read_text())
@@ -423,7 +420,7 @@ def test_reproduce_failure_midway_leaves_no_files(capsys, tmp_path, monkeypatch)
     existing.mkdir()
     (existing / "mine.txt").write_text("x")
     for target in (tmp_path / "new", existing):
-        rc, out, err = run_main(capsys, "reproduce", "--out", str(target))
+        rc, out, err = run_cli(capsys, "reproduce", "--out", str(target))
         assert rc == 2 and out == ""
         assert err == "symbogie: error: damping_study: injected failure\n"
     assert not (tmp_path / "new").exists()
@@ -464,11 +461,11 @@ def test_progress_flag_reaches_stderr(capsys, monkeypatch):
         return real(chain)
 
     monkeypatch.setattr(symbogie.symbolic, "derive", slow)
-    rc, out, err = run_main(capsys, "derive", "mazilu-gheti-three-layer", "--progress")
+    rc, out, err = run_cli(capsys, "derive", "mazilu-gheti-three-layer", "--progress")
     assert rc == 0
     assert "deriving chain SMSMS" in err
     assert err.endswith("\r" + " " * 120 + "\r")  # erased at the end
-    rc, out, err = run_main(capsys, "derive", "mazilu-gheti-three-layer", "--no-progress")
+    rc, out, err = run_cli(capsys, "derive", "mazilu-gheti-three-layer", "--no-progress")
     assert rc == 0 and err == ""
 
 
@@ -540,16 +537,16 @@ def test_bad_model_files_for_every_subcommand(capsys, tmp_path, command, case):
         pattern += r".* \(in .*bad\.toml\)"  # the field first, then the file
     path = bad_file(tmp_path, old, new)
     extra = ["-o", str(tmp_path / "out.txt")] if command != "derive" else []
-    rc, out, err = run_main(capsys, command, str(path), *extra)
+    rc, out, err = run_cli(capsys, command, str(path), *extra)
     assert_one_line_error(rc, out, err, pattern)
     assert os.listdir(tmp_path) == ["bad.toml"]  # no output, no temporary
 
 
 @pytest.mark.parametrize("command", MODEL_COMMANDS)
 def test_missing_model_file_and_unknown_preset(capsys, tmp_path, command):
-    rc, out, err = run_main(capsys, command, str(tmp_path / "missing.toml"))
+    rc, out, err = run_cli(capsys, command, str(tmp_path / "missing.toml"))
     assert_one_line_error(rc, out, err, r".*missing\.toml: no such model file")
-    rc, out, err = run_main(capsys, command, "mazilu-geti")
+    rc, out, err = run_cli(capsys, command, "mazilu-geti")
     assert_one_line_error(
         rc, out, err, r"MODEL: no model file or preset named 'mazilu-geti'; did you mean 'mazilu-gheti'\?.*"
     )
@@ -591,18 +588,18 @@ BAD_FLAGS = [
 def test_bad_flags(capsys, tmp_path, args, pattern):
     target = tmp_path / "out.txt"
     extra = ["-o", str(target)] if args and args[0] in ("frf", "deflection", "receptance", "resonances") else []
-    rc, out, err = run_main(capsys, *args, *extra)
+    rc, out, err = run_cli(capsys, *args, *extra)
     assert_one_line_error(rc, out, err, pattern)
     assert os.listdir(tmp_path) == []
 
 
 def test_bad_output_targets(capsys, tmp_path):
     (tmp_path / "file").write_text("x")
-    rc, out, err = run_main(capsys, "reproduce", "--out", str(tmp_path / "file"))
+    rc, out, err = run_cli(capsys, "reproduce", "--out", str(tmp_path / "file"))
     assert_one_line_error(rc, out, err, r"--out: not a directory: '.*file'")
-    rc, out, err = run_main(capsys, "frf", "mazilu-gheti", "-o", str(tmp_path / "nodir" / "x.json"))
+    rc, out, err = run_cli(capsys, "frf", "mazilu-gheti", "-o", str(tmp_path / "nodir" / "x.json"))
     assert_one_line_error(rc, out, err, r"--output: directory '.*nodir' does not exist")
-    rc, out, err = run_main(capsys, "frf", "mazilu-gheti", "-o", str(tmp_path))
+    rc, out, err = run_cli(capsys, "frf", "mazilu-gheti", "-o", str(tmp_path))
     assert_one_line_error(rc, out, err, r"--output: is a directory: '.*'")
     assert os.listdir(tmp_path) == ["file"]
 
@@ -633,7 +630,7 @@ def test_console_script_bad_input_end_to_end(tmp_path, args, pattern):
 def test_version(capsys):
     import symbogie
 
-    rc, out, err = run_main(capsys, "--version")
+    rc, out, err = run_cli(capsys, "--version")
     assert rc == 0 and out == f"symbogie {symbogie.__version__}\n"
 
 

@@ -18,7 +18,7 @@ import warnings
 
 import numpy as np
 import pytest
-from helpers import ROOT
+from helpers import ROOT, run_cli
 
 import symbogie
 from symbogie import presets
@@ -27,28 +27,22 @@ from symbogie.analysis.frf import frf
 from symbogie.analysis.modes import mode_label, phase_pattern, wheel_groups
 from symbogie.analysis.peaks import PEAK_BAND_WIDTHS, band_peaks, frf_peaks, peak_band, peak_counts
 from symbogie.analysis.scan import system_matrix_hz
-from symbogie.app import cli, widgets
+from symbogie.app import widgets
 from symbogie.model.io import resolve_model
 from symbogie.model.validate import MissingExtraError, missing_extra
 
 PAPER = presets.mazilu_gheti()
 
 
-def run_main(capsys, *args):
-    rc = cli.main([str(a) for a in args])
-    out, err = capsys.readouterr()
-    return rc, out, err
-
-
 # -- one damping default ---------------------------------------------------------------------------------------
 def test_the_api_and_the_command_line_give_the_same_default_the_damped_model(capsys):
     res = symbogie.resonances(PAPER)
     assert res.undamped is False and res.damping_label == "damped"
-    rc, out, err = run_main(capsys, "resonances", "mazilu-gheti", "--json")
+    rc, out, err = run_cli(capsys, "resonances", "mazilu-gheti", "--json")
     assert rc == 0, err
     assert json.loads(out) == json.loads(json.dumps(res.to_dict()))
     assert json.loads(out)["undamped"] is False
-    rc, out, _ = run_main(capsys, "resonances", "mazilu-gheti")
+    rc, out, _ = run_cli(capsys, "resonances", "mazilu-gheti")
     assert "Resonances of the damped coupled system" in out and "f [Hz], damped" in out
     # the printed damping widens each pole to a half-width of about 2.4 Hz (notebook 03)
     assert np.all((res.poles_hz.imag > 2.0) & (res.poles_hz.imag < 3.0))
@@ -66,7 +60,7 @@ def test_the_undamped_resonances_on_request_and_of_a_model_without_damping():
 
 
 def test_the_command_line_says_which_system_it_prints(capsys):
-    rc, out, _ = run_main(capsys, "resonances", "mazilu-gheti", "--undamped", "--fmax", "100")
+    rc, out, _ = run_cli(capsys, "resonances", "mazilu-gheti", "--undamped", "--fmax", "100")
     assert rc == 0 and "Resonances of the undamped coupled system" in out and "f [Hz], undamped" in out
 
 
@@ -123,10 +117,10 @@ def test_a_command_hit_by_a_missing_module_refuses_for_an_extra_and_reports_a_bu
         return run
 
     monkeypatch.setattr(derive, "run", needs("xarray"))
-    rc, out, err = run_main(capsys, "derive", "mazilu-gheti")
+    rc, out, err = run_cli(capsys, "derive", "mazilu-gheti")
     assert rc == 2 and err.count("\n") == 1 and "symbogie derive needs the optional extra 'sweep'" in err
     monkeypatch.setattr(derive, "run", needs("no_such_module_of_any_extra"))
-    rc, out, err = run_main(capsys, "derive", "mazilu-gheti")
+    rc, out, err = run_cli(capsys, "derive", "mazilu-gheti")
     assert rc == 1 and "internal error" in err  # not an extra: a bug
 
 
@@ -258,13 +252,13 @@ def test_the_peak_band_refuses_no_poles_and_a_bad_width():
     ],
 )
 def test_a_list_flag_given_separate_values_is_refused_with_the_comma_form(capsys, args, hint):
-    rc, out, err = run_main(capsys, *args)
+    rc, out, err = run_cli(capsys, *args)
     assert rc == 2 and out == "" and err.count("\n") == 1
     assert err.startswith(f"symbogie: error: {hint.split()[0]}: takes one comma-separated list") and hint in err
 
 
 def test_other_unrecognized_arguments_keep_the_parser_message(capsys):
-    rc, out, err = run_main(capsys, "receptance", "mazilu-gheti", "--bogus", "3")
+    rc, out, err = run_cli(capsys, "receptance", "mazilu-gheti", "--bogus", "3")
     assert rc == 2 and err == "symbogie: error: unrecognized arguments: --bogus 3\n"
 
 
@@ -293,10 +287,10 @@ def test_simulate_without_duration_runs_the_default_and_an_explicit_short_run_sa
     pytest.importorskip("scipy")
     args = ["simulate", "mazilu-gheti", "--excitation", "dip:depth=1e-3,length=0.3,position=0.5", "--dt", "2e-4",
             "--element", "0.2", "--length", "45"]
-    rc, out, err = run_main(capsys, *args)
+    rc, out, err = run_cli(capsys, *args)
     assert rc == 0 and err == "", err
     assert "0.1358 s (the default: every wheel over the defect, plus 0.05 s)" in out and "note:" not in out
-    rc, out, err = run_main(capsys, *args, "--duration", "0.05")
+    rc, out, err = run_cli(capsys, *args, "--duration", "0.05")
     assert rc == 0 and err == ""
     assert "note: the run stops at 0.05 s, before every wheel has passed the defect (0.08583 s" in out
 

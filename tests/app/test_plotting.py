@@ -188,7 +188,6 @@ def test_app_plotters_are_the_diagrams_of_the_results(paper_frf):
     plotting.plot_poles(c, study, colorbar=False)
     results.plot_poles(d, study.poles_hz[-1])
     assert (c.get_xlabel(), c.get_ylabel()) == (d.get_xlabel(), d.get_ylabel()) == results.POLE_LABELS
-    plt.close("all")
 
 
 def test_fig3_zooms_on_crowded_resonances_with_thin_marks(paper_frf):
@@ -216,4 +215,3 @@ def test_fig4_zoom_marks_the_damped_poles_and_spread_resonances_get_no_zoom(pape
         assert sorted(ln.get_xdata()[0] for ln in _reference_lines(ax)) == list(poles.real)
     assert len(fig.legends) == 1 and all(ax.get_legend() is None for ax in fig.axes)
     assert len(plotting.undamped_frf_figure(paper_frf, [20.0, 68.5, 140.0]).axes) == 1  # not crowded: one panel
-    plt.close("all")

@@ -22,7 +22,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from helpers import ROOT
+from helpers import ROOT, frf_mpmath, run_cli
 from hypothesis import HealthCheck, assume, event, example, given, settings
 from hypothesis import strategies as st
 
@@ -35,12 +35,6 @@ from symbogie.numeric import limits
 
 PAPER = presets.mazilu_gheti()
 FUZZ = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
-
-
-def run(capsys, *args):
-    rc = cli.main([str(a) for a in args])
-    out, err = capsys.readouterr()
-    return rc, out, err
 
 
 def assert_refusal(rc, out, err, *names):
@@ -79,7 +73,7 @@ def test_extreme_speed_in_a_model_file_is_refused_with_the_range(capsys, tmp_pat
     """Reported: 1e300 m/s gave an OverflowError traceback, 1e6 m/s 'cannot reshape array of size 0'."""
     path = model_file(tmp_path, source, "speed = 60.0", f"speed = {speed}")
     target = tmp_path / "out.json"
-    rc, out, err = run(capsys, "frf", path, "--json", "-o", target)
+    rc, out, err = run_cli(capsys, "frf", path, "--json", "-o", target)
     # the limit is twice the track's critical speed: Kenney's 1299.69 m/s for one layer, 1377.82 m/s here
     assert_refusal(rc, out, err, "vehicle.speed", f"{float(speed)!r}", f"|V| <= {limit} m/s", "m.toml")
     assert sorted(os.listdir(tmp_path)) == ["m.toml"]
@@ -103,7 +97,7 @@ def test_resonance_search_over_1e9_hz_is_refused_with_the_estimate(capsys):
     """Reported: traceback, 'Unable to allocate 149. GiB'."""
     from symbogie.analysis.tolerance import check_resonance_search, resonance_search_bytes
 
-    rc, out, err = run(capsys, "resonances", "mazilu-gheti", "--fmax", "1e9")
+    rc, out, err = run_cli(capsys, "resonances", "mazilu-gheti", "--fmax", "1e9")
     assert_refusal(rc, out, err, "--fmax", "5-1e+09 Hz", "GB of memory", "budget of 256 MiB", "at most")
     estimate = float(re.search(r"needs about ([0-9.e+]+) GB", err).group(1)) * 1e9
     assert estimate == pytest.approx(resonance_search_bytes(PAPER, 5.0, 1e9), rel=1e-2)
@@ -133,7 +127,7 @@ def test_the_resonance_memory_estimate_is_an_upper_bound(name, fmax):
 
 def test_frf_of_1e8_frequencies_is_refused(capsys, tmp_path):
     """Reported: traceback, 'Unable to allocate 4.47 GiB'."""
-    rc, out, err = run(capsys, "frf", "mazilu-gheti", "--n", "100000000", "-o", tmp_path / "f.csv", "--csv")
+    rc, out, err = run_cli(capsys, "frf", "mazilu-gheti", "--n", "100000000", "-o", tmp_path / "f.csv", "--csv")
     assert_refusal(rc, out, err, "--n", "100000000", f"{cli_args.N_MAX}")
     assert os.listdir(tmp_path) == []
 
@@ -177,7 +171,7 @@ def test_undamped_two_bogie_pole_below_the_axis_is_real_not_round_off(capsys):
             steps.append(complex(f - mu / d))
     best = min(steps, key=lambda q: abs(q - p))
     assert abs(best - p) < 1e-3 * abs(p.imag)
-    rc, out, err = run(capsys, "resonances", ROOT / "examples" / "two_bogies.toml", "--undamped")
+    rc, out, err = run_cli(capsys, "resonances", ROOT / "examples" / "two_bogies.toml", "--undamped")
     assert rc == 0
     assert re.search(r"note: pole 68\.51845\d*-1\.84e-08i Hz grows .* error bound \d\.\de-10 Hz", out), out
 
@@ -327,7 +321,7 @@ def test_fuzzed_model_files_give_a_result_or_one_clean_line(capsys, tmp_path_fac
     except (ValueError, TypeError) as exc:
         assert str(exc)
     target = d / "out.json"
-    rc, out, err = run(capsys, "frf", path, "--freq", "50,70", "--json", "-o", target)
+    rc, out, err = run_cli(capsys, "frf", path, "--freq", "50,70", "--json", "-o", target)
     if rc == 0:
         result = json.loads(target.read_text())
         assert all_finite(result) and len(result["frequency_hz"]) == 2
@@ -377,7 +371,7 @@ def command_line(draw):
 def test_fuzzed_flags_give_a_result_or_one_clean_line(capsys, tmp_path_factory, args):
     d = tmp_path_factory.mktemp("flags")
     target = d / "out"
-    rc, out, err = run(capsys, *[str(ROOT / a) if a.startswith("examples/") else a for a in args], "-o", target)
+    rc, out, err = run_cli(capsys, *[str(ROOT / a) if a.startswith("examples/") else a for a in args], "-o", target)
     if rc == 0:
         text = target.read_text()
         if "--json" in args:
@@ -401,7 +395,7 @@ def test_fuzzed_flags_give_a_result_or_one_clean_line(capsys, tmp_path_factory, 
 def test_fuzzed_resonance_flags(capsys, fmin, fmax, speed, undamped):
     args = ["resonances", "mazilu-gheti", "--fmin", fmin, "--fmax", fmax, "--json"]
     args += (["--speed", speed] if speed else []) + (["--undamped"] if undamped else [])
-    rc, out, err = run(capsys, *args)
+    rc, out, err = run_cli(capsys, *args)
     if rc == 0:
         assert all_finite(json.loads(out))
     else:
@@ -416,13 +410,13 @@ def test_an_unexpected_exception_is_one_line_saying_it_is_a_bug(capsys, monkeypa
         raise ZeroDivisionError("injected")
 
     monkeypatch.setattr(frf_module, "deflection", boom)
-    rc, out, err = run(capsys, "deflection", "mazilu-gheti", "-o", tmp_path / "w.csv", "--csv")
+    rc, out, err = run_cli(capsys, "deflection", "mazilu-gheti", "-o", tmp_path / "w.csv", "--csv")
     assert rc == 1 and out == "" and err.count("\n") == 1
     assert err.startswith(f"symbogie: internal error (a bug in symbogie {symbogie.__version__}")
     assert "ZeroDivisionError: injected" in err and "report it to the symbogie issue tracker" in err
     assert "--debug" in err and "Traceback" not in err
     assert os.listdir(tmp_path) == []
-    rc, out, err = run(capsys, "--debug", "deflection", "mazilu-gheti")
+    rc, out, err = run_cli(capsys, "--debug", "deflection", "mazilu-gheti")
     assert rc == 1 and "Traceback (most recent call last)" in err and "ZeroDivisionError: injected" in err
     assert err.splitlines()[-1].startswith("symbogie: internal error")
 
@@ -595,27 +589,6 @@ def test_python_api_refuses_out_of_range_requests_up_front(call):
         raise AssertionError("computed a result outside the documented range instead of refusing")
 
 
-def _frf_mpmath(model, f, dps=30):
-    """Contact forces dQ/r0 [N/m] at ``f`` [Hz] from the mpmath residue receptance (no fast kernel, no NumPy solve)."""
-    import mpmath as mp
-
-    from symbogie.analysis.reference import green_from_roots, reference_roots
-
-    veh = model.vehicle
-    x, a, masses = veh.positions, veh.offsets, veh.masses
-    with mp.workdps(dps):
-        w = 2 * mp.pi * mp.mpf(f)
-        ref = reference_roots(model.track, w, model.speed, dps)
-        n = len(x)
-        A = mp.matrix(n, n)
-        for i in range(n):
-            for j in range(n):
-                A[i, j] = green_from_roots(ref, mp.mpf(x[i]) - mp.mpf(x[j]))
-            A[i, i] += 1 / mp.mpf(veh.contact_stiffness) - 1 / (w**2 * mp.mpf(masses[i]))
-        r = mp.matrix([-mp.exp(-1j * w * mp.mpf(ai) / mp.mpf(model.speed)) for ai in a])
-        return np.array([complex(q) for q in mp.lu_solve(A, r)])
-
-
 def _vehicle_edges():
     R = v.FIELD_RANGES
     veh = PAPER.vehicle
@@ -638,7 +611,7 @@ def test_frf_at_the_edges_of_the_vehicle_ranges_agrees_with_mpmath(name):
     model = replace(PAPER, vehicle=VEHICLE_EDGES[name])
     for f in (50.0, 2000.0, v.FREQUENCY_MAX_HZ):
         fast = symbogie.frf(model, [f]).contact_force[0]
-        ref = _frf_mpmath(model, f)
+        ref = frf_mpmath(model, f)[0]
         assert np.max(np.abs(fast - ref)) < 1e-9 * np.max(np.abs(ref)), (f, fast, ref)
 
 
@@ -797,7 +770,7 @@ def _default_duration(args) -> float:
 def test_fuzzed_flags_of_the_other_commands_give_a_result_or_one_clean_line(capsys, tmp_path_factory, args):
     assume(not (args[0] == "simulate" and _cost(args) > 2e6))  # a valid but long run (long refusals are pinned)
     d = tmp_path_factory.mktemp("other")
-    rc, out, err = run(capsys, *_within(d, args), "-o", d / "out")
+    rc, out, err = run_cli(capsys, *_within(d, args), "-o", d / "out")
     event(f"{args[0]}: {'result' if rc == 0 else 'refusal'}")  # --hypothesis-show-statistics shows the mix
     if rc == 0:
         text = (d / "out").read_text()
@@ -837,7 +810,7 @@ def test_fuzzed_sweep_flags_give_a_store_or_one_clean_line(capsys, tmp_path_fact
         args += [flag, str(d / value) if flag == "--out" and value else value]
     if "--out" not in flags:
         args += ["--out", d / "r.zarr"]
-    rc, out, err = run(capsys, *args)
+    rc, out, err = run_cli(capsys, *args)
     if rc == 0:
         store = flags.get("--out") or "r.zarr"
         assert (d / store).is_dir() and "complete" in out, out

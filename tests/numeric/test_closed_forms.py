@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from helpers import hetenyi
 
 from symbogie import Mass, Rail, Spring, Track, presets, receptance
 
@@ -10,11 +11,8 @@ RTOL = 1e-9  # closed forms are exact; the kernel is good to ~1e-15
 
 def test_hetenyi_static_two_layers():
     t = presets.mazilu_gheti_track()
-    EI = t.rail.bending_stiffness
-    k_eq = t.static_stiffness()
-    beta = (k_eq / (4 * EI)) ** 0.25
     xs = np.linspace(-6, 6, 25)
-    exact = beta / (2 * k_eq) * np.exp(-beta * np.abs(xs)) * (np.cos(beta * xs) + np.sin(beta * np.abs(xs)))
+    exact = hetenyi(t, xs)
     got = receptance(t, 0.0, xs, speed=0.0)[0]
     assert abs(got[12] - exact[12]) / exact[12] <= RTOL
     assert np.max(np.abs(got - exact)) / exact[12] <= RTOL
@@ -52,12 +50,8 @@ def test_thompson_stationary_mobility_pad_only():
 def test_hetenyi_three_layers_static():
     """Springs in series: the static three-layer track is a beam on k_eq = 1/sum(1/kj)."""
     t = presets.three_layer()
-    EI = t.rail.bending_stiffness
-    k_eq = t.static_stiffness()
-    beta = (k_eq / (4 * EI)) ** 0.25
     got = receptance(t, 0.0, [0.0, 1.0], speed=0.0)[0]
-    exact0 = beta / (2 * k_eq)
-    exact1 = exact0 * np.exp(-beta) * (np.cos(beta) + np.sin(beta))
+    exact0, exact1 = hetenyi(t, [0.0, 1.0])
     assert abs(got[0] - exact0) / exact0 <= RTOL
     assert abs(got[1] - exact1) / exact0 <= RTOL
     assert isinstance(t.support[1], Mass)

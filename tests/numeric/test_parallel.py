@@ -15,9 +15,9 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pytest
+from helpers import train
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
-from test_resonance import _train  # the four-axle cars of benchmarks/run.py
 
 import symbogie
 from symbogie.analysis import dispersion, pole_search
@@ -84,21 +84,21 @@ def test_one_thread_runs_in_the_caller(use_threads):
 def test_scan_and_search_are_bit_identical_on_one_thread_and_two(use_threads):
     """A 12-wheel train (large enough to be split): sigma_min on 3901 frequencies and the whole
     resonance search give the same numbers to the last bit with one thread and with two."""
-    model = _train(12).without_damping()
+    model = train(12).without_damping()
     f = np.linspace(5.0, 200.0, 3901)
     out = {}
     for threads in (1, 2):
         use_threads(threads)
         with warnings.catch_warnings():
             warnings.simplefilter("error")
-            out[threads] = (smin_at(model, f), resonances(_train(12), undamped=True))
+            out[threads] = (smin_at(model, f), resonances(train(12), undamped=True))
     assert np.array_equal(out[1][0], out[2][0])
     assert np.array_equal(out[1][1].poles_hz, out[2][1].poles_hz)
     assert out[1][1].count == out[2][1].count == out[1][1].poles_hz.size
     # Newton's eigendecompositions: 40 points of the 48-wheel train are split in two
     from symbogie.analysis.poles import eigen_branches
 
-    m48, p = _train(48).without_damping(), np.linspace(69.3, 70.8, 40) + 1e-3j
+    m48, p = train(48).without_damping(), np.linspace(69.3, 70.8, 40) + 1e-3j
     assert len(parallel.pieces(p.size, p.size, 3 * 48 * 48)) == 2
     branches = {}
     for threads in (1, 2):
@@ -165,8 +165,8 @@ def test_shared_windows_sample_each_window_at_least_as_finely(centre, half, n_lo
 
 
 CASES = {
-    "6 wheels, undamped": (lambda: _train(6).without_damping(), 5.0, 200.0, None, 0),
-    "12 wheels, undamped": (lambda: _train(12).without_damping(), 5.0, 200.0, None, 0),
+    "6 wheels, undamped": (lambda: train(6).without_damping(), 5.0, 200.0, None, 0),
+    "12 wheels, undamped": (lambda: train(12).without_damping(), 5.0, 200.0, None, 0),
     "paper bogie, damping x 1.5 (merged)": (lambda: presets.mazilu_gheti().with_damping_scaled(1.5), 5.0, 200.0,
                                             None, 2),
     "paper bogie, undamped, radiation": (lambda: presets.mazilu_gheti().without_damping(), 100.0, 200.0, 60.0, 3),
@@ -291,7 +291,7 @@ def test_background_task_raises_in_the_caller_and_is_joined_on_leaving(use_threa
 def test_count_beside_the_scan_gives_the_same_count_and_warns_the_same(monkeypatch, use_threads):
     """The 12-wheel train: the count on its own thread is the count in the caller, and a count that
     fails (a boundary through a pole) is still reported as a warning, not an error."""
-    model = _train(12)
+    model = train(12)
     counts = {}
     for threads in (1, 2):
         use_threads(threads)
@@ -319,8 +319,8 @@ def test_the_memory_estimate_bounds_the_48_wheel_search_on_two_threads(use_threa
     from symbogie.analysis.tolerance import resonance_search_bytes
 
     use_threads(2)
-    model = _train(48)
-    resonances(_train(12), undamped=True)  # kernels and caches outside the measurement
+    model = train(48)
+    resonances(train(12), undamped=True)  # kernels and caches outside the measurement
     tracemalloc.start()
     try:
         with warnings.catch_warnings():
@@ -331,7 +331,6 @@ def test_the_memory_estimate_bounds_the_48_wheel_search_on_two_threads(use_threa
         tracemalloc.stop()
     estimate = resonance_search_bytes(model, 5.0, 200.0)
     assert peak < estimate < 4 * peak, (peak, estimate)
-
 
 
 def test_the_mpmath_fallback_gives_the_same_rows_from_two_threads_at_once():

@@ -11,6 +11,7 @@ coupled system with mpmath Green's functions.
 
 import mpmath as mp
 import numpy as np
+from helpers import frf_mpmath
 from hypothesis import example, given
 from hypothesis import settings as hsettings
 from hypothesis import strategies as st
@@ -64,30 +65,13 @@ def test_undamped_grid_with_limiting_absorption_matches_mpmath():
             assert abs(g[i, j] - exact) <= TOL * abs(g[i, 1])
 
 
-def _frf_mpmath(model, f):
-    """Contact forces dQ (n_wheels,) at one frequency: A dQ = -r with 50-digit G (notes sec. 6)."""
-    x = model.vehicle.positions
-    a = model.vehicle.offsets
-    M = model.vehicle.masses
-    w = 2 * mp.pi * mp.mpf(f)
-    n = len(x)
-    with mp.workdps(30):
-        A = mp.matrix(n, n)
-        for i in range(n):
-            for j in range(n):
-                A[i, j] = ref.residue_green(model.track, float(w), model.speed, x[i] - x[j], dps=30)
-            A[i, i] += 1 / mp.mpf(model.vehicle.contact_stiffness) - 1 / (w**2 * M[i])
-        r = mp.matrix([-mp.exp(-1j * w * a[i] / model.speed) for i in range(n)])
-        return np.array([complex(v) for v in mp.lu_solve(A, r)])
-
-
 def test_bogie_frf_on_the_fast_path_matches_mpmath():
     """Including the resonance region, where A is worst conditioned: relative 1e-8 of max |dQ|."""
     model = presets.mazilu_gheti()
     f = np.linspace(10, 2000, 2000)
     res = frf(model, f)
     for i in (0, int(np.argmax(np.abs(res.contact_force[:, 0]))), 1999):
-        exact = _frf_mpmath(model, f[i])
+        exact = frf_mpmath(model, f[i])[0]
         assert np.max(np.abs(res.contact_force[i] - exact)) <= 1e-8 * np.max(np.abs(exact))
 
 

@@ -102,7 +102,6 @@ def test_plot_returns_axes_with_labels_and_units(result):
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
     name, r = result
     assert hasattr(r, "plot"), f"{name}: returns {type(r).__name__} without plot()"
@@ -114,7 +113,6 @@ def test_plot_returns_axes_with_labels_and_units(result):
         assert UNIT.search(a.get_xlabel()), f"{name}: x label {a.get_xlabel()!r} has no [unit]"
         assert UNIT.search(a.get_ylabel()), f"{name}: y label {a.get_ylabel()!r} has no [unit]"
         assert a.has_data(), f"{name}: plot() drew nothing"
-    plt.close("all")
 
 
 def test_array_results_stay_arrays(result):
@@ -206,7 +204,6 @@ def test_resonance_results_say_whether_damped_when_printed_and_plotted(based):
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
     name, r = based
     if name not in ("resonances", "resonances_damped", "coupled_poles"):
@@ -216,7 +213,6 @@ def test_resonance_results_say_whether_damped_when_printed_and_plotted(based):
     assert f"{kind} coupled system" in ax.get_title()
     if name != "coupled_poles":
         assert repr(r).startswith(f"Resonances({kind}") and str(r) == repr(r)
-    plt.close("all")
 
 
 def test_the_base_refuses_a_result_without_units():

@@ -150,7 +150,6 @@ def test_resonances_plot_shows_a_near_zero_imaginary_part_as_zero():
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
     res = symbogie.resonances(presets.mazilu_gheti(), undamped=True, fmin=40.0, fmax=110.0)
     p = np.asarray(res.poles_hz)
@@ -166,7 +165,6 @@ def test_resonances_plot_shows_a_near_zero_imaginary_part_as_zero():
     assert "undamped" in ax.get_title()
     legend = [t.get_text() for t in ax.get_legend().get_texts()]
     assert len(legend) == p.size and all(lab in text for lab, text in zip(res.labels, legend))
-    plt.close("all")
 
 
 def test_resonances_are_an_array_of_frequencies_that_says_whether_damped():

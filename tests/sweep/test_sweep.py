@@ -414,7 +414,6 @@ def test_plot_one_and_two_parameters(tmp_path):
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
     study = grid_study(tmp_path)
     out = tmp_path / "p.zarr"
@@ -432,7 +431,6 @@ def test_plot_one_and_two_parameters(tmp_path):
         sweep.plot(ds, "contact_force", x="vehicle_speed")
     with pytest.raises(ValueError, match="not a varied parameter"):
         sweep.plot(ds, "contact_force", x="rail.mass")
-    plt.close("all")
 
 
 def test_example_study_parses():
@@ -560,7 +558,6 @@ def test_plot_of_a_sampled_study(tmp_path):
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
     data = {
         "model": "mazilu-gheti",
@@ -581,7 +578,6 @@ def test_plot_of_a_sampled_study(tmp_path):
     np.testing.assert_array_equal(sc.get_offsets()[:, 1], ds["rail_mass"].values)
     np.testing.assert_array_equal(np.asarray(sc.get_array()), ds["peak_deflection"].values)
     assert ds["rail_mass"].attrs["distribution"] == "normal"
-    plt.close("all")
 
 
 @pytest.mark.slow

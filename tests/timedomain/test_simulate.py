@@ -19,6 +19,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from helpers import hetenyi, one_wheel, run_cli
 
 pytest.importorskip("scipy")
 
@@ -30,23 +31,11 @@ from symbogie.model.vehicle import Model  # noqa: E402
 QUICK = {"margin": 5.0, "absorber_length": 5.0}  # the damped paper track: ends 10 m away do not matter
 
 
-def one_wheel(model, **vehicle):
-    v = replace(model.vehicle, axle_spacing=(), wheel_mass=1000.0, static_load=100e3, **vehicle)
-    return replace(model, vehicle=v)
-
-
-def hetenyi(track, Q=100e3):
-    """Hetenyi's static deflection under the load (model notes sec. 7), with the series stiffness k_eq."""
-    keq = track.static_stiffness()
-    beta = (keq / (4 * track.rail.bending_stiffness)) ** 0.25
-    return Q * beta / (2 * keq)
-
-
 # -- static ----------------------------------------------------------------------------------------------
 @pytest.mark.parametrize("track", [presets.one_layer(), presets.mazilu_gheti_track()], ids=["pad", "paper"])
 def test_static_deflection_converges_to_hetenyi_as_h4(track):
     model = one_wheel(Model(track, presets.mazilu_gheti().vehicle))
-    ref = hetenyi(track)
+    ref = 100e3 * hetenyi(track, 0.0)  # the one wheel's static load [N] times the static receptance [m/N]
     errors = [abs(td.static_deflection(model, [0.0], element_length=h)[0] / ref - 1) for h in (0.4, 0.2, 0.1)]
     # Hermite cubics on a Winkler foundation: nodal error O(h^4), i.e. a factor ~16 per halving
     assert errors[0] / errors[1] > 12 and errors[1] / errors[2] > 12
@@ -60,7 +49,7 @@ def test_static_state_of_a_run_at_rest_is_hetenyi_and_stays():
     res = td.simulate(model, 0.005, dt=1e-4, element_length=0.05, **QUICK)
     w = res.rail_displacement[:, 0]
     # the load sits inside an element here: O(h^2) pointwise, ~3e-6 at h = 0.05 m
-    assert abs(w[0] / hetenyi(track) - 1) < 2e-5
+    assert abs(w[0] / (100e3 * hetenyi(track, 0.0)) - 1) < 2e-5
     assert np.ptp(w) < 1e-9 * abs(w[0])  # static state: nothing moves (round-off only)
     assert np.allclose(res.contact_force, 100e3, rtol=1e-10)
     assert res.wheel_displacement[0, 0] == pytest.approx(w[0] + 100e3 / model.vehicle.contact_stiffness, rel=1e-12)
@@ -630,17 +619,9 @@ def test_progress_callback_is_called_up_to_the_total():
 
 
 # -- command line ----------------------------------------------------------------------------------------------
-def _cli(capsys, *args):
-    from symbogie.app import cli
-
-    rc = cli.main(list(args))
-    out, err = capsys.readouterr()
-    return rc, out, err
-
-
 def test_cli_simulate_csv_matches_the_api(capsys):
-    rc, out, err = _cli(capsys, "simulate", "mazilu-gheti", "--duration", "0.004", "--dt", "2e-4",
-                        "--excitation", "harmonic:wavelength=0.6,amplitude=1e-5", "--csv", "--length", "45")
+    rc, out, err = run_cli(capsys, "simulate", "mazilu-gheti", "--duration", "0.004", "--dt", "2e-4",
+                           "--excitation", "harmonic:wavelength=0.6,amplitude=1e-5", "--csv", "--length", "45")
     assert rc == 0, err
     rows = [r.split(",") for r in out.strip().splitlines()]
     assert rows[0][0] == "time_s" and len(rows) == 22
@@ -651,20 +632,20 @@ def test_cli_simulate_csv_matches_the_api(capsys):
 
 def test_cli_simulate_plot_png(capsys, tmp_path):
     png = tmp_path / "forces.png"
-    rc, out, err = _cli(capsys, "simulate", "mazilu-gheti", "--duration", "0.002", "--plot", str(png))
+    rc, out, err = run_cli(capsys, "simulate", "mazilu-gheti", "--duration", "0.002", "--plot", str(png))
     assert rc == 0, err
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and "max F [kN]" in out
-    rc, out, err = _cli(capsys, "simulate", "mazilu-gheti", "--duration", "0.002", "--plot", str(tmp_path / "f.pdf"))
+    rc, out, err = run_cli(capsys, "simulate", "mazilu-gheti", "--duration", "0.002", "--plot", str(tmp_path / "f.pdf"))
     assert rc == 2 and "--plot" in err
-    rc, out, err = _cli(capsys, "simulate", "mazilu-gheti", "--duration", "0.002", "--plot", str(tmp_path / "g.png"),
-                        "--output", str(tmp_path / "missing" / "out.txt"))
+    rc, out, err = run_cli(capsys, "simulate", "mazilu-gheti", "--duration", "0.002", "--plot", str(tmp_path / "g.png"),
+                           "--output", str(tmp_path / "missing" / "out.txt"))
     assert rc == 2 and "--output" in err  # refused before anything is drawn
     assert sorted(p.name for p in tmp_path.iterdir()) == ["forces.png"]
 
 
 def test_cli_simulate_json_dip_hertz(capsys):
-    rc, out, err = _cli(capsys, "simulate", "mazilu-gheti", "--duration", "0.03", "--excitation",
-                        "dip:depth=2e-3,length=0.5,position=0.5", "--contact", "hertz", "--json")
+    rc, out, err = run_cli(capsys, "simulate", "mazilu-gheti", "--duration", "0.03", "--excitation",
+                           "dip:depth=2e-3,length=0.5,position=0.5", "--contact", "hertz", "--json")
     assert rc == 0, err
     d = json.loads(out)
     assert d["contact"] == "hertz" and min(d["min_contact_force_n"]) == 0.0
@@ -689,7 +670,7 @@ def test_cli_simulate_json_dip_hertz(capsys):
     ],
 )
 def test_cli_simulate_bad_input_is_one_line_naming_the_flag(capsys, args, field):
-    rc, out, err = _cli(capsys, "simulate", "mazilu-gheti", "--duration", "0.002", *args)
+    rc, out, err = run_cli(capsys, "simulate", "mazilu-gheti", "--duration", "0.002", *args)
     assert rc == 2
     assert err.count("\n") == 1 and err.startswith("symbogie: error: ") and field in err
     assert out == ""
@@ -709,7 +690,7 @@ def test_cli_simulate_bad_input_is_one_line_naming_the_flag(capsys, args, field)
 )
 def test_cli_simulate_refusals_give_the_value_and_the_limit_readably(capsys, args, field, numbers):
     """Huge counts are written as 5e+297, never as a 300-digit integer; each refusal names flag, value, limit."""
-    rc, out, err = _cli(capsys, "simulate", "mazilu-gheti", "--duration", "0.005", *args)
+    rc, out, err = run_cli(capsys, "simulate", "mazilu-gheti", "--duration", "0.005", *args)
     assert rc == 2 and out == "" and err.count("\n") == 1
     assert err.startswith(f"symbogie: error: {field}: "), err
     assert not re.search(r"\d{13,}", err), err
@@ -722,8 +703,8 @@ def test_cli_simulate_profile_and_psd_and_output_file(capsys, tmp_path):
     x = np.linspace(-10.0, 40.0, 5001).tolist()
     prof.write_text("\n".join(f"{a!r},{1e-5 * math.cos(2 * math.pi * a / 0.6)!r}" for a in x), encoding="utf-8")
     out = tmp_path / "run.json"
-    rc, stdout, err = _cli(capsys, "simulate", "mazilu-gheti", "--duration", "0.01", "--excitation",
-                           f"profile:{prof}", "--json", "--output", str(out))
+    rc, stdout, err = run_cli(capsys, "simulate", "mazilu-gheti", "--duration", "0.01", "--excitation",
+                              f"profile:{prof}", "--json", "--output", str(out))
     assert rc == 0, err
     assert stdout == ""
     d = json.loads(out.read_text(encoding="utf-8"))
@@ -732,8 +713,8 @@ def test_cli_simulate_profile_and_psd_and_output_file(capsys, tmp_path):
     api = td.simulate(presets.mazilu_gheti(), 0.01, excitation=td.Harmonic(0.6, 1e-5))
     F = np.array(d["contact_force_n"][0])
     assert np.max(np.abs(F - api.contact_force[:, 0])) < 0.005 * np.max(np.abs(api.contact_force[:, 0] - 1e5))
-    rc, stdout, err = _cli(capsys, "simulate", "mazilu-gheti", "--duration", "0.005", "--excitation",
-                           "psd:a=1e-7,n0=0.05,nmin=0.5,nmax=5,components=50,seed=2")
+    rc, stdout, err = run_cli(capsys, "simulate", "mazilu-gheti", "--duration", "0.005", "--excitation",
+                              "psd:a=1e-7,n0=0.05,nmin=0.5,nmax=5,components=50,seed=2")
     assert rc == 0, err
     assert "loss of contact" in stdout and len(stdout.strip().splitlines()) == 5
 
@@ -772,8 +753,8 @@ def test_cli_simulate_excitation_fuzz_gives_a_result_or_one_clean_line(capsys):
     @example("psd:a=1e300,n0=0,nmin=1e-300,nmax=1e300")
     @example("harmonic:wavelength=1e-300,amplitude=1e-4")
     def run(text):
-        rc, out, err = _cli(capsys, "simulate", "mazilu-gheti", "--duration", "0.0005", "--dt", "1e-4",
-                            "--excitation", text, "--length", "45", "--json")
+        rc, out, err = run_cli(capsys, "simulate", "mazilu-gheti", "--duration", "0.0005", "--dt", "1e-4",
+                               "--excitation", text, "--length", "45", "--json")
         if rc == 0:
             d = json.loads(out)
             assert np.all(np.isfinite(d["contact_force_n"])) and err == ""
