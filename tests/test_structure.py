@@ -6,6 +6,10 @@
   imported: their privacy is the package's).
 - No function in ``symbogie/`` longer than :data:`MAX_LINES` lines (the generated kernels in
   ``symbogie/numeric/_kernels/`` excepted).
+- No module of ``symbogie/`` longer than :data:`MAX_MODULE_LINES` lines (generated modules
+  excepted: those under ``_kernels/`` and any whose docstring says it is generated), and each
+  module's docstring opens with one line that says its one job: one sentence, at most
+  :data:`MAX_SUMMARY_CHARS` characters, not continued on the next line.
 
 Known offenders are listed below with the reason, so that the test passes today and fails for a
 new one; an entry that no longer offends gives a warning (remove it: the list only shrinks).
@@ -14,6 +18,7 @@ new one; an entry that no longer offends gives a warning (remove it: the list on
 from __future__ import annotations
 
 import ast
+import re
 import warnings
 from pathlib import Path
 
@@ -31,6 +36,14 @@ PRIVATE_ALLOWED = {
 #: "module.function" -> why it is still longer than MAX_LINES. Shrink it; never grow it.
 LONG_ALLOWED = {
 }
+
+MAX_MODULE_LINES = 800
+MAX_SUMMARY_CHARS = 120
+#: "symbogie/path.py" -> why the module is still longer than MAX_MODULE_LINES. Shrink it; never grow it.
+LONG_MODULES_ALLOWED = {
+}
+#: Abbreviations whose full stop does not end a sentence of a summary line.
+ABBREVIATIONS = ("e.g.", "i.e.", "et al.", "Fig.", "Figs.", "eq.", "Eq.", "sec.", "vs.", "cf.", "approx.")
 
 
 def _modules():
@@ -179,3 +192,74 @@ def test_one_peak_test_in_the_package():
         if pattern.search(line)
     ]
     assert not copies, f"a local-maximum test outside symbogie/numeric/peaks.py: {copies}"
+
+
+# ------------------------------------------------------------------ modules: size and one job each
+def _all_modules():
+    """Every module of the package with its source, the generated ones marked."""
+    for path in sorted(PKG.rglob("*.py")):
+        rel = path.relative_to(ROOT).as_posix()
+        text = path.read_text(encoding="utf-8")
+        doc = ast.get_docstring(ast.parse(text)) or ""
+        generated = "/_kernels/" in rel or ("generated" in doc.lower() and "do not edit" in doc.lower())
+        yield rel, text, generated
+
+
+def _summary_problems(doc: str | None) -> list:
+    """What is wrong with a module docstring's first line as the statement of the module's one job."""
+    if not doc or not doc.strip():
+        return ["no module docstring"]
+    lines = doc.strip("\n").splitlines()
+    first = lines[0].strip()
+    problems = []
+    if not first:
+        return ["the docstring's first line is empty"]
+    if len(first) > MAX_SUMMARY_CHARS:
+        problems.append(f"first line of {len(first)} characters (at most {MAX_SUMMARY_CHARS})")
+    if len(lines) > 1 and lines[1].strip():
+        problems.append("the first sentence goes on past the first line (end it there, then a blank line)")
+    if not first.endswith((".", "?")):
+        problems.append("the first line is not a sentence ending with a full stop")
+    inner = first[:-1]
+    for abbreviation in ABBREVIATIONS:
+        inner = inner.replace(abbreviation, "")
+    if re.search(r"[.!?]\s+[A-Z(`]", inner):
+        problems.append("more than one sentence on the first line")
+    return problems
+
+
+def test_the_module_checks_catch_what_they_look_for():
+    """The summary-line detector on made-up docstrings: a good one, then one of each fault."""
+    assert _summary_problems("Finding the kernel of a support chain, generating it when needed.\n\nMore.") == []
+    assert _summary_problems("The paper audit: which printed parameter gives the resonances?") == []
+    assert _summary_problems("Closed forms (Jenkins et al. 1974), e.g. P2 at a dipped joint.") == []
+    assert _summary_problems(None) == ["no module docstring"]
+    assert _summary_problems("x" * MAX_SUMMARY_CHARS + ".")[0].startswith("first line of 121 characters")
+    assert _summary_problems("Roots of many polynomials\nand their certificate.") == [
+        "the first sentence goes on past the first line (end it there, then a blank line)",
+        "the first line is not a sentence ending with a full stop",
+    ]
+    assert _summary_problems("Roots. And the receptance.") == ["more than one sentence on the first line"]
+
+
+def test_no_module_longer_than_the_limit():
+    """Generated modules (the kernels) aside, no module of the package is over MAX_MODULE_LINES lines."""
+    long = {rel: len(text.splitlines()) for rel, text, generated in _all_modules() if not generated}
+    long = {rel: n for rel, n in long.items() if n > MAX_MODULE_LINES}
+    new = {k: v for k, v in long.items() if k not in LONG_MODULES_ALLOWED}
+    assert not new, f"modules over {MAX_MODULE_LINES} lines (split them along their seams): {new}"
+    fixed = sorted(set(LONG_MODULES_ALLOWED) - set(long))
+    if fixed:
+        warnings.warn("now short enough, remove from LONG_MODULES_ALLOWED: " + ", ".join(fixed), stacklevel=1)
+
+
+def test_each_module_says_its_one_job_in_its_first_line():
+    """Every module's docstring opens with one sentence of at most MAX_SUMMARY_CHARS characters, on one line."""
+    problems = {
+        rel: found
+        for rel, text, generated in _all_modules()
+        if not generated and (found := _summary_problems(ast.get_docstring(ast.parse(text))))
+    }
+    assert not problems, "module docstrings whose first line does not state the module's one job:\n" + "\n".join(
+        f"  {rel}: {'; '.join(found)}" for rel, found in sorted(problems.items())
+    )
