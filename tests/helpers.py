@@ -17,14 +17,17 @@ from pathlib import Path
 
 import mpmath as mp
 import numpy as np
+from hypothesis import HealthCheck, settings
 
-from symbogie import Model, Vehicle, presets
+from symbogie import Mass, Model, Rail, Spring, Track, Vehicle, presets
 from symbogie.analysis.reference import green_from_roots, reference_roots
 
 #: The repository's root (the folder holding ``symbogie/``, ``tests/``, ``examples/``).
 ROOT = Path(__file__).resolve().parent.parent
 #: The example model and study files.
 EXAMPLES = ROOT / "examples"
+#: Hypothesis settings of the fuzz tests (tests/app/test_robustness.py, tests/numeric/test_limits.py).
+FUZZ = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 
 
 # -- model builders ------------------------------------------------------------------------------------------------
@@ -48,6 +51,35 @@ def train(n_wheels: int) -> Model:
     v = p.vehicle
     spacing = tuple(pattern[i % 4] for i in range(n_wheels - 1))
     return Model(p.track, Vehicle(60.0, v.wheel_mass, spacing, v.static_load, v.contact_stiffness))
+
+
+# -- the track kinds the dispersion and precision checks run over --------------------------------------------------
+#: A rail [N m^2], [kg/m] and the layers [N/m^2], [kg/m] of the paper's two-layer track, undamped.
+EI, M1 = 6.42e6, 60.0
+K1, M2, K2 = 400e6, 129.0, 400e6
+
+
+def one_layer_track(N=0.0, G=0.0, damping=0.0) -> Track:
+    """The rail on one spring layer (Winkler; Pasternak with ``G``) with axial force ``N`` [N]."""
+    return Track(Rail(EI, M1, axial_force=N), (Spring(K1, damping, shear_stiffness=G),))
+
+
+#: One track of each kind: the presets' chains, axial force, Pasternak shear, a slab, Timoshenko rails.
+VARIANTS = {
+    "one": presets.one_layer(),
+    "paper": presets.mazilu_gheti_track(),
+    "three": presets.three_layer(),
+    "axial": one_layer_track(N=-1.5e6),
+    "pasternak": Track(Rail(EI, M1), (Spring(K1, 0.0, shear_stiffness=3e6), Mass(M2), Spring(K2))),
+    "slab": Track(Rail(EI, M1), (Spring(300e6), Mass(1300.0, bending_stiffness=2.2e8), Spring(100e6))),
+    "timoshenko": Track(
+        Rail(EI, M1, kind="timoshenko", shear_stiffness=2.5e8, rotary_inertia=0.24, axial_force=1e6),
+        (Spring(K1, 0.0), Mass(M2), Spring(K2)),
+    ),
+    "timoshenko-no-inertia": Track(
+        Rail(EI, M1, kind="timoshenko", shear_stiffness=2.5e8, rotary_inertia=0.0), (Spring(K1),)
+    ),
+}
 
 
 # -- comparisons ---------------------------------------------------------------------------------------------------

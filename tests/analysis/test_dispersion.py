@@ -6,18 +6,20 @@ branch's asymptote), characteristic polynomials written out here or assembled in
 in mpmath (:func:`symbogie.analysis.reference.polynomials`), brute-force searches on fine
 grids with a golden-section refinement, finite differences, and 50-60 digit residue sums
 (:func:`symbogie.analysis.reference.residue_green`) or the wavenumber integral.
+
+The high-precision path itself (:mod:`symbogie.numeric.precision`) is checked in
+tests/numeric/test_precision.py.
 """
 
 from __future__ import annotations
 
 import json
 import math
-import warnings
 
 import mpmath as mp
 import numpy as np
 import pytest
-from helpers import one_wheel
+from helpers import EI, K1, K2, M1, M2, VARIANTS, one_layer_track, one_wheel
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -27,14 +29,7 @@ from symbogie.analysis import reference as ref
 from symbogie.analysis.dispersion import critical_speeds, dispersion, speed_sweep
 from symbogie.numeric import precision
 from symbogie.numeric import wavenumber as wn
-from symbogie.numeric.green import green, track_roots
-
-EI, M1 = 6.42e6, 60.0
-K1, M2, K2 = 400e6, 129.0, 400e6
-
-
-def one_layer(N=0.0, G=0.0, damping=0.0):
-    return Track(Rail(EI, M1, axial_force=N), (Spring(K1, damping, shear_stiffness=G),))
+from symbogie.numeric.green import track_roots
 
 
 def kenney(track):
@@ -42,29 +37,12 @@ def kenney(track):
     return math.sqrt((2 * math.sqrt(s.stiffness * r.bending_stiffness) + r.axial_force + s.shear_stiffness) / r.mass)
 
 
-VARIANTS = {
-    "one": presets.one_layer(),
-    "paper": presets.mazilu_gheti_track(),
-    "three": presets.three_layer(),
-    "axial": one_layer(N=-1.5e6),
-    "pasternak": Track(Rail(EI, M1), (Spring(K1, 0.0, shear_stiffness=3e6), Mass(M2), Spring(K2))),
-    "slab": Track(Rail(EI, M1), (Spring(300e6), Mass(1300.0, bending_stiffness=2.2e8), Spring(100e6))),
-    "timoshenko": Track(
-        Rail(EI, M1, kind="timoshenko", shear_stiffness=2.5e8, rotary_inertia=0.24, axial_force=1e6),
-        (Spring(K1, 0.0), Mass(M2), Spring(K2)),
-    ),
-    "timoshenko-no-inertia": Track(
-        Rail(EI, M1, kind="timoshenko", shear_stiffness=2.5e8, rotary_inertia=0.0), (Spring(K1),)
-    ),
-}
-
-
 # ------------------------------------------------------------------ dispersion
 @pytest.mark.parametrize(("N", "G"), [(0.0, 0.0), (-2e6, 0.0), (3e6, 0.0), (0.0, 5e6)])
 def test_one_layer_dispersion_closed_form(N, G):
     """Om^2 = (EI q^4 + (N + G) q^2 + k) / m: one branch, to round-off."""
     q = np.linspace(0.0, 12.0, 241)
-    d = dispersion(one_layer(N, G), q)
+    d = dispersion(one_layer_track(N, G), q)
     exact = np.sqrt((EI * q**4 + (N + G) * q**2 + K1) / M1) / (2 * np.pi)
     assert d.frequency_hz.shape == (q.size, 1)
     np.testing.assert_allclose(d.frequency_hz[:, 0], exact, rtol=1e-13)
@@ -161,16 +139,16 @@ def test_dispersion_result_object():
     with pytest.raises(ValueError, match="track"):
         dispersion("rail", [1.0])
     with pytest.raises(ValueError, match="axial_force"):  # beyond buckling, N < -2 sqrt(k EI)
-        dispersion(one_layer(N=-2.1 * math.sqrt(K1 * EI)), np.linspace(0.1, 10, 50))
+        dispersion(one_layer_track(N=-2.1 * math.sqrt(K1 * EI)), np.linspace(0.1, 10, 50))
 
 
 # ------------------------------------------------------------------ critical speeds
 @pytest.mark.parametrize(("N", "G"), [(0.0, 0.0), (-1.0e6, 0.0), (2.5e6, 0.0), (0.0, 4e6), (-5e5, 1e6)])
 def test_one_layer_critical_speed_closed_form(N, G):
     """V_cr = sqrt((2 sqrt(k EI) + N + G)/m) (variants notes sec. 1; N = G = 0: Kenney), to 1e-10."""
-    c = critical_speeds(one_layer(N, G))
+    c = critical_speeds(one_layer_track(N, G))
     assert len(c) == 1 and not c.radiates_at_any_speed
-    assert abs(c.speed[0] / kenney(one_layer(N, G)) - 1) < 1e-10
+    assert abs(c.speed[0] / kenney(one_layer_track(N, G)) - 1) < 1e-10
     q_star = (K1 / EI) ** 0.25  # the tangency point, q*^2 = sqrt(k/EI)
     assert abs(c.wavenumber[0] / q_star - 1) < 1e-7
     if N == 0 and G == 0:
@@ -356,94 +334,6 @@ def test_undamped_at_exactly_vcr_refuses():
     assert np.isfinite(s.peak[0]) and abs(s.wheel_amplification[0, 0] - 1 / math.sqrt(1 - 0.81)) < 1e-9
 
 
-# ------------------------------------------------------------------ precision near V_cr
-def _double_roots(track, omega, V):
-    """track_roots without the automatic high-precision step (whether or not green.py calls it)."""
-    with symbogie.options(auto_precision=False):
-        return track_roots(track, omega, V)
-
-
-def _errors(track, V, f=0.0, s=(0.0, 2.0, -2.0), dps=60):
-    omega = 2 * np.pi * f
-    R = _double_roots(track, [omega], V)
-    R2, info = precision.refine_roots(track, [omega], V, R, info=True)
-    exact = np.array([complex(ref.residue_green(track, omega, V, x, dps=dps)) for x in s])
-    g0 = abs(exact[0])
-    return (np.max(np.abs(green(R, s)[0] - exact)) / g0, np.max(np.abs(green(R2, s)[0] - exact)) / g0, info)
-
-
-@pytest.mark.parametrize(
-    ("name", "scale", "ratio"),
-    [("one", 1e-10, 1.0), ("one", 1e-10, 1 + 1e-6), ("paper", 1e-8, 1.0), ("paper", 1e-10, 1 + 1e-6),
-     ("slab", 1e-8, 1.0), ("timoshenko", 1e-10, 1.0)],
-)
-def test_precision_path_recovers_digits_near_vcr(name, scale, ratio):
-    """Very lightly damped tracks (plain, slab, Timoshenko) at and within 1e-6 of V_cr: double precision
-    misses 1e-8 |G(0)| (clustered roots), the mpmath path agrees with the 60-digit residue sum to 1e-8 |G(0)|, and
-    the estimate was an upper bound of the double-precision error."""
-    tracks = {"one": presets.one_layer(), "paper": presets.mazilu_gheti_track(), "slab": presets.slab_track(),
-              "timoshenko": presets.timoshenko_track()}
-    track = tracks[name].with_damping_scaled(scale)
-    vcr = critical_speeds(track).speed[0]
-    double, refined, info = _errors(track, ratio * vcr)
-    assert double > 1e-8  # shown: double precision alone is not enough here
-    assert refined < 1e-8
-    assert info["rows"].tolist() == [0] and info["dps"][0] >= 30
-    assert info["estimate"][0] / info["g0"][0] > double
-
-
-@pytest.mark.parametrize("ratio", [0.9, 0.98, 0.995, 1.005, 1.02, 1.5, 2.0])
-def test_damped_paper_track_near_vcr_against_mpmath(ratio):
-    """Damped (0.1 x nominal) paper track, static and 50 Hz, 0.9-2 V_cr: receptance to 1e-8 |G(0)|
-    of the 50-digit residues (the refinement path keeps or improves it)."""
-    track = presets.mazilu_gheti_track().with_damping_scaled(0.1)
-    vcr = critical_speeds(track).speed[0]
-    for f in (0.0, 50.0):
-        double, refined, _ = _errors(track, ratio * vcr, f=f, dps=50)
-        assert refined < 1e-8 and double < 1e-8
-
-
-@pytest.mark.slow
-def test_near_vcr_against_the_wavenumber_integral():
-    """The same at 0.98 and 1.02 V_cr against the independent wavenumber integral (mpmath quadrature)."""
-    track = presets.mazilu_gheti_track()
-    vcr = critical_speeds(track).speed[0]
-    for ratio, offsets in ((0.98, (0.0,)), (1.02, (0.0, 1.5))):
-        V = ratio * vcr
-        R = precision.refine_roots(track, [0.0], V, track_roots(track, [0.0], V))
-        g = green(R, offsets)[0]
-        exact = np.array([complex(ref.integral_green(track, 0.0, V, x)) for x in offsets])
-        assert np.max(np.abs(g - exact)) < 1e-8 * abs(exact[0])
-
-
-def test_cancellation_estimate_is_cheap_and_quiet_on_ordinary_grids():
-    """On the paper's preset grid nothing is refined (the fast path stays the path)."""
-    track = presets.mazilu_gheti_track()
-    omega = 2 * np.pi * np.linspace(10, 2000, 2000)
-    R = _double_roots(track, omega, 60.0)
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        R2, info = precision.refine_roots(track, omega, 60.0, R, info=True)
-    assert info["rows"].size == 0 and R2 is R
-    err, summation, g0 = precision.cancellation_error(track, omega, 60.0, R)
-    assert np.all(err < 1e-11 * g0) and np.all(summation <= err)
-
-
-def test_mpmath_polynomials_match_the_reference_assembly():
-    """precision.polynomials_mp (wavenumber.moving_operator + Laplace) = reference.polynomials, every variant."""
-    for name, track in VARIANTS.items():
-        with mp.workdps(40):
-            P, N = precision.polynomials_mp(track, 123.0 + 4.0j, 37.0)
-            Pr, Nr = ref.polynomials(track, 123.0 + 4.0j, 37.0)
-            Pr, Nr = ref._trim(Pr), ref._trim(Nr)
-            assert len(P) == len(Pr) and len(N) == len(Nr), name
-            scale = max(abs(c) for c in Pr)
-            # both ratios N/P are the rail's entry of L^-1: compare after the same normalisation
-            ratio = Pr[-1] / P[-1]
-            assert max(abs(a * ratio - b) for a, b in zip(P, Pr)) < mp.mpf(10) ** -30 * scale, name
-            assert max(abs(a * ratio - b) for a, b in zip(N, Nr)) < mp.mpf(10) ** -30 * max(abs(c) for c in Nr), name
-
-
 # ------------------------------------------------------------------ command line
 def test_cli_critical(capsys, tmp_path):
     from symbogie.app.cli import main
@@ -532,20 +422,6 @@ def test_bogie_deflection_near_vcr_against_mpmath(ratio):
     np.testing.assert_allclose(s.deflection[0], exact, rtol=0, atol=1e-8 * s.static_peak)
 
 
-def test_kernel_evaluated_in_mpmath_matches_the_assembly():
-    """The fallback for tracks of the user's own equations: the generated kernel run with mpmath numbers
-    gives the same P and N as the independent assembly (built-in chains and variants)."""
-    for name in ("one", "paper", "three", "slab"):
-        track = VARIANTS[name]
-        with mp.workdps(40):
-            P, N = precision.polynomials_mp(track, 77.0 + 2.0j, 45.0)
-            Pk, Nk = precision._polynomials_kernel(track, 77.0 + 2.0j, 45.0)
-            assert len(P) == len(Pk) and len(N) == len(Nk), name
-            ratio = Pk[-1] / P[-1]
-            assert max(abs(a * ratio - b) for a, b in zip(P, Pk)) < mp.mpf(10) ** -32 * max(abs(c) for c in Pk)
-            assert max(abs(a * ratio - b) for a, b in zip(N, Nk)) < mp.mpf(10) ** -32 * max(abs(c) for c in Nk)
-
-
 @settings(max_examples=25, deadline=None)
 @given(
     EI_=st.floats(1e5, 1e9),
@@ -602,26 +478,3 @@ def test_two_layer_critical_speeds_over_parameter_scales(EI_, m1, k1, m2, k2):
     assert [n for _, n in brute] == list(c.branch)
     for (v, _), vs in zip(brute, c.speed):
         assert abs(vs / v - 1) < 1e-10
-
-
-def _hooked() -> bool:
-    import inspect
-
-    from symbogie.numeric import green as green_module
-
-    return "refine_roots" in inspect.getsource(green_module.track_roots)
-
-
-@pytest.mark.skipif(not _hooked(), reason="track_roots does not call precision.refine_roots yet (hook not wired)")
-def test_public_receptance_takes_the_precision_path_near_vcr():
-    """With the hook in track_roots, symbogie.receptance itself is right at V_cr of a very lightly damped
-    track (double precision alone misses by ~1e-6 |G(0)|, test_precision_path_recovers_digits_near_vcr)."""
-    track = presets.one_layer().with_damping_scaled(1e-10)
-    V = critical_speeds(track).lowest
-    x = [0.0, 2.0, -2.0]
-    g = symbogie.receptance(track, [0.0], x, speed=V)[0]
-    exact = np.array([complex(ref.residue_green(track, 0.0, V, s, dps=60)) for s in x])
-    assert np.max(np.abs(g - exact)) < 1e-8 * abs(exact[0])
-    before = precision.stats()["refined"]
-    symbogie.receptance(track, [0.0], x, speed=V)
-    assert precision.stats()["refined"] == before + 1
