@@ -1,12 +1,9 @@
-"""What a course needs (issue 22): one damping default, a missing extra as the user's setup, mode labels that
-tell the modes apart, one peak count, a simulate default that covers every wheel, the comma form of list flags.
+"""What a course needs (issue 22): one damping default, a missing extra as the user's setup, a simulate default
+that covers every wheel, the comma form of list flags.
 
-Each check is against independent evidence where there is physics: the phase pattern of a label
-against the null vector of ``A`` from a singular value decomposition (not the Newton
-eigenvector the label is built from), the peak band against half-power points measured on a
-fine FRF grid, the pole found by the search against the pole followed from the undamped
-system through the damping scales, the default duration against the wheels' path over the
-dip in the simulated histories.
+Where there is physics, the check is against independent evidence: the default duration against the
+wheels' path over the dip in the simulated histories. The mode labels that tell the modes apart are
+checked in tests/analysis/test_modes.py, the one peak count in tests/analysis/test_peaks.py.
 """
 
 from __future__ import annotations
@@ -14,7 +11,6 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
-import warnings
 
 import numpy as np
 import pytest
@@ -22,13 +18,6 @@ from helpers import ROOT, run_cli
 
 import symbogie
 from symbogie import presets
-from symbogie.analysis.audit import candidate_model, damped_peak_counts
-from symbogie.analysis.frf import frf
-from symbogie.analysis.modes import mode_label, phase_pattern, wheel_groups
-from symbogie.analysis.peaks import PEAK_BAND_WIDTHS, band_peaks, frf_peaks, peak_band, peak_counts
-from symbogie.analysis.scan import system_matrix_hz
-from symbogie.app import widgets
-from symbogie.model.io import resolve_model
 from symbogie.model.validate import MissingExtraError, missing_extra
 
 PAPER = presets.mazilu_gheti()
@@ -132,114 +121,6 @@ def test_the_course_extra_brings_every_extra_a_notebook_needs():
     assert "notebooks" in course and "timedomain" in course
     assert "symbogie[notebooks,timedomain]" in course
     assert all("sweep" not in e and "sphinx" not in e for e in extras["course"])  # the core stays light
-
-
-# -- mode labels -----------------------------------------------------------------------------------------------
-def _null_vector(model, pole) -> np.ndarray:
-    """The contact forces of the mode at ``pole`` by a singular value decomposition of ``A`` (not Newton's)."""
-    A = system_matrix_hz(model, np.array([pole]))[0]
-    return np.linalg.svd(A)[2][-1].conj()
-
-
-def test_the_three_modes_of_the_paper_have_three_phase_patterns_checked_by_an_svd():
-    res = symbogie.resonances(PAPER, undamped=True)
-    patterns = [lab.split(" (")[0].removeprefix("wheels ") for lab in res.labels]
-    assert patterns == ["+ - +", "+ 0 -", "+ + +"]  # three labels, three different modes
-    for p, pat in zip(res.poles_hz, patterns):
-        assert " ".join(phase_pattern(_null_vector(PAPER.without_damping(), p))) == pat
-    for lab, d in zip(res.labels, res.participation):
-        shares = [int(s) for s in lab.split("kinetic energy ")[1].split(" %")[0].split("/")]
-        assert abs(sum(shares) - 100) <= 2  # rounded percentages of shares that add up to 1
-        assert shares == [round(100 * d[f"wheel {i}"]) for i in (1, 2, 3)]
-        assert lab.endswith("on track (P2-type)")
-
-
-def test_two_bogies_give_in_phase_and_anti_phase_pairs_said_to_be_near_degenerate():
-    model = resolve_model("two-bogies")
-    res = symbogie.resonances(model, undamped=True, fmax=100.0)
-    assert wheel_groups(model.vehicle) == [[0, 1, 2], [3, 4, 5]]
-    assert len(res.labels) == 6 and len(set(res.labels)) == 6  # every mode told apart
-    for k in range(3):
-        pair = res.labels[2 * k : 2 * k + 2]
-        assert {lab.split(", bogies in ")[1].split(";")[0] for lab in pair} == {"phase", "anti-phase"}
-        for lab, other in zip(pair, res.poles_hz[2 * k : 2 * k + 2][::-1]):
-            assert f"near-degenerate pair with {other.real:.4f} Hz" in lab
-        # the pair splits by less than 1e-3 Hz (test_resonance: two bogies 8 m apart split by < 1e-3 Hz)
-        assert abs(res.poles_hz[2 * k] - res.poles_hz[2 * k + 1]) < 1e-3
-    for lab, p in zip(res.labels, res.poles_hz):  # the pattern of each bogie, by the SVD
-        signs = phase_pattern(_null_vector(model.without_damping(), p))
-        assert lab.startswith("wheels " + " ".join(signs[:3]) + " | " + " ".join(signs[3:]))
-
-
-def test_phase_patterns_and_labels_of_single_bodies():
-    assert phase_pattern([1.0, -0.9, 0.8]) == ["+", "-", "+"]
-    assert phase_pattern([0.0, 2j, 0.05j, -1j]) == ["0", "+", "0", "-"]  # below 0.1 of the largest: at rest
-    assert phase_pattern([1.0, 1j]) == ["+", "~"]  # a quarter period apart
-    assert phase_pattern([0.0, 0.0]) == ["0", "0"]
-    d = {"frame 1 bounce": 0.5, "frame 2 bounce": 0.5}
-    anti = mode_label(d, {"frame 1 bounce": 1.0, "frame 2 bounce": -1.0})
-    assert anti == "frame 1 bounce + frame 2 bounce in anti-phase"
-    assert mode_label({"wheel 1": 1.0}, {"wheel 1": 1.0}) == "wheel 1 on track (P2-type)"
-    body = resolve_model("mazilu-gheti-bogie-body")
-    assert wheel_groups(body.vehicle) == [[0, 1, 2], [3, 4, 5]]
-
-
-# -- one peak count --------------------------------------------------------------------------------------------
-def test_the_peak_band_holds_the_half_power_points_measured_on_the_frf():
-    """One wheel: its pole's half-power points (measured on a fine grid of the contact-force FRF) lie in the band."""
-    from dataclasses import replace
-
-    one = replace(PAPER, vehicle=replace(PAPER.vehicle, axle_spacing=(), wheel_mass=1000.0, static_load=1e5))
-    (pole,) = symbogie.resonances(one).poles_hz
-    lo, hi = peak_band([pole])
-    assert (lo, hi) == pytest.approx((pole.real - 3 * pole.imag, pole.real + 3 * pole.imag), abs=1e-12)
-    f = np.linspace(lo, hi, 6001)
-    a = np.abs(frf(one, f).contact_force[:, 0])
-    above = f[a >= a.max() / np.sqrt(2.0)]
-    assert lo < above[0] and above[-1] < hi  # the whole half-power band is inside
-    assert peak_counts(f, a, [pole]) == [1]
-    # an undamped pole still gets a band: 3 x 0.5 % of its frequency on each side
-    u = 70.0 + 0j
-    assert peak_band([u]) == pytest.approx((70.0 * (1 - 0.015), 70.0 * (1 + 0.015)))
-
-
-def test_one_peak_count_for_the_printed_set_and_the_audit_candidates():
-    f = np.linspace(20.0, 110.0, 2001)
-    printed = symbogie.resonances(PAPER)
-    assert peak_counts(f, frf(PAPER, f).wheel, printed.poles_hz) == [1, 2, 1]  # wheel 2 keeps its second peak
-    assert damped_peak_counts(PAPER) == [1, 2, 1]
-    for c in widgets.AUDIT_CANDIDATES:  # the audit's verdict, shipped with the widgets
-        counts = damped_peak_counts(candidate_model(c["parameter"], c["value"]))
-        assert all(n == 1 for n in counts) == c["merged_damped_peak"], (c["parameter"], counts)
-
-
-def test_the_soft_ballast_ripples_far_from_the_poles_are_not_counted_and_all_three_poles_are_found():
-    c = next(c for c in widgets.AUDIT_CANDIDATES if c["parameter"] == "support[2].stiffness")
-    m = candidate_model(c["parameter"], c["value"])
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")  # the search's count now agrees with the argument principle
-        r = symbogie.resonances(m, fmin=20.0, fmax=110.0)
-    poles = np.sort_complex(np.concatenate([r.poles_hz, [s["pole_hz"] for s in r.suppressed]]))
-    assert poles.size == 3
-    # independent: the three undamped poles followed through the damping scales to the nominal damping
-    followed = np.sort_complex(symbogie.damping_study(m, scales=np.linspace(0, 1, 11), fmin=20.0, fmax=110.0,
-                                                      n_freq=50).poles_hz[-1])
-    np.testing.assert_allclose(poles, followed, atol=1e-6)
-    f = np.linspace(20.0, 110.0, 1000)
-    wheel = frf(m, f).wheel
-    assert any(np.any(pk > 80.0) for pk in frf_peaks(f, wheel))  # the ripples of notebook 03's old count
-    lo, hi = peak_band(poles)
-    assert hi < 65.0 and lo > 20.0
-    assert peak_counts(f, wheel, poles) == [1, 1, 1]
-    assert all(np.all((pk >= lo) & (pk <= hi)) for pk in band_peaks(f, wheel, poles))
-    assert PEAK_BAND_WIDTHS == 3.0
-
-
-def test_the_peak_band_refuses_no_poles_and_a_bad_width():
-    with pytest.raises(ValueError, match="poles_hz"):
-        peak_band([])
-    with pytest.raises(ValueError, match="widths"):
-        peak_band([70.0 + 1j], widths=0.0)
 
 
 # -- list flags ------------------------------------------------------------------------------------------------
