@@ -244,7 +244,7 @@ def check_nonnegative(name: str, value) -> float:
 
 # -- documented valid ranges (docs/limits.md) -------------------------------------------------------
 #: Highest frequency [Hz] any computation accepts. Up to here the fast receptance agrees with the
-#: mpmath residue reference to 1e-13 of |G(0)| on the presets (tests/test_robustness.py); above it
+#: mpmath residue reference to 1e-13 of |G(0)| on the presets (tests/numeric/test_limits.py); above it
 #: the reference itself stops converging for the three-layer track.
 FREQUENCY_MAX_HZ = 1.0e4
 #: Most wheels in a vehicle (the coupled system is a dense n x n matrix per frequency).
@@ -260,7 +260,7 @@ PHASE_RTOL = 1e-8
 
 #: Valid range ``(low, high, unit)`` of every model-file value, by its field name (the model-file keys).
 #: Wide enough for every railway track and vehicle (several decades around the usual values);
-#: at each edge the receptance is checked against the mpmath reference (tests/test_robustness.py).
+#: at each edge the receptance is checked against the mpmath reference (tests/numeric/test_limits.py).
 FIELD_RANGES = {
     "rail.bending_stiffness": (1e4, 1e9, "N m^2"),
     "rail.mass": (1.0, 1e4, "kg/m"),

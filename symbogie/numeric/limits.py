@@ -40,7 +40,7 @@ __all__ = [
 #: Speed limit as a multiple of the track's lowest critical speed ``V_cr`` (:func:`critical_speed`:
 #: the lowest interior minimum of a branch's phase speed). Up to ``2 V_cr`` the receptance agrees
 #: with the mpmath reference to 1e-10 of |G(0)| over the documented parameter ranges
-#: (tests/test_robustness.py, tests/test_speed_sweep.py); at 1e6 m/s the root finder fails.
+#: (tests/numeric/test_limits.py, tests/analysis/test_speed_sweep.py); at 1e6 m/s the root finder fails.
 SPEED_MAX_CRITICAL = 2.0
 #: Relative round-off allowed at the speed limit: the numerical ``V_cr`` and a closed form (Kenney's,
 #: for one layer) agree to a few units in the last place, and ``2 V_cr`` from either is accepted.

@@ -1,6 +1,6 @@
 """The fast path keeps issue 2's accuracy over its whole test box (no timing here: see benchmarks/).
 
-``tests/test_green.py`` evaluates one frequency per call, which takes the
+``tests/numeric/test_green.py`` evaluates one frequency per call, which takes the
 robust path. Here whole grids go through the certified fast path
 (:mod:`symbogie.numeric.roots`), and rows of each grid are checked against the
 independent 50-digit residues of :func:`symbogie.analysis.reference.residue_green`:

@@ -120,7 +120,7 @@ def scale_to_damping_slider(scale) -> float:
 # --------------------------------------------------------------------------- parameter sets
 
 #: The candidate sets of :func:`symbogie.analysis.audit.audit` (``audit()["candidates"]``), shipped
-#: so that the page opens without running the audit (6-15 s); ``tests/test_widgets.py`` checks
+#: so that the page opens without running the audit (6-15 s); ``tests/app/test_widgets.py`` checks
 #: them against a fresh audit. Values in SI units, resonances [Hz].
 AUDIT_CANDIDATES = (
     {
@@ -141,7 +141,7 @@ AUDIT_CANDIDATES = (
 #: Poles [Hz] of the page's first figure, :class:`State()` (the printed set, nominal damping, 60 m/s,
 #: three wheels, 40-110 Hz), shipped so that the page opens without a pole search (0.1-0.3 s):
 #: :func:`update` refines them by Newton on the model itself (:func:`symbogie.analysis.poles.follow_poles`
-#: along a constant path) and searches afresh if that fails; ``tests/test_widgets.py`` checks them
+#: along a constant path) and searches afresh if that fails; ``tests/app/test_widgets.py`` checks them
 #: against a fresh search.
 INITIAL_POLES_HZ = (
     68.5296838819504 + 2.4412563073150535j,
