@@ -7,8 +7,9 @@
 - The five reported cases as regression tests.
 - Memory: the streamed paths on grids 100x longer than their chunk stay within a bound set by
   one chunk (tracemalloc).
-- The documented ranges are honest: at the edge of each, the fast receptance agrees with the
-  mpmath residue reference (:func:`symbogie.analysis.reference.compare`) to 1e-10 of ``|G(0)|``.
+
+The documented ranges of the Python API (their edges against mpmath, the refusals, the fuzz of
+the functions they guard) are checked in tests/numeric/test_limits.py.
 """
 
 from __future__ import annotations
@@ -18,11 +19,10 @@ import math
 import os
 import re
 import tracemalloc
-from dataclasses import replace
-from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers import FUZZ, ROOT, run_cli
 from hypothesis import HealthCheck, assume, event, example, given, settings
 from hypothesis import strategies as st
 
@@ -30,18 +30,9 @@ import symbogie
 from symbogie.app import args as cli_args
 from symbogie.app import cli, output
 from symbogie.model import io, presets
-from symbogie.model import validate as v
 from symbogie.numeric import limits
 
-ROOT = Path(__file__).resolve().parent.parent
 PAPER = presets.mazilu_gheti()
-FUZZ = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
-
-
-def run(capsys, *args):
-    rc = cli.main([str(a) for a in args])
-    out, err = capsys.readouterr()
-    return rc, out, err
 
 
 def assert_refusal(rc, out, err, *names):
@@ -80,7 +71,7 @@ def test_extreme_speed_in_a_model_file_is_refused_with_the_range(capsys, tmp_pat
     """Reported: 1e300 m/s gave an OverflowError traceback, 1e6 m/s 'cannot reshape array of size 0'."""
     path = model_file(tmp_path, source, "speed = 60.0", f"speed = {speed}")
     target = tmp_path / "out.json"
-    rc, out, err = run(capsys, "frf", path, "--json", "-o", target)
+    rc, out, err = run_cli(capsys, "frf", path, "--json", "-o", target)
     # the limit is twice the track's critical speed: Kenney's 1299.69 m/s for one layer, 1377.82 m/s here
     assert_refusal(rc, out, err, "vehicle.speed", f"{float(speed)!r}", f"|V| <= {limit} m/s", "m.toml")
     assert sorted(os.listdir(tmp_path)) == ["m.toml"]
@@ -104,7 +95,7 @@ def test_resonance_search_over_1e9_hz_is_refused_with_the_estimate(capsys):
     """Reported: traceback, 'Unable to allocate 149. GiB'."""
     from symbogie.analysis.tolerance import check_resonance_search, resonance_search_bytes
 
-    rc, out, err = run(capsys, "resonances", "mazilu-gheti", "--fmax", "1e9")
+    rc, out, err = run_cli(capsys, "resonances", "mazilu-gheti", "--fmax", "1e9")
     assert_refusal(rc, out, err, "--fmax", "5-1e+09 Hz", "GB of memory", "budget of 256 MiB", "at most")
     estimate = float(re.search(r"needs about ([0-9.e+]+) GB", err).group(1)) * 1e9
     assert estimate == pytest.approx(resonance_search_bytes(PAPER, 5.0, 1e9), rel=1e-2)
@@ -134,7 +125,7 @@ def test_the_resonance_memory_estimate_is_an_upper_bound(name, fmax):
 
 def test_frf_of_1e8_frequencies_is_refused(capsys, tmp_path):
     """Reported: traceback, 'Unable to allocate 4.47 GiB'."""
-    rc, out, err = run(capsys, "frf", "mazilu-gheti", "--n", "100000000", "-o", tmp_path / "f.csv", "--csv")
+    rc, out, err = run_cli(capsys, "frf", "mazilu-gheti", "--n", "100000000", "-o", tmp_path / "f.csv", "--csv")
     assert_refusal(rc, out, err, "--n", "100000000", f"{cli_args.N_MAX}")
     assert os.listdir(tmp_path) == []
 
@@ -178,7 +169,7 @@ def test_undamped_two_bogie_pole_below_the_axis_is_real_not_round_off(capsys):
             steps.append(complex(f - mu / d))
     best = min(steps, key=lambda q: abs(q - p))
     assert abs(best - p) < 1e-3 * abs(p.imag)
-    rc, out, err = run(capsys, "resonances", ROOT / "examples" / "two_bogies.toml", "--undamped")
+    rc, out, err = run_cli(capsys, "resonances", ROOT / "examples" / "two_bogies.toml", "--undamped")
     assert rc == 0
     assert re.search(r"note: pole 68\.51845\d*-1\.84e-08i Hz grows .* error bound \d\.\de-10 Hz", out), out
 
@@ -202,25 +193,6 @@ def test_poles_on_the_axis_within_their_error_are_zero():
     two = io.resolve_model("two-bogies")  # the growing pole, 60x beyond its bound, stays
     r2 = resonances(two, undamped=True)
     assert np.count_nonzero(r2.poles_hz.imag < 0) == 1 and np.count_nonzero(r2.damping_ratio < 0) == 1
-
-
-# -- public API refusals ----------------------------------------------------------------------------------
-@pytest.mark.parametrize(
-    "call, pattern",
-    [
-        (lambda: symbogie.receptance(PAPER, [2e4], [0.0]), r"frequency_hz: 20000\.0 Hz is beyond .* f <= 10000 Hz"),
-        (lambda: symbogie.receptance(PAPER.track, [50.0], [0.0], speed=1e300), r"speed: 1e\+300 m/s is beyond"),
-        (lambda: symbogie.receptance(PAPER.track, [50.0], [0.0], speed=-1e6), r"speed: -1000000\.0 m/s"),
-        (lambda: limits.check_model_ranges(PAPER.with_speed(1e4)), r"vehicle\.speed: 10000\.0 m/s is beyond"),
-        (lambda: symbogie.resonances(PAPER, fmin=5.0, fmax=1e9), r"fmax: a resonance search over 5-1e\+09 Hz"),
-        (lambda: symbogie.resonances(PAPER, fmin=5.0, fmax=2e4, df=1.0), r"fmax: 20000\.0 Hz is beyond"),
-        (lambda: v.check_positions_max("x", 1e300), r"x: \|x\| = 1e\+300 m is beyond"),
-        (lambda: v.check_roughness_phase("vehicle.speed", 1e-300, 200.0, 4.35), r"vehicle\.speed: V = 1e-300 m/s"),
-    ],
-)
-def test_public_checks_refuse_with_the_range(call, pattern):
-    with pytest.raises(ValueError, match=pattern):
-        call()
 
 
 # -- fuzz: model files ----------------------------------------------------------------------------------------
@@ -328,7 +300,7 @@ def test_fuzzed_model_files_give_a_result_or_one_clean_line(capsys, tmp_path_fac
     except (ValueError, TypeError) as exc:
         assert str(exc)
     target = d / "out.json"
-    rc, out, err = run(capsys, "frf", path, "--freq", "50,70", "--json", "-o", target)
+    rc, out, err = run_cli(capsys, "frf", path, "--freq", "50,70", "--json", "-o", target)
     if rc == 0:
         result = json.loads(target.read_text())
         assert all_finite(result) and len(result["frequency_hz"]) == 2
@@ -378,7 +350,7 @@ def command_line(draw):
 def test_fuzzed_flags_give_a_result_or_one_clean_line(capsys, tmp_path_factory, args):
     d = tmp_path_factory.mktemp("flags")
     target = d / "out"
-    rc, out, err = run(capsys, *[str(ROOT / a) if a.startswith("examples/") else a for a in args], "-o", target)
+    rc, out, err = run_cli(capsys, *[str(ROOT / a) if a.startswith("examples/") else a for a in args], "-o", target)
     if rc == 0:
         text = target.read_text()
         if "--json" in args:
@@ -402,7 +374,7 @@ def test_fuzzed_flags_give_a_result_or_one_clean_line(capsys, tmp_path_factory, 
 def test_fuzzed_resonance_flags(capsys, fmin, fmax, speed, undamped):
     args = ["resonances", "mazilu-gheti", "--fmin", fmin, "--fmax", fmax, "--json"]
     args += (["--speed", speed] if speed else []) + (["--undamped"] if undamped else [])
-    rc, out, err = run(capsys, *args)
+    rc, out, err = run_cli(capsys, *args)
     if rc == 0:
         assert all_finite(json.loads(out))
     else:
@@ -417,13 +389,13 @@ def test_an_unexpected_exception_is_one_line_saying_it_is_a_bug(capsys, monkeypa
         raise ZeroDivisionError("injected")
 
     monkeypatch.setattr(frf_module, "deflection", boom)
-    rc, out, err = run(capsys, "deflection", "mazilu-gheti", "-o", tmp_path / "w.csv", "--csv")
+    rc, out, err = run_cli(capsys, "deflection", "mazilu-gheti", "-o", tmp_path / "w.csv", "--csv")
     assert rc == 1 and out == "" and err.count("\n") == 1
     assert err.startswith(f"symbogie: internal error (a bug in symbogie {symbogie.__version__}")
     assert "ZeroDivisionError: injected" in err and "report it to the symbogie issue tracker" in err
     assert "--debug" in err and "Traceback" not in err
     assert os.listdir(tmp_path) == []
-    rc, out, err = run(capsys, "--debug", "deflection", "mazilu-gheti")
+    rc, out, err = run_cli(capsys, "--debug", "deflection", "mazilu-gheti")
     assert rc == 1 and "Traceback (most recent call last)" in err and "ZeroDivisionError: injected" in err
     assert err.splitlines()[-1].startswith("symbogie: internal error")
 
@@ -524,186 +496,6 @@ def test_one_complex_encoding():
     assert output.result_dict(symbogie.frf(PAPER, [50.0])) == symbogie.frf(PAPER, [50.0]).to_dict()
 
 
-# -- the ranges are honest: the edges against the mpmath reference -------------------------------------------------
-def _edge_tracks():
-    base = presets.mazilu_gheti_track()
-
-    def rail(track, **kw):
-        return replace(track, rail=replace(track.rail, **kw))
-
-    def layer(track, i, **kw):
-        s = list(track.support)
-        s[i] = replace(s[i], **kw)
-        return replace(track, support=tuple(s))
-
-    R = v.FIELD_RANGES
-    tim = presets.timoshenko_track()
-    out = {}
-    for end, k in (("low", 0), ("high", 1)):
-        out[f"rail.bending_stiffness {end}"] = rail(base, bending_stiffness=R["rail.bending_stiffness"][k])
-        out[f"rail.mass {end}"] = rail(base, mass=R["rail.mass"][k])
-        out[f"spring.stiffness {end} (pad)"] = layer(base, 0, stiffness=R["spring.stiffness"][k])
-        out[f"spring.stiffness {end} (ballast)"] = layer(base, 2, stiffness=R["spring.stiffness"][k])
-        out[f"spring.damping {end}"] = layer(base, 0, damping=R["spring.damping"][k])
-        out[f"mass.mass {end}"] = layer(base, 1, mass=R["mass.mass"][k])
-        out[f"rail.shear_stiffness {end}"] = rail(tim, shear_stiffness=R["rail.shear_stiffness"][k])
-        out[f"rail.axial_force {end}"] = rail(base, axial_force=R["rail.axial_force"][k])
-    out["rail.rotary_inertia high"] = rail(tim, rotary_inertia=R["rail.rotary_inertia"][1])
-    out["spring.shear_stiffness high"] = layer(base, 0, shear_stiffness=R["spring.shear_stiffness"][1])
-    slab = presets.slab_track()
-    out["mass.bending_stiffness high"] = layer(slab, 1, bending_stiffness=R["mass.bending_stiffness"][1])
-    return out
-
-
-EDGES = _edge_tracks()
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("name", sorted(EDGES))
-def test_receptance_at_the_edges_of_the_ranges_agrees_with_mpmath(name):
-    """Each documented range's edge, at the highest valid frequency and the speed limit: 1e-10 of |G(0)|."""
-    from symbogie.analysis.reference import compare
-
-    track = EDGES[name]
-    limit = limits.speed_limit(track)
-    worst = 0.0
-    for V, f in ((0.0, v.FREQUENCY_MAX_HZ), (limit, 2000.0), (limit, v.FREQUENCY_MAX_HZ), (-limit, 1.0)):
-        for x in (-3.0, 0.0, 3.0):
-            try:
-                r = compare(track, f, x, speed=V, dps=30, integral=False)
-            except ArithmeticError:  # the reference's own root finder needs more digits there
-                r = compare(track, f, x, speed=V, dps=50, integral=False)
-            worst = max(worst, r["rel_residue"])
-    assert worst < 1e-10, worst
-
-
-# -- the Python API refuses out-of-range requests up front, as the CLI does ------------------------------------------
-@pytest.mark.parametrize(
-    "call",
-    [
-        lambda: symbogie.frf(PAPER.with_speed(1e300), [50.0]),
-        lambda: symbogie.deflection(PAPER.with_speed(1e6), [0.0]),
-        lambda: symbogie.frf(PAPER, [2e4]),
-    ],
-    ids=["frf V=1e300", "deflection V=1e6", "frf f=2e4"],
-)
-def test_python_api_refuses_out_of_range_requests_up_front(call):
-    try:
-        call()
-    except ValueError as exc:
-        assert "beyond the valid range" in str(exc)
-    else:
-        raise AssertionError("computed a result outside the documented range instead of refusing")
-
-
-def _frf_mpmath(model, f, dps=30):
-    """Contact forces dQ/r0 [N/m] at ``f`` [Hz] from the mpmath residue receptance (no fast kernel, no NumPy solve)."""
-    import mpmath as mp
-
-    from symbogie.analysis.reference import green_from_roots, reference_roots
-
-    veh = model.vehicle
-    x, a, masses = veh.positions, veh.offsets, veh.masses
-    with mp.workdps(dps):
-        w = 2 * mp.pi * mp.mpf(f)
-        ref = reference_roots(model.track, w, model.speed, dps)
-        n = len(x)
-        A = mp.matrix(n, n)
-        for i in range(n):
-            for j in range(n):
-                A[i, j] = green_from_roots(ref, mp.mpf(x[i]) - mp.mpf(x[j]))
-            A[i, i] += 1 / mp.mpf(veh.contact_stiffness) - 1 / (w**2 * mp.mpf(masses[i]))
-        r = mp.matrix([-mp.exp(-1j * w * mp.mpf(ai) / mp.mpf(model.speed)) for ai in a])
-        return np.array([complex(q) for q in mp.lu_solve(A, r)])
-
-
-def _vehicle_edges():
-    R = v.FIELD_RANGES
-    veh = PAPER.vehicle
-    out = {}
-    for end, k in (("low", 0), ("high", 1)):
-        out[f"vehicle.wheel_mass {end}"] = replace(veh, wheel_mass=R["vehicle.wheel_mass"][k])
-        out[f"vehicle.contact_stiffness {end}"] = replace(veh, contact_stiffness=R["vehicle.contact_stiffness"][k])
-        out[f"vehicle.axle_spacing {end}"] = replace(veh, axle_spacing=(R["vehicle.axle_spacing"][k],) * 2)
-    out["speed at the limit"] = replace(veh, speed=limits.speed_limit(PAPER.track))
-    return out
-
-
-VEHICLE_EDGES = _vehicle_edges()
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("name", sorted(VEHICLE_EDGES))
-def test_frf_at_the_edges_of_the_vehicle_ranges_agrees_with_mpmath(name):
-    """The coupled FRF at each vehicle range's edge: fast path against A and r built in mpmath, 1e-9 of max |dQ|."""
-    model = replace(PAPER, vehicle=VEHICLE_EDGES[name])
-    for f in (50.0, 2000.0, v.FREQUENCY_MAX_HZ):
-        fast = symbogie.frf(model, [f]).contact_force[0]
-        ref = _frf_mpmath(model, f)
-        assert np.max(np.abs(fast - ref)) < 1e-9 * np.max(np.abs(ref)), (f, fast, ref)
-
-
-def test_every_shipped_model_lies_inside_the_ranges():
-    """The ranges refuse nothing the project ships: presets, example files, preset tracks under the paper's bogie."""
-    models = {name: io.resolve_model(name) for name in io.PRESETS}
-    for path in sorted((ROOT / "examples").glob("*.toml")):
-        try:
-            models[path.name] = io.load_model(path)
-        except ValueError:  # not a model file (a study file for `symbogie sweep`)
-            assert "study" in path.read_text() or "[rail]" not in path.read_text(), path
-    for name in ("thompson_track", "one_layer", "three_layer", "timoshenko_track", "slab_track"):
-        models[name] = replace(PAPER, track=getattr(presets, name)())
-    assert len(models) >= 12
-    for name, model in models.items():
-        assert limits.check_model_ranges(model) is model, name
-
-
-# -- fuzz: the Python functions the ranges guard -----------------------------------------------------------------
-ODD = st.one_of(
-    st.floats(allow_nan=True, allow_infinity=True),
-    st.sampled_from([0.0, -0.0, 1e-300, -1e-300, 1e300, 5e-324, 1e4, 2e4, 2599.0, 2600.0]),
-    st.integers(-(10**30), 10**30),
-    st.text(max_size=5),
-    st.none(),
-    st.booleans(),
-    st.complex_numbers(max_magnitude=1e3),
-)
-ARRAYS = st.one_of(ODD, st.lists(ODD, max_size=6), st.lists(st.lists(st.floats(0, 100), max_size=3), max_size=3))
-
-
-@FUZZ
-@given(f=ARRAYS, x=ARRAYS, speed=st.one_of(st.none(), ODD))
-@example(f=[50.0], x=[0.0], speed=1e300)
-@example(f=[2e4], x=[0.0], speed=60.0)
-@example(f=[1e4], x=[-1e4, 1e4], speed=-2599.0)
-def test_fuzzed_receptance_gives_finite_values_or_a_value_error(f, x, speed):
-    try:
-        G = symbogie.receptance(PAPER, f, x, speed=speed)
-    except (ValueError, TypeError) as exc:
-        assert re.match(r"[\w.\[\]-]+: ", str(exc)), exc  # names the field first
-        return
-    assert np.all(np.isfinite(G))
-
-
-DICTS = st.recursive(
-    ODD | st.lists(ODD, max_size=3),
-    lambda inner: st.dictionaries(st.sampled_from(["rail", "support", "vehicle", "kind", "mass", "speed", "x"]), inner)
-    | st.lists(inner, max_size=3),
-    max_leaves=12,
-)
-
-
-@FUZZ
-@given(data=DICTS)
-def test_fuzzed_model_dicts_give_a_model_or_a_value_error(data):
-    try:
-        model = io.model_from_dict(data)
-    except (ValueError, TypeError) as exc:
-        assert str(exc)
-        return
-    assert model.vehicle.n_wheels >= 1
-
-
 # -- fuzz: the flags of simulate, critical, sweep-speed and sweep ------------------------------------------------
 SMALL = ["0", "-1", "1e-300", "1e300", "nan", "inf", "abc", "", "ü"]
 OTHER_FLAGS = {
@@ -798,7 +590,7 @@ def _default_duration(args) -> float:
 def test_fuzzed_flags_of_the_other_commands_give_a_result_or_one_clean_line(capsys, tmp_path_factory, args):
     assume(not (args[0] == "simulate" and _cost(args) > 2e6))  # a valid but long run (long refusals are pinned)
     d = tmp_path_factory.mktemp("other")
-    rc, out, err = run(capsys, *_within(d, args), "-o", d / "out")
+    rc, out, err = run_cli(capsys, *_within(d, args), "-o", d / "out")
     event(f"{args[0]}: {'result' if rc == 0 else 'refusal'}")  # --hypothesis-show-statistics shows the mix
     if rc == 0:
         text = (d / "out").read_text()
@@ -838,7 +630,7 @@ def test_fuzzed_sweep_flags_give_a_store_or_one_clean_line(capsys, tmp_path_fact
         args += [flag, str(d / value) if flag == "--out" and value else value]
     if "--out" not in flags:
         args += ["--out", d / "r.zarr"]
-    rc, out, err = run(capsys, *args)
+    rc, out, err = run_cli(capsys, *args)
     if rc == 0:
         store = flags.get("--out") or "r.zarr"
         assert (d / store).is_dir() and "complete" in out, out
