@@ -26,7 +26,9 @@ Everything a callback does is a plain function with a unit test, in four modules
 * :mod:`~symbogie.app.widgets.marks` -- what the live apps share to keep a move cheap in the
   browser: float32 arrays, unchanged data not sent again, axis limits that stay put;
 * :mod:`~symbogie.app.widgets.speed` -- notebook 05's live app, :func:`speed_app` (the
-  kinematic line, the deflection and the amplification against speed).
+  kinematic line, the deflection and the amplification against speed);
+* :mod:`~symbogie.app.widgets.sleepers` -- notebook 08's live app, :func:`sleepers_app` (a rail
+  on sleepers: receptance, a moving load's sidebands, the sleeper-passing force against speed).
 
 The poles are the resonance analysis' own (:func:`symbogie.analysis.pole_search.coupled_poles`,
 followed by :func:`symbogie.analysis.poles.follow_poles`); the peaks are
@@ -50,6 +52,7 @@ from .sets import (
     parameter_sets,
     scale_to_damping_slider,
 )
+from .sleepers import sleepers_app
 from .speed import speed_app
 from .state import PlotData, State, fresh_poles, jump_poles, track_poles, update
 from .static import draw, make_axes
@@ -77,4 +80,5 @@ __all__ = [
     "draw",
     "make_app",
     "speed_app",
+    "sleepers_app",
 ]
