@@ -34,7 +34,7 @@ pytest.importorskip("ipykernel", reason="ipykernel is not installed (extra 'note
 NOTEBOOKS = sorted((Path(__file__).resolve().parent.parent / "notebooks").glob("*.ipynb"))
 SOLUTIONS = sorted((Path(__file__).resolve().parent.parent / "notebooks" / "solutions").glob("*.ipynb"))
 EXPECTED = {"01_derivation", "02_paper", "03_resonances_merge", "04_model_variants", "05_speed", "06_timedomain",
-            "07_vehicle"}
+            "07_vehicle", "08_sleepers"}
 TIMEOUT = 300  # [s] per cell
 
 
