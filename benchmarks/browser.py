@@ -5,6 +5,7 @@ Usage::
     .venv/bin/python benchmarks/browser.py                    # notebook 03 in Voila, drag and flick, 12 moves
     .venv/bin/python benchmarks/browser.py --frontend voila,lab --rounds 3 --json browser.json
     .venv/bin/python benchmarks/browser.py --notebook notebooks/05_speed.ipynb --frontend lab
+    .venv/bin/python benchmarks/browser.py --notebook notebooks/08_sleepers.ipynb --frontend voila,lab
     .venv/bin/python benchmarks/browser.py --tree /tmp/base --tree . --rounds 4   # A/B: two source trees
     .venv/bin/python benchmarks/browser.py --config shipped,progressive --rounds 5 --pages 2
     .venv/bin/python benchmarks/browser.py --start cold       # the first request right after Voila starts
@@ -348,6 +349,14 @@ NOTEBOOK_SETUPS = {
         "slider_text": "V [m/s]",
         "wait_text": "estimated error",
         "ready_js": READY_ANY_JS,
+    },
+    # the speed slider (``--slider-text "spacing d"`` moves the spacing); moves start once the
+    # sleeper-passing sweep of the first track is done (the status line says so)
+    "08_sleepers": {
+        "figure": ".bqplot",
+        "slider_text": "speed V [m/s]",
+        "wait_text": "sweep done",
+        "ready_js": READY_JS,
     },
 }
 

@@ -283,15 +283,41 @@ class PassingSweeps:
         self._p2: dict = {}
 
     def done(self, key) -> int:
-        """How many speeds of the sweep of ``key`` are computed."""
+        """How many speeds of the sweep of ``key`` are computed.
+
+        Parameters
+        ----------
+        key : hashable
+            The track's key (the app's: ``(spacing [m], pad stiffness [MN/m])``).
+
+        Returns
+        -------
+        int
+        """
         return len(self._values.get(key, ()))
 
     def complete(self, key) -> bool:
-        """The whole sweep of ``key`` is computed."""
+        """The whole sweep of ``key`` is computed.
+
+        Parameters
+        ----------
+        key : hashable
+            The track's key.
+
+        Returns
+        -------
+        bool
+        """
         return self.done(key) == self.speeds.size
 
     def step(self, key) -> None:
-        """Compute the next speed of the sweep of ``key`` (the P2 frequency first)."""
+        """Compute the next piece of the sweep of ``key``: the P2 frequency first, then one speed per call.
+
+        Parameters
+        ----------
+        key : hashable
+            The track's key.
+        """
         model = Model(self.track_of(key), self.model.vehicle)
         if key not in self._p2:
             self._p2[key] = p2_frequency(model)
@@ -302,13 +328,34 @@ class PassingSweeps:
             self._values[key].append(passing_harmonics(model, float(self.speeds[k])))
 
     def sweep(self, key) -> tuple:
-        """``(speeds, |P_n| [N] of shape (H, n_done), p2_hz)`` computed so far for ``key``."""
+        """What is computed so far of the sweep of ``key``.
+
+        Parameters
+        ----------
+        key : hashable
+            The track's key.
+
+        Returns
+        -------
+        speeds : ndarray, shape (n_done,)
+            [m/s].
+        force : ndarray, shape (H, n_done)
+            ``|P_n|`` [N], ``n = 1..H`` (:func:`passing_harmonics`).
+        p2_hz : float
+            :func:`p2_frequency` [Hz] (nan until computed).
+        """
         values = self._values.get(key, [])
         table = np.array(values, dtype=float).T if values else np.zeros((PASSING_HARMONICS, 0))
         return self.speeds[: len(values)], table, self._p2.get(key, math.nan)
 
     def fill(self, key) -> None:
-        """Compute the whole sweep of ``key`` now."""
+        """Compute the whole sweep of ``key`` now.
+
+        Parameters
+        ----------
+        key : hashable
+            The track's key.
+        """
         while not self.complete(key):
             self.step(key)
 
