@@ -212,12 +212,13 @@ def sideband_lines(track: Track, load_frequency_hz: float, speed: float, harmoni
     return load_frequency_hz + r.harmonics * speed / float(track.spacing), np.abs(r.amplitude[0])
 
 
-def p2_frequency(model: Model, fmin: float = 10.0, fmax: float = 300.0) -> float:
+def p2_frequency(model: Model, fmin: float = 15.0, fmax: float = 150.0) -> float:
     """The lowest wheel-on-track (P2) resonance [Hz] of ``model`` on its smeared track, at rest.
 
-    :func:`symbogie.resonances` of the vehicle on :func:`smeared_track` (speed 0.1 m/s, damped),
-    the real part of its lowest pole: a sleeper-passing harmonic ``n V / d`` resonates near it
-    (docs/periodic.md, section 6).
+    :func:`symbogie.resonances` of the vehicle on :func:`smeared_track` (speed 0.1 m/s, damped,
+    without its argument-principle check: a tenth of the time), the real part of its lowest pole: a
+    sleeper-passing harmonic ``n V / d`` resonates near it (docs/periodic.md, section 6). Over the
+    app's sliders the preset's wheelset has it at 34-55 Hz.
 
     Parameters
     ----------
@@ -234,7 +235,7 @@ def p2_frequency(model: Model, fmin: float = 10.0, fmax: float = 300.0) -> float
     smeared = Model(smeared_track(model.track), replace(model.vehicle, speed=0.1))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        found = np.asarray(resonances(smeared, fmin=fmin, fmax=fmax), dtype=float)
+        found = np.asarray(resonances(smeared, fmin=fmin, fmax=fmax, check=False), dtype=float)
     return float(found.min()) if found.size else math.nan
 
 
