@@ -132,6 +132,7 @@ def test_quick_moves_end_on_the_last_values_and_the_sweep_of_the_last_track():
     np.testing.assert_allclose(tops.x, bands, rtol=1e-6)
     np.testing.assert_allclose(tops.y, amps, rtol=1e-6)
     passing, p2, now = right.marks
+    assert passing.visible
     model = _one_wheel(track)
     np.testing.assert_allclose(passing.x, speeds, rtol=1e-6)
     for k in (0, 4):  # two speeds of the sweep against a fresh harmonic balance

@@ -488,7 +488,9 @@ class _SleepersApp:
         kn = 1e-3 * table
         if speeds.size >= 2:
             set_limits(p["passing_scale"], log_limits(kn, _scale_limits(p["passing_scale"])))
-            send_xy(p["passing"], x=speeds, y=kn)
+            send_xy(p["passing"], x=speeds, y=kn, visible=True)
+        else:  # a new track: no curve of the last one while its own sweep starts
+            send_xy(p["passing"], visible=False)
         n = np.arange(1, PASSING_HARMONICS + 1, dtype=float)
         v = key[0] * p2 / n if np.isfinite(p2) else np.zeros(n.size)
         send_xy(p["p2"], x=np.repeat(v[:, None], 2, axis=1), visible=bool(np.isfinite(p2)))
