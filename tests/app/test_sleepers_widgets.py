@@ -140,3 +140,8 @@ def test_quick_moves_end_on_the_last_values_and_the_sweep_of_the_last_track():
     assert p2.x[0, 0] == pytest.approx(0.7 * s.p2_frequency(model), rel=1e-6)
     assert now.x[0] == 64.0
     assert "V = 64 m/s" in app.status.value and "sweep done" in app.status.value
+    # the sidebands of every speed of the slider were computed in the background: a speed move is a lookup
+    kept = {v for (key, v) in app.sidebands if key == (0.7, 300.0)}
+    assert kept == set(np.arange(0.0, 120.1, 2.0))
+    np.testing.assert_allclose(app.sidebands[((0.7, 300.0), 20.0)][1], s.sideband_lines(track, 1000.0, 20.0)[1],
+                               rtol=1e-12)  # fmt: skip

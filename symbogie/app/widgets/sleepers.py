@@ -17,11 +17,11 @@ and the speed ``V`` [m/s], move three bqplot figures:
 
 What a move costs (docs/periodic.md for the methods): the receptance curves and the pinned-pinned
 frequency a few milliseconds (closed form), one moving receptance about ten; these are computed
-in the move's update. A sweep over speed costs one harmonic balance per speed (about 15 ms for
-one wheel); it is computed once per spacing and pad stiffness, one speed per turn of the kernel's
-event loop after the figures are drawn, and kept, so that a move of the speed slider only moves
-the marker and a move back to an earlier track is a lookup. ipywidgets and bqplot are imported
-only when :func:`sleepers_app` is called.
+in the move's update. After the figures are drawn, the kernel's event loop computes, one piece per
+turn and each kept, the sidebands at every speed of the slider (so that a move of the speed slider
+is a lookup), then the sweep over speed, one harmonic balance per speed (about 15 ms for one
+wheel): once per spacing and pad stiffness, so that a move back to an earlier track is a lookup.
+ipywidgets and bqplot are imported only when :func:`sleepers_app` is called.
 """
 
 from __future__ import annotations
@@ -432,6 +432,9 @@ class _SleepersApp:
         self.controls, self.parts, self.sweeps = controls, parts, sweeps
         self.throttle = Throttle(self.refresh, 0.015, defer=True)
         self.curves_key, self.sweeping, self.drawn_sweep = None, False, None
+        lo, hi, step = SLEEPER_SPEEDS
+        self.slider_speeds = np.arange(lo, hi + 0.5 * step, step)
+        self.sidebands: dict = {}  # (key, speed) -> (f0 + n V / d, |a_n|), kept
 
     def key(self) -> tuple:
         c = self.controls
@@ -447,7 +450,7 @@ class _SleepersApp:
         try:
             track = self.track_of(key)
             curves = self.box.last["curves"] if key == self.curves_key else receptance_curves(track, self.f)
-            bands, amps = sideband_lines(track, self.f0, speed)
+            bands, amps = self.sideband_lines(key, speed, track)
         except (ValueError, RuntimeError) as exc:  # shown, not raised inside a callback
             self.box.status.value = f"<span style='color:#a00'>cannot update: {exc}</span>"
             return
@@ -460,6 +463,17 @@ class _SleepersApp:
         self._draw_sweep()
         self._status(key, speed, curves, amps, 1e3 * (time.perf_counter() - t0))
         self._continue_sweep()
+
+    def sideband_lines(self, key, speed: float, track: Track | None = None):
+        """:func:`sideband_lines` of the track ``key`` at ``speed``, computed once and kept."""
+        if (key, speed) not in self.sidebands:
+            track = self.track_of(key) if track is None else track
+            self.sidebands[(key, speed)] = sideband_lines(track, self.f0, speed)
+        return self.sidebands[(key, speed)]
+
+    def _missing_sideband(self, key):
+        """The first speed of the slider whose sidebands on the track ``key`` are not kept yet, or None."""
+        return next((float(v) for v in self.slider_speeds if (key, float(v)) not in self.sidebands), None)
 
     def _draw_curves(self, c: ReceptanceCurves) -> None:
         p = self.parts
@@ -508,9 +522,14 @@ class _SleepersApp:
         )
 
     def _continue_sweep(self) -> None:
-        """Schedule the next speed of the current track's sweep on the event loop (nothing without a loop)."""
+        """Schedule the next piece of the current track's background work on the event loop (nothing without one).
+
+        First the sidebands at every speed of the slider (a move of the speed slider is then a
+        lookup), then the sleeper-passing sweep, one computation per turn of the loop.
+        """
         later = Throttle.loop_call_later()
-        if self.sweeping or later is None or self.sweeps.complete(self.key()):
+        key = self.key()
+        if self.sweeping or later is None or (self.sweeps.complete(key) and self._missing_sideband(key) is None):
             return
         self.sweeping = True
 
@@ -519,12 +538,16 @@ class _SleepersApp:
             if not self.throttle.idle:  # a slider move first: it schedules the sweep again
                 return
             key = self.key()
+            missing = self._missing_sideband(key)
             try:
-                self.sweeps.step(key)
+                if missing is not None:
+                    self.sideband_lines(key, missing)
+                else:
+                    self.sweeps.step(key)
             except (ValueError, RuntimeError) as exc:
-                self.box.status.value = f"<span style='color:#a00'>sleeper passing: {exc}</span>"
+                self.box.status.value = f"<span style='color:#a00'>background: {exc}</span>"
                 return
-            if self.sweeps.complete(key) or self.sweeps.done(key) % 10 == 0:
+            if missing is None and (self.sweeps.complete(key) or self.sweeps.done(key) % 10 == 0):
                 self._draw_sweep()
                 last = self.box.last
                 self._status(key, last["speed"], last["curves"], last["sidebands"][1], 0.0)
@@ -560,8 +583,9 @@ def sleepers_app(model: Model | None = None, spacing: float = 0.6, pad_stiffness
     ipywidgets.VBox
         With attributes ``controls`` (the sliders by name: spacing, pad, speed), ``figures``
         (the three bqplot Figures), ``status`` (the line under them), ``refresh()``, ``sweeps``
-        (the :class:`PassingSweeps`, keyed by ``(spacing [m], pad stiffness [MN/m])``) and ``last``
-        (what was drawn: key, speed, curves, sidebands).
+        (the :class:`PassingSweeps`, keyed by ``(spacing [m], pad stiffness [MN/m])``), ``sidebands``
+        (:func:`sideband_lines` kept by ``(key, speed)``) and ``last`` (what was drawn: key, speed,
+        curves, sidebands).
 
     Raises
     ------
@@ -609,5 +633,6 @@ def sleepers_app(model: Model | None = None, spacing: float = 0.6, pad_stiffness
     row = W.HBox(list(parts["figures"]), layout=W.Layout(flex_flow="row wrap"))
     box.children = [controls["spacing"], controls["pad"], controls["speed"], row, legend, box.status]
     box.controls, box.figures, box.sweeps, box.refresh = controls, parts["figures"], app.sweeps, app.refresh
+    box.sidebands = app.sidebands
     app.refresh()  # the first figure now; the sweep follows from the event loop
     return box
