@@ -6,7 +6,8 @@ The package is layered; each floor imports only the floors below it:
 2. :mod:`symbogie.symbolic` -- the SymPy derivation and the code generator;
 3. :mod:`symbogie.numeric` -- generated NumPy kernels, roots, the receptance;
 4. :mod:`symbogie.analysis` -- the coupled system, resonances, audit, references;
-5. this module -- the public face (:func:`frf`, :func:`receptance`, ...);
+5. this module -- the public face (:func:`frf`, :func:`receptance`, ...; :mod:`symbogie.face` sends a track
+   on discrete supports to :mod:`symbogie.periodic` or refuses it, docs/periodic.md);
 6. :mod:`symbogie.app` -- command line, ``reproduce``, plotting, widgets.
 
 :mod:`symbogie.config` (floor 0) holds the package's settings (:class:`options`, docs/options.md); every floor reads it.
@@ -17,15 +18,23 @@ kernel is generated once, through a lazy import).
 """
 
 from .analysis.damping import DampingStudy, damping_study
-from .analysis.dispersion import CriticalSpeeds, Dispersion, SpeedSweep, critical_speeds, dispersion, speed_sweep
-from .analysis.frf import FRF, Deflection, deflection, frf
-from .analysis.resonance import Resonances, resonances
+from .analysis.dispersion import CriticalSpeeds, Dispersion, SpeedSweep, critical_speeds, speed_sweep
+from .analysis.frf import FRF, Deflection, deflection
+from .analysis.periodic import (
+    FloquetDispersion,
+    MovingReceptance,
+    PeriodicFRF,
+    Sidebands,
+    SleeperPassing,
+    StationaryReceptance,
+)
+from .analysis.resonance import Resonances
 from .config import get_option, options
+from .face import dispersion, frf, receptance, resonances
 from .model import presets
 from .model.io import load_model, save_model
 from .model.track import Mass, Rail, Spring, Track
 from .model.vehicle import Body, Bogie, Model, Vehicle
-from .numeric.receptance import receptance
 from .numeric.results import Poles, Receptance
 
 __version__ = "0.2.0"
@@ -36,16 +45,22 @@ __all__ = [
     "CriticalSpeeds",
     "Dispersion",
     "FRF",
+    "FloquetDispersion",
     "DampingStudy",
     "Deflection",
     "Mass",
     "Model",
+    "MovingReceptance",
+    "PeriodicFRF",
     "Poles",
     "Rail",
     "Receptance",
     "Resonances",
+    "Sidebands",
+    "SleeperPassing",
     "SpeedSweep",
     "Spring",
+    "StationaryReceptance",
     "Track",
     "Vehicle",
     "critical_speeds",

@@ -40,7 +40,7 @@ from typing import ClassVar
 import numpy as np
 
 from ..model.track import Track
-from ..model.validate import InputTypeError, check_positive
+from ..model.validate import InputTypeError, check_continuous, check_positive
 from ..model.vehicle import Model, check_model
 from ..numeric import wavenumber as _wn
 from ..numeric.receptance import as_positions, as_real_1d
@@ -76,11 +76,12 @@ FLAT_EXPLANATION = (
 )
 
 
-def _check_track(track) -> Track:
+def _check_track(track, what: str = "the continuous track's free waves") -> Track:
     if isinstance(track, Model):
-        return track.track
+        track = track.track
     if not isinstance(track, Track):
         raise InputTypeError(f"track: expected a Track (or a Model), got {track!r}")
+    check_continuous(track, what)
     return track
 
 
@@ -332,7 +333,7 @@ def critical_speeds(track) -> CriticalSpeeds:
     ValueError
         For a bad track, or an unstable one (compressive axial force beyond buckling).
     """
-    track = _check_track(track)
+    track = _check_track(track, "critical speeds (minima of the continuous track's phase speed)")
     found = _wn.phase_speed_minima(track)
     n_flat = _wn.flat_branch_count(track)
     return CriticalSpeeds(
@@ -623,6 +624,7 @@ def speed_sweep(
         the speed and ``V_cr``.
     """
     check_model(model)
+    check_continuous(model.track, "a speed sweep (of the continuous track's moving-frame receptance)")
     v = _as_speeds(speeds)
     xw = np.asarray(model.vehicle.positions, dtype=float)
     if x is None:

@@ -35,6 +35,7 @@ __all__ = [
     "LIMITS_DOC",
     "check_positions_max",
     "check_roughness_phase",
+    "check_continuous",
 ]
 
 
@@ -188,6 +189,32 @@ def check_real(name: str, value) -> float:
     if not math.isfinite(value):
         raise ValueError(f"{name}: must be finite, got {value!r}")
     return value
+
+
+def check_continuous(track, what: str = "this analysis of a continuously supported track") -> None:
+    """Refuse a track on discrete supports for an analysis of continuously supported tracks.
+
+    Parameters
+    ----------
+    track : Track or CustomTrack
+        The track (or anything with a ``spacing`` attribute; None or absent: continuous).
+    what : str, optional
+        The analysis, for the message.
+
+    Raises
+    ------
+    ValueError
+        ``"track.spacing: <what> cannot take a track on discrete supports ..."`` with the spacing and
+        the two ways out: ``track.smeared()`` (the continuous track with the same support per metre)
+        and the periodic analyses of :mod:`symbogie.periodic` (docs/periodic.md).
+    """
+    spacing = getattr(track, "spacing", None)
+    if spacing is not None:
+        raise ValueError(
+            f"track.spacing: {what} cannot take a track on discrete supports (spacing = {spacing:g} m, values "
+            "per support); use track.smeared() for the continuous track with the same support per metre, or "
+            "the periodic analyses (symbogie.periodic, docs/periodic.md)"
+        )
 
 
 def check_positive(name: str, value) -> float:

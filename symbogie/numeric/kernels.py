@@ -26,6 +26,7 @@ from functools import cache
 from pathlib import Path
 from types import ModuleType
 
+from ..model.validate import check_continuous
 from ._kernels import BUILTIN, GENERATOR_VERSION
 
 __all__ = ["get_kernel", "kernel_for", "cache_dir", "cache_key", "builtin_path", "regenerate_builtin"]
@@ -161,11 +162,7 @@ def kernel_for(track) -> ModuleType:
         kernel: see :mod:`symbogie.periodic`), or a rail with a loss factor (defined at
         fixed-frame frequencies, which a moving-frame kernel does not have).
     """
-    if getattr(track, "spacing", None) is not None:
-        raise ValueError(
-            f"spacing: this analysis of a continuously supported track cannot take a track on discrete "
-            f"supports (spacing = {track.spacing:g} m); use its smeared() track or the periodic analyses"
-        )
+    check_continuous(track)
     rail = getattr(track, "rail", None)
     if rail is not None and rail.loss_factor != 0.0:
         raise ValueError(

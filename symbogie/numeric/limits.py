@@ -158,6 +158,11 @@ def critical_speed(track) -> float:
     return float(lowest_critical_speed(track))
 
 
+def _continuous(track):
+    """``track.smeared()`` for a track on discrete supports (per-support values), else ``track``."""
+    return track.smeared() if getattr(track, "spacing", None) is not None else track
+
+
 def speed_limit(track) -> float:
     """Largest ``|V|`` [m/s] the receptance is valid for: ``2 V_cr``, and the Timoshenko rail's wave speeds.
 
@@ -174,13 +179,14 @@ def speed_limit(track) -> float:
     Parameters
     ----------
     track : Track
-        The track.
+        The track (a track on discrete supports: its smeared track, ``track.smeared()``).
 
     Returns
     -------
     float
         ``min(2 max(V_cr, V_Kenney), sqrt(kGA / m1), sqrt(EI / rhoI))`` [m/s].
     """
+    track = _continuous(track)
     limit = SPEED_MAX_CRITICAL * max(critical_speed(track), kenney_critical_speed(track))
     rail = getattr(track, "rail", None)
     if getattr(rail, "kind", None) == "timoshenko":
@@ -200,7 +206,8 @@ def check_speed(name: str, speed, track) -> float:
     speed : object
         ``V`` [m/s].
     track : Track
-        The track, for its lowest critical speed (:func:`critical_speed`).
+        The track, for its lowest critical speed (:func:`critical_speed`); a track on discrete
+        supports is checked as its smeared track (``track.smeared()``, the same support per metre).
 
     Returns
     -------
@@ -212,6 +219,7 @@ def check_speed(name: str, speed, track) -> float:
         If ``speed`` is not a finite number or ``|V| > speed_limit(track) (1 + SPEED_LIMIT_RTOL)``.
     """
     V = check_real(name, speed)
+    track = _continuous(track)
     limit = speed_limit(track)
     if abs(V) > limit * (1.0 + SPEED_LIMIT_RTOL):
         raise ValueError(

@@ -74,7 +74,7 @@ from statistics import NormalDist
 import numpy as np
 
 from ..model.io import read_text_file, resolve_model
-from ..model.validate import InputTypeError, check_real
+from ..model.validate import InputTypeError, check_continuous, check_real
 from ..model.vehicle import Model
 from .parameters import Parameter, apply_parameters, resolve_parameter
 
@@ -536,9 +536,11 @@ def _resolve(ref: str, base_dir) -> Model:
         if candidate.exists():
             ref = str(candidate)
     try:
-        return resolve_model(ref)
+        model = resolve_model(ref)
     except ValueError as exc:
         raise ValueError(f"model: {exc}") from None
+    check_continuous(model.track, "a sweep study (FRFs, resonances, deflections of a continuous track)")
+    return model
 
 
 def parse_study(data, base_dir=None) -> Study:

@@ -73,12 +73,12 @@ def test_damping_scale_scales_the_loss_factor_and_undamped_counts_it():
 
 
 def test_a_continuous_analysis_refuses_a_discrete_track_or_a_rail_loss_factor():
-    import symbogie
+    from symbogie.numeric.receptance import receptance  # the continuous analysis (symbogie.receptance dispatches)
 
-    with pytest.raises(ValueError, match=r"^spacing: this analysis of a continuously supported track"):
-        symbogie.receptance(Track(RAIL, CHAIN, spacing=0.6), [10.0], [0.0], speed=0.0)
+    with pytest.raises(ValueError, match=r"^track\.spacing: this analysis of a continuously supported track"):
+        receptance(Track(RAIL, CHAIN, spacing=0.6), [10.0], [0.0], speed=0.0)
     with pytest.raises(ValueError, match=r"^rail\.loss_factor: a rail loss factor"):
-        symbogie.receptance(Track(Rail(6.42e6, 60.0, loss_factor=0.01), CHAIN), [10.0], [0.0], speed=0.0)
+        receptance(Track(Rail(6.42e6, 60.0, loss_factor=0.01), CHAIN), [10.0], [0.0], speed=0.0)
 
 
 def test_the_model_file_holds_the_spacing_in_a_track_table_and_says_per_support():
