@@ -21,6 +21,8 @@ __all__ = [
     "parse_floats",
     "parse_number",
     "parse_count",
+    "parse_harmonics",
+    "parse_load_position",
     "nonnegative",
     "parse_positions",
     "model_from_args",
@@ -30,6 +32,7 @@ __all__ = [
     "rows_per_chunk",
     "MODEL_HELP",
     "SPEED_HELP",
+    "LOAD_AT_HELP",
     "CHUNK_ELEMENTS",
     "CHUNK_ROWS",
     "N_MAX",
@@ -46,7 +49,14 @@ N_MAX = 10_000_000
 MODEL_HELP = (
     "a TOML model file (SI units; keys [rail], [[support]], [vehicle], see symbogie.model.io) "
     "or a preset name: mazilu-gheti (the paper's printed set), mazilu-gheti-one-layer, "
-    "mazilu-gheti-three-layer, two-bogies"
+    "mazilu-gheti-three-layer, two-bogies, ballasted-sleepers (sleepers every 0.6 m). With a support spacing "
+    "(spacing = d in [track]) the track sits on discrete supports and the support values are per support "
+    "(stiffness [N/m], damping [N s/m], mass [kg])"
+)
+#: Help text of ``--load-at``.
+LOAD_AT_HELP = (
+    "position x0 [m] of the load (the leading wheel at t = 0) from support 0 on a track with a spacing "
+    "(0 = over a support, d/2 = midspan; default 0)"
 )
 #: Help text of ``--speed``.
 SPEED_HELP = "override the model's speed V [m/s] (|V| <= twice the track's critical speed, docs/limits.md)"
@@ -172,6 +182,66 @@ def parse_count(field: str, text: str) -> int:
     if n < 1:
         raise ValueError(f"{field}: must be >= 1, got {n}")
     return n
+
+
+def parse_harmonics(text: str, minimum: int = 1, field: str = "--harmonics") -> int:
+    """The number of sleeper-passing harmonics ``H`` of ``--harmonics``: a whole number in ``[minimum, MAX]``.
+
+    Parameters
+    ----------
+    text : str
+        The option's value.
+    minimum : int, optional
+        The smallest accepted ``H``. Default 1.
+    field : str, optional
+        Option name for error messages. Default ``'--harmonics'``.
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    ValueError
+        ``"--harmonics: ..."`` for a value that is not a whole number or lies outside
+        ``[minimum, symbogie.periodic.MAX_HARMONICS]`` (the documented maximum).
+    """
+    from ..analysis.periodic.moving import MAX_HARMONICS
+
+    try:
+        n = int(text)
+    except (TypeError, ValueError):
+        raise ValueError(f"{field}: expected a whole number of harmonics, got {text!r}") from None
+    if not minimum <= n <= MAX_HARMONICS:
+        raise ValueError(f"{field}: expected {minimum} <= H <= {MAX_HARMONICS} (the documented maximum), got {n}")
+    return n
+
+
+def parse_load_position(args) -> float:
+    """``--load-at`` [m] (default 0): the load's position ``x0`` from support 0, finite.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        ``load_at`` (text or None).
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    ValueError
+        ``"--load-at: ..."`` for a value that is not a finite number or lies beyond the valid range
+        (``|x0| <= POSITION_MAX_M``).
+    """
+    from ..model.validate import check_positions_max
+
+    if getattr(args, "load_at", None) is None:
+        return 0.0
+    x0 = parse_number("--load-at", args.load_at)
+    check_positions_max("--load-at", abs(x0))
+    return x0
 
 
 def parse_positions(text: str):

@@ -49,7 +49,9 @@ def run(args) -> str:
     Returns
     -------
     str
-        ``L``, ``P(lambda)`` and ``N(lambda)`` in SymPy's plain text, or every step as LaTeX.
+        ``L``, ``P(lambda)`` and ``N(lambda)`` in SymPy's plain text, or every step as LaTeX; for a
+        track on discrete supports the steps of docs/periodic.md (free rail, ``ghat``, ``K_s``, the
+        lattice sum, the Floquet polynomial, ``a_n``).
 
     Raises
     ------
@@ -68,8 +70,10 @@ def run(args) -> str:
 
     from ...symbolic.derivation import D, lam
 
-    L = d.operator.subs(lam, D)
     values = ", ".join(f"{s} = {v:g}" for s, v in zip(model.track.parameter_symbols(), model.track.parameter_values()))
+    if model.track.is_discrete:
+        return _periodic_text(d, values)
+    L = d.operator.subs(lam, D)
     lines = [
         f"Support chain {d.topology!r} (S spring, M mass, from the rail down), variant {d.signature!r}; "
         f"parameters {values}",
@@ -82,4 +86,25 @@ def run(args) -> str:
     lines.append(f"  P(lambda) = {sp.sstr(d.P.as_expr())}")
     lines.append("Rail cofactor N(lambda):")
     lines.append(f"  N(lambda) = {sp.sstr(d.N.as_expr())}")
+    return "\n".join(lines) + "\n"
+
+
+def _periodic_text(d, values: str) -> str:
+    """The periodic derivation (docs/periodic.md) in SymPy's plain text."""
+    import sympy as sp
+
+    num, den = d.receptance
+    lines = [
+        f"Track on discrete supports every d = {d.spacing:g} m (values per support), chain {d.topology!r} (S spring, "
+        f"M mass, from the rail down), variant {d.signature!r}; parameters {values}",
+        "Free rail, fixed frame, fields ~ exp(i (omega t - k x)):",
+        *(f"  0 = {sp.sstr(e)}" for e in d.rail_equations),
+        "Wavenumber receptance ghat(k, omega) = N(s) / D(s), s = k^2:",
+        f"  N(s) = {sp.sstr(num.as_expr())}",
+        f"  D(s) = {sp.sstr(den.as_expr())}",
+        f"Support dynamic stiffness K_s(omega) = {sp.sstr(d.support_stiffness)}",
+        f"Lattice sum S(b, omega) = {sp.sstr(d.lattice_sum)}",
+        f"Floquet waves, c = cos(b d): 0 = {sp.sstr(d.floquet.as_expr())}",
+        f"Moving harmonic load: a_n = {sp.sstr(d.moving_load)}",
+    ]
     return "\n".join(lines) + "\n"

@@ -67,10 +67,12 @@ def run(args) -> str:
     ValueError
         For a bad model or flag, or a band whose search would not fit the memory budget.
     """
-    from ...analysis.resonance import resonances
     from ...analysis.tolerance import check_resonance_search
+    from ...face import is_discrete, resonances
 
     model = model_from_args(args)
+    if is_discrete(model):
+        resonances(model)  # refused on discrete supports, with the reason (docs/periodic.md)
     fmin = parse_number("--fmin", args.fmin)
     fmax = parse_number("--fmax", args.fmax)
     if fmin <= 0:
