@@ -33,6 +33,7 @@ ORDER = (
     "derive",
     "audit",
     "critical",
+    "sleepers",
     "simulate",
     "sweep",
     "sweep_speed",
