@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import time
 
 import numpy as np
@@ -47,7 +48,7 @@ def tracks() -> dict:
     return {"timoshenko": t, "euler-bernoulli": eb}
 
 
-def figures(repeat: int, n: int = 1000, V: float = 60.0) -> list[dict]:
+def figures(repeat: int, n: int = 1000, V: float = 60.0, names=None) -> list[dict]:
     vehicle = presets.mazilu_gheti(V).vehicle
     f = np.linspace(10.0, 2000.0, n)
     t = tracks()["timoshenko"]
@@ -56,7 +57,9 @@ def figures(repeat: int, n: int = 1000, V: float = 60.0) -> list[dict]:
                          rotary_inertia=r.rotary_inertia), t.smeared().support)
     fns = {"baseline: continuous 3-wheel FRF, smeared track": lambda: symbogie.frf(Model(smeared, vehicle), f)}
     for name, track in tracks().items():
-        for rtol in (DEFAULT_RTOL, 1e-6):
+        if names and name not in names:
+            continue
+        for rtol in sorted({DEFAULT_RTOL, 1e-6}, reverse=True):  # one row when the default is 1e-6
             tag = f"{name}, rtol {rtol:g}"
             fns[f"moving_receptance, H = 3, {tag}"] = (
                 lambda tr=track, r=rtol: moving_receptance(tr, f, V, harmonics=3, rtol=r))
@@ -71,8 +74,12 @@ def main(argv=None) -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--repeat", type=int, default=3)
     p.add_argument("--json", help="write the rows to this file")
+    p.add_argument("--n", type=int, default=1000, help="frequencies (the issue's figure: 1000)")
+    p.add_argument("--track", action="append", choices=sorted(tracks()), help="only this rail (repeatable)")
     args = p.parse_args(argv)
-    rows = figures(args.repeat)
+    print(f"load average before: {os.getloadavg()[0]:.2f}")
+    rows = figures(args.repeat, args.n, names=args.track)
+    print(f"load average after: {os.getloadavg()[0]:.2f}")
     for r in rows:
         print(f"{r['figure']:<90} {r['seconds']:9.3f} s  {r['ratio_to_baseline']:8.1f}x  (target {r['target']})")
     if args.json:
