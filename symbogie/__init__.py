@@ -17,6 +17,7 @@ The numeric floors never import SymPy at module level (a new support chain's
 kernel is generated once, through a lazy import).
 """
 
+from . import periodic as periodic  # symbogie.periodic after import symbogie
 from .analysis.damping import DampingStudy, damping_study
 from .analysis.dispersion import CriticalSpeeds, Dispersion, SpeedSweep, critical_speeds, speed_sweep
 from .analysis.frf import FRF, Deflection, deflection

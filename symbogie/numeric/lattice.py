@@ -31,7 +31,7 @@ from types import ModuleType
 
 import numpy as np
 
-from ..model.track import Track
+from ..model.track import CustomTrack, Track
 from ..model.validate import InputTypeError
 from .kernels import cache_dir
 
@@ -166,6 +166,11 @@ def check_discrete(track, name: str = "track") -> Track:
     ValueError
         For a continuous track (``spacing`` None) or anything that is not a Track.
     """
+    if isinstance(track, CustomTrack):
+        raise InputTypeError(
+            f"{name}: a track variant of your own ({track.name!r}, a CustomTrack) is continuously supported; the "
+            "periodic analyses take a Track with a spacing and a built-in rail (Euler-Bernoulli or Timoshenko, "
+            "axial force, loss factor; docs/variants.md)")
     if not isinstance(track, Track):
         raise InputTypeError(f"{name}: expected a Track on discrete supports, got {track!r}")
     if track.spacing is None:

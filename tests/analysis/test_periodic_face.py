@@ -164,3 +164,23 @@ def test_a_discrete_chain_refuses_a_beam_layer():
 def test_bad_input_on_discrete_supports_is_refused_naming_the_field(call, field):
     with pytest.raises(ValueError, match=rf"^{field.replace('.', '[.]')}: "):
         call()
+
+
+def test_a_variant_of_your_own_is_continuous_and_the_periodic_analyses_say_so():
+    import sympy as sp
+
+    from symbogie.model.validate import InputTypeError
+    from symbogie.symbolic import custom
+    from symbogie.symbolic.derivation import t, xp
+
+    EI, m, k, c = sp.symbols("EI m1 k1 c1", positive=True)
+    w = sp.Function("w")
+    W = w(xp, t)
+    own = custom.custom_track([EI * sp.diff(W, xp, 4) + m * sp.diff(W, t, 2) + k * W + c * sp.diff(W, t)], [w],
+                              {EI: 6.42e6, m: 60.0, k: 400e6, c: 3e4}, name="own rail")
+    with pytest.raises(InputTypeError, match=r"^track: a track variant of your own \('own rail', a CustomTrack\) "
+                                             r"is continuously supported"):
+        periodic.moving_receptance(own, [100.0], 30.0)
+    # the public face takes it as the continuous track it is: the receptance of a load at x0 is G(x - x0)
+    np.testing.assert_array_equal(np.asarray(symbogie.receptance(own, [100.0], [0.5], speed=0.0, load_position=0.5)),
+                                  np.asarray(continuous_receptance(own, [100.0], [0.0], speed=0.0)))
