@@ -3,10 +3,11 @@
 Subcommands (``symbogie SUBCOMMAND --help`` for details, units included)::
 
     symbogie reproduce [--out DIR]                 the paper's figures, the corrected resonances, the audit
-    symbogie frf MODEL [--fmin F --fmax F --n N | --freq F,F,...] [--json | --csv]
+    symbogie frf MODEL [--fmin F --fmax F --n N | --freq F,F,...] [--load-at X0] [--harmonics H] [--json | --csv]
     symbogie deflection MODEL [--x X,X,...] [--speed V] [--json | --csv]
     symbogie resonances MODEL [--undamped] [--fmin F] [--fmax F] [--json]
-    symbogie receptance MODEL [--freq F,F,...] [--x X,X,...] [--speed V] [--json | --csv]
+    symbogie receptance MODEL [--freq F,F,...] [--x X,X,...] [--speed V] [--load-at X0] [--json | --csv]
+    symbogie sleepers MODEL [--speed V] [--harmonics H] [--load-at X0] [--json | --csv | --plot F.png]
     symbogie derive MODEL [--latex]
     symbogie audit [--json]
     symbogie critical | simulate | sweep | sweep-speed ...
@@ -15,8 +16,10 @@ Each lives in its own module of :mod:`symbogie.app.commands` (their flags are re
 :mod:`symbogie.app.args`, their output written by :mod:`symbogie.app.output`); this module
 assembles the parser from them and runs one. ``MODEL`` is a TOML model file (keys in
 :mod:`symbogie.model.io`) or the name of a preset: ``mazilu-gheti`` (the paper's printed set),
-``mazilu-gheti-one-layer``, ``mazilu-gheti-three-layer``, ``two-bogies``. An existing file of
-that name wins over a preset.
+``mazilu-gheti-one-layer``, ``mazilu-gheti-three-layer``, ``two-bogies``, ``ballasted-sleepers``
+(a track on discrete supports: ``receptance``, ``frf`` and ``sleepers`` take it, the analyses of a
+continuous track refuse it naming ``track.spacing``). An existing file of that name wins over a
+preset.
 
 Bad input never gives a traceback: one line ``symbogie: error: <field>: <message>`` on stderr
 and exit status 2; a value outside its documented valid range (docs/limits.md) is refused up

@@ -188,8 +188,8 @@ def _discrete(args, model, chunks, n_f, fmax, x0, harmonics) -> Streamed:
         else:
             fh.write(f"# discrete supports every {d:g} m, V = {model.speed:g} m/s: sleeper passing at V/d = "
                      f"{model.speed / d:.6g} Hz; harmonic balance over n = -{r.harmonics_used}..{r.harmonics_used} "
-                     f"(change from H - 1: {r.truncation_change:.2g}); the excited frequency below, the sidebands "
-                     "f + n V/d with --json or --csv\n")
+                     f"(change with one harmonic fewer: {r.truncation_change:.2g}); the excited frequency below, "
+                     "the sidebands f + n V/d with --json or --csv\n")
             header = (
                 ["f [Hz]"] + [f"|z{i + 1}/r0| [m/m]" for i in range(n)] + [f"|dQ{i + 1}/r0| [N/m]" for i in range(n)]
             )

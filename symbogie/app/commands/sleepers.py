@@ -141,7 +141,7 @@ def _table(name, r, f_d, f_pp, bands, fmax) -> str:
         f"  sleeper-passing frequency V/d = {f_d:.6g} Hz",
         f"  pinned-pinned frequency {f_pp:.6g} Hz",
         f"  stop bands of the undamped track [Hz] (up to {fmax:.6g} Hz): {band_text}",
-        f"  harmonic balance over n = -{H}..{H}; change of the harmonics from H - 1 to H: {r.truncation_change:.2g}",
+        f"  harmonic balance, n = -{H}..{H} reported; change with one harmonic fewer: {r.truncation_change:.2g}",
         "Contact force P_i(t) = P_i0 + sum_{n>=1} 2|P_in| cos(2 pi n V t/d + phase_in) (n = 0: the static load):",
     ]
     header = ["n", "f [Hz]"] + [h for i in range(nw) for h in (f"2|P{i + 1}n| [N]", f"phase{i + 1} [deg]")]
