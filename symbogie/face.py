@@ -201,11 +201,12 @@ def frf(model, frequency_hz, load_position=0.0, *, harmonics=None):
     return continuous_frf(model, frequency_hz)
 
 
-def resonances(model, undamped: bool = False, **options):
+def resonances(model, undamped: bool = False, *, fmin: float = 5.0, fmax: float = 200.0, im_max=None, df=None,
+               check: bool = True):
     """Resonances of the coupled system (continuous track); refused on discrete supports, with the reason.
 
     - Continuous track: :func:`symbogie.analysis.resonance.resonances` (the poles of the coupled
-      system, docs/theory.md, :eq:`eq-coupled-vehicle`).
+      system, docs/theory.md, :eq:`eq-coupled-vehicle`), with the same arguments.
     - Track on discrete supports: a ``ValueError`` naming ``model.track.spacing``: the track a
       moving vehicle sees is periodic in time, so the coupled system has no modes ``exp(i w t)``
       (docs/periodic.md, the vehicle on sleepers); use :func:`symbogie.periodic.frf` or
@@ -217,9 +218,14 @@ def resonances(model, undamped: bool = False, **options):
         Track and vehicle.
     undamped : bool, optional
         Set every damping to zero first. Default False (the model as given).
-    **options
-        The keyword options of :func:`symbogie.analysis.resonance.resonances`: ``fmin``, ``fmax`` [Hz],
-        ``im_max`` [Hz], ``df`` [Hz], ``check``.
+    fmin, fmax : float, optional
+        Band [Hz] of the real parts of the poles searched, ``0 < fmin < fmax``. Default 5-200 Hz.
+    im_max : float, optional
+        Upper edge [Hz] of the complex search rectangle (see the continuous function).
+    df : float, optional
+        Spacing [Hz] of the real-axis scan (see the continuous function).
+    check : bool, optional
+        Count the poles by the argument principle and warn on a mismatch. Default True.
 
     Returns
     -------
@@ -232,4 +238,4 @@ def resonances(model, undamped: bool = False, **options):
     """
     if isinstance(model, (Model, Track, CustomTrack)) and is_discrete(model):
         _periodic.resonances(model)
-    return continuous_resonances(model, undamped, **options)
+    return continuous_resonances(model, undamped, fmin=fmin, fmax=fmax, im_max=im_max, df=df, check=check)
