@@ -8,8 +8,8 @@ executor does). Polling again every second sees the pending reply; the overall
 timeout is unchanged.
 
 :func:`install` patches the channel class itself, so every client in the
-process gets it: nbclient in ``tests/test_notebooks.py``, myst-nb in
-``docs/conf.py`` and Voila in ``tests/test_browser.py``. Calling it twice is
+process gets it: nbclient in ``tests/endtoend/test_notebooks.py``, myst-nb in
+``docs/conf.py`` and Voila in ``tests/endtoend/test_browser.py``. Calling it twice is
 harmless.
 """
 

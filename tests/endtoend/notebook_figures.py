@@ -1,16 +1,16 @@
-"""The figure check of tests/test_figures.py, run inside a notebook's kernel on every figure a cell draws.
+"""The figure check of tests/endtoend/test_figures.py, run inside a notebook's kernel on every figure a cell draws.
 
-tests/test_notebooks.py executes each notebook with a first cell (removed again from the
+tests/endtoend/test_notebooks.py executes each notebook with a first cell (removed again from the
 result) that calls :func:`install` on the kernel's IPython shell, and a last cell that prints
 :data:`PROBLEMS` as one JSON line after :data:`MARK`. :func:`install` records every matplotlib
 ``Figure`` created while a cell runs (pyplot's, a bare ``Figure()``, an animation's), and after
 the cell (IPython's ``post_run_cell`` event, whether or not the inline backend has closed the
-figure) checks each as tests/test_figures.py checks the figures of ``reproduce``: every text
+figure) checks each as tests/endtoend/test_figures.py checks the figures of ``reproduce``: every text
 inside the figure, no legend over plotted points. The figures are checked in the state the cell
 left them (an animation in its last frame), in the same execution as the notebook test, so the
 check costs one extra drawing per figure.
 
-The checks are the functions of tests/test_figures.py itself (one definition), loaded without
+The checks are the functions of tests/endtoend/test_figures.py itself (one definition), loaded without
 its module-level ``matplotlib.use("Agg")``, which would take the notebook's inline backend away.
 """
 
@@ -27,7 +27,7 @@ _NEW: list = []  # figures created since the last check (strong references: a cl
 
 
 def _checks():
-    """``(text_overflows, legend_problems)`` of tests/test_figures.py, its ``matplotlib.use`` call skipped."""
+    """``(text_overflows, legend_problems)`` of tests/endtoend/test_figures.py, its ``matplotlib.use`` call skipped."""
     import matplotlib
 
     use = matplotlib.use

@@ -5,9 +5,9 @@ The kernel is the interpreter running the tests (jupyter_client's native
 caches go to a private directory. Notebooks are committed without outputs;
 that is checked too.
 
-Every figure a notebook draws is checked in the same execution, as tests/test_figures.py checks
+Every figure a notebook draws is checked in the same execution, as tests/endtoend/test_figures.py checks
 the figures of ``reproduce`` (every text inside the figure, no legend over plotted points):
-a first cell installs the check in the kernel (tests/notebook_figures.py), which runs after
+a first cell installs the check in the kernel (tests/endtoend/notebook_figures.py), which runs after
 every cell on the figures that cell created; a last cell reports the problems. Both cells are
 removed from the executed notebook before its outputs are read.
 
@@ -31,8 +31,8 @@ nbformat = pytest.importorskip("nbformat", reason="nbformat is not installed (ex
 nbclient = pytest.importorskip("nbclient", reason="nbclient is not installed (extra 'notebooks')")
 pytest.importorskip("ipykernel", reason="ipykernel is not installed (extra 'notebooks')")
 
-NOTEBOOKS = sorted((Path(__file__).resolve().parent.parent / "notebooks").glob("*.ipynb"))
-SOLUTIONS = sorted((Path(__file__).resolve().parent.parent / "notebooks" / "solutions").glob("*.ipynb"))
+NOTEBOOKS = sorted((Path(__file__).resolve().parents[2] / "notebooks").glob("*.ipynb"))
+SOLUTIONS = sorted((Path(__file__).resolve().parents[2] / "notebooks" / "solutions").glob("*.ipynb"))
 EXPECTED = {"01_derivation", "02_paper", "03_resonances_merge", "04_model_variants", "05_speed", "06_timedomain",
             "07_vehicle", "08_sleepers"}
 TIMEOUT = 300  # [s] per cell
@@ -99,7 +99,7 @@ def test_solutions_answer_every_exercise_with_a_check(path):
         assert re.search(r"^\s*assert ", code, re.MULTILINE), f"{path.name}: exercise {k} is not checked"
 
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tools"))
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tools"))
 import nbclient_slices  # noqa: E402  (jupyter/nbclient#312 workaround, shared with docs/conf.py)
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -123,7 +123,7 @@ def _errors(nb) -> list[str]:
 
 
 _TESTS = Path(__file__).resolve().parent
-#: The first cell run in the kernel: the figure check of every cell (tests/notebook_figures.py).
+#: The first cell run in the kernel: the figure check of every cell (tests/endtoend/notebook_figures.py).
 _INSTALL = (f"import sys\nsys.path.insert(0, {str(_TESTS)!r})\nimport notebook_figures\n"
             "notebook_figures.install(get_ipython())")
 #: The last cell: the problems found, one JSON line.

@@ -37,7 +37,7 @@ from pathlib import Path
 import pytest
 
 CHROMIUM = "/usr/bin/chromium"
-NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"
+NOTEBOOKS = Path(__file__).resolve().parents[2] / "notebooks"
 NOTEBOOK = NOTEBOOKS / "03_resonances_merge.ipynb"
 SPEED_NOTEBOOK = NOTEBOOKS / "05_speed.ipynb"
 SERVER_TIMEOUT = 90.0  # [s] until Voila answers
@@ -144,7 +144,7 @@ def _open(browser, bench, url: str, observe: bool = True):
 @functools.cache
 def _benchmark():
     """benchmarks/browser.py as a module (its page observer, drag and settle)."""
-    path = Path(__file__).resolve().parent.parent / "benchmarks" / "browser.py"
+    path = Path(__file__).resolve().parents[2] / "benchmarks" / "browser.py"
     spec = importlib.util.spec_from_file_location("symbogie_browser_benchmark", path)
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
