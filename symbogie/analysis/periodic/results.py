@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ...results import ArrayResult, axes, jsonable
+from ...results import ArrayResult, Result, axes
 from ..frf import FRF
 
 __all__ = ["StationaryReceptance", "FloquetDispersion", "MovingReceptance", "Sidebands", "PeriodicFRF",
@@ -71,7 +71,7 @@ class StationaryReceptance(ArrayResult):
 
 
 @dataclass(frozen=True)
-class FloquetDispersion:
+class FloquetDispersion(Result):
     """The free (Floquet) waves of a track on discrete supports, per frequency (docs/periodic.md).
 
     A free wave ``w(x + d) = exp(-i b d) w(x)`` has the propagation constant ``b`` [1/m]; its real
@@ -108,22 +108,17 @@ class FloquetDispersion:
     spacing: float
     signature: str
 
-    units = {"frequency_hz": "Hz", "wavenumber": "1/m", "decay": "Np/m", "stop_bands_hz": "Hz",
+    UNITS = {"frequency_hz": "Hz", "wavenumber": "1/m", "decay": "Np/m", "stop_bands_hz": "Hz",
              "pinned_pinned_hz": "Hz", "spacing": "m"}
+    #: ``to_dict()``: ``propagation_constant`` as ``[re, im]`` pairs.
+    FIELDS = ("signature", "units", "spacing", "pinned_pinned_hz", "stop_bands_hz", "frequency_hz", "wavenumber",
+              "decay", "propagation_constant")
+    KEYS = {"spacing": "spacing_m"}
 
     @property
     def decay_db_per_m(self) -> np.ndarray:
         """``decay`` in dB/m (``20 log10(e) = 8.686`` dB per neper)."""
         return NEPER_TO_DB * self.decay
-
-    def to_dict(self) -> dict:
-        """JSON-ready: the fields, ``units``, ``propagation_constant`` as ``[re, im]`` pairs."""
-        out = {"signature": self.signature, "units": dict(self.units), "spacing_m": float(self.spacing),
-               "pinned_pinned_hz": float(self.pinned_pinned_hz),
-               "stop_bands_hz": [[float(a), float(b)] for a, b in self.stop_bands_hz]}
-        for key in ("frequency_hz", "wavenumber", "decay", "propagation_constant"):
-            out[key] = jsonable(np.asarray(getattr(self, key)))
-        return out
 
     def plot(self, ax=None):
         """Wavenumber of each wave against frequency (faint where it decays fast), stop bands shaded.
@@ -152,7 +147,7 @@ class FloquetDispersion:
 
 
 @dataclass(frozen=True)
-class MovingReceptance:
+class MovingReceptance(Result):
     """The rail under a moving harmonic load on discrete supports: the amplitudes ``a_n`` [m/N].
 
     For a force ``F exp(i 2 pi f t)`` at ``x' = x0 + V t``, the rail under it moves
@@ -184,21 +179,33 @@ class MovingReceptance:
     spacing: float
     error: np.ndarray = field(default=None)
 
-    units = {"frequency_hz": "Hz", "amplitude": "m/N", "speed": "m/s", "load_position": "m", "spacing": "m",
+    UNITS = {"frequency_hz": "Hz", "amplitude": "m/N", "speed": "m/s", "load_position": "m", "spacing": "m",
              "error": "m/N"}
+    #: ``to_dict()``: ``amplitude`` (n, 2H+1, 2), complex as ``[re, im]``.
+    FIELDS = ("units", "speed", "load_position", "spacing", "harmonics", "frequency_hz", "amplitude", "error")
+    KEYS = {"speed": "speed_m_per_s", "load_position": "load_position_m", "spacing": "spacing_m"}
+
+    def field_value(self, name: str):
+        """What ``to_dict()`` writes for ``name``: ``error`` is zeros where none was estimated.
+
+        Parameters
+        ----------
+        name : str
+            An entry of :attr:`FIELDS`.
+
+        Returns
+        -------
+        object
+            The attribute's value.
+        """
+        if name == "error" and self.error is None:
+            return np.zeros(len(self.frequency_hz))
+        return getattr(self, name)
 
     @property
     def sideband_frequency_hz(self) -> np.ndarray:
         """``f + n V / d`` [Hz], shape (n, 2H + 1): the fixed-frame frequency of each harmonic of ``u(t)``."""
         return self.frequency_hz[:, None] + self.harmonics[None, :] * self.speed / self.spacing
-
-    def to_dict(self) -> dict:
-        """JSON-ready: ``harmonics``, ``frequency_hz``, ``amplitude`` (n, 2H+1, 2), units and the load."""
-        return {"units": dict(self.units), "speed_m_per_s": float(self.speed),
-                "load_position_m": float(self.load_position), "spacing_m": float(self.spacing),
-                "harmonics": [int(h) for h in self.harmonics], "frequency_hz": jsonable(self.frequency_hz),
-                "amplitude": jsonable(np.asarray(self.amplitude)),
-                "error": jsonable(np.zeros(len(self.frequency_hz)) if self.error is None else self.error)}
 
     def plot(self, ax=None):
         """``|a_n|`` against the load's frequency, one line per harmonic.
@@ -225,7 +232,7 @@ class MovingReceptance:
 
 
 @dataclass(frozen=True)
-class Sidebands:
+class Sidebands(Result):
     """The harmonics of the wheel/rail response to harmonic roughness on discrete supports.
 
     Roughness at ``f`` makes every response move at ``f + n V / d`` too (docs/periodic.md).
@@ -256,21 +263,16 @@ class Sidebands:
     speed: float
     spacing: float
 
-    units = {"frequency_hz": "Hz", "contact_force": "N/m", "wheel": "m/m", "rail": "m/m", "speed": "m/s",
+    UNITS = {"frequency_hz": "Hz", "contact_force": "N/m", "wheel": "m/m", "rail": "m/m", "speed": "m/s",
              "spacing": "m"}
+    #: ``to_dict()``: the three responses (n, n_wheels, 2H+1, 2), complex as ``[re, im]``.
+    FIELDS = ("units", "speed", "spacing", "harmonics", "frequency_hz", "contact_force", "wheel", "rail")
+    KEYS = {"speed": "speed_m_per_s", "spacing": "spacing_m"}
 
     @property
     def sideband_frequency_hz(self) -> np.ndarray:
         """``f + n V / d`` [Hz], shape (n, 2H + 1)."""
         return self.frequency_hz[:, None] + self.harmonics[None, :] * self.speed / self.spacing
-
-    def to_dict(self) -> dict:
-        """JSON-ready: harmonics, frequencies, the three responses (n, n_wheels, 2H+1, 2), units."""
-        out = {"units": dict(self.units), "speed_m_per_s": float(self.speed), "spacing_m": float(self.spacing),
-               "harmonics": [int(h) for h in self.harmonics], "frequency_hz": jsonable(self.frequency_hz)}
-        for key in ("contact_force", "wheel", "rail"):
-            out[key] = jsonable(np.asarray(getattr(self, key)))
-        return out
 
     def plot(self, ax=None, wheel: int = 0):
         """``|contact force|`` of one wheel at each harmonic against the roughness frequency.
@@ -339,7 +341,7 @@ class PeriodicFRF(FRF):
 
 
 @dataclass(frozen=True)
-class SleeperPassing:
+class SleeperPassing(Result):
     """The steady state of a vehicle on a smooth rail over discrete supports: the parametric excitation.
 
     Contact force of wheel ``i``: ``P_i(t) = sum_n P_{i,n} exp(i 2 pi n V t / d)``, two-sided,
@@ -387,17 +389,12 @@ class SleeperPassing:
     mean_power: np.ndarray
     truncation_change: float = 0.0
 
-    units = {"frequency_hz": "Hz", "contact_force": "N", "rail": "m", "wheel": "m", "position": "m",
+    UNITS = {"frequency_hz": "Hz", "contact_force": "N", "rail": "m", "wheel": "m", "position": "m",
              "rail_deflection": "m", "speed": "m/s", "spacing": "m", "load_position": "m", "mean_power": "W"}
-
-    def to_dict(self) -> dict:
-        """JSON-ready: harmonics, frequencies, forces and displacements (complex as ``[re, im]``), units."""
-        out = {"units": dict(self.units), "speed_m_per_s": float(self.speed), "spacing_m": float(self.spacing),
-               "load_position_m": float(self.load_position), "harmonics": [int(h) for h in self.harmonics],
-               "truncation_change": float(self.truncation_change)}
-        for key in ("frequency_hz", "contact_force", "rail", "wheel", "position", "rail_deflection", "mean_power"):
-            out[key] = jsonable(np.asarray(getattr(self, key)))
-        return out
+    #: ``to_dict()``: forces and displacements, complex as ``[re, im]``.
+    FIELDS = ("units", "speed", "spacing", "load_position", "harmonics", "truncation_change", "frequency_hz",
+              "contact_force", "rail", "wheel", "position", "rail_deflection", "mean_power")
+    KEYS = {"speed": "speed_m_per_s", "spacing": "spacing_m", "load_position": "load_position_m"}
 
     def plot(self, ax=None):
         """The rail deflection under each wheel over one bay (down drawn down), supports marked.
