@@ -58,6 +58,7 @@ from .diagrams import (
     plot_speed_resonances,
     pole_axes,
 )
+from .sidebands import Sidebands
 
 __all__ = [
     "jsonable",
@@ -83,4 +84,5 @@ __all__ = [
     "plot_phase_speeds",
     "plot_amplification",
     "plot_speed_resonances",
+    "Sidebands",
 ]

@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..results.base import jsonable
+from ..results.sidebands import Sidebands
 
 __all__ = ["SimulationResult", "FRFEstimate", "Sidebands", "SleeperPassingEstimate", "jsonable"]
 
@@ -387,105 +388,6 @@ class FRFEstimate:
             ax.semilogy(self.frequency_hz, values[:, i], "o-", ms=4, lw=1, label=f"wheel {i + 1} (time domain)")
         ax.set_xlabel("frequency f [Hz]")
         ax.set_ylabel(f"{names[quantity]} [{self.UNITS[quantity]}]")
-        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")  # beside: covers no data
-        return ax
-
-
-@dataclass(frozen=True)
-class Sidebands:
-    """The responses to harmonic roughness at ``f + n V/d`` on discrete supports (``n = -H..H``).
-
-    For a roughness ``r0 exp(i 2 pi f t)`` met by the leading wheel, the steady state on a
-    track with supports every ``d`` is ``X(t) = r0 exp(i 2 pi f t) sum_n X_n exp(i 2 pi n V t / d)``
-    (docs/timedomain.md, :ref:`td-sidebands`): the wheel sees the support stiffness vary with
-    the period ``d/V``. ``X_n`` is stored at index ``n + H`` of the last axis.
-
-    Attributes
-    ----------
-    harmonics : ndarray of int, shape (2H+1,)
-        ``n = -H..H``, ascending.
-    frequency_hz : ndarray, shape (n_freq, 2H+1)
-        ``f + n V/d`` [Hz].
-    contact_force : complex ndarray, shape (n_freq, n_wheels, 2H+1)
-        ``dQ_i,n / r0`` [N/m], positive in compression.
-    wheel : complex ndarray, shape (n_freq, n_wheels, 2H+1)
-        ``z_i,n / r0`` [m/m].
-    rail : complex ndarray, shape (n_freq, n_wheels, 2H+1)
-        ``w_i,n / r0`` [m/m], the rail under wheel ``i``.
-    speed : float
-        ``V`` [m/s].
-    spacing : float
-        ``d`` [m].
-    """
-
-    harmonics: np.ndarray
-    frequency_hz: np.ndarray
-    contact_force: np.ndarray
-    wheel: np.ndarray
-    rail: np.ndarray
-    speed: float
-    spacing: float
-
-    #: Units of the fields.
-    UNITS = {"frequency_hz": "Hz", "contact_force": "N/m", "wheel": "m/m", "rail": "m/m"}
-
-    @property
-    def passing_frequency_hz(self) -> float:
-        """The sleeper-passing frequency ``V/d`` [Hz]."""
-        return self.speed / self.spacing
-
-    def to_dict(self) -> dict:
-        """JSON-ready: ``harmonics``, ``units``, ``speed_m_per_s``, ``spacing_m``, the fields (complex ``[re, im]``).
-
-        Returns
-        -------
-        dict
-            ``frequency_hz`` ``(n_freq, 2H+1)``; ``contact_force``, ``wheel``, ``rail``
-            ``(n_freq, n_wheels, 2H+1, 2)``.
-        """
-        out = {"harmonics": self.harmonics.tolist(), "units": dict(self.UNITS), "speed_m_per_s": float(self.speed),
-               "spacing_m": float(self.spacing)}
-        for key in self.UNITS:
-            out[key] = jsonable(np.asarray(getattr(self, key)))
-        return out
-
-    def plot(self, ax=None, quantity: str = "contact_force", wheel: int = 0):
-        """Magnitude of each harmonic against the excited frequency ``f`` [Hz], one line per ``n``.
-
-        Parameters
-        ----------
-        ax : matplotlib.axes.Axes, optional
-            Where to draw; a new figure's axes by default.
-        quantity : str, optional
-            ``'contact_force'`` [N/m] (default), ``'wheel'`` or ``'rail'`` [m/m].
-        wheel : int, optional
-            Which wheel (0 = leading).
-
-        Returns
-        -------
-        matplotlib.axes.Axes
-            With labelled axes and units.
-
-        Raises
-        ------
-        ValueError
-            For an unknown ``quantity`` or a wheel out of range.
-        """
-        if quantity not in ("contact_force", "wheel", "rail"):
-            raise ValueError(f"quantity: expected 'contact_force', 'wheel' or 'rail', got {quantity!r}")
-        values = np.abs(getattr(self, quantity))
-        if not (isinstance(wheel, (int, np.integer)) and 0 <= wheel < values.shape[1]):
-            raise ValueError(f"wheel: expected 0 .. {values.shape[1] - 1}, got {wheel!r}")
-        if ax is None:
-            import matplotlib.pyplot as plt
-
-            _, ax = plt.subplots(figsize=(7, 3.5), layout="constrained")  # room for every label
-        f = self.frequency_hz[:, list(self.harmonics).index(0)]
-        for k, n in enumerate(self.harmonics):
-            ax.semilogy(f, values[:, wheel, k], "o-", ms=3, lw=1, label=f"n = {n:+d}" if n else "n = 0")
-        ax.set_xlabel("excited frequency f [Hz]")
-        ax.set_ylabel(f"|{quantity} at f + n V/d| [{self.UNITS[quantity]}]")
-        ax.set_title(f"wheel {wheel + 1}, V/d = {self.passing_frequency_hz:.4g} Hz")
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")  # beside: covers no data
         return ax
 

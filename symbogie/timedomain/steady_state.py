@@ -225,7 +225,7 @@ def _frf_on_supports(quiet: Model, f, dt, element_length, settle, window, amplit
             z = getattr(cos, attr) + 1j * getattr(sin, attr)  # the response to r0 exp(i w t)
             side[name][k] = np.moveaxis(_periodic_fit(cos.time, z, settle, win, fk, passing, H), 0, -1) / amplitude
     harmonics = np.arange(-H, H + 1)
-    sidebands = Sidebands(harmonics=harmonics, frequency_hz=f[:, None] + passing * harmonics[None, :],
+    sidebands = Sidebands(harmonics=harmonics, frequency_hz=f,
                           speed=float(V), spacing=float(d), **side)
     return FRFEstimate(frequency_hz=f, results=tuple(results), speed=float(V), dt=float(dt),
                        element_length=float(results[0][0].element_length), settle=float(settle),

@@ -292,7 +292,8 @@ def test_frf_estimate_on_sleepers_has_sidebands_and_a_start_shift_is_their_phase
     np.testing.assert_array_equal(sb.harmonics, np.arange(-3, 4))
     assert sb.contact_force.shape == (1, 1, 7)
     np.testing.assert_array_equal(sb.contact_force[..., 3], a.contact_force)
-    np.testing.assert_allclose(sb.frequency_hz, [[-150.0, -50.0, 50.0, 150.0, 250.0, 350.0, 450.0]], rtol=1e-12)
+    np.testing.assert_allclose(sb.sideband_frequency_hz, [[-150.0, -50.0, 50.0, 150.0, 250.0, 350.0, 450.0]],
+                               rtol=1e-12)
     X0 = abs(a.contact_force[0, 0])
     assert 1e8 < X0 < 1e9  # [N/m]
     assert 0.01 < abs(sb.contact_force[0, 0, 2]) / X0 < 0.1 and 0.01 < abs(sb.contact_force[0, 0, 4]) / X0 < 0.1

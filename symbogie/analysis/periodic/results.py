@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ...results import ArrayResult, Result, axes
+from ...results.sidebands import Sidebands
 from ..frf import FRF
 
 __all__ = ["StationaryReceptance", "FloquetDispersion", "MovingReceptance", "Sidebands", "PeriodicFRF",
@@ -227,73 +228,6 @@ class MovingReceptance(Result):
         ax.set_xlabel("load frequency f [Hz]")
         ax.set_ylabel("|a_n| [m/N]")
         ax.set_title(f"moving harmonic load, V = {self.speed:g} m/s, supports every {self.spacing:g} m")
-        ax.legend(loc="best", fontsize="small")
-        return ax
-
-
-@dataclass(frozen=True)
-class Sidebands(Result):
-    """The harmonics of the wheel/rail response to harmonic roughness on discrete supports.
-
-    Roughness at ``f`` makes every response move at ``f + n V / d`` too (docs/periodic.md).
-
-    Attributes
-    ----------
-    frequency_hz : ndarray, shape (n,)
-        The roughness frequency ``f`` [Hz] (the excited one).
-    harmonics : ndarray of int, shape (2H + 1,)
-        ``n = -H..H``, ascending.
-    contact_force : complex ndarray, shape (n, n_wheels, 2H + 1)
-        Contact force at ``f + n V/d`` per unit roughness amplitude [N/m].
-    wheel : complex ndarray, shape (n, n_wheels, 2H + 1)
-        Wheel displacement per unit roughness [m/m].
-    rail : complex ndarray, shape (n, n_wheels, 2H + 1)
-        Rail displacement under each wheel per unit roughness [m/m].
-    speed : float
-        ``V`` [m/s].
-    spacing : float
-        ``d`` [m].
-    """
-
-    frequency_hz: np.ndarray
-    harmonics: np.ndarray
-    contact_force: np.ndarray
-    wheel: np.ndarray
-    rail: np.ndarray
-    speed: float
-    spacing: float
-
-    UNITS = {"frequency_hz": "Hz", "contact_force": "N/m", "wheel": "m/m", "rail": "m/m", "speed": "m/s",
-             "spacing": "m"}
-    #: ``to_dict()``: the three responses (n, n_wheels, 2H+1, 2), complex as ``[re, im]``.
-    FIELDS = ("units", "speed", "spacing", "harmonics", "frequency_hz", "contact_force", "wheel", "rail")
-    KEYS = {"speed": "speed_m_per_s", "spacing": "spacing_m"}
-
-    @property
-    def sideband_frequency_hz(self) -> np.ndarray:
-        """``f + n V / d`` [Hz], shape (n, 2H + 1)."""
-        return self.frequency_hz[:, None] + self.harmonics[None, :] * self.speed / self.spacing
-
-    def plot(self, ax=None, wheel: int = 0):
-        """``|contact force|`` of one wheel at each harmonic against the roughness frequency.
-
-        Parameters
-        ----------
-        ax : matplotlib.axes.Axes, optional
-            Where to draw; a new figure's axes by default.
-        wheel : int, optional
-            The wheel (0 = leading). Default 0.
-
-        Returns
-        -------
-        matplotlib.axes.Axes
-        """
-        ax = axes(ax)
-        for j, h in enumerate(self.harmonics):
-            ax.semilogy(self.frequency_hz, np.abs(self.contact_force[:, wheel, j]), label=f"f + {int(h)} V/d")
-        ax.set_xlabel("roughness frequency f [Hz]")
-        ax.set_ylabel(f"|contact force| of wheel {wheel + 1} [N/m]")
-        ax.set_title(f"sidebands, V = {self.speed:g} m/s, supports every {self.spacing:g} m")
         ax.legend(loc="best", fontsize="small")
         return ax
 
