@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..results.base import jsonable
+from ..results.diagrams import QUANTITIES, axes, plot_frf
 from ..results.sidebands import Sidebands
 
 __all__ = ["SimulationResult", "FRFEstimate", "Sidebands", "SleeperPassingEstimate", "jsonable"]
@@ -357,7 +358,7 @@ class FRFEstimate:
         return out
 
     def plot(self, ax=None, quantity: str = "contact_force"):
-        """Magnitude of one estimated response against frequency, one line per wheel (markers: the runs).
+        """Magnitude of one estimated response against frequency, one line per wheel (``results.plot_frf``).
 
         Parameters
         ----------
@@ -376,18 +377,10 @@ class FRFEstimate:
         ValueError
             For an unknown ``quantity``.
         """
-        names = {"contact_force": "contact force |dQ/r0|", "wheel": "wheel |z/r0|", "rail": "rail |w/r0|"}
-        if quantity not in names:
+        if quantity not in QUANTITIES:
             raise ValueError(f"quantity: expected 'contact_force', 'wheel' or 'rail', got {quantity!r}")
-        if ax is None:
-            import matplotlib.pyplot as plt
-
-            _, ax = plt.subplots(figsize=(7, 3.5), layout="constrained")  # room for every label
-        values = np.abs(getattr(self, quantity))
-        for i in range(self.n_wheels):
-            ax.semilogy(self.frequency_hz, values[:, i], "o-", ms=4, lw=1, label=f"wheel {i + 1} (time domain)")
-        ax.set_xlabel("frequency f [Hz]")
-        ax.set_ylabel(f"{names[quantity]} [{self.UNITS[quantity]}]")
+        ax = plot_frf(axes(ax, figsize=(7, 3.5)), self.frequency_hz, getattr(self, quantity), quantity,
+                      label="time domain", legend=False, marker="o", ms=4, lw=1)
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")  # beside: covers no data
         return ax
 
