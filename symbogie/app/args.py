@@ -206,15 +206,13 @@ def parse_harmonics(text: str, minimum: int = 1, field: str = "--harmonics") -> 
         ``"--harmonics: ..."`` for a value that is not a whole number or lies outside
         ``[minimum, symbogie.periodic.MAX_HARMONICS]`` (the documented maximum).
     """
-    from ..analysis.periodic.moving import MAX_HARMONICS
+    from ..analysis.periodic.moving import check_harmonics
 
     try:
         n = int(text)
     except (TypeError, ValueError):
         raise ValueError(f"{field}: expected a whole number of harmonics, got {text!r}") from None
-    if not minimum <= n <= MAX_HARMONICS:
-        raise ValueError(f"{field}: expected {minimum} <= H <= {MAX_HARMONICS} (the documented maximum), got {n}")
-    return n
+    return check_harmonics(field, n, minimum=minimum)  # the API's own range check
 
 
 def parse_load_position(args) -> float:
