@@ -185,7 +185,7 @@ def frf(model, frequency_hz, load_position=0.0, *, harmonics=None, rtol=DEFAULT_
     x0 = check_real("load_position", load_position)
     H = 3 if harmonics is None else check_harmonics("harmonics", harmonics, minimum=1)
     rt = check_rtol("rtol", rtol)
-    G = 0 if guard_harmonics == 0 else check_harmonics("guard_harmonics", guard_harmonics, minimum=1)
+    G = check_harmonics("guard_harmonics", guard_harmonics)
     while True:
         result, change = _frf_at(model, f, x0, H + G, rt, report=H)
         if harmonics is not None or change <= HB_TOL or H >= MAX_HARMONICS:
@@ -292,7 +292,7 @@ def sleeper_passing(model, harmonics=3, load_position=0.0, *, rtol=DEFAULT_RTOL,
     report = check_harmonics("harmonics", harmonics, minimum=1)
     x0 = check_real("load_position", load_position)
     rt = check_rtol("rtol", rtol)
-    G = 0 if guard_harmonics == 0 else check_harmonics("guard_harmonics", guard_harmonics, minimum=1)
+    G = check_harmonics("guard_harmonics", guard_harmonics)
     H = report + G
     nw, J = model.vehicle.n_wheels, 2 * H + 1
     W = np.zeros(1)
