@@ -19,7 +19,7 @@ from ..results.base import jsonable
 from ..results.diagrams import QUANTITIES, axes, plot_frf
 from ..results.sidebands import Sidebands
 
-__all__ = ["SimulationResult", "FRFEstimate", "Sidebands", "SleeperPassingEstimate", "jsonable"]
+__all__ = ["SimulationResult", "FRFEstimate", "SleeperPassingEstimate", "jsonable"]
 
 
 @dataclass(frozen=True)

@@ -15,7 +15,7 @@ from ...results import ArrayResult, Result, axes
 from ...results.sidebands import Sidebands
 from ..frf import FRF
 
-__all__ = ["StationaryReceptance", "FloquetDispersion", "MovingReceptance", "Sidebands", "PeriodicFRF",
+__all__ = ["StationaryReceptance", "FloquetDispersion", "MovingReceptance", "PeriodicFRF",
            "SleeperPassing"]
 
 NEPER_TO_DB = 20.0 / np.log(10.0)
