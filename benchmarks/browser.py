@@ -559,8 +559,22 @@ def _errors_on(page) -> bool:
 
 def wait_ready(page, setup: dict, timeout_ms: float):
     """Wait for the slider handle and the drawn figure; returns the handle."""
+    from playwright.sync_api import TimeoutError as PlaywrightTimeout
+
     handle = slider_handle(page, setup["slider_text"])
-    handle.wait_for(state="visible", timeout=timeout_ms)
+    deadline = time.monotonic() + timeout_ms / 1e3
+    while True:  # JupyterLab's Run All scrolls to the last cell and stops drawing the cells out of view
+        try:
+            handle.wait_for(state="visible", timeout=min(2000.0, timeout_ms))
+            break
+        except PlaywrightTimeout:
+            if time.monotonic() > deadline:
+                raise
+            cells = page.locator(".jp-Notebook .jp-Cell")  # none in Voila
+            if handle.count():  # drawn but out of view
+                handle.scroll_into_view_if_needed(timeout=timeout_ms)
+            elif cells.count():  # not drawn: back to the top, towards the app
+                cells.first.scroll_into_view_if_needed(timeout=timeout_ms)
     page.locator(setup["figure"]).first.wait_for(state="visible", timeout=timeout_ms)
     if setup["ready_js"]:
         page.wait_for_function(setup["ready_js"], timeout=timeout_ms, polling="raf")
