@@ -200,14 +200,17 @@ def test_dragging_the_damping_slider_redraws_the_figure(voila_server, tmp_path):
         for k in range(3):  # left (less damping), right, left
             n_frames = page.evaluate("() => window.__bench.frames.length")
             n_release = page.evaluate("() => window.__bench.release.length")
+            pressed = page.evaluate("() => performance.now()")
             bench.drag(page, handle, -80.0 if k % 2 == 0 else 40.0)
             frames = bench.settle(page, n_frames, 600.0, timeout_ms=STEP_TIMEOUT_MS)
             release = page.evaluate(f"() => window.__bench.release[{n_release}]")
             assert frames, "the figure did not change after a drag"
             assert release is not None, "the page recorded no mouseup: the latency was not measured"
-            latencies.append(frames[-1] - release)
-        # the measurement ran: one latency per drag, from the release to a later frame
-        assert len(latencies) == 3 and all(math.isfinite(v) and v > 0 for v in latencies), latencies
+            assert frames[-1] > pressed, "the last change of the figure came before the drag"
+            # as the benchmark counts it: 0 when the figure had caught up before the release
+            latencies.append(max(0.0, frames[-1] - release))
+        # the measurement ran: one latency per drag
+        assert len(latencies) == 3 and all(math.isfinite(v) and v >= 0 for v in latencies), latencies
 
         after = _curve(page)
         assert after != before
