@@ -9,7 +9,10 @@ tolerant of parts that do not exist *yet* (and only of those):
 
 * ``notebooks/*.ipynb`` are copied into ``docs/tutorials/`` (git-ignored by
   ``docs/.gitignore``) before the sources are read, and executed by myst-nb on
-  every build (``SYMBOGIE_DOCS_EXECUTE=cache|off`` overrides ``force``).
+  every build (``SYMBOGIE_DOCS_EXECUTE=cache|off`` overrides ``force``). With
+  ``SYMBOGIE_DOCS_NOTEBOOKS=<folder>`` the copies come from that folder instead (the
+  same notebooks, already executed: the test suite builds with ``off`` from the
+  executions of its notebook tests).
 * An API page ``docs/api/<module>.rst`` is left out while ``<module>`` has no
   source file; a module that exists but fails to import is an error.
 * ``audit.md`` and ``performance.md`` (written by other parts) are picked up by
@@ -69,6 +72,9 @@ TUTORIALS = HERE / "tutorials"
 def _sync_notebooks() -> list[str]:
     TUTORIALS.mkdir(exist_ok=True)
     sources = {p.name: p for p in sorted((ROOT / "notebooks").glob("*.ipynb"))}
+    executed = os.environ.get("SYMBOGIE_DOCS_NOTEBOOKS")  # a folder of the same notebooks, executed
+    if executed:
+        sources = {name: Path(executed) / name for name in sources}
     for old in TUTORIALS.glob("*.ipynb"):
         if old.name not in sources:
             old.unlink()

@@ -1,7 +1,8 @@
 """The documentation site builds with warnings as errors, and its references point at real code.
 
 ``test_sphinx_build`` runs ``sphinx-build -W --keep-going -b html docs <tmp>``
-in a subprocess (myst-nb executes every notebook of ``notebooks/``) and then
+in a subprocess on the notebooks of ``notebooks/`` as the notebook tests executed them
+(each runs once per test run, tests/endtoend/notebook_run.py) and then
 checks that the pages that must be there are there. The fast tests check that
 every object the hand-written pages name (``{func}`symbogie...```) exists, so
 a reader of the theory page can find each equation in the code.
@@ -18,6 +19,8 @@ import sys
 from pathlib import Path
 
 import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 ROOT = Path(__file__).resolve().parents[2]
 DOCS = ROOT / "docs"
@@ -86,16 +89,49 @@ def test_api_pages_cover_every_public_module():
     assert modules <= pages, f"API pages missing for {sorted(modules - pages)}"
 
 
+def _executed_notebooks(folder: Path, cache: Path) -> Path:
+    """Every notebook executed once in this run (shared with its own test), written to ``folder``.
+
+    Those another worker is executing right now are taken last, so that both workers execute.
+    """
+    import notebook_run
+
+    folder.mkdir()
+    later = []
+    for path in sorted((ROOT / "notebooks").glob("*.ipynb")):
+        nb = notebook_run.shared(path, cache, blocking=False)
+        if nb is None:
+            later.append(path)
+        else:
+            _write(nb, folder / path.name)
+    for path in later:
+        _write(notebook_run.shared(path, cache), folder / path.name)
+    return folder
+
+
+def _write(nb, path: Path) -> None:
+    """The executed notebook as the site shows it; an error output fails the build, as myst-nb's would."""
+    import nbformat
+
+    errors = [f"cell {i}: {o.get('ename')}: {o.get('evalue')}" for i, c in enumerate(nb.cells)
+              for o in c.get("outputs", []) if o.get("output_type") == "error"]
+    assert not errors, f"{path.name}: " + "; ".join(errors)
+    nb.metadata.pop("figure_report", None)
+    nbformat.write(nb, path)
+
+
 @pytest.mark.slow
-def test_sphinx_build(tmp_path):
+def test_sphinx_build(tmp_path, _private_cache):
     pytest.importorskip("sphinx")
     pytest.importorskip("myst_nb")
     pytest.importorskip("numpydoc")
+    pytest.importorskip("nbclient")
     out = tmp_path / "html"
     env = dict(
         os.environ,
         SYMBOGIE_CACHE_DIR=str(tmp_path / "kernel-cache"),
-        SYMBOGIE_DOCS_EXECUTE="force",
+        SYMBOGIE_DOCS_EXECUTE="off",
+        SYMBOGIE_DOCS_NOTEBOOKS=str(_executed_notebooks(tmp_path / "executed", _private_cache)),
         MPLBACKEND="Agg",
         PYTHONHASHSEED="0",
     )

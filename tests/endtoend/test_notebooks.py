@@ -9,7 +9,8 @@ Every figure a notebook draws is checked in the same execution, as tests/endtoen
 the figures of ``reproduce`` (every text inside the figure, no legend over plotted points):
 a first cell installs the check in the kernel (tests/endtoend/notebook_figures.py), which runs after
 every cell on the figures that cell created; a last cell reports the problems. Both cells are
-removed from the executed notebook before its outputs are read.
+removed from the executed notebook before its outputs are read. Each notebook runs once per test
+run: the documentation build renders the same execution (tests/endtoend/notebook_run.py).
 
 The notebooks are course material: each opens with its learning objectives,
 prerequisites and an estimated time and ends with two to four exercises that
@@ -20,7 +21,6 @@ being true fails the suite.
 """
 
 import json
-import os
 import re
 import sys
 from pathlib import Path
@@ -35,7 +35,6 @@ NOTEBOOKS = sorted((Path(__file__).resolve().parents[2] / "notebooks").glob("*.i
 SOLUTIONS = sorted((Path(__file__).resolve().parents[2] / "notebooks" / "solutions").glob("*.ipynb"))
 EXPECTED = {"01_derivation", "02_paper", "03_resonances_merge", "04_model_variants", "05_speed", "06_timedomain",
             "07_vehicle", "08_sleepers"}
-TIMEOUT = 300  # [s] per cell
 
 
 def test_all_notebooks_present():
@@ -99,14 +98,9 @@ def test_solutions_answer_every_exercise_with_a_check(path):
         assert re.search(r"^\s*assert ", code, re.MULTILINE), f"{path.name}: exercise {k} is not checked"
 
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tools"))
-import nbclient_slices  # noqa: E402  (jupyter/nbclient#312 workaround, shared with docs/conf.py)
-
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import notebook_figures  # noqa: E402  (the figure check run in the kernel; its MARK is read here)
-
-nbclient_slices.install()
-_Client = nbclient.NotebookClient
+import notebook_run  # noqa: E402  (one execution per notebook and run, shared with the docs build)
 
 
 def _errors(nb) -> list[str]:
@@ -122,16 +116,8 @@ def _errors(nb) -> list[str]:
     return out
 
 
-_TESTS = Path(__file__).resolve().parent
-#: The first cell run in the kernel: the figure check of every cell (tests/endtoend/notebook_figures.py).
-_INSTALL = (f"import sys\nsys.path.insert(0, {str(_TESTS)!r})\nimport notebook_figures\n"
-            "notebook_figures.install(get_ipython())")
-#: The last cell: the problems found, one JSON line.
-_REPORT = "import json\nprint(notebook_figures.MARK + json.dumps(notebook_figures.PROBLEMS))"
-
-
 def figure_problems(nb) -> list[str]:
-    """The figure problems the kernel reported (:data:`_REPORT`'s line), each naming its cell of ``nb``."""
+    """The figure problems the kernel reported (:data:`notebook_run.REPORT`'s line), each naming its cell of ``nb``."""
     found = None
     for o in nb.metadata.get("figure_report", []):
         for line in o.get("text", "").splitlines():
@@ -147,40 +133,10 @@ def figure_problems(nb) -> list[str]:
     ]
 
 
-def _execute(path, cache):
-    """The notebook executed in a fresh kernel, from its own folder (errors recorded, not raised).
-
-    With the figure check of every cell (:data:`_INSTALL`, :data:`_REPORT`): the two cells are
-    taken out again, the report's output kept in ``nb.metadata["figure_report"]``.
-    """
-    nb = nbformat.read(path, as_version=4)
-    nb.cells.insert(0, nbformat.v4.new_code_cell(_INSTALL))
-    nb.cells.append(nbformat.v4.new_code_cell(_REPORT))
-    env_backup = os.environ.get("MPLBACKEND")
-    os.environ.pop("MPLBACKEND", None)  # the notebook's own (inline) backend
-    try:
-        client = _Client(
-            nb,
-            timeout=TIMEOUT,
-            kernel_name="python3",
-            resources={"metadata": {"path": str(path.parent)}},
-            allow_errors=True,
-        )
-        client.execute(env={**os.environ, "SYMBOGIE_CACHE_DIR": str(cache)})
-    finally:
-        if env_backup is not None:
-            os.environ["MPLBACKEND"] = env_backup
-    install, report = nb.cells.pop(0), nb.cells.pop()
-    nb.metadata["figure_report"] = list(report.get("outputs", [])) + [
-        o for o in install.get("outputs", []) if o.get("output_type") == "error"
-    ]
-    return nb
-
-
 @pytest.mark.slow
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
 def test_notebook_executes(path, tmp_path, _private_cache):
-    nb = _execute(path, _private_cache)
+    nb = notebook_run.shared(path, _private_cache)
     errors = _errors(nb)
     assert not errors, "\n".join(errors)
     # figures are shown with the notebook's default backend (none forced): some cell displays a PNG
@@ -194,7 +150,7 @@ def test_notebook_executes(path, tmp_path, _private_cache):
 @pytest.mark.parametrize("path", SOLUTIONS, ids=[p.stem for p in SOLUTIONS])
 def test_solutions_execute_and_their_checks_hold(path, _private_cache):
     """A failed assert of a worked solution is an error output of its cell."""
-    nb = _execute(path, _private_cache)
+    nb = notebook_run.execute(path, _private_cache)
     errors = _errors(nb)
     assert not errors, "\n".join(errors)
     problems = figure_problems(nb)
@@ -217,6 +173,6 @@ def test_the_figure_check_in_the_kernel_finds_a_cut_label_and_a_covering_legend(
     ]
     path = tmp_path / "bad_figure.ipynb"
     nbformat.write(nb, path)
-    problems = figure_problems(_execute(path, _private_cache))
+    problems = figure_problems(notebook_run.execute(path, _private_cache))
     assert len(problems) == 1 and problems[0].startswith("cell 1: "), problems  # the second figure is clean
     assert "a y label with units [m]" in problems[0] and "legends over data []" not in problems[0]

@@ -49,7 +49,7 @@ def test_fast_kernel_matches_mpmath_residues(name, scale, f, V, x):
 
 
 @pytest.mark.slow
-@hsettings(max_examples=8)
+@hsettings(max_examples=4)  # each example is an mpmath quadrature of ~15 s; the pinned ones cover the edges
 @given(name=track_names, f=frequencies, V=speeds, x=positions)
 @example(name="paper", f=1000.0, V=300.0, x=3.0)
 @example(name="paper", f=3000.0, V=0.0, x=10.0)
