@@ -30,7 +30,7 @@ import math
 import numpy as np
 
 from ..model.track import Track
-from . import lattice
+from . import lattice, moving_poles
 from .quadrature import integrate_rows
 
 __all__ = ["FLAG", "node_values", "lattice_sum_without", "free_tail", "expint_e1", "truncation",
@@ -306,6 +306,8 @@ def _tails(lines, W, V, lo, hi, s, slope):
 
 
 # ------------------------------------------------------------------ the amplitudes a_n
+#: The initial panels' width in zones ``2 pi / d`` with the poles subtracted (the remainder is smooth).
+POLE_ZONES = 2.0
 #: Rows (frequencies) integrated together: bounds the arrays of one adaptive quadrature.
 ROW_CHUNK = 64
 
@@ -316,7 +318,8 @@ def _scale(track: Track, W, x0: float) -> np.ndarray:
     return np.abs(lattice.stationary_receptance(track, w, np.array([x0]), x0)[:, 0])
 
 
-def moving_harmonics(track: Track, W, V: float, x0: float, H: int, rtol: float, beta_max=None) -> tuple:
+def moving_harmonics(track: Track, W, V: float, x0: float, H: int, rtol: float, beta_max=None,
+                     method: str = "poles") -> tuple:
     """``a_n``, ``n = -H..H``, of a unit force ``exp(i W t)`` at ``x' = x0 + V t`` (docs/periodic.md,
     :eq:`eq-moving-an`), ``V > 0``.
 
@@ -337,6 +340,10 @@ def moving_harmonics(track: Track, W, V: float, x0: float, H: int, rtol: float, 
     beta_max : float, optional
         Integrate the support correction over ``|beta| <= beta_max`` [1/m] only (the free rail's
         term still over all ``beta``), instead of the automatic truncation: for checks.
+    method : str, optional
+        ``'poles'`` (default): the Floquet zeros near the axis subtracted in closed form
+        (:mod:`symbogie.numeric.moving_poles`), the remainder by the adaptive quadrature;
+        ``'quadrature'``: the adaptive quadrature of the integrand itself (the reference).
 
     Returns
     -------
@@ -354,19 +361,33 @@ def moving_harmonics(track: Track, W, V: float, x0: float, H: int, rtol: float, 
         Wc = W[start:start + ROW_CHUNK]
         tol = rtol * _scale(track, Wc, x0)
         B = truncation(track, Wc, V, H, 0.25 * tol * TWO_PI * d) if beta_max is None else np.full(Wc.size, beta_max)
-        row, a, b = initial_panels(Wc, V, B, d)
+        zones = POLE_ZONES if method == "poles" else 0.5
+        row, a, b = initial_panels(Wc, V, B, d, zones)
+        table = _poles(method, track, Wc, V, B, d, shifts, zones)
 
-        def evaluate(r, beta, Wc=Wc):
+        def evaluate(r, beta, Wc=Wc, table=table):
             K, g, pg, E = node_values(track, Wc[r] + V * beta, beta, shifts)
             out = -(K / d)[:, None] * pg[:, [H]] * g / TWO_PI  # -(1/(2 pi d)) K psi ghat_0 ghat_n
             out[:, H] = E[:, H] / TWO_PI
-            return out
+            return out if table is None else table.subtract(r, beta, out)
 
         q = integrate_rows(evaluate, row, a, b, Wc.size, rtol=0.0, atol=0.5 * tol)
+        if table is not None:
+            q.integral += table.added(Wc.size)
         q.integral[:, H] += free_tail(track, Wc, V, -B, B) / TWO_PI
         amp[start:start + ROW_CHUNK] = q.integral * np.exp(1j * TWO_PI * shifts * x0 / d)[None, :]
         error[start:start + ROW_CHUNK] = q.error + 0.25 * tol
     return amp, error
+
+
+def _poles(method, track, W, V, B, d, shifts, zones):
+    """The pole table of :mod:`symbogie.numeric.moving_poles` for ``method='poles'``, None for ``'quadrature'``."""
+    if method == "quadrature":
+        return None
+    if method != "poles":
+        raise ValueError(f"method: expected 'poles' or 'quadrature', got {method!r}")
+    cell = 2 * B / np.maximum(2, np.ceil(2 * B / (zones * TWO_PI / d)))  # initial_panels' grid (before its break)
+    return moving_poles.amplitude_poles(track, W, V, B, cell, shifts)
 
 
 def transfer_harmonics(track: Track, W, V: float, H: int, offsets, rtol: float, slopes: bool = False) -> dict:
@@ -530,8 +551,8 @@ def truncation(track: Track, W, V: float, H: int, tol) -> np.ndarray:
     return np.maximum(B, np.abs(poles.real).max(axis=0) + zone)
 
 
-def initial_panels(W, V: float, B, spacing: float):
-    """Panels of half a zone over ``[-B, B]`` per row, with a break at ``beta = -W/V`` (``sign(omega)``).
+def initial_panels(W, V: float, B, spacing: float, zones: float = 0.5):
+    """Panels of ``zones`` zones (at most) over ``[-B, B]`` per row, with a break at ``beta = -W/V`` (``sign(omega)``).
 
     Parameters
     ----------
@@ -543,13 +564,15 @@ def initial_panels(W, V: float, B, spacing: float):
         Half-widths [1/m].
     spacing : float
         ``d`` [m].
+    zones : float, optional
+        The panels' width, in zones ``2 pi / d``. Default 0.5.
 
     Returns
     -------
     row, a, b : ndarray
         Flat panel arrays for :func:`symbogie.numeric.quadrature.integrate_rows`.
     """
-    h = math.pi / spacing
+    h = zones * TWO_PI / spacing
     rows, lo, hi = [], [], []
     for i, (w, bi) in enumerate(zip(np.atleast_1d(W), np.atleast_1d(B))):
         n = max(2, int(math.ceil(2 * bi / h)))
