@@ -308,6 +308,8 @@ def _tails(lines, W, V, lo, hi, s, slope):
 # ------------------------------------------------------------------ the amplitudes a_n
 #: The initial panels' width in zones ``2 pi / d`` with the poles subtracted (the remainder is smooth).
 POLE_ZONES = 2.0
+#: With the poles subtracted, the transfer integrals' panels turn ``exp(-i beta s_max)`` by at most this [rad].
+OSCILLATION = 8.0
 #: Rows (frequencies) integrated together: bounds the arrays of one adaptive quadrature.
 ROW_CHUNK = 64
 
@@ -380,17 +382,48 @@ def moving_harmonics(track: Track, W, V: float, x0: float, H: int, rtol: float, 
     return amp, error
 
 
-def _poles(method, track, W, V, B, d, shifts, zones):
+def _poles(method, track, W, V, B, d, shifts, zones, s_max=None):
     """The pole table of :mod:`symbogie.numeric.moving_poles` for ``method='poles'``, None for ``'quadrature'``."""
     if method == "quadrature":
         return None
     if method != "poles":
         raise ValueError(f"method: expected 'poles' or 'quadrature', got {method!r}")
     cell = 2 * B / np.maximum(2, np.ceil(2 * B / (zones * TWO_PI / d)))  # initial_panels' grid (before its break)
-    return moving_poles.amplitude_poles(track, W, V, B, cell, shifts)
+    if s_max is None:
+        return moving_poles.amplitude_poles(track, W, V, B, cell, shifts)
+    return moving_poles.transfer_poles(track, W, V, B, cell, shifts, s_max)
 
 
-def transfer_harmonics(track: Track, W, V: float, H: int, offsets, rtol: float, slopes: bool = False) -> dict:
+def _subtract_poles(part, table, shifts, offsets, d, q, slopes):
+    """Turn the nodes' sums of :func:`_assemble` into integrals with the zeros subtracted and added back.
+
+    Each D_k(s), Gamma_km(s) loses ``sum_p c_p R_p`` (:meth:`PoleTable.window_sums`), ``R_p`` its residue
+    at the zero ``p``: ``-ghat_k^2 exp(-i p_k s) / (2 pi d Z')`` and ``ghat_k ghat_m exp(-i p_k s) / (2 pi d Z')``
+    (times ``-i p_k`` for the slopes), a rank-one product per zero (docs/periodic.md, :eq:`eq-pole-subtraction`).
+    """
+    if table.p.size == 0:
+        return
+    c = table.window_sums(*q.nodes()) * table.scale
+    pk = table.p[:, None] - TWO_PI * shifts[None, :] / d  # (m, J)
+    ph = np.exp(-1j * pk[:, None, :] * offsets[None, :, None])  # exp(-i p_k s), (m, n_s, J)
+    keys = (("D", "Gamma", ph),) + ((("dD", "dGamma", ph * (-1j * pk)[:, None, :]),) if slopes else ())
+    first = np.flatnonzero(np.r_[True, table.row[1:] != table.row[:-1]])
+    ends = np.r_[first[1:], table.row.size]
+    J, ns = shifts.size, offsets.size
+    for dkey, gkey, weight in keys:
+        u = weight * table.g[:, None, :]  # (m, n_s, J): ghat_k exp(-i p_k s) [(-i p_k)]
+        dterm = -(c[:, None, None] * u * table.g[:, None, :])
+        acc = np.zeros((ns, part[dkey].shape[1], J), dtype=complex)
+        np.add.at(acc, (slice(None), table.row), np.moveaxis(dterm, 0, 1))
+        part[dkey] -= acc
+        left = (c[:, None, None] * u).reshape(-1, ns * J)
+        for a0, a1 in zip(first, ends):
+            part[gkey][:, table.row[a0]] -= (left[a0:a1].T @ table.g[a0:a1]).reshape(ns, J, J)
+        part[gkey][..., np.arange(J), np.arange(J)] = 0.0
+
+
+def transfer_harmonics(track: Track, W, V: float, H: int, offsets, rtol: float, slopes: bool = False,
+                       method: str = "poles") -> dict:
     """The transfer integrals ``D_k(s)``, ``Gamma_km(s)`` for receiver offsets ``s`` (docs/periodic.md,
     :eq:`eq-harmonic-matrix`).
 
@@ -410,6 +443,8 @@ def transfer_harmonics(track: Track, W, V: float, H: int, offsets, rtol: float, 
         Tolerance relative to ``|G(0, 0)|`` at rest.
     slopes : bool, optional
         Also the ``s``-derivatives (the rail's slope at the receiver). Default False.
+    method : str, optional
+        ``'poles'`` (default) or ``'quadrature'``, as in :func:`moving_harmonics`.
 
     Returns
     -------
@@ -427,7 +462,7 @@ def transfer_harmonics(track: Track, W, V: float, H: int, offsets, rtol: float, 
         out["dD"], out["dGamma"] = np.zeros_like(out["D"]), np.zeros_like(out["Gamma"])
     for start in range(0, W.size, ROW_CHUNK):
         sl = slice(start, start + ROW_CHUNK)
-        part = _transfer_chunk(track, W[sl], V, H, offsets, rtol, slopes)
+        part = _transfer_chunk(track, W[sl], V, H, offsets, rtol, slopes, method)
         for key, value in part.items():
             if key == "error":
                 out[key][sl] = value
@@ -436,13 +471,17 @@ def transfer_harmonics(track: Track, W, V: float, H: int, offsets, rtol: float, 
     return out
 
 
-def _transfer_chunk(track: Track, W, V, H, offsets, rtol, slopes):
+def _transfer_chunk(track: Track, W, V, H, offsets, rtol, slopes, method):
     d = float(track.spacing)
     shifts = np.arange(-H, H + 1)
     tol = rtol * _scale(track, W, 0.0)
     B = truncation(track, W, V, H, 0.25 * tol * TWO_PI * d)
-    row, a, b = initial_panels(W, V, B, d)
     smax = offsets[np.argmax(np.abs(offsets))]
+    zones = 0.5
+    if method == "poles":  # panels over which exp(-i beta s_max) turns by at most OSCILLATION radians
+        zones = min(POLE_ZONES, OSCILLATION / (TWO_PI / d * max(abs(float(smax)), 1e-12)))
+    row, a, b = initial_panels(W, V, B, d, zones)
+    table = _poles(method, track, W, V, B, d, shifts, zones, smax)
 
     others = np.flatnonzero(shifts != 0)
     shift_phase = np.exp(1j * TWO_PI * shifts * smax / d)
@@ -452,10 +491,14 @@ def _transfer_chunk(track: Track, W, V, H, offsets, rtol, slopes):
         off = (K / d)[:, None] * pg[:, [H]] * g[:, others]
         phase = np.exp(-1j * smax * beta)[:, None] * shift_phase[None, :]  # exp(-i beta_k s_max)
         f = np.concatenate([E, off, E * phase, off * phase[:, others]], axis=1) / TWO_PI
+        if table is not None:
+            f = table.subtract(r, beta, f)
         return f, np.concatenate([K[:, None], g, pg, E], axis=1)
 
     q = integrate_rows(indicators, row, a, b, W.size, rtol=0.0, atol=0.5 * tol, store=True)
     part = _assemble(track, W, V, shifts, offsets, q, B, slopes)
+    if table is not None:
+        _subtract_poles(part, table, shifts, offsets, d, q, slopes)
     part["error"] = q.error + 0.25 * tol
     return part
 

@@ -30,7 +30,7 @@ import numpy as np
 from ..model.track import Track
 from . import lattice
 
-__all__ = ["line_denominator", "ghat_at", "line_zeros", "PoleTable", "amplitude_poles"]
+__all__ = ["line_denominator", "ghat_at", "line_zeros", "PoleTable", "amplitude_poles", "transfer_poles"]
 
 TWO_PI = 2.0 * math.pi
 #: Zeros farther than this many cells from the real axis are left to the quadrature (smooth enough there).
@@ -224,30 +224,41 @@ class PoleTable:
         hi = np.where(side < 0, np.minimum(hi, bb[row]), hi)
         self.lo, self.hi = lo, hi
         self.log = np.log(hi - p) - np.log(lo - p)  # int_lo^hi d beta / (beta - p), p off the axis
-        ncell = self.ncell
-        order = np.lexsort((c, row))
-        counts = np.zeros((n_rows, ncell.max() + 2), dtype=int)
-        np.add.at(counts, (row, c), 1)
-        self.slots = max(1, int(counts.max()))
-        table = np.full((n_rows, ncell.max() + 2, self.slots), -1, dtype=int)
-        r_o, c_o = row[order], c[order]
-        first = np.r_[True, (r_o[1:] != r_o[:-1]) | (c_o[1:] != c_o[:-1])]
-        start = np.maximum.accumulate(np.where(first, np.arange(r_o.size), 0))
-        table[r_o, c_o, np.arange(r_o.size) - start] = order
-        self.table = table
+        # the table: for each row and cell, the zeros whose window covers it (each zero in two cells)
+        wr = np.concatenate([row, row])
+        wc = np.concatenate([np.maximum(c0, 0), np.minimum(c0 + 1, self.ncell[row] - 1)])
+        wz = np.concatenate([np.arange(row.size)] * 2)
+        uniq = np.unique(np.stack([wr, wc, wz]), axis=1) if row.size else np.zeros((3, 0), dtype=int)
+        wr, wc, wz = uniq
+        first = np.r_[True, (wr[1:] != wr[:-1]) | (wc[1:] != wc[:-1])] if wr.size else np.zeros(0, bool)
+        start = np.maximum.accumulate(np.where(first, np.arange(wr.size), 0))
+        slot = np.arange(wr.size) - start
+        self.slots = int(slot.max()) + 1 if wr.size else 1
+        self.table = np.full((n_rows, self.ncell.max(), self.slots), -1, dtype=int)
+        self.table[wr, wc, slot] = wz
 
     def _cell(self, row, x):
         c = np.floor((x + self.B[row]) / self.cell[row]).astype(int)
         return np.clip(c, 0, self.ncell[row] - 1)
 
     def members(self, row, beta):
-        """The zeros whose window may hold points ``beta`` of rows ``row`` (n,): indices (n, slots), -1 for none."""
-        c = self._cell(row, beta)
-        idx = []
-        for off in (-1, 0, 1):
-            cc = np.clip(c + off, 0, self.table.shape[1] - 1)
-            idx.append(np.where(((c + off) >= 0)[:, None], self.table[row, cc], -1))
-        return np.concatenate(idx, axis=1)
+        """The zeros whose window holds points ``beta`` of rows ``row`` (n,): indices (n, slots), -1 for none."""
+        idx = self.table[row, self._cell(row, beta)]
+        safe = np.where(idx >= 0, idx, 0)
+        b = beta[:, None]
+        return np.where((idx >= 0) & (b >= self.lo[safe]) & (b <= self.hi[safe]), idx, -1)
+
+    def _panels(self, row, beta):
+        """Points in groups of 15 per panel (one row, one cell, one side of ``beta_b``): lookup once per panel."""
+        n = beta.size
+        m = 15 if n % 15 == 0 and np.all(row.reshape(-1, 15) == row.reshape(-1, 15)[:, :1]) else 1
+        x = beta.reshape(-1, m)
+        idx = self.members(row.reshape(-1, m)[:, 0], x[:, m // 2])  # (panels, slots)
+        idx = idx[:, (idx >= 0).any(axis=0)]
+        safe = np.where(idx >= 0, idx, 0)
+        with np.errstate(all="ignore"):
+            inv = np.where((idx >= 0)[:, None, :], 1.0 / (x[:, :, None] - self.p[safe][:, None, :]), 0.0)
+        return idx, safe, inv  # inv: (panels, m, slots)
 
     def subtract(self, row, beta, f):
         """``f - sum R / (beta - p)`` over the zeros whose window holds each point: f (n, n_out).
@@ -255,19 +266,33 @@ class PoleTable:
         The points come in groups of 15 of one row and one panel (:func:`symbogie.numeric.quadrature.integrate_rows`;
         a panel lies in one cell on one side of ``beta_b``), so the zeros are looked up once per panel.
         """
-        n = beta.size
-        if n == 0 or self.p.size == 0:
+        if beta.size == 0 or self.p.size == 0:
             return f
-        m = 15 if n % 15 == 0 and np.all(row.reshape(-1, 15) == row.reshape(-1, 15)[:, :1]) else 1
-        rows, x = row.reshape(-1, m)[:, 0], beta.reshape(-1, m)
-        idx = self.members(rows, x[:, m // 2])  # (panels, slots)
-        idx = idx[:, (idx >= 0).any(axis=0)]
-        safe = np.where(idx >= 0, idx, 0)
-        xs = x[:, :, None]
-        inside = (idx[:, None, :] >= 0) & (xs >= self.lo[safe][:, None, :]) & (xs <= self.hi[safe][:, None, :])
-        inv = np.where(inside, 1.0 / (xs - self.p[safe][:, None, :]), 0.0)  # (panels, m, slots)
-        sub = np.einsum("pjs,pso->pjo", inv, self.residue[safe])
-        return f - sub.reshape(f.shape)
+        idx, safe, inv = self._panels(row, beta)
+        return f - np.matmul(inv, self.residue[safe]).reshape(f.shape)
+
+    def window_sums(self, row, beta, weight) -> np.ndarray:
+        """Per zero, ``sum w / (beta - p)`` over the quadrature's nodes in its window minus its exact integral.
+
+        ``- sum_p R_p c_p`` corrects any integral of the nodes' values to the integral with the zeros
+        subtracted and added back (docs/periodic.md, :eq:`eq-pole-subtraction`).
+
+        Parameters
+        ----------
+        row, beta, weight : ndarray, shape (n,)
+            The nodes (in groups of 15 per panel, as :meth:`symbogie.numeric.quadrature.Quadrature.nodes`).
+
+        Returns
+        -------
+        complex ndarray, shape (m,)
+        """
+        c = -self.log.copy()
+        if self.p.size == 0:
+            return c
+        idx, safe, inv = self._panels(row, beta)
+        term = inv * weight.reshape(inv.shape[:2])[:, :, None]
+        np.add.at(c, safe.ravel(), term.sum(axis=1).ravel() * (idx >= 0).ravel())
+        return c
 
     def added(self, n_rows: int) -> np.ndarray:
         """``sum R log((hi - p)/(lo - p))`` per row: the subtracted terms' exact integrals, (n_rows, n_out)."""
@@ -306,3 +331,45 @@ def amplitude_poles(track: Track, W, V: float, B, cell, shifts) -> PoleTable:
     g0 = ghat_at(N, D, p[:, None])
     res = -g0 * g / (TWO_PI * d * dZ[:, None])
     return PoleTable(row, p, side, res, B, cell, -W / V)
+
+
+def transfer_poles(track: Track, W, V: float, B, cell, shifts, s_max: float) -> PoleTable:
+    """The zeros of ``Z`` with the residues of :func:`symbogie.numeric.moving.transfer_harmonics`' indicator outputs.
+
+    The indicators are ``E_k``, ``(K_s/d) psi ghat_0 ghat_k`` (``k != 0``) and both times
+    ``exp(-i beta_k s_max)``, over ``2 pi``; at a zero their residues are ``-ghat_k^2 / (2 pi d Z')`` and
+    ``ghat_0 ghat_k / (2 pi d Z')`` (docs/periodic.md, :eq:`eq-harmonic-matrix`). The table also keeps
+    ``ghat_k(p)`` (``.g``) and ``1 / (2 pi d Z'(p))`` (``.scale``) for the transfer matrices' corrections.
+
+    Parameters
+    ----------
+    track : Track
+        On discrete supports.
+    W : ndarray, shape (n,)
+        Output base frequencies [rad/s].
+    V : float
+        Speed [m/s], > 0.
+    B, cell : ndarray, shape (n,)
+        The quadrature's range and initial cell width [1/m].
+    shifts : ndarray of int, shape (J,)
+        The harmonics ``k``.
+    s_max : float
+        The indicators' receiver offset [m].
+
+    Returns
+    -------
+    PoleTable
+    """
+    d = float(track.spacing)
+    shifts = np.asarray(shifts)
+    row, p, side, dZ, N, D = line_zeros(track, W, V, B, cell)
+    g = ghat_at(N, D, p[:, None] - TWO_PI * shifts[None, :] / d)
+    g0 = g[:, np.flatnonzero(shifts == 0)]
+    scale = 1.0 / (TWO_PI * d * dZ)
+    diag = -g * g * scale[:, None]
+    off = (g0 * g * scale[:, None])[:, shifts != 0]
+    phase = np.exp(-1j * (p[:, None] - TWO_PI * shifts[None, :] / d) * s_max)
+    res = np.concatenate([diag, off, diag * phase, off * phase[:, shifts != 0]], axis=1)
+    table = PoleTable(row, p, side, res, B, cell, -W / V)
+    table.g, table.scale = g, scale
+    return table
