@@ -24,7 +24,7 @@ from ...model.validate import check_real
 from ...model.vehicle import Model, check_model
 from ...numeric.moving import transfer_harmonics
 from ...numeric.vehicle import wheel_receptance
-from .moving import DEFAULT_RTOL, MAX_HARMONICS, check_harmonics, check_rtol, check_speed_on_sleepers
+from .moving import DEFAULT_RTOL, MAX_HARMONICS, check_harmonics, check_method, check_rtol, check_speed_on_sleepers
 from .results import PeriodicFRF, Sidebands, SleeperPassing
 from .stationary import check_frequencies, discrete_track
 
@@ -48,7 +48,7 @@ def _model(model) -> Model:
     return model
 
 
-def track_blocks(model: Model, W, H: int, x0: float, rtol: float, slopes: bool = False):
+def track_blocks(model: Model, W, H: int, x0: float, rtol: float, slopes: bool = False, method: str = "poles"):
     """The track's harmonic receptance matrix ``A`` of the wheels at frequencies ``W`` (docs/periodic.md,
     :eq:`eq-harmonic-balance`).
 
@@ -66,6 +66,9 @@ def track_blocks(model: Model, W, H: int, x0: float, rtol: float, slopes: bool =
         Tolerance of the integrals.
     slopes : bool, optional
         Also the matrix of the rail's slope under the wheels. Default False.
+    method : str, optional
+        ``'poles'`` (default) or ``'quadrature'``: how the wavenumber integrals are computed
+        (:func:`symbogie.numeric.moving.transfer_harmonics`).
 
     Returns
     -------
@@ -83,7 +86,7 @@ def track_blocks(model: Model, W, H: int, x0: float, rtol: float, slopes: bool =
     s = a[None, :] - a[:, None]  # receiver i ahead of source j by a_j - a_i
     uniq, inv = np.unique(np.round(s, 12), return_inverse=True)
     inv = inv.reshape(nw, nw)
-    out = transfer_harmonics(track, W, V, H, uniq, rtol, slopes=slopes)
+    out = transfer_harmonics(track, W, V, H, uniq, rtol, slopes=slopes, method=method)
     k = np.arange(-H, H + 1)
     mats = []
     for D, G in (("D", "Gamma"), ("dD", "dGamma")) if slopes else (("D", "Gamma"),):
@@ -137,7 +140,7 @@ def _truncated(H: int, Hs: int, nw: int) -> np.ndarray:
 
 
 def frf(model, frequency_hz, load_position=0.0, *, harmonics=None, rtol=DEFAULT_RTOL,
-        guard_harmonics=GUARD_HARMONICS) -> PeriodicFRF:
+        guard_harmonics=GUARD_HARMONICS, method="poles") -> PeriodicFRF:
     """Wheel/rail response to harmonic roughness on discrete supports, by harmonic balance (docs/periodic.md,
     :eq:`eq-harmonic-balance`).
 
@@ -164,6 +167,9 @@ def frf(model, frequency_hz, load_position=0.0, *, harmonics=None, rtol=DEFAULT_
     guard_harmonics : int, optional
         Harmonics solved beyond ``H`` and dropped (0 to ``MAX_HARMONICS``). Default ``GUARD_HARMONICS``;
         0 shows the bare truncation's convergence.
+    method : str, optional
+        ``'poles'`` (default): the Floquet zeros subtracted in the wavenumber integrals;
+        ``'quadrature'``: the plain adaptive quadrature (slower; the reference). docs/periodic.md, numerics.
 
     Returns
     -------
@@ -175,7 +181,7 @@ def frf(model, frequency_hz, load_position=0.0, *, harmonics=None, rtol=DEFAULT_
     ------
     ValueError
         For a continuous track, ``V <= 0`` or beyond the speed limit, or a bad frequency, load position,
-        number of harmonics or tolerance.
+        number of harmonics, tolerance or method.
     """
     model = _model(model)
     V = check_speed_on_sleepers("vehicle.speed", model.speed, model.track)
@@ -186,14 +192,15 @@ def frf(model, frequency_hz, load_position=0.0, *, harmonics=None, rtol=DEFAULT_
     H = 3 if harmonics is None else check_harmonics("harmonics", harmonics, minimum=1)
     rt = check_rtol("rtol", rtol)
     G = check_harmonics("guard_harmonics", guard_harmonics)
+    how = check_method("method", method)
     while True:
-        result, change = _frf_at(model, f, x0, H + G, rt, report=H)
+        result, change = _frf_at(model, f, x0, H + G, rt, report=H, method=how)
         if harmonics is not None or change <= HB_TOL or H >= MAX_HARMONICS:
             return result
         H = min(MAX_HARMONICS, H + 2)
 
 
-def _frf_at(model: Model, f, x0, H, rtol, report=None):
+def _frf_at(model: Model, f, x0, H, rtol, report=None, method="poles"):
     """The harmonic balance truncated at ``H``; the result keeps the harmonics ``-report..report``."""
     W = TWO_PI * f
     nw, J = model.vehicle.n_wheels, 2 * H + 1
@@ -208,7 +215,7 @@ def _frf_at(model: Model, f, x0, H, rtol, report=None):
     change = 0.0
     if moving.any():
         Wm = W[moving]
-        A, _, _ = track_blocks(model, Wm, H, x0, rtol)
+        A, _, _ = track_blocks(model, Wm, H, x0, rtol, method=method)
         rhs = np.zeros((Wm.size, nw * J), dtype=complex)
         rhs[:, np.arange(nw) * J + H] = -r0[moving]
         k = np.tile(np.arange(-H, H + 1), nw)
@@ -248,7 +255,7 @@ def _solve_sub(model, W, H, A, rhs, active, sub):
 
 
 def sleeper_passing(model, harmonics=3, load_position=0.0, *, rtol=DEFAULT_RTOL,
-                    guard_harmonics=GUARD_HARMONICS) -> SleeperPassing:
+                    guard_harmonics=GUARD_HARMONICS, method="poles") -> SleeperPassing:
     """The steady state of a vehicle under its static loads on a smooth rail over discrete supports.
 
     Passing a support every ``d / V`` seconds, the wheels see a stiffness periodic in time: even on a
@@ -269,6 +276,9 @@ def sleeper_passing(model, harmonics=3, load_position=0.0, *, rtol=DEFAULT_RTOL,
     guard_harmonics : int, optional
         Harmonics solved beyond ``H`` (0 to ``MAX_HARMONICS``), left out of the reported harmonics but
         kept in the bay's deflection and the mean power. Default ``GUARD_HARMONICS``.
+    method : str, optional
+        ``'poles'`` (default): the Floquet zeros subtracted in the wavenumber integrals;
+        ``'quadrature'``: the plain adaptive quadrature (slower; the reference). docs/periodic.md, numerics.
 
     Returns
     -------
@@ -283,7 +293,7 @@ def sleeper_passing(model, harmonics=3, load_position=0.0, *, rtol=DEFAULT_RTOL,
     ------
     ValueError
         For a continuous track, ``V <= 0`` or beyond the speed limit, a bad number of harmonics, load
-        position or tolerance.
+        position, tolerance or method.
     """
     model = _model(model)
     V = check_speed_on_sleepers("vehicle.speed", model.speed, model.track)
@@ -293,10 +303,11 @@ def sleeper_passing(model, harmonics=3, load_position=0.0, *, rtol=DEFAULT_RTOL,
     x0 = check_real("load_position", load_position)
     rt = check_rtol("rtol", rtol)
     G = check_harmonics("guard_harmonics", guard_harmonics)
+    how = check_method("method", method)
     H = report + G
     nw, J = model.vehicle.n_wheels, 2 * H + 1
     W = np.zeros(1)
-    A, dA, _ = track_blocks(model, W, H, x0, rt, slopes=True)
+    A, dA, _ = track_blocks(model, W, H, x0, rt, slopes=True, method=how)
     Q0 = np.asarray(model.vehicle.loads, dtype=float)
     static = np.arange(nw) * J + H
     P = np.zeros((1, nw * J), dtype=complex)

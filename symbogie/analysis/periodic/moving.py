@@ -18,8 +18,8 @@ from ...numeric.moving import moving_harmonics
 from .results import MovingReceptance
 from .stationary import check_frequencies, discrete_track
 
-__all__ = ["moving_receptance", "check_harmonics", "check_rtol", "check_speed_on_sleepers", "MAX_HARMONICS",
-           "DEFAULT_RTOL"]
+__all__ = ["moving_receptance", "check_harmonics", "check_rtol", "check_method", "check_speed_on_sleepers",
+           "MAX_HARMONICS", "DEFAULT_RTOL", "METHODS"]
 
 TWO_PI = 2.0 * math.pi
 #: Most sleeper-passing harmonics ``H`` (``n = -H..H``) a computation accepts: the harmonics fall by
@@ -27,6 +27,8 @@ TWO_PI = 2.0 * math.pi
 MAX_HARMONICS = 16
 #: Default tolerance of the wavenumber integrals, relative to ``|G(x0, x0)|`` at rest.
 DEFAULT_RTOL = 1e-6
+#: Methods of the wavenumber integrals: the Floquet zeros subtracted (default), or the plain adaptive quadrature.
+METHODS = ("poles", "quadrature")
 
 
 def check_harmonics(name: str, value, minimum: int = 0) -> int:
@@ -77,6 +79,25 @@ def check_rtol(name: str, value) -> float:
     return v
 
 
+def check_method(name: str, value) -> str:
+    """``value`` if it is one of ``METHODS``, else a ValueError naming ``name``.
+
+    Parameters
+    ----------
+    name : str
+        The field (``'method'``).
+    value : object
+        ``'poles'`` or ``'quadrature'`` (docs/periodic.md, numerics).
+
+    Returns
+    -------
+    str
+    """
+    if value not in METHODS:
+        raise ValueError(f"{name}: expected one of {', '.join(METHODS)}, got {value!r}")
+    return value
+
+
 def check_speed_on_sleepers(name: str, speed, track) -> float:
     """``V`` [m/s] for a track on discrete supports: finite, >= 0, within the smeared track's speed limit.
 
@@ -108,7 +129,7 @@ def check_speed_on_sleepers(name: str, speed, track) -> float:
 
 
 def moving_receptance(track, frequency_hz, speed, load_position=0.0, harmonics=3, *,
-                      rtol=DEFAULT_RTOL) -> MovingReceptance:
+                      rtol=DEFAULT_RTOL, method="poles") -> MovingReceptance:
     """The rail under a harmonic load moving over discrete supports: the amplitudes ``a_n`` [m/N].
 
     For a force ``F exp(i 2 pi f t)`` at ``x' = x0 + V t`` (``x0 = load_position`` from support 0 at
@@ -133,6 +154,10 @@ def moving_receptance(track, frequency_hz, speed, load_position=0.0, harmonics=3
     rtol : float, optional
         Tolerance of the wavenumber integrals relative to ``|G(x0, x0)|`` at rest, in
         ``[1e-12, 1e-2]``. Default ``DEFAULT_RTOL``.
+    method : str, optional
+        ``'poles'`` (default): the Floquet zeros near the real axis subtracted in closed form, the
+        rest by adaptive quadrature; ``'quadrature'``: the adaptive quadrature alone (slower; the
+        independent reference). Both meet ``rtol`` (docs/periodic.md, numerics).
 
     Returns
     -------
@@ -142,8 +167,8 @@ def moving_receptance(track, frequency_hz, speed, load_position=0.0, harmonics=3
     Raises
     ------
     ValueError
-        For a continuous track, a bad frequency, speed, load position, number of harmonics or
-        tolerance, naming the field.
+        For a continuous track, a bad frequency, speed, load position, number of harmonics,
+        tolerance or method, naming the field.
     """
     tr = discrete_track(track)
     V = check_speed_on_sleepers("speed", speed, tr)
@@ -151,12 +176,13 @@ def moving_receptance(track, frequency_hz, speed, load_position=0.0, harmonics=3
     x0 = check_real("load_position", load_position)
     H = check_harmonics("harmonics", harmonics)
     rt = check_rtol("rtol", rtol)
+    how = check_method("method", method)
     n = np.arange(-H, H + 1)
     if V == 0.0:
         amp = np.zeros((f.size, n.size), dtype=complex)
         amp[:, H] = lattice.stationary_receptance(tr, TWO_PI * f, np.array([x0]), x0)[:, 0]
         err = np.zeros(f.size)
     else:
-        amp, err = moving_harmonics(tr, TWO_PI * f, V, x0, H, rt)
+        amp, err = moving_harmonics(tr, TWO_PI * f, V, x0, H, rt, method=how)
     return MovingReceptance(frequency_hz=f, harmonics=n, amplitude=amp, speed=V, load_position=x0,
                             spacing=float(tr.spacing), error=err)
