@@ -137,7 +137,7 @@ def _secant(fun, x1, step):
         x0[live], f0[live], x1[live] = x1[live], f1[live], x2
         f1[live] = fun(x2, live)
         with np.errstate(all="ignore"):
-            live = live[~(np.abs(x2 - x0[live]) <= 1e-13 * np.abs(x2))]
+            live = live[~(np.abs(x2 - x0[live]) <= 1e-9 * np.abs(x2.imag) + 1e-14 * np.abs(x2))]
         if live.size == 0:
             break
     return x1
