@@ -65,7 +65,7 @@ def line_denominator(track: Track, W, V: float, beta, side) -> tuple:
     Z : complex ndarray, shape (n,)
         [m/N].
     N, D : complex ndarray
-        The rail's polynomials in ``s = k^2`` at ``omega`` (:eq:`eq-ghat`), for :func:`ghat_at`.
+        The rail's polynomials in ``s = k^2`` at ``omega`` (docs/periodic.md, :eq:`eq-ghat`), for :func:`ghat_at`.
     """
     r = track.rail
     d = float(track.spacing)
@@ -91,7 +91,20 @@ def _denominator(track, om, beta, args, d):
 
 
 def ghat_at(N, D, k) -> np.ndarray:
-    """``N(k^2) / D(k^2)`` for coefficients (deg + 1, n) and wavenumbers ``k`` (n, J)."""
+    """The free rail's ``ghat = N(k^2) / D(k^2)`` at complex wavenumbers (docs/periodic.md, :eq:`eq-ghat`).
+
+    Parameters
+    ----------
+    N, D : complex ndarray, shapes (deg N + 1, n), (deg D + 1, n)
+        The rail's polynomials in ``s = k^2`` at ``n`` frequencies (descending powers).
+    k : complex ndarray, shape (n, J)
+        Wavenumbers [1/m], ``J`` per frequency.
+
+    Returns
+    -------
+    complex ndarray, shape (n, J)
+        [m^2/N].
+    """
     s2 = k * k
     return lattice.polyval(N[:, :, None], s2) / lattice.polyval(D[:, :, None], s2)
 
@@ -242,7 +255,20 @@ class PoleTable:
         return np.clip(c, 0, self.ncell[row] - 1)
 
     def members(self, row, beta):
-        """The zeros whose window holds points ``beta`` of rows ``row`` (n,): indices (n, slots), -1 for none."""
+        """The zeros whose window holds each point (docs/periodic.md, :eq:`eq-pole-subtraction`).
+
+        Parameters
+        ----------
+        row : ndarray of int, shape (n,)
+            The points' rows.
+        beta : ndarray, shape (n,)
+            The points [1/m].
+
+        Returns
+        -------
+        ndarray of int, shape (n, slots)
+            Indices of the zeros, -1 for none.
+        """
         idx = self.table[row, self._cell(row, beta)]
         safe = np.where(idx >= 0, idx, 0)
         b = beta[:, None]
@@ -261,10 +287,24 @@ class PoleTable:
         return idx, safe, inv  # inv: (panels, m, slots)
 
     def subtract(self, row, beta, f):
-        """``f - sum R / (beta - p)`` over the zeros whose window holds each point: f (n, n_out).
+        """``f - sum R / (beta - p)`` over the zeros whose window holds each point (docs/periodic.md,
+        :eq:`eq-pole-subtraction`).
 
-        The points come in groups of 15 of one row and one panel (:func:`symbogie.numeric.quadrature.integrate_rows`;
-        a panel lies in one cell on one side of ``beta_b``), so the zeros are looked up once per panel.
+        Points in groups of 15 of one row and one panel (:func:`symbogie.numeric.quadrature.integrate_rows`;
+        a panel lies in one cell on one side of ``beta_b``) have their zeros looked up once per panel.
+
+        Parameters
+        ----------
+        row : ndarray of int, shape (n,)
+            The points' rows.
+        beta : ndarray, shape (n,)
+            The points [1/m].
+        f : complex ndarray, shape (n, n_out)
+            The integrand's outputs there.
+
+        Returns
+        -------
+        complex ndarray, shape (n, n_out)
         """
         if beta.size == 0 or self.p.size == 0:
             return f
@@ -295,7 +335,18 @@ class PoleTable:
         return c
 
     def added(self, n_rows: int) -> np.ndarray:
-        """``sum R log((hi - p)/(lo - p))`` per row: the subtracted terms' exact integrals, (n_rows, n_out)."""
+        """``sum R log((hi - p)/(lo - p))`` per row: the subtracted terms' exact integrals (docs/periodic.md,
+        :eq:`eq-pole-subtraction`).
+
+        Parameters
+        ----------
+        n_rows : int
+            Number of rows.
+
+        Returns
+        -------
+        complex ndarray, shape (n_rows, n_out)
+        """
         out = np.zeros((n_rows, self.residue.shape[1]), dtype=complex)
         np.add.at(out, self.row, self.residue * self.log[:, None])
         return out
