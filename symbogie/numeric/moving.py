@@ -17,7 +17,9 @@ in ``beta`` at fixed ``omega``, so every entry of the harmonic-balance matrix at
 with ``beta_k = beta - 2 pi k / d``, ``ghat_k = ghat(beta_k, omega)``, ``psi = 1 / (1 + K_s S)`` and
 ``S'_k = S - ghat_k / d`` (the free rail's own term and its support correction combined: finite where
 ``ghat_k`` has a pole). The integrals run over ``|beta| <= B`` by adaptive Gauss-Kronrod
-quadrature (:mod:`symbogie.numeric.quadrature`); beyond, the free term ``ghat_k`` is integrated in
+quadrature (:mod:`symbogie.numeric.quadrature`), by default (``method='poles'``) with the Floquet zeros
+near the axis subtracted and added back in closed form (:mod:`symbogie.numeric.moving_poles`,
+docs/periodic.md, :eq:`eq-pole-subtraction`); beyond, the free term ``ghat_k`` is integrated in
 closed form (partial fractions on the line ``omega = W + V beta``, logarithms for ``s = 0`` and
 exponential integrals otherwise) and the support correction, which decays like ``K_s ghat^2``, is
 estimated and kept below the tolerance by the choice of ``B``.
