@@ -8,6 +8,7 @@ half-power half-width ``g``).
 """
 
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -525,6 +526,39 @@ def test_the_first_update_refines_the_shipped_poles_instead_of_searching(monkeyp
     monkeypatch.undo()
     assert w.update(w.State(damping_scale=0.5)).how == "fresh"  # far from State(): a search
     assert w.update(w.State(n_wheels=2, spacings=(2.1,))).how == "fresh"
+
+
+@pytest.mark.parametrize("band", w.SHIPPED_BANDS_HZ, ids=lambda b: f"{b[0]:g}-{b[1]:g}Hz")
+@pytest.mark.parametrize("spec", list(w.SHIPPED_POLES_HZ), ids=str)
+def test_shipped_poles_of_every_set_equal_a_fresh_search(spec, band):
+    from symbogie.analysis.pole_search import coupled_poles
+
+    assert spec in w.parameter_sets().values()
+    state = w.State(parameter_set=spec, fmin=band[0], fmax=band[1])
+    fresh = np.sort_complex(coupled_poles(state.model(), state.fmin, state.fmax))
+    shipped = np.sort_complex(np.array(w.SHIPPED_POLES_HZ[spec]))
+    assert fresh.shape == shipped.shape  # all the poles of the band, none more
+    np.testing.assert_allclose(shipped, fresh, rtol=0, atol=1e-7)
+
+
+def test_a_candidate_set_starts_from_its_shipped_poles(monkeypatch):
+    """Notebook 03's comparison of the sets (20-110 Hz, 1000 frequencies) refines instead of searching."""
+    from symbogie.analysis.pole_search import coupled_poles
+
+    spec = list(w.parameter_sets().values())[2]
+    state = w.State(parameter_set=spec, fmin=20.0, fmax=110.0, n_freq=1000)
+    reference = np.sort_complex(coupled_poles(state.model(), state.fmin, state.fmax))
+
+    def no_search(*a, **k):
+        raise AssertionError("searched")
+
+    monkeypatch.setattr(widget_state, "coupled_poles", no_search)
+    d = w.update(state)
+    assert d.how == "refined"
+    np.testing.assert_allclose(d.poles_hz, reference, rtol=0, atol=1e-7)
+    monkeypatch.undo()
+    assert w.update(replace(state, fmin=30.0)).how == "fresh"  # a band without shipped poles: a search
+    assert w.update(replace(state, damping_scale=0.5)).how == "fresh"
 
 
 def test_make_app_starts_from_the_shipped_poles():

@@ -14,6 +14,7 @@ Everything a callback does is a plain function with a unit test, in four modules
   ``p`` in [0, 1] to damping scale in [0, 2], logarithmic near 0), :func:`parameter_sets`
   (the printed set and the audit's candidates, shipped as data in :data:`AUDIT_CANDIDATES`;
   a test checks them against a fresh audit), :data:`INITIAL_POLES_HZ` and
+  :data:`SHIPPED_POLES_HZ` (the first poles of every set, refined instead of searched) and
   :func:`build_model` (a :class:`~symbogie.model.Model` from the widget values);
 * :mod:`~symbogie.app.widgets.state` -- :class:`State` (the widget values),
   :func:`update` (FRFs at ``n_freq`` frequencies and the poles, as :class:`PlotData`),
@@ -45,6 +46,8 @@ from .sets import (
     INITIAL_POLES_HZ,
     MAX_SCALE,
     QUANTITIES,
+    SHIPPED_BANDS_HZ,
+    SHIPPED_POLES_HZ,
     base_model,
     build_model,
     candidate_label,
@@ -62,6 +65,8 @@ __all__ = [
     "QUANTITIES",
     "AUDIT_CANDIDATES",
     "INITIAL_POLES_HZ",
+    "SHIPPED_BANDS_HZ",
+    "SHIPPED_POLES_HZ",
     "State",
     "PlotData",
     "Throttle",

@@ -5,7 +5,7 @@
 * :func:`parameter_sets` -- the printed set and the audit's candidates, shipped as
   data (:data:`AUDIT_CANDIDATES`, a test checks them against a fresh audit);
 * :data:`INITIAL_POLES_HZ` -- the poles of the page's first figure, shipped so that it opens
-  without a pole search;
+  without a pole search, and :data:`SHIPPED_POLES_HZ` -- those of every parameter set;
 * :func:`build_model` -- a :class:`~symbogie.model.Model` from the widget values.
 """
 
@@ -30,6 +30,8 @@ __all__ = [
     "PRINTED",
     "AUDIT_CANDIDATES",
     "INITIAL_POLES_HZ",
+    "SHIPPED_BANDS_HZ",
+    "SHIPPED_POLES_HZ",
     "damping_slider_to_scale",
     "scale_to_damping_slider",
     "candidate_label",
@@ -148,6 +150,29 @@ INITIAL_POLES_HZ = (
     70.08367765042524 + 2.4372015864068977j,
     71.64881319350563 + 2.4396129758119725j,
 )
+
+#: Bands [Hz] ``(fmin, fmax)`` for which :data:`SHIPPED_POLES_HZ` holds all the poles: the app's
+#: (40-110 Hz) and notebook 03's comparison of the parameter sets (20-110 Hz).
+SHIPPED_BANDS_HZ = ((40.0, 110.0), (20.0, 110.0))
+
+#: Poles [Hz] of every parameter set of :func:`parameter_sets` at the first widget values (nominal
+#: damping, 60 m/s, three wheels, spacings 2.10 and 2.25 m), spec -> poles, all of them in each band of
+#: :data:`SHIPPED_BANDS_HZ`: :func:`update` refines them by Newton on the model instead of searching
+#: the complex plane (0.1-0.7 s a set), for the first figure and when the dropdown changes the set;
+#: ``tests/app/test_widgets.py`` checks them against a fresh search in every band.
+SHIPPED_POLES_HZ = {
+    PRINTED: INITIAL_POLES_HZ,
+    (AUDIT_CANDIDATES[0]["parameter"], AUDIT_CANDIDATES[0]["value"]): (
+        43.098039648160686 + 0.9442397649889854j,
+        44.068265538796794 + 0.938275790169267j,
+        45.04701968221277 + 0.9342680143017587j,
+    ),
+    (AUDIT_CANDIDATES[1]["parameter"], AUDIT_CANDIDATES[1]["value"]): (
+        43.922554571144836 + 6.0743422611335225j,
+        44.11030479681371 + 5.201990131123119j,
+        44.73721258697752 + 6.05522039072982j,
+    ),
+}
 
 
 def candidate_label(candidate: dict, track=None) -> str:

@@ -30,7 +30,7 @@ from ...model.validate import InputTypeError, check_type
 from ...model.validate import check_real as _real
 from ...model.vehicle import Model
 from ...numeric.parallel import blas_single_thread
-from .sets import INITIAL_POLES_HZ, PRINTED, QUANTITIES, build_model
+from .sets import PRINTED, QUANTITIES, SHIPPED_BANDS_HZ, SHIPPED_POLES_HZ, build_model
 
 __all__ = ["State", "PlotData", "check_state", "fresh_poles", "track_poles", "jump_poles", "update"]
 
@@ -291,7 +291,8 @@ class PlotData:
         Eigenvectors of ``A`` at the poles (where the next update starts from).
     how : str
         ``'fresh'`` (a search), ``'followed'`` (from the previous update), ``'reused'`` or
-        ``'refined'`` (:data:`INITIAL_POLES_HZ`, refined by Newton: the first figure of the page).
+        ``'refined'`` (:data:`SHIPPED_POLES_HZ`, refined by Newton: the first figure of the page or
+        of a parameter set).
     note : str
         Warnings of the pole search, if any.
     """
@@ -368,14 +369,18 @@ def _state_path(a: State, b: State):
 
 
 def _shipped_poles(state: State):
-    """:data:`INITIAL_POLES_HZ` followed from ``State()`` to ``state`` (a slider move away at most), or None.
+    """:data:`SHIPPED_POLES_HZ` of the state's set followed to ``state`` (a slider move away at most), or None.
 
-    Only for the printed set with the default wheels and band, within 10 % of the default
-    damping and speed and 0.1 m of the default spacings (the app's first state, whose
-    damping the slider's step rounds): as close as one slider move, so that the same
-    checks as for a move apply.
+    Only for a parameter set of :func:`parameter_sets` with the default wheels, in a band of
+    :data:`SHIPPED_BANDS_HZ`, within 10 % of the default damping and speed and 0.1 m of the
+    default spacings (the app's first state, whose damping the slider's step rounds): as
+    close as one slider move, so that the same checks as for a move apply.
     """
-    start = State()
+    spec = state.parameter_set
+    shipped = SHIPPED_POLES_HZ.get(spec) if isinstance(spec, (str, tuple)) else None
+    if shipped is None or (state.fmin, state.fmax) not in SHIPPED_BANDS_HZ:
+        return None
+    start = replace(State(), parameter_set=spec, fmin=state.fmin, fmax=state.fmax)
     near = (
         _followable(start, state)
         and abs(state.damping_scale - start.damping_scale) <= 0.1 * start.damping_scale
@@ -385,7 +390,7 @@ def _shipped_poles(state: State):
     if not near:
         return None
     try:
-        p, x = follow_poles(_state_path(start, state), INITIAL_POLES_HZ, max_depth=3)
+        p, x = follow_poles(_state_path(start, state), shipped, max_depth=3)
     except RuntimeError:
         return None
     return (p, x) if np.all((p.real >= state.fmin) & (p.real <= state.fmax)) else None
@@ -432,7 +437,8 @@ def update(state: State, previous: PlotData | None = None, on_curves=None) -> Pl
         ``2**3`` sub-steps); otherwise, or if that fails or a pole leaves the band, they
         are searched afresh (:func:`fresh_poles`). When only the quantity changed its
         FRFs and poles are reused. Without ``previous``, the poles of ``State()`` start
-        from :data:`INITIAL_POLES_HZ` (Newton on the model) instead of a search.
+        from :data:`SHIPPED_POLES_HZ` (Newton on the model) instead of a search, and so do
+        those of each parameter set at its first widget values.
     on_curves : callable, optional
         Called as ``on_curves(state, frequency_hz, magnitude, ylabel, peaks_hz)`` (the fields
         of :class:`PlotData`) once the FRFs and their peaks are known, before the poles are
