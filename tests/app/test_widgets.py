@@ -556,6 +556,9 @@ def test_a_candidate_set_starts_from_its_shipped_poles(monkeypatch):
     d = w.update(state)
     assert d.how == "refined"
     np.testing.assert_allclose(d.poles_hz, reference, rtol=0, atol=1e-7)
+    chosen = w.update(w.State(parameter_set=spec), w.update(w.State()))  # the app's dropdown: another set
+    assert chosen.how == "refined"
+    np.testing.assert_allclose(chosen.poles_hz, reference, rtol=0, atol=1e-7)  # the same poles in 40-110 Hz
     monkeypatch.undo()
     assert w.update(replace(state, fmin=30.0)).how == "fresh"  # a band without shipped poles: a search
     assert w.update(replace(state, damping_scale=0.5)).how == "fresh"

@@ -409,17 +409,17 @@ def _followed(previous: PlotData, state: State, model: Model):
 
 
 def _poles(state: State, model: Model, previous: PlotData | None):
-    """(poles, modes, how, note): followed from ``previous`` where that is safe, else a fresh search."""
-    shipped = _shipped_poles(state) if previous is None else None
-    if shipped is not None:
-        order = np.argsort(shipped[0].real)
-        return shipped[0][order], shipped[1][order], "refined", ""
+    """(poles, modes, how, note): followed from ``previous`` where that is safe, else shipped, else a fresh search."""
     followable = previous is not None and previous.modes is not None and previous.poles_hz.size > 0
     if followable and _followable(previous.state, state):
         p = _followed(previous, state, model)
         if p is not None and np.all((p[0].real >= state.fmin) & (p[0].real <= state.fmax)):
             order = np.argsort(p[0].real)
             return p[0][order], p[1][order], "followed", ""
+    shipped = _shipped_poles(state)  # the first figure, or another parameter set chosen
+    if shipped is not None:
+        order = np.argsort(shipped[0].real)
+        return shipped[0][order], shipped[1][order], "refined", ""
     p, note = _quiet_poles(model, state.fmin, state.fmax)
     return p, pole_modes(model, p), "fresh", note
 
@@ -436,9 +436,9 @@ def update(state: State, previous: PlotData | None = None, on_curves=None) -> Pl
         are followed to the new values (:func:`symbogie.analysis.poles.follow_poles`, at most
         ``2**3`` sub-steps); otherwise, or if that fails or a pole leaves the band, they
         are searched afresh (:func:`fresh_poles`). When only the quantity changed its
-        FRFs and poles are reused. Without ``previous``, the poles of ``State()`` start
-        from :data:`SHIPPED_POLES_HZ` (Newton on the model) instead of a search, and so do
-        those of each parameter set at its first widget values.
+        FRFs and poles are reused. Poles that cannot be followed (no ``previous``, or
+        another parameter set) start from :data:`SHIPPED_POLES_HZ` (Newton on the model)
+        instead of a search where the set's first widget values are within a slider move.
     on_curves : callable, optional
         Called as ``on_curves(state, frequency_hz, magnitude, ylabel, peaks_hz)`` (the fields
         of :class:`PlotData`) once the FRFs and their peaks are known, before the poles are
