@@ -16,8 +16,8 @@ Front ends (``--frontend``, comma-separated, run interleaved):
 * ``voila``: Voila serves the notebook from its directory, so it reads ``notebooks/voila.json``
   (kernel messages polled in 1 s slices, tools/nbclient_slices.py); ``--config`` names the
   configurations (see ``CONFIGS``: ``shipped`` is voila.json as it is, ``progressive`` the
-  configuration before pre-heated kernels, ``plain`` Voila's defaults, ``refill1`` the shipped
-  pool refilled 1 s instead of 4 s after a request).
+  configuration before pre-heated kernels, ``plain`` Voila's defaults, ``refill4`` the shipped
+  pool refilled 4 s instead of 1 s after a request).
 * ``lab``: ``jupyter lab`` on a temporary copy of the notebook (JupyterLab saves the notebook
   it runs, the tree's copy stays stripped), opened as a student does: the notebook's URL,
   then "Run All Cells" from the command palette once its kernel is idle.
@@ -325,9 +325,9 @@ CONFIGS = {
     "progressive": ["--VoilaConfiguration.preheat_kernel=False", "--VoilaConfiguration.progressive_rendering=True"],
     # Voila's defaults (what `voila notebooks/03...` from another directory gives: no voila.json)
     "plain": ["--VoilaConfiguration.preheat_kernel=False", "--VoilaConfiguration.progressive_rendering=False"],
-    # the shipped pool refilled 1 s after a request (Voila's default fill_delay, voila.json's before:
-    # the refill then runs the notebook while the page loads)
-    "refill1": ["--VoilaKernelManager.fill_delay=1"],
+    # the shipped pool refilled 4 s after a request instead of Voila's 1 s (the refill's kernel
+    # then runs the notebook after the first page has loaded, not while it loads)
+    "refill4": ["--VoilaKernelManager.fill_delay=4"],
 }
 
 #: Text of notebook 03's last output: the moves start once the whole notebook has run.
