@@ -16,7 +16,8 @@ from .analysis import periodic as _periodic
 from .analysis.dispersion import dispersion as continuous_dispersion
 from .analysis.frf import frf as continuous_frf
 from .analysis.resonance import resonances as continuous_resonances
-from .model.track import CustomTrack, Track
+from .model.custom_track import CustomTrack
+from .model.track import Track
 from .model.validate import InputTypeError, check_real
 from .model.vehicle import Model
 from .numeric.receptance import as_positions

@@ -43,7 +43,8 @@ from dataclasses import dataclass, field, replace
 
 from .validate import InputTypeError, check_nonnegative, check_positive, check_real
 
-__all__ = ["Rail", "Spring", "Mass", "Track", "CustomTrack", "parameter_symbols", "split_signature", "getattr_path"]
+__all__ = ["Rail", "Spring", "Mass", "Track", "parameter_symbols", "split_signature", "getattr_path", "check_chain",
+           "check_discrete_chain"]
 
 
 RAIL_KINDS = ("euler-bernoulli", "timoshenko")
@@ -257,30 +258,11 @@ class Track:
     def __post_init__(self) -> None:
         if not isinstance(self.rail, Rail):
             raise InputTypeError(f"rail: expected a Rail, got {self.rail!r}")
-        try:
-            layers = tuple(self.support)
-        except TypeError:
-            raise InputTypeError(f"support: expected a sequence of layers, got {self.support!r}") from None
-        if not layers:
-            raise ValueError("support: at least one layer is required, got []")
-        for i, layer in enumerate(layers):
-            if not isinstance(layer, (Spring, Mass)):
-                raise InputTypeError(f"support[{i}]: expected a Spring or a Mass, got {layer!r}")
-            expected = Spring if i % 2 == 0 else Mass
-            if not isinstance(layer, expected):
-                raise ValueError(
-                    f"support[{i}].kind: expected {expected.kind!r} (layers alternate spring, mass, "
-                    f"spring, ... starting below the rail), got {layer.kind!r}"
-                )
-        if not isinstance(layers[-1], Spring):
-            raise ValueError(
-                f"support[{len(layers) - 1}].kind: the chain must end in a spring to rigid ground, "
-                f"got {layers[-1].kind!r}"
-            )
+        layers = check_chain(self.support)
         object.__setattr__(self, "support", layers)
         if self.spacing is not None:
             object.__setattr__(self, "spacing", check_positive("spacing", self.spacing))
-            _check_discrete_chain(layers, self.spacing)
+            check_discrete_chain(layers, self.spacing)
 
     # -- structure -----------------------------------------------------
     @property
@@ -333,7 +315,7 @@ class Track:
                 "(use smeared() first)"
             )
         d = check_positive("spacing", spacing)
-        _check_discrete_chain(self.support, d)
+        check_discrete_chain(self.support, d)
         return replace(self, support=_scaled_chain(self.support, d), spacing=d)
 
     @property
@@ -519,8 +501,62 @@ class Track:
         return cls(Rail(bending_stiffness, rail_mass), tuple(layers))
 
 
-def _check_discrete_chain(layers, spacing: float) -> None:
-    """ValueError if a layer of a discrete chain couples neighbouring points (a beam layer, Pasternak shear)."""
+def check_chain(support) -> tuple:
+    """The support layers as a tuple if they form a valid chain, else an error naming ``support[i]``.
+
+    Parameters
+    ----------
+    support : sequence of Spring or Mass
+        Layers from the rail downward: ``Spring``, ``Mass``, ``Spring``, ..., ending in a spring.
+
+    Returns
+    -------
+    tuple of Spring or Mass
+
+    Raises
+    ------
+    ValueError
+        For an empty chain, one that does not alternate or does not end in a spring
+        (:class:`~symbogie.model.validate.InputTypeError` for a layer of another type).
+    """
+    try:
+        layers = tuple(support)
+    except TypeError:
+        raise InputTypeError(f"support: expected a sequence of layers, got {support!r}") from None
+    if not layers:
+        raise ValueError("support: at least one layer is required, got []")
+    for i, layer in enumerate(layers):
+        if not isinstance(layer, (Spring, Mass)):
+            raise InputTypeError(f"support[{i}]: expected a Spring or a Mass, got {layer!r}")
+        expected = Spring if i % 2 == 0 else Mass
+        if not isinstance(layer, expected):
+            raise ValueError(
+                f"support[{i}].kind: expected {expected.kind!r} (layers alternate spring, mass, "
+                f"spring, ... starting below the rail), got {layer.kind!r}"
+            )
+    if not isinstance(layers[-1], Spring):
+        raise ValueError(
+            f"support[{len(layers) - 1}].kind: the chain must end in a spring to rigid ground, "
+            f"got {layers[-1].kind!r}"
+        )
+    return layers
+
+
+def check_discrete_chain(layers, spacing: float) -> None:
+    """ValueError if a layer of a discrete chain couples neighbouring points (a beam layer, Pasternak shear).
+
+    Parameters
+    ----------
+    layers : tuple of Spring or Mass
+        The chain (:func:`check_chain`).
+    spacing : float
+        ``d`` [m], for the message.
+
+    Raises
+    ------
+    ValueError
+        Naming ``support[i].shear_stiffness`` or ``support[i].bending_stiffness``.
+    """
     for i, layer in enumerate(layers):
         if isinstance(layer, Spring) and layer.shear_stiffness != 0.0:
             raise ValueError(
@@ -625,141 +661,3 @@ def parameter_symbols(signature: str) -> tuple[str, ...]:
             node += 1
             names += [f"m{node}"] + ([f"EI{node}"] if code == "MB" else [])
     return tuple(names)
-
-
-@dataclass(frozen=True)
-class CustomTrack:
-    """A track variant of the user's own, as data: what the numerics need of it.
-
-    Made by :func:`symbogie.symbolic.custom.custom_track` from fixed-frame
-    equations written in SymPy; it stands wherever a :class:`Track` does in
-    the receptance, the FRF, the dead-load deflection, the resonances and the
-    damping study. It holds no SymPy object: ``source`` is the SymPy ``srepr``
-    of the equations, so a new process regenerates the kernel if the cache
-    lacks it.
-
-    Parameters
-    ----------
-    name : str
-        A label for messages and plots.
-    signature : str
-        ``'U-<16 hex digits>'``, a hash of ``source``: the kernel key.
-    parameter_names : tuple of str
-        The physical parameters in kernel argument order.
-    values : tuple of float
-        Their values, SI units, finite.
-    damping_parameters : tuple of str
-        Names among ``parameter_names`` that :meth:`with_damping_scaled` scales.
-    source : str
-        ``srepr`` of the equations (see :mod:`symbogie.symbolic.custom`).
-    """
-
-    name: str
-    signature: str
-    parameter_names: tuple
-    values: tuple
-    damping_parameters: tuple = ()
-    source: str = ""
-
-    def __post_init__(self) -> None:
-        if not re.fullmatch(r"U-[0-9a-f]{16}", str(self.signature)):
-            raise ValueError(f"signature: expected 'U-' and 16 hex digits, got {self.signature!r}")
-        names = tuple(self.parameter_names)
-        values = tuple(check_real(f"parameters.{n}", v) for n, v in zip(names, self.values, strict=True))
-        for d in self.damping_parameters:
-            if d not in names:
-                raise ValueError(f"damping_parameters: {d!r} is not one of the parameters {list(names)}")
-        object.__setattr__(self, "parameter_names", names)
-        object.__setattr__(self, "values", values)
-        object.__setattr__(self, "damping_parameters", tuple(self.damping_parameters))
-
-    @property
-    def topology(self) -> str:
-        """The signature (a user's variant has no spring/mass chain)."""
-        return self.signature
-
-    @property
-    def is_variant(self) -> bool:
-        """Always True."""
-        return True
-
-    def parameter_symbols(self) -> tuple[str, ...]:
-        """The parameter names in kernel argument order."""
-        return self.parameter_names
-
-    def parameter_values(self) -> tuple[float, ...]:
-        """The parameter values in kernel argument order."""
-        return self.values
-
-    def parameter_fields(self) -> tuple[str, ...]:
-        """``parameters.<name>`` for each parameter."""
-        return tuple(f"parameters.{n}" for n in self.parameter_names)
-
-    def field_label(self, path: str) -> str:
-        """The parameter's name for ``parameters.<name>``.
-
-        Parameters
-        ----------
-        path : str
-            ``parameters.<name>``.
-
-        Returns
-        -------
-        str
-            ``<name>`` (the path itself if it is not of that form).
-        """
-        return path.split(".", 1)[1] if path.startswith("parameters.") else path
-
-    @property
-    def undamped(self) -> bool:
-        """True if every damping parameter is zero."""
-        return all(self.values[self.parameter_names.index(d)] == 0.0 for d in self.damping_parameters)
-
-    def with_values(self, **values) -> CustomTrack:
-        """A copy with some parameter values changed.
-
-        Parameters
-        ----------
-        **values : float
-            New values by parameter name (SI units).
-
-        Returns
-        -------
-        CustomTrack
-            The copy.
-
-        Raises
-        ------
-        ValueError
-            For an unknown parameter name or a non-finite value.
-        """
-        new = list(self.values)
-        for k, v in values.items():
-            if k not in self.parameter_names:
-                close = difflib.get_close_matches(k, self.parameter_names, n=1)
-                hint = f"; did you mean {close[0]!r}?" if close else ""
-                raise ValueError(f"parameters.{k}: not a parameter of {self.name!r}{hint}")
-            new[self.parameter_names.index(k)] = v
-        return replace(self, values=tuple(new))
-
-    def with_damping_scaled(self, factor: float) -> CustomTrack:
-        """A copy with every damping parameter multiplied by ``factor``.
-
-        Parameters
-        ----------
-        factor : float
-            Scale [-], finite and >= 0.
-
-        Returns
-        -------
-        CustomTrack
-            The scaled copy.
-
-        Raises
-        ------
-        ValueError
-            If ``factor`` is negative or not finite.
-        """
-        factor = check_nonnegative("damping_scale", factor)
-        return self.with_values(**{d: self.values[self.parameter_names.index(d)] * factor
-                                   for d in self.damping_parameters})

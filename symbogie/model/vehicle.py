@@ -21,7 +21,8 @@ from __future__ import annotations
 import numbers
 from dataclasses import dataclass, field, replace
 
-from .track import CustomTrack, Track
+from .custom_track import CustomTrack
+from .track import Track
 from .validate import InputTypeError, check_nonnegative, check_positive, check_real, check_type
 
 __all__ = ["Bogie", "Body", "Vehicle", "Model", "check_model", "prefixed_errors"]

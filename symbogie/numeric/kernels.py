@@ -95,7 +95,7 @@ def get_kernel(topology: str, source: str | None = None) -> ModuleType:
         chain; codes joined by ``-`` for a variant; ``'U-<hash>'`` for a user's.
     source : str, optional
         For a user's variant (``'U-...'``): the ``srepr`` of its equations
-        (:attr:`symbogie.model.track.CustomTrack.source`), used when the cache
+        (:attr:`symbogie.model.custom_track.CustomTrack.source`), used when the cache
         lacks the kernel.
 
     Returns
@@ -143,7 +143,7 @@ get_kernel.cache_clear = _kernel.cache_clear  # as with functools.cache
 
 
 def kernel_for(track) -> ModuleType:
-    """The kernel of a :class:`~symbogie.model.track.Track` or a user's :class:`~symbogie.model.track.CustomTrack`.
+    """The kernel of a :class:`~symbogie.model.track.Track` or a :class:`~symbogie.model.custom_track.CustomTrack`.
 
     Parameters
     ----------

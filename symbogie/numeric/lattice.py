@@ -31,7 +31,8 @@ from types import ModuleType
 
 import numpy as np
 
-from ..model.track import CustomTrack, Track
+from ..model.custom_track import CustomTrack
+from ..model.track import Track
 from ..model.validate import InputTypeError
 from .kernels import cache_dir
 
@@ -66,6 +67,8 @@ BUILTIN_SUPPORTS = ("S", "SMS", "SMSMS")
 UNDAMPED_RTOL = 1e-11
 
 _LOCK = threading.RLock()
+#: The equations (``srepr``) of the rails of the user's own seen in this process, by kernel key ``'U-<hash>'``.
+_SOURCES: dict = {}
 
 
 # ------------------------------------------------------------------ kernels
@@ -83,9 +86,12 @@ def _load(kind: str, key: str) -> ModuleType:
             return module
     from ..symbolic.periodic import kernel_source  # imports SymPy: only for a new chain
 
+    if key.startswith("U-") and key not in _SOURCES:
+        raise ValueError(f"rail: the kernel of the rail of your own {key!r} is not cached and its equations are "
+                         "unknown here (pass the CustomTrack through rail_arguments first)")
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_suffix(".tmp")
-    tmp.write_text(kernel_source(kind, key, GENERATOR_VERSION), encoding="utf-8")
+    tmp.write_text(kernel_source(kind, key, GENERATOR_VERSION, source=_SOURCES.get(key, "")), encoding="utf-8")
     tmp.replace(path)
     spec = importlib.util.spec_from_file_location(f"symbogie_{name}", path)
     module = importlib.util.module_from_spec(spec)
@@ -104,12 +110,17 @@ def rail_kernel(code: str) -> ModuleType:
     Parameters
     ----------
     code : str
-        The rail's :attr:`~symbogie.model.track.Rail.code`: ``'EB'``, ``'EBN'``, ``'T'``, ``'TN'``.
+        The rail's :attr:`~symbogie.model.track.Rail.code`: ``'EB'``, ``'EBN'``, ``'T'``, ``'TN'``, or a
+        rail of the user's own (:class:`~symbogie.model.custom_track.CustomRail`) ``'U-<hash>'``, whose
+        kernel is generated from its equations on first use (:func:`rail_arguments` makes them known)
+        and cached.
 
     Returns
     -------
     module
-        With ``polynomials``, ``ARGUMENTS``, ``DEGREE_N``, ``DEGREE_D`` (docs/periodic.md, :eq:`eq-ghat`).
+        With ``polynomials(omega, ...)`` (coefficients of ``N(s)``, ``D(s)``, ``s = k^2``),
+        ``moving(W, V, ...)`` (``N(beta^2, W + V beta)``, ``D(beta^2, W + V beta)`` in powers of
+        ``beta``), ``ARGUMENTS``, ``DEGREE_N``, ``DEGREE_D`` (docs/periodic.md, :eq:`eq-ghat`).
     """
     with _LOCK:
         return _cached("rail", code)
@@ -147,8 +158,11 @@ def regenerate_builtin() -> None:
 
 
 # ------------------------------------------------------------------ the free rail and the support
-def check_discrete(track, name: str = "track") -> Track:
-    """``track`` if it is a :class:`~symbogie.model.track.Track` on discrete supports, else an error naming ``name``.
+def check_discrete(track, name: str = "track") -> Track | CustomTrack:
+    """``track`` if it is a track on discrete supports, else an error naming ``name``.
+
+    A :class:`~symbogie.model.track.Track` with a spacing, or a rail of the user's own on discrete
+    supports (a :class:`~symbogie.model.custom_track.CustomTrack` with a spacing).
 
     Parameters
     ----------
@@ -159,18 +173,20 @@ def check_discrete(track, name: str = "track") -> Track:
 
     Returns
     -------
-    Track
+    Track or CustomTrack
 
     Raises
     ------
     ValueError
-        For a continuous track (``spacing`` None) or anything that is not a Track.
+        For a continuous track (``spacing`` None) or anything that is not a track.
     """
-    if isinstance(track, CustomTrack):
+    if isinstance(track, CustomTrack) and track.spacing is None:
         raise InputTypeError(
             f"{name}: a track variant of your own ({track.name!r}, a CustomTrack) is continuously supported; the "
-            "periodic analyses take a Track with a spacing and a built-in rail (Euler-Bernoulli or Timoshenko, "
-            "axial force, loss factor; docs/variants.md)")
+            "periodic analyses take a track with a spacing: a built-in rail, or a rail of your own on discrete "
+            "supports (custom_track(..., support=..., spacing=...); docs/variants.md)")
+    if isinstance(track, CustomTrack):
+        return track
     if not isinstance(track, Track):
         raise InputTypeError(f"{name}: expected a Track on discrete supports, got {track!r}")
     if track.spacing is None:
@@ -184,7 +200,7 @@ def rail_arguments(track: Track, omega) -> tuple:
 
     Parameters
     ----------
-    track : Track
+    track : Track or CustomTrack
         The track (its rail).
     omega : array_like
         Circular frequencies ``w`` [rad/s], fixed frame, real.
@@ -192,10 +208,16 @@ def rail_arguments(track: Track, omega) -> tuple:
     Returns
     -------
     tuple
-        ``(omega, EI*, m1[, kGA, rhoI][, N_a])`` as the kernel expects them.
+        ``(omega, EI*, m1[, kGA, rhoI][, N_a])`` as the kernel expects them; for a rail of the user's
+        own (:class:`~symbogie.model.custom_track.CustomTrack` with a spacing) ``(omega, p1, p2, ...)``,
+        its parameter values (its damping is in its equations), and its equations are made known to
+        :func:`rail_kernel`.
     """
-    r = track.rail
     omega = np.asarray(omega, dtype=float)
+    if isinstance(track, CustomTrack):  # a rail of the user's own: its parameters as they are
+        _SOURCES.setdefault(track.signature, track.source)
+        return (omega,) + track.values
+    r = track.rail
     EI = r.bending_stiffness * (1.0 + 1j * r.loss_factor * np.sign(omega))
     args = [omega, EI, r.mass]
     if r.kind == "timoshenko":
@@ -221,7 +243,8 @@ def rail_polynomials(track: Track, omega) -> tuple:
         docs/periodic.md, :eq:`eq-ghat`.
     """
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
-    return rail_kernel(track.rail.code).polynomials(*rail_arguments(track, omega))
+    args = rail_arguments(track, omega)  # first: it makes a user's rail known to rail_kernel
+    return rail_kernel(track.rail.code).polynomials(*args)
 
 
 def polyval(coeffs: np.ndarray, x: np.ndarray) -> np.ndarray:

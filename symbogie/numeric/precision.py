@@ -289,7 +289,7 @@ def _polynomials_kernel(track, omega, speed):
     """``P``, ``N`` (ascending, mpmath) from the track's generated kernel evaluated with mpmath numbers.
 
     For tracks that :func:`polynomials_mp` cannot assemble (a
-    :class:`symbogie.model.track.CustomTrack` of the user's own equations):
+    :class:`symbogie.model.custom_track.CustomTrack` of the user's own equations):
     the kernels are plain arithmetic, so mpmath scalars pass through them and
     every coefficient is computed at mpmath's precision from the exact inputs.
     """

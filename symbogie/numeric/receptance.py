@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..model.track import CustomTrack, Track
+from ..model.custom_track import CustomTrack
+from ..model.track import Track
 from ..model.validate import InputTypeError, check_real
 from ..model.vehicle import Model
 from .green import green, track_roots

@@ -7,7 +7,7 @@ load. :func:`custom_track` checks them, runs every step of
 :mod:`symbogie.symbolic.derivation` (moving frame, operator matrix ``L``,
 ``P = det L``, the loaded field's cofactor ``N``), generates and caches the
 NumPy kernel on first use (:func:`symbogie.numeric.kernels.get_kernel`), and
-returns a :class:`symbogie.model.track.CustomTrack` that the
+returns a :class:`symbogie.model.custom_track.CustomTrack` that the
 receptance, FRF, deflection, resonances and damping study accept like a
 built-in track. Example, a rail with Kelvin-Voigt bending damping on a pad
 (``EI (1 + eta d/dt) w''''``)::
@@ -34,8 +34,9 @@ import keyword
 
 import sympy as sp
 
-from ..model.track import CustomTrack
+from ..model.custom_track import CustomTrack
 from ..model.validate import InputTypeError
+from . import periodic
 from .derivation import characteristic_polynomial, operator_matrix, rail_cofactor
 from .spec import V as _V
 from .spec import VariantSpec, lam, omega, t, variant_source, variant_spec, xp
@@ -134,7 +135,8 @@ def custom_spec(equations, fields, parameters, load_field: int = 0) -> VariantSp
     return spec
 
 
-def custom_track(equations, fields, parameters: dict, load_field: int = 0, damping=(), name: str = "custom"):
+def custom_track(equations, fields, parameters: dict, load_field: int = 0, damping=(), name: str = "custom",
+                 support=None, spacing=None):
     """A user's own track variant, checked and derived; its kernel is generated on first use and cached.
 
     Parameters
@@ -154,18 +156,30 @@ def custom_track(equations, fields, parameters: dict, load_field: int = 0, dampi
         (the damping study, ``undamped=True``); each in its own unit [as declared].
     name : str, optional
         A label for messages and plots.
+    support : sequence of Spring or Mass, optional
+        With ``spacing``: the chain under the rail at each support, values per support
+        ([N/m], [N s/m], [kg]), as for a :class:`~symbogie.model.track.Track` on discrete supports.
+    spacing : float, optional
+        ``d`` [m]: the equations are then the **free rail's** (no support term), held on
+        ``support`` at ``x' = j d`` (docs/periodic.md, section "A rail of your own"). The rail's
+        operator must be a polynomial in the wavenumber ``k`` and ``omega``, its receptance
+        ``ghat = N(k^2)/D(k^2)`` even in ``k`` and decaying (``deg N < deg D``).
 
     Returns
     -------
     CustomTrack
         Accepted by :func:`symbogie.receptance`, :class:`symbogie.Model`,
-        :func:`symbogie.frf`, :func:`symbogie.resonances`, ...
+        :func:`symbogie.frf`, :func:`symbogie.resonances`, ... (continuous); with a spacing by
+        :func:`symbogie.receptance`, :func:`symbogie.dispersion`, :func:`symbogie.frf` (with
+        sidebands) and :mod:`symbogie.periodic` like a built-in track on discrete supports.
 
     Raises
     ------
     ValueError
-        As :func:`custom_spec`, or for a damping symbol that is not a parameter
-        or a non-finite value.
+        As :func:`custom_spec`, for a damping symbol that is not a parameter or a non-finite
+        value; with a spacing, for a bad chain or spacing, a parameter named ``W``, or a rail
+        whose operator is not polynomial in ``k`` (naming ``equations[i]``) or whose ``ghat`` is not
+        even in ``k`` or does not decay (naming ``equations``).
     """
     if not isinstance(parameters, dict):
         raise InputTypeError(f"parameters: expected a dict of symbol -> value, got {parameters!r}")
@@ -175,11 +189,19 @@ def custom_track(equations, fields, parameters: dict, load_field: int = 0, dampi
         if d not in parameters:
             raise ValueError(f"damping: {d} is not one of the parameters")
     source = variant_source(spec.equations, spec.fields, spec.parameters, spec.load_field)
-    return CustomTrack(
+    track = CustomTrack(
         name=name,
         signature=spec.signature,
         parameter_names=tuple(str(p) for p in spec.parameters),
         values=tuple(float(v) for v in parameters.values()),
         damping_parameters=tuple(str(d) for d in damping),
         source=source,
+        support=() if support is None else support,
+        spacing=spacing,
     )
+    if spacing is not None:
+        if "W" in track.parameter_names:
+            raise ValueError("parameters.W: not usable for a rail on discrete supports (the moving-load kernel's "
+                             "own variable W, the load's frequency)")
+        periodic.wavenumber_receptance(periodic.custom_rail(track))  # polynomial, even and decaying in k
+    return track

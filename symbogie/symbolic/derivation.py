@@ -41,7 +41,8 @@ from functools import cache
 
 import sympy as sp
 
-from ..model.track import CustomTrack, Track, parameter_symbols, split_signature
+from ..model.custom_track import CustomTrack
+from ..model.track import Track, parameter_symbols, split_signature
 from ..model.validate import InputTypeError
 from .spec import D, F, V, VariantSpec, lam, omega, s, spec_from_source, t, x, xi, xp
 
@@ -630,7 +631,7 @@ def derive(chain) -> Derivation:
         ``'M'`` (the message names ``chain``), or the string does not
         alternate or end in a spring (the message names ``support[i].kind``).
     """
-    if isinstance(chain, Track) and chain.is_discrete:
+    if isinstance(chain, (Track, CustomTrack)) and chain.is_discrete:
         raise ValueError(
             f"track.spacing: {chain.spacing!r} m makes the supports discrete; their derivation is "
             "symbogie.symbolic.derive (which dispatches to symbogie.symbolic.periodic.derive_periodic)"

@@ -7,6 +7,7 @@ above both, so neither imports the other back.
 
 from __future__ import annotations
 
+from ..model.custom_track import CustomTrack
 from ..model.track import Track
 from .derivation import Derivation
 from .derivation import derive as derive_continuous
@@ -20,8 +21,9 @@ def derive(chain):
 
     Parameters
     ----------
-    chain : Track or str or VariantSpec
-        A track with a ``spacing`` (supports every ``d`` [m]) goes to
+    chain : Track or CustomTrack or str or VariantSpec
+        A track with a ``spacing`` (supports every ``d`` [m]; a built-in rail or a rail of the
+        user's own, docs/periodic.md section "A rail of your own") goes to
         :func:`symbogie.symbolic.periodic.derive_periodic` (docs/periodic.md, :eq:`eq-ghat`);
         anything else to :func:`symbogie.symbolic.derivation.derive` (docs/theory.md,
         :eq:`eq-residue`).
@@ -36,7 +38,7 @@ def derive(chain):
     ValueError
         As the derivation chosen (the message names the field).
     """
-    if isinstance(chain, Track) and chain.is_discrete:
+    if isinstance(chain, (Track, CustomTrack)) and chain.is_discrete:
         return derive_periodic(chain)
     result = derive_continuous(chain)
     assert isinstance(result, Derivation)

@@ -35,9 +35,11 @@ from functools import cache
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
+from ..model.custom_track import CustomTrack
 from ..model.track import Track, split_signature
 from ..model.validate import InputTypeError
 from .derivation import builtin_spec, omega, t, xp
+from .spec import VariantSpec, spec_from_source
 
 __all__ = [
     "PeriodicDerivation",
@@ -50,6 +52,7 @@ __all__ = [
     "floquet_polynomial",
     "moving_load_harmonic",
     "kernel_source",
+    "custom_rail",
     "k",
     "s",
     "b",
@@ -80,7 +83,7 @@ def _rail_code(rail) -> str:
 
 
 def _topology(chain) -> str:
-    topo = chain.topology if isinstance(chain, Track) else chain
+    topo = chain.topology if isinstance(chain, (Track, CustomTrack)) else chain
     if not isinstance(topo, str) or not topo or set(topo) - {"S", "M"}:
         raise InputTypeError(f"chain: expected a Track or a topology string like 'SMS', got {chain!r}")
     builtin_spec(topo)  # alternation and the final spring, with the model's messages
@@ -92,6 +95,60 @@ def _harmonic(expr, fields, amps, phase):
         expr = expr.subs(f(xp, t), a * phase)
     out = sp.expand(expr.doit() / phase)  # every term carries the phase: it cancels as it is built
     return sp.expand(sp.powsimp(out)) if out.has(sp.exp) else out
+
+
+def _check_polynomial(L, rows, amps) -> None:
+    """ValueError naming ``equations[i]`` if a user's operator row is not polynomial in ``k`` and ``omega``."""
+    for i in range(L.shape[0]):
+        if sp.expand(rows[i] - sum(L[i, j] * a for j, a in enumerate(amps))) != 0:
+            raise ValueError(
+                f"equations[{i}]: the rail's operator is not a polynomial in the wavenumber k and omega, linear in "
+                f"the fields (with every field ~ A exp(i (w t - k x')) the row is {rows[i]}); a rail on discrete "
+                "supports needs ghat(k, w) = N/D with N, D polynomials (docs/periodic.md)")
+        for j in range(L.shape[1]):
+            if not L[i, j].is_polynomial(k, omega):
+                raise ValueError(
+                    f"equations[{i}]: the rail's operator is not a polynomial in the wavenumber k and omega (entry "
+                    f"L[{i}, {j}] = {L[i, j]}); a rail on discrete supports needs ghat(k, w) = N/D with N, D "
+                    "polynomials (docs/periodic.md)")
+
+
+def _check_even(num: sp.Poly, den: sp.Poly) -> None:
+    """ValueError naming ``equations`` if a user's ``N(k)`` or ``D(k)`` has odd powers of ``k``."""
+    for poly, label in ((num, "N"), (den, "D")):
+        odd = [sp.Mul(c, k**m[0]) for m, c in poly.terms() if m[0] % 2]
+        if odd:
+            raise ValueError(
+                f"equations: the free rail's ghat = N(k)/D(k) is not even in the wavenumber k: {label} has the odd "
+                f"terms {sp.Add(*odd)}; the lattice sums of a rail on discrete supports need ghat(-k) = ghat(k) "
+                "(a rail symmetric under x' -> -x', docs/periodic.md)")
+
+
+def custom_rail(track) -> VariantSpec:
+    """The free rail of the user's own of a :class:`~symbogie.model.custom_track.CustomTrack` on discrete supports.
+
+    Parameters
+    ----------
+    track : CustomTrack or str
+        A user's track with a spacing, or its ``source`` (the ``srepr`` of its rail's equations).
+
+    Returns
+    -------
+    VariantSpec
+        Fields, fixed-frame equations and parameters of the rail, for :func:`rail_operator`,
+        :func:`wavenumber_receptance` and :func:`kernel_source` (docs/periodic.md, :eq:`eq-ghat`).
+
+    Raises
+    ------
+    ValueError
+        If ``track`` is a continuous CustomTrack or ``source`` is not a variant's text.
+    """
+    if isinstance(track, CustomTrack):
+        if track.spacing is None:
+            raise ValueError(f"track.spacing: {track.name!r} is a continuous variant of your own (spacing None); "
+                             "its rail on discrete supports needs a spacing")
+        return spec_from_source(track.source)
+    return spec_from_source(track)
 
 
 @cache
@@ -106,8 +163,9 @@ def rail_operator(rail) -> tuple:
 
     Parameters
     ----------
-    rail : Rail or str
-        The rail, or its code ``'EB'``, ``'EBN'``, ``'T'``, ``'TN'`` (``N``: axial force).
+    rail : Rail or str or VariantSpec
+        The rail, or its code ``'EB'``, ``'EBN'``, ``'T'``, ``'TN'`` (``N``: axial force), or the
+        free rail of the user's own (:func:`custom_rail`: its fields, equations and parameters).
 
     Returns
     -------
@@ -116,22 +174,29 @@ def rail_operator(rail) -> tuple:
     L : sympy.Matrix
         The operator matrix, polynomial in ``k`` and ``omega``.
     parameters : tuple of sympy.Symbol
-        ``EI, m1`` [, ``kGA, rhoI``] [, ``N_a``], in kernel argument order.
+        ``EI, m1`` [, ``kGA, rhoI``] [, ``N_a``], in kernel argument order (a user's rail: its own).
 
     Raises
     ------
     ValueError
-        For an unknown rail code.
+        For an unknown rail code, or a user's rail whose operator is not a polynomial in ``k`` and
+        ``omega`` (the message names ``equations[i]``).
     """
-    code = _rail_code(rail)
-    spec = builtin_spec(f"{code}-S")
-    params = {str(p): p for p in spec.parameters}
-    eqs = tuple(sp.expand(e.subs({params["k1"]: 0, params["c1"]: 0})) for e in spec.equations)
+    if isinstance(rail, VariantSpec):
+        spec, eqs, params = rail, tuple(sp.expand(e) for e in rail.equations), tuple(rail.parameters)
+    else:
+        code = _rail_code(rail)
+        spec = builtin_spec(f"{code}-S")
+        named = {str(p): p for p in spec.parameters}
+        eqs = tuple(sp.expand(e.subs({named["k1"]: 0, named["c1"]: 0})) for e in spec.equations)
+        params = tuple(p for p in spec.parameters if str(p) not in ("k1", "c1"))
     amps = sp.symbols(f"A1:{len(eqs) + 1}")
     phase = sp.exp(sp.I * (omega * t - k * xp))
     rows = [_harmonic(e, spec.fields, amps, phase) for e in eqs]
     L = sp.Matrix([[sp.expand(r.coeff(a)) for a in amps] for r in rows])
-    return eqs, L, tuple(p for p in spec.parameters if str(p) not in ("k1", "c1"))
+    if isinstance(rail, VariantSpec):
+        _check_polynomial(L, rows, amps)
+    return eqs, L, params
 
 
 @cache
@@ -144,24 +209,43 @@ def wavenumber_receptance(rail) -> tuple:
     - kGA^2 k^2)`` with ``B = EI k^2 + kGA - rhoI w^2``. Both are even in ``k``, so polynomials in
     ``s``; the loss factor enters through a complex ``EI``.
 
+    A user's rail (a :class:`~symbogie.symbolic.spec.VariantSpec`): the cofactor of its loaded
+    field, which must be even in ``k`` and decay (``deg N < deg D`` in ``s``).
+
     Parameters
     ----------
-    rail : Rail or str
-        The rail or its code.
+    rail : Rail or str or VariantSpec
+        The rail or its code, or a user's free rail (:func:`custom_rail`).
 
     Returns
     -------
     numerator, denominator : sympy.Poly
         ``N(s)`` and ``D(s)``, polynomials in :data:`s` with coefficients in ``omega`` and the
         rail's parameters.
+
+    Raises
+    ------
+    ValueError
+        For a user's rail whose ``N`` or ``D`` has odd powers of ``k`` or that does not decay
+        (the message names ``equations``).
     """
     _, L, _ = rail_operator(rail)
+    load = rail.load_field if isinstance(rail, VariantSpec) else 0
     det = sp.expand(L.det())
-    adj = sp.expand(L.extract(list(range(1, L.shape[0])), list(range(1, L.shape[0]))).det()) if L.shape[0] > 1 else 1
-    num, den = (sp.expand(sp.sympify(e).subs(k, sp.sqrt(s))) for e in (adj, det))
+    rest = [i for i in range(L.shape[0]) if i != load]
+    adj = sp.expand(L.extract(rest, rest).det()) if rest else sp.Integer(1)
+    num, den = (sp.Poly(sp.expand(e), k) for e in (adj, det))
+    if isinstance(rail, VariantSpec):
+        _check_even(num, den)
+    num, den = (sp.expand(p.as_expr().subs(k, sp.sqrt(s))) for p in (num, den))
     if num.has(sp.sqrt(s)) or den.has(sp.sqrt(s)):  # pragma: no cover - the built-in rails are even in k
         raise ValueError(f"rail: the operator of {rail!r} is not even in the wavenumber")
-    return sp.Poly(num, s), sp.Poly(den, s)
+    num, den = sp.Poly(num, s), sp.Poly(den, s)
+    if isinstance(rail, VariantSpec) and num.degree() >= den.degree():
+        raise ValueError(f"equations: the free rail's ghat = N(k^2)/D(k^2) does not decay in k (deg N = "
+                         f"{num.degree()} >= deg D = {den.degree()} in k^2); the lattice sums need ghat ~ k^-2 or "
+                         "faster")
+    return num, den
 
 
 @cache
@@ -218,10 +302,10 @@ def lattice_sum(rail=None) -> sp.Expr:
 
     Parameters
     ----------
-    rail : Rail or str, optional
+    rail : Rail or str or VariantSpec, optional
         With a rail, the pairs are its: the Euler-Bernoulli rail has two (``s = +-sqrt(m1 w^2 / EI)``
-        without axial force), the Timoshenko rail two as well. Without, the formula over abstract
-        pairs ``p = 1..P``.
+        without axial force), the Timoshenko rail two as well. Without (or for a user's rail with
+        more than two pairs), the formula over abstract pairs ``p = 1..P``.
 
     Returns
     -------
@@ -235,7 +319,9 @@ def lattice_sum(rail=None) -> sp.Expr:
         kp = sp.Indexed(sp.IndexedBase(r"\kappa"), pp)
         return sp.Sum(Ap * sp.sin(kp * d) / (2 * kp * (sp.cos(kp * d) - sp.cos(b * d))), (pp, 1, P))
     num, den = wavenumber_receptance(rail)
-    roots = sp.roots(den, s)
+    roots = sp.roots(den, s) if den.degree() <= 2 else {}
+    if sum(roots.values()) != den.degree():  # a user's rail of more pairs: the formula over its pairs
+        return lattice_sum()
     terms = []
     for root, mult in roots.items():
         if mult != 1:  # pragma: no cover - the built-in rails have simple roots for w != 0
@@ -353,6 +439,9 @@ class PeriodicDerivation:
         :func:`floquet_polynomial`.
     moving_load : sympy.Expr
         :func:`moving_load_harmonic`.
+    chain : str, optional
+        The support chain's topology when the signature does not carry it (a rail of the user's
+        own, ``'U-<hash>'``).
     """
 
     signature: str
@@ -364,10 +453,13 @@ class PeriodicDerivation:
     lattice_sum: sp.Expr
     floquet: sp.Poly
     moving_load: sp.Expr
+    chain: str = ""
 
     @property
     def topology(self) -> str:
         """The support chain's topology (``'SMS'``)."""
+        if self.chain:
+            return self.chain
         return "".join(code[0] for code in split_signature(self.signature)[1])
 
     def latex(self) -> str:
@@ -391,8 +483,9 @@ def derive_periodic(track: Track) -> PeriodicDerivation:
 
     Parameters
     ----------
-    track : Track
-        A track with a :attr:`~symbogie.Track.spacing`.
+    track : Track or CustomTrack
+        A track with a :attr:`~symbogie.Track.spacing`: a built-in rail, or a rail of the user's own
+        (its equations, :func:`custom_rail`) on discrete supports.
 
     Returns
     -------
@@ -404,23 +497,36 @@ def derive_periodic(track: Track) -> PeriodicDerivation:
     ValueError
         If ``track`` is not a Track on discrete supports.
     """
-    if not isinstance(track, Track) or not track.is_discrete:
+    if not isinstance(track, (Track, CustomTrack)) or track.spacing is None:
         raise ValueError(f"track: expected a Track on discrete supports (with a spacing), got {track!r}")
-    eqs, L, _ = rail_operator(track.rail)
+    rail = custom_rail(track) if isinstance(track, CustomTrack) else track.rail
+    eqs, L, _ = rail_operator(rail)
+    receptance = wavenumber_receptance(rail)
     return PeriodicDerivation(
         signature=track.signature,
         spacing=float(track.spacing),
         rail_equations=eqs,
         operator=L,
-        receptance=wavenumber_receptance(track.rail),
+        receptance=receptance,
         support_stiffness=support_stiffness(track.topology),
-        lattice_sum=lattice_sum(track.rail),
-        floquet=floquet_polynomial(),
+        lattice_sum=lattice_sum(rail),
+        floquet=floquet_polynomial(receptance[1].degree()),
         moving_load=moving_load_harmonic(),
+        chain=track.topology,
     )
 
 
 # ------------------------------------------------------------------ code generation
+def _kernel_rail(key: str, source: str):
+    """The rail a kernel key stands for: a built-in code, or a user's rail rebuilt from its source."""
+    if not key.startswith("U-"):
+        return key
+    spec = custom_rail(source)
+    if spec.signature != key:
+        raise ValueError(f"source: the equations hash to {spec.signature!r}, not to the key {key!r}")
+    return spec
+
+
 class _Printer(PythonCodePrinter):
     def _print_ImaginaryUnit(self, expr):  # noqa: N802 - SymPy's naming
         return "1j"
@@ -454,7 +560,7 @@ def _stacked(printer, names, groups, labels):
     return assign, ", ".join(labels)
 
 
-def kernel_source(kind: str, key: str, generator_version: str) -> str:
+def kernel_source(kind: str, key: str, generator_version: str, source: str = "") -> str:
     """Python source of a NumPy kernel of the periodic track: a free rail or a support chain.
 
     Parameters
@@ -466,6 +572,9 @@ def kernel_source(kind: str, key: str, generator_version: str) -> str:
         See ``kind``.
     generator_version : str
         Written into the module; the numeric floor loads a kernel only if it equals its own.
+    source : str, optional
+        For a rail of the user's own (``key`` its ``'U-<hash>'``): the ``srepr`` of its equations
+        (:attr:`~symbogie.model.custom_track.CustomTrack.source`).
 
     Returns
     -------
@@ -481,8 +590,9 @@ def kernel_source(kind: str, key: str, generator_version: str) -> str:
     """
     printer = _Printer({"fully_qualified_modules": False})
     if kind == "rail":
-        num, den = wavenumber_receptance(key)
-        names = ("omega",) + tuple(str(p) for p in rail_operator(key)[2])
+        rail = _kernel_rail(key, source)
+        num, den = wavenumber_receptance(rail)
+        names = ("omega",) + tuple(str(p) for p in rail_operator(rail)[2])
         consts = {"RAIL": key, "GENERATOR_VERSION": generator_version, "ARGUMENTS": names,
                   "DEGREE_N": num.degree(), "DEGREE_D": den.degree()}
         first = _module(f"NumPy kernel of the free rail {key!r}: ghat(k, omega) = N(k^2) / D(k^2).", consts,

@@ -3,7 +3,7 @@
 The input of every step of :mod:`symbogie.symbolic.derivation` is a :class:`VariantSpec`
 (fields, fixed-frame equations, parameters in kernel order, the loaded field). A built-in
 chain's spec is written by :func:`symbogie.symbolic.derivation.builtin_spec`; a user's variant
-(:mod:`symbogie.symbolic.custom`) is stored in its :class:`~symbogie.model.track.CustomTrack`
+(:mod:`symbogie.symbolic.custom`) is stored in its :class:`~symbogie.model.custom_track.CustomTrack`
 as the SymPy ``srepr`` of its equations (:func:`variant_source`), from which any process
 rebuilds the same spec (:func:`spec_from_source`) and its signature ``'U-<hash>'``.
 
@@ -130,7 +130,7 @@ def _spec(source: str) -> VariantSpec:
 
 
 def spec_from_source(source: str) -> VariantSpec:
-    """The :class:`VariantSpec` stored in a :class:`~symbogie.model.track.CustomTrack`'s ``source``.
+    """The :class:`VariantSpec` stored in a :class:`~symbogie.model.custom_track.CustomTrack`'s ``source``.
 
     Parameters
     ----------

@@ -11,6 +11,7 @@ import numbers
 
 import numpy as np
 
+from ...model.custom_track import CustomTrack
 from ...model.validate import InputTypeError, check_real
 from ...numeric import lattice
 from ...numeric.limits import check_speed
@@ -81,7 +82,9 @@ def check_speed_on_sleepers(name: str, speed, track) -> float:
     """``V`` [m/s] for a track on discrete supports: finite, >= 0, within the smeared track's speed limit.
 
     The limit is the one of :func:`symbogie.numeric.limits.check_speed` for ``track.smeared()`` (twice
-    its lowest critical speed, at most a Timoshenko rail's wave speeds).
+    its lowest critical speed, at most a Timoshenko rail's wave speeds). A rail of the user's own
+    (a :class:`~symbogie.model.custom_track.CustomTrack`) is not range-checked, as a continuous
+    variant of the user's own is not (docs/variants.md).
 
     Parameters
     ----------
@@ -89,7 +92,7 @@ def check_speed_on_sleepers(name: str, speed, track) -> float:
         The field (``'speed'``, ``'vehicle.speed'``).
     speed : object
         The speed ``V`` [m/s].
-    track : Track
+    track : Track or CustomTrack
         On discrete supports.
 
     Returns
@@ -104,6 +107,8 @@ def check_speed_on_sleepers(name: str, speed, track) -> float:
     V = check_real(name, speed)
     if V < 0:
         raise ValueError(f"{name}: the load moves in +x' (V >= 0), got {speed!r}")
+    if isinstance(track, CustomTrack):  # a rail of the user's own has no critical speed here: not range-checked
+        return V
     return check_speed(name, V, track.smeared())
 
 
