@@ -26,6 +26,13 @@ built-in track. Example, a rail with Kelvin-Voigt bending damping on a pad
 The equations must be linear with constant coefficients (the moving-frame
 harmonic substitution ``exp(lambda x + i w t)`` must leave no ``x`` or ``t``),
 and the loaded field's response must decay: ``deg N < deg P``.
+
+With ``support=`` and ``spacing=`` the equations are the **free rail's** (no support
+term), held on that spring/mass chain every ``spacing`` (docs/periodic.md, section "A rail of
+your own"): :mod:`symbogie.symbolic.periodic` derives its ``ghat(k, w) = N(k^2)/D(k^2)``
+(:func:`symbogie.symbolic.periodic.wavenumber_receptance`, which refuses an operator that is not
+a polynomial in ``k``, odd powers of ``k``, no decay, or a rail held to ground) and its lattice
+kernel, and the periodic analyses take the track like a built-in one on discrete supports.
 """
 
 from __future__ import annotations

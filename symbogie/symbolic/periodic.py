@@ -124,6 +124,19 @@ def _check_even(num: sp.Poly, den: sp.Poly) -> None:
                 "(a rail symmetric under x' -> -x', docs/periodic.md)")
 
 
+def _check_free(num: sp.Poly, den: sp.Poly) -> None:
+    """ValueError naming ``equations`` if a user's ghat does not decay or the rail is held to ground."""
+    if num.degree() >= den.degree():
+        raise ValueError(f"equations: the free rail's ghat = N(k^2)/D(k^2) does not decay in k (deg N = "
+                         f"{num.degree()} >= deg D = {den.degree()} in k^2); the lattice sums need ghat ~ k^-2 or "
+                         "faster")
+    d0 = sp.expand(den.as_expr().subs(s, 0))
+    if d0.subs(omega, 0) != 0 or sp.diff(d0, omega).subs(omega, 0) != 0:
+        raise ValueError(
+            f"equations: the rail is held to ground (D(0, w) = {d0} has a term in w^0 or w^1): on discrete supports "
+            "the equations are the free rail's, without support; the support chain goes into support")
+
+
 def custom_rail(track) -> VariantSpec:
     """The free rail of the user's own of a :class:`~symbogie.model.custom_track.CustomTrack` on discrete supports.
 
@@ -210,7 +223,8 @@ def wavenumber_receptance(rail) -> tuple:
     ``s``; the loss factor enters through a complex ``EI``.
 
     A user's rail (a :class:`~symbogie.symbolic.spec.VariantSpec`): the cofactor of its loaded
-    field, which must be even in ``k`` and decay (``deg N < deg D`` in ``s``).
+    field, which must be even in ``k`` and decay (``deg N < deg D`` in ``s``), and the rail free
+    (``D(0, w) = O(w^2)``: no stiffness or dashpot to ground; the supports are the chain's).
 
     Parameters
     ----------
@@ -226,8 +240,8 @@ def wavenumber_receptance(rail) -> tuple:
     Raises
     ------
     ValueError
-        For a user's rail whose ``N`` or ``D`` has odd powers of ``k`` or that does not decay
-        (the message names ``equations``).
+        For a user's rail whose ``N`` or ``D`` has odd powers of ``k``, that does not decay or is
+        held to ground (the message names ``equations``).
     """
     _, L, _ = rail_operator(rail)
     load = rail.load_field if isinstance(rail, VariantSpec) else 0
@@ -241,10 +255,8 @@ def wavenumber_receptance(rail) -> tuple:
     if num.has(sp.sqrt(s)) or den.has(sp.sqrt(s)):  # pragma: no cover - the built-in rails are even in k
         raise ValueError(f"rail: the operator of {rail!r} is not even in the wavenumber")
     num, den = sp.Poly(num, s), sp.Poly(den, s)
-    if isinstance(rail, VariantSpec) and num.degree() >= den.degree():
-        raise ValueError(f"equations: the free rail's ghat = N(k^2)/D(k^2) does not decay in k (deg N = "
-                         f"{num.degree()} >= deg D = {den.degree()} in k^2); the lattice sums need ghat ~ k^-2 or "
-                         "faster")
+    if isinstance(rail, VariantSpec):
+        _check_free(num, den)
     return num, den
 
 

@@ -194,8 +194,10 @@ def test_slowly_a_sixth_order_rail_gives_the_bay_fourier_coefficients_of_its_sta
         (EI * sp.diff(W, xp, 4) + m1 * sp.diff(W, t, 2) + c6 * sp.diff(W, xp, 3),
          r"^equations: the free rail's ghat = N\(k\)/D\(k\) is not even in the wavenumber k"),
         (m1 * sp.diff(W, t, 2) + c6 * W, r"^equations: the free rail's ghat = N\(k\^2\)/D\(k\^2\) does not decay"),
+        (EI * sp.diff(W, xp, 4) + m1 * sp.diff(W, t, 2) + c6 * sp.diff(W, t),
+         r"^equations: the rail is held to ground \(D\(0, w\) = "),
     ],
-    ids=["fractional-order", "odd-in-k", "no-decay"],
+    ids=["fractional-order", "odd-in-k", "no-decay", "held-to-ground"],
 )
 def test_a_rail_that_the_lattice_cannot_take_is_refused_naming_the_field(rail, message):
     with pytest.raises(ValueError, match=message):
