@@ -186,6 +186,7 @@ def check_discrete(track, name: str = "track") -> Track | CustomTrack:
             "periodic analyses take a track with a spacing: a built-in rail, or a rail of your own on discrete "
             "supports (custom_track(..., support=..., spacing=...); docs/variants.md)")
     if isinstance(track, CustomTrack):
+        _SOURCES.setdefault(track.signature, track.source)  # its rail kernel can be generated from here on
         return track
     if not isinstance(track, Track):
         raise InputTypeError(f"{name}: expected a Track on discrete supports, got {track!r}")

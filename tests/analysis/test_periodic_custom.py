@@ -1,7 +1,7 @@
 """A rail of the user's own on discrete supports (docs/periodic.md, "A rail of your own").
 
 - the built-in Euler-Bernoulli and Timoshenko rails restated as user equations give the built-in
-  results (receptance, Floquet waves, moving receptance, FRF with sidebands) within 1e-12: the
+  results (receptance, Floquet waves, moving receptance, sleeper passing, FRF with sidebands) within 1e-12: the
   custom plumbing (derivation from equations, kernel generation, argument order);
 - a rail no built-in route describes (Euler-Bernoulli with a sixth-order term and Kelvin-Voigt
   bending damping: three pole pairs) against a finite lattice of N supports solved directly with
@@ -73,6 +73,10 @@ def test_a_restated_euler_bernoulli_rail_gives_the_built_in_results():
     a = periodic.moving_receptance(own, F, 30.0, load_position=0.1, harmonics=2)
     b = periodic.moving_receptance(ref, F, 30.0, load_position=0.1, harmonics=2)
     _close(a.amplitude, b.amplitude, 1e-12)
+    vehicle = presets.mazilu_gheti().vehicle
+    pa = periodic.sleeper_passing(Model(own, vehicle), harmonics=2)
+    pb = periodic.sleeper_passing(Model(ref, vehicle), harmonics=2)
+    _close(pa.contact_force, pb.contact_force, 1e-12)
 
 
 def test_a_restated_timoshenko_rail_gives_the_built_in_results_and_its_frf_with_sidebands():
