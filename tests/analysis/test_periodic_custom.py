@@ -221,3 +221,15 @@ def test_the_undamped_copy_scales_the_rail_and_the_chain():
     bare = _k6().with_damping_scaled(0.0)
     assert bare.undamped and not _k6().undamped
     assert lattice.support_stiffness(bare, np.array([100.0]))[0].imag == 0.0
+
+
+def test_the_rail_kernel_is_rebuilt_from_the_equations_the_track_carries():
+    """A new process has only the CustomTrack's text: the same source gives the same kernel, a wrong key is refused."""
+    track = _k6()
+    first = symbolic_periodic.kernel_source("rail", track.signature, lattice.GENERATOR_VERSION, source=track.source)
+    again = symbolic_periodic.kernel_source("rail", track.signature, lattice.GENERATOR_VERSION, source=track.source)
+    assert first == again and "ARGUMENTS = ('omega', 'EI', 'm1', 'c6', 'eta')" in first and "DEGREE_D = 3" in first
+    with pytest.raises(ValueError, match=r"^source: the equations hash to 'U-"):
+        symbolic_periodic.kernel_source("rail", "U-0123456789abcdef", lattice.GENERATOR_VERSION, source=track.source)
+    with pytest.raises(ValueError, match=r"^rail: the kernel of the rail of your own 'U-fedcba9876543210' is not"):
+        lattice.rail_kernel("U-fedcba9876543210")
