@@ -128,6 +128,22 @@ class CustomTrack:
         """True for a rail of the user's own on discrete supports (:attr:`spacing` set)."""
         return self.spacing is not None
 
+    def smeared(self):
+        """Refused: a rail of the user's own has no continuous counterpart here.
+
+        Raises
+        ------
+        ValueError
+            Always, naming ``track.spacing``: the analyses of continuously supported tracks
+            (deflection, critical speeds, ...) do not take it; write the continuous track as
+            equations with the foundation (docs/variants.md), or use the periodic analyses
+            (docs/periodic.md).
+        """
+        raise ValueError(
+            f"track.spacing: {self.name!r} is a rail of your own on discrete supports (spacing = {self.spacing!r} m); "
+            "it has no smeared continuous track: write the continuous track as equations with its foundation "
+            "(custom_track without spacing, docs/variants.md), or use the periodic analyses (docs/periodic.md)")
+
     @property
     def topology(self) -> str:
         """The support chain's topology (``'SMS'``) on discrete supports, else the signature."""

@@ -217,6 +217,14 @@ def test_a_chain_without_a_spacing_and_a_bad_chain_are_refused():
         _eb(support=CHAIN, spacing=-0.6)
 
 
+def test_the_analyses_of_continuous_tracks_refuse_a_rail_of_your_own_on_sleepers_naming_the_spacing():
+    model = Model(_k6(), presets.mazilu_gheti().vehicle)
+    with pytest.raises(ValueError, match=r"^track\.spacing: 'sixth order' is a rail of your own on discrete supports"):
+        symbogie.deflection(model, [0.0])
+    with pytest.raises(ValueError, match=r"^model\.track\.spacing: resonances are not defined"):
+        symbogie.resonances(model)
+
+
 def test_the_undamped_copy_scales_the_rail_and_the_chain():
     bare = _k6().with_damping_scaled(0.0)
     assert bare.undamped and not _k6().undamped
