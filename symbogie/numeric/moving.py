@@ -17,7 +17,9 @@ in ``beta`` at fixed ``omega``, so every entry of the harmonic-balance matrix at
 with ``beta_k = beta - 2 pi k / d``, ``ghat_k = ghat(beta_k, omega)``, ``psi = 1 / (1 + K_s S)`` and
 ``S'_k = S - ghat_k / d`` (the free rail's own term and its support correction combined: finite where
 ``ghat_k`` has a pole). The integrals run over ``|beta| <= B`` by adaptive Gauss-Kronrod
-quadrature (:mod:`symbogie.numeric.quadrature`); beyond, the free term ``ghat_k`` is integrated in
+quadrature (:mod:`symbogie.numeric.quadrature`), by default (``method='poles'``) with the Floquet zeros
+near the axis subtracted and added back in closed form (:mod:`symbogie.numeric.moving_poles`,
+docs/periodic.md, :eq:`eq-pole-subtraction`); beyond, the free term ``ghat_k`` is integrated in
 closed form (partial fractions on the line ``omega = W + V beta``, logarithms for ``s = 0`` and
 exponential integrals otherwise) and the support correction, which decays like ``K_s ghat^2``, is
 estimated and kept below the tolerance by the choice of ``B``.
@@ -30,7 +32,7 @@ import math
 import numpy as np
 
 from ..model.track import Track
-from . import lattice
+from . import lattice, moving_poles
 from .quadrature import integrate_rows
 
 __all__ = ["FLAG", "node_values", "lattice_sum_without", "free_tail", "expint_e1", "truncation",
@@ -306,6 +308,10 @@ def _tails(lines, W, V, lo, hi, s, slope):
 
 
 # ------------------------------------------------------------------ the amplitudes a_n
+#: The initial panels' width in zones ``2 pi / d`` with the poles subtracted (the remainder is smooth).
+POLE_ZONES = 2.0
+#: With the poles subtracted, the transfer integrals' panels turn ``exp(-i beta s_max)`` by at most this [rad].
+OSCILLATION = 8.0
 #: Rows (frequencies) integrated together: bounds the arrays of one adaptive quadrature.
 ROW_CHUNK = 64
 
@@ -316,7 +322,8 @@ def _scale(track: Track, W, x0: float) -> np.ndarray:
     return np.abs(lattice.stationary_receptance(track, w, np.array([x0]), x0)[:, 0])
 
 
-def moving_harmonics(track: Track, W, V: float, x0: float, H: int, rtol: float, beta_max=None) -> tuple:
+def moving_harmonics(track: Track, W, V: float, x0: float, H: int, rtol: float, beta_max=None,
+                     method: str = "poles") -> tuple:
     """``a_n``, ``n = -H..H``, of a unit force ``exp(i W t)`` at ``x' = x0 + V t`` (docs/periodic.md,
     :eq:`eq-moving-an`), ``V > 0``.
 
@@ -337,6 +344,10 @@ def moving_harmonics(track: Track, W, V: float, x0: float, H: int, rtol: float, 
     beta_max : float, optional
         Integrate the support correction over ``|beta| <= beta_max`` [1/m] only (the free rail's
         term still over all ``beta``), instead of the automatic truncation: for checks.
+    method : str, optional
+        ``'poles'`` (default): the Floquet zeros near the axis subtracted in closed form
+        (:mod:`symbogie.numeric.moving_poles`), the remainder by the adaptive quadrature;
+        ``'quadrature'``: the adaptive quadrature of the integrand itself (the reference).
 
     Returns
     -------
@@ -354,22 +365,67 @@ def moving_harmonics(track: Track, W, V: float, x0: float, H: int, rtol: float, 
         Wc = W[start:start + ROW_CHUNK]
         tol = rtol * _scale(track, Wc, x0)
         B = truncation(track, Wc, V, H, 0.25 * tol * TWO_PI * d) if beta_max is None else np.full(Wc.size, beta_max)
-        row, a, b = initial_panels(Wc, V, B, d)
+        zones = POLE_ZONES if method == "poles" else 0.5
+        row, a, b = initial_panels(Wc, V, B, d, zones)
+        table = _poles(method, track, Wc, V, B, d, shifts, zones)
 
-        def evaluate(r, beta, Wc=Wc):
+        def evaluate(r, beta, Wc=Wc, table=table):
             K, g, pg, E = node_values(track, Wc[r] + V * beta, beta, shifts)
             out = -(K / d)[:, None] * pg[:, [H]] * g / TWO_PI  # -(1/(2 pi d)) K psi ghat_0 ghat_n
             out[:, H] = E[:, H] / TWO_PI
-            return out
+            return out if table is None else table.subtract(r, beta, out)
 
         q = integrate_rows(evaluate, row, a, b, Wc.size, rtol=0.0, atol=0.5 * tol)
+        if table is not None:
+            q.integral += table.added(Wc.size)
         q.integral[:, H] += free_tail(track, Wc, V, -B, B) / TWO_PI
         amp[start:start + ROW_CHUNK] = q.integral * np.exp(1j * TWO_PI * shifts * x0 / d)[None, :]
         error[start:start + ROW_CHUNK] = q.error + 0.25 * tol
     return amp, error
 
 
-def transfer_harmonics(track: Track, W, V: float, H: int, offsets, rtol: float, slopes: bool = False) -> dict:
+def _poles(method, track, W, V, B, d, shifts, zones, s_max=None):
+    """The pole table of :mod:`symbogie.numeric.moving_poles` for ``method='poles'``, None for ``'quadrature'``."""
+    if method == "quadrature":
+        return None
+    if method != "poles":
+        raise ValueError(f"method: expected 'poles' or 'quadrature', got {method!r}")
+    cell = 2 * B / np.maximum(2, np.ceil(2 * B / (zones * TWO_PI / d)))  # initial_panels' grid (before its break)
+    if s_max is None:
+        return moving_poles.amplitude_poles(track, W, V, B, cell, shifts)
+    return moving_poles.transfer_poles(track, W, V, B, cell, shifts, s_max)
+
+
+def _subtract_poles(part, table, shifts, offsets, d, q, slopes):
+    """Turn the nodes' sums of :func:`_assemble` into integrals with the zeros subtracted and added back.
+
+    Each D_k(s), Gamma_km(s) loses ``sum_p c_p R_p`` (:meth:`PoleTable.window_sums`), ``R_p`` its residue
+    at the zero ``p``: ``-ghat_k^2 exp(-i p_k s) / (2 pi d Z')`` and ``ghat_k ghat_m exp(-i p_k s) / (2 pi d Z')``
+    (times ``-i p_k`` for the slopes), a rank-one product per zero (docs/periodic.md, :eq:`eq-pole-subtraction`).
+    """
+    if table.p.size == 0:
+        return
+    c = table.window_sums(*q.nodes()) * table.scale
+    pk = table.p[:, None] - TWO_PI * shifts[None, :] / d  # (m, J)
+    ph = np.exp(-1j * pk[:, None, :] * offsets[None, :, None])  # exp(-i p_k s), (m, n_s, J)
+    keys = (("D", "Gamma", ph),) + ((("dD", "dGamma", ph * (-1j * pk)[:, None, :]),) if slopes else ())
+    first = np.flatnonzero(np.r_[True, table.row[1:] != table.row[:-1]])
+    ends = np.r_[first[1:], table.row.size]
+    J, ns = shifts.size, offsets.size
+    for dkey, gkey, weight in keys:
+        u = weight * table.g[:, None, :]  # (m, n_s, J): ghat_k exp(-i p_k s) [(-i p_k)]
+        dterm = -(c[:, None, None] * u * table.g[:, None, :])
+        acc = np.zeros((ns, part[dkey].shape[1], J), dtype=complex)
+        np.add.at(acc, (slice(None), table.row), np.moveaxis(dterm, 0, 1))
+        part[dkey] -= acc
+        left = (c[:, None, None] * u).reshape(-1, ns * J)
+        for a0, a1 in zip(first, ends):
+            part[gkey][:, table.row[a0]] -= (left[a0:a1].T @ table.g[a0:a1]).reshape(ns, J, J)
+        part[gkey][..., np.arange(J), np.arange(J)] = 0.0
+
+
+def transfer_harmonics(track: Track, W, V: float, H: int, offsets, rtol: float, slopes: bool = False,
+                       method: str = "poles") -> dict:
     """The transfer integrals ``D_k(s)``, ``Gamma_km(s)`` for receiver offsets ``s`` (docs/periodic.md,
     :eq:`eq-harmonic-matrix`).
 
@@ -389,6 +445,8 @@ def transfer_harmonics(track: Track, W, V: float, H: int, offsets, rtol: float, 
         Tolerance relative to ``|G(0, 0)|`` at rest.
     slopes : bool, optional
         Also the ``s``-derivatives (the rail's slope at the receiver). Default False.
+    method : str, optional
+        ``'poles'`` (default) or ``'quadrature'``, as in :func:`moving_harmonics`.
 
     Returns
     -------
@@ -406,7 +464,7 @@ def transfer_harmonics(track: Track, W, V: float, H: int, offsets, rtol: float, 
         out["dD"], out["dGamma"] = np.zeros_like(out["D"]), np.zeros_like(out["Gamma"])
     for start in range(0, W.size, ROW_CHUNK):
         sl = slice(start, start + ROW_CHUNK)
-        part = _transfer_chunk(track, W[sl], V, H, offsets, rtol, slopes)
+        part = _transfer_chunk(track, W[sl], V, H, offsets, rtol, slopes, method)
         for key, value in part.items():
             if key == "error":
                 out[key][sl] = value
@@ -415,13 +473,17 @@ def transfer_harmonics(track: Track, W, V: float, H: int, offsets, rtol: float, 
     return out
 
 
-def _transfer_chunk(track: Track, W, V, H, offsets, rtol, slopes):
+def _transfer_chunk(track: Track, W, V, H, offsets, rtol, slopes, method):
     d = float(track.spacing)
     shifts = np.arange(-H, H + 1)
     tol = rtol * _scale(track, W, 0.0)
     B = truncation(track, W, V, H, 0.25 * tol * TWO_PI * d)
-    row, a, b = initial_panels(W, V, B, d)
     smax = offsets[np.argmax(np.abs(offsets))]
+    zones = 0.5
+    if method == "poles":  # panels over which exp(-i beta s_max) turns by at most OSCILLATION radians
+        zones = min(POLE_ZONES, OSCILLATION / (TWO_PI / d * max(abs(float(smax)), 1e-12)))
+    row, a, b = initial_panels(W, V, B, d, zones)
+    table = _poles(method, track, W, V, B, d, shifts, zones, smax)
 
     others = np.flatnonzero(shifts != 0)
     shift_phase = np.exp(1j * TWO_PI * shifts * smax / d)
@@ -431,10 +493,14 @@ def _transfer_chunk(track: Track, W, V, H, offsets, rtol, slopes):
         off = (K / d)[:, None] * pg[:, [H]] * g[:, others]
         phase = np.exp(-1j * smax * beta)[:, None] * shift_phase[None, :]  # exp(-i beta_k s_max)
         f = np.concatenate([E, off, E * phase, off * phase[:, others]], axis=1) / TWO_PI
+        if table is not None:
+            f = table.subtract(r, beta, f)
         return f, np.concatenate([K[:, None], g, pg, E], axis=1)
 
     q = integrate_rows(indicators, row, a, b, W.size, rtol=0.0, atol=0.5 * tol, store=True)
     part = _assemble(track, W, V, shifts, offsets, q, B, slopes)
+    if table is not None:
+        _subtract_poles(part, table, shifts, offsets, d, q, slopes)
     part["error"] = q.error + 0.25 * tol
     return part
 
@@ -530,8 +596,8 @@ def truncation(track: Track, W, V: float, H: int, tol) -> np.ndarray:
     return np.maximum(B, np.abs(poles.real).max(axis=0) + zone)
 
 
-def initial_panels(W, V: float, B, spacing: float):
-    """Panels of half a zone over ``[-B, B]`` per row, with a break at ``beta = -W/V`` (``sign(omega)``).
+def initial_panels(W, V: float, B, spacing: float, zones: float = 0.5):
+    """Panels of ``zones`` zones (at most) over ``[-B, B]`` per row, with a break at ``beta = -W/V`` (``sign(omega)``).
 
     Parameters
     ----------
@@ -543,13 +609,15 @@ def initial_panels(W, V: float, B, spacing: float):
         Half-widths [1/m].
     spacing : float
         ``d`` [m].
+    zones : float, optional
+        The panels' width, in zones ``2 pi / d``. Default 0.5.
 
     Returns
     -------
     row, a, b : ndarray
         Flat panel arrays for :func:`symbogie.numeric.quadrature.integrate_rows`.
     """
-    h = math.pi / spacing
+    h = zones * TWO_PI / spacing
     rows, lo, hi = [], [], []
     for i, (w, bi) in enumerate(zip(np.atleast_1d(W), np.atleast_1d(B))):
         n = max(2, int(math.ceil(2 * bi / h)))
