@@ -482,11 +482,31 @@ LAB_IDLE_JS = """() => { const s = document.querySelector('.jp-NotebookPanel:not
   return s !== null && s.getAttribute('data-status') === 'idle'; }"""
 
 
+#: True once a code cell of the open notebook has been queued or run (its prompt is no longer "[ ]:").
+LAB_STARTED_JS = """() => [...document.querySelectorAll('.jp-NotebookPanel:not(.lm-mod-hidden) .jp-CodeCell '
+  + '.jp-InputArea-prompt')].some(p => p.textContent.replace(/\\s/g, '') !== '[]:')"""
+
+
 def run_all(page, timeout_ms: float) -> None:
-    """Run every cell of the open JupyterLab notebook: menu Run, "Run All Cells"."""
-    page.locator(".jp-Notebook .jp-Cell").first.click()
-    page.locator(".lm-MenuBar-item").filter(has_text="Run").first.click(timeout=timeout_ms)
-    page.locator(".lm-Menu-item[data-command='runmenu:run-all']").click(timeout=timeout_ms)
+    """Run every cell of the open JupyterLab notebook: menu Run, "Run All Cells".
+
+    Again until a cell is queued: on a loaded machine the command can still be disabled when the
+    menu opens (the session not connected yet), and the click then does nothing.
+    """
+    from playwright.sync_api import TimeoutError as PlaywrightTimeout
+
+    deadline = time.monotonic() + timeout_ms / 1e3
+    while True:
+        page.locator(".jp-Notebook .jp-Cell").first.click()
+        page.locator(".lm-MenuBar-item").filter(has_text="Run").first.click(timeout=timeout_ms)
+        page.locator(".lm-Menu-item[data-command='runmenu:run-all']").click(timeout=timeout_ms)
+        try:
+            page.wait_for_function(LAB_STARTED_JS, timeout=5000.0, polling=100)
+            return
+        except PlaywrightTimeout:
+            if time.monotonic() > deadline:
+                raise
+            page.keyboard.press("Escape")  # the menu, if it stayed open
 
 
 def notebook_setup(notebook: Path, **overrides) -> dict:
