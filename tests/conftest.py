@@ -36,3 +36,18 @@ def _private_cache(tmp_path_factory):
         os.environ.pop("SYMBOGIE_CACHE_DIR", None)
     else:
         os.environ["SYMBOGIE_CACHE_DIR"] = old
+
+
+@pytest.fixture(scope="session")
+def _executed_notebooks(tmp_path_factory):
+    """The folder where this run keeps each notebook's one execution (tests/endtoend/notebook_run.py).
+
+    Inside pytest's temporary tree, which pytest cleans up: under pytest-xdist each worker has its own
+    base (``.../pytest-N/popen-gwK``) and the workers share their parent, the run's.
+    """
+    import os
+
+    base = tmp_path_factory.getbasetemp()
+    folder = (base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base) / "executed-notebooks"
+    folder.mkdir(exist_ok=True)
+    return folder

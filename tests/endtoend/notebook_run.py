@@ -4,8 +4,8 @@ Each notebook of ``notebooks/`` is read twice by the suite: by its own test in
 tests/endtoend/test_notebooks.py and by the documentation build in tests/endtoend/test_docs.py,
 which renders the executed notebooks. :func:`shared` executes a notebook the first time either
 asks for it and stores the executed notebook for the rest of the run, so it runs once, not twice.
-Under pytest-xdist the workers of one run share a folder (named by the run's
-``PYTEST_XDIST_TESTRUNUID``) and a lock per notebook: the second asker waits for the first
+Under pytest-xdist the workers of one run share a folder (the ``_executed_notebooks`` fixture of
+tests/conftest.py, in the run's temporary tree) and a lock per notebook: the second asker waits for the first
 execution instead of starting another. Nothing is kept between runs.
 
 The execution itself (:func:`execute`): a fresh ``python3`` kernel (the interpreter running the
@@ -19,7 +19,6 @@ from __future__ import annotations
 import fcntl
 import os
 import sys
-import tempfile
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -70,17 +69,10 @@ def execute(path: Path, cache: Path):
     return nb
 
 
-def _folder() -> Path:
-    run = os.environ.get("PYTEST_XDIST_TESTRUNUID") or f"pid{os.getpid()}"
-    folder = Path(tempfile.gettempdir()) / f"symbogie-executed-{run}"
-    folder.mkdir(exist_ok=True)
-    return folder
-
-
 @contextmanager
-def _locked(path: Path, blocking: bool):
+def _locked(path: Path, folder: Path, blocking: bool):
     """The notebook's lock, or None at once when another worker holds it and ``blocking`` is False."""
-    with open(_folder() / f"{path.stem}.lock", "w") as handle:
+    with open(folder / f"{path.stem}.lock", "w") as handle:
         try:
             fcntl.flock(handle, fcntl.LOCK_EX | (0 if blocking else fcntl.LOCK_NB))
         except BlockingIOError:
@@ -92,13 +84,14 @@ def _locked(path: Path, blocking: bool):
             fcntl.flock(handle, fcntl.LOCK_UN)
 
 
-def shared(path: Path, cache: Path, blocking: bool = True):
-    """The notebook executed once in this test run (see the module docstring).
+def shared(path: Path, cache: Path, folder: Path, blocking: bool = True):
+    """The notebook executed once in this test run (see the module docstring), kept in ``folder``
+    (the ``_executed_notebooks`` fixture).
 
     Returns None only when ``blocking`` is False and another worker is executing it right now.
     """
-    done = _folder() / path.name
-    with _locked(path, blocking) as lock:
+    done = folder / path.name
+    with _locked(path, folder, blocking) as lock:
         if lock is None:
             return None
         if not done.exists():

@@ -89,7 +89,7 @@ def test_api_pages_cover_every_public_module():
     assert modules <= pages, f"API pages missing for {sorted(modules - pages)}"
 
 
-def _executed_notebooks(folder: Path, cache: Path) -> Path:
+def _collect_executed(folder: Path, cache: Path, shared: Path) -> Path:
     """Every notebook executed once in this run (shared with its own test), written to ``folder``.
 
     Those another worker is executing right now are taken last, so that both workers execute.
@@ -99,13 +99,13 @@ def _executed_notebooks(folder: Path, cache: Path) -> Path:
     folder.mkdir()
     later = []
     for path in sorted((ROOT / "notebooks").glob("*.ipynb")):
-        nb = notebook_run.shared(path, cache, blocking=False)
+        nb = notebook_run.shared(path, cache, shared, blocking=False)
         if nb is None:
             later.append(path)
         else:
             _write(nb, folder / path.name)
     for path in later:
-        _write(notebook_run.shared(path, cache), folder / path.name)
+        _write(notebook_run.shared(path, cache, shared), folder / path.name)
     return folder
 
 
@@ -121,7 +121,7 @@ def _write(nb, path: Path) -> None:
 
 
 @pytest.mark.slow
-def test_sphinx_build(tmp_path, _private_cache):
+def test_sphinx_build(tmp_path, _private_cache, _executed_notebooks):
     pytest.importorskip("sphinx")
     pytest.importorskip("myst_nb")
     pytest.importorskip("numpydoc")
@@ -131,7 +131,7 @@ def test_sphinx_build(tmp_path, _private_cache):
         os.environ,
         SYMBOGIE_CACHE_DIR=str(tmp_path / "kernel-cache"),
         SYMBOGIE_DOCS_EXECUTE="off",
-        SYMBOGIE_DOCS_NOTEBOOKS=str(_executed_notebooks(tmp_path / "executed", _private_cache)),
+        SYMBOGIE_DOCS_NOTEBOOKS=str(_collect_executed(tmp_path / "executed", _private_cache, _executed_notebooks)),
         MPLBACKEND="Agg",
         PYTHONHASHSEED="0",
     )

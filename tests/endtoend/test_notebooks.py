@@ -135,8 +135,8 @@ def figure_problems(nb) -> list[str]:
 
 @pytest.mark.slow
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
-def test_notebook_executes(path, tmp_path, _private_cache):
-    nb = notebook_run.shared(path, _private_cache)
+def test_notebook_executes(path, tmp_path, _private_cache, _executed_notebooks):
+    nb = notebook_run.shared(path, _private_cache, _executed_notebooks)
     errors = _errors(nb)
     assert not errors, "\n".join(errors)
     # figures are shown with the notebook's default backend (none forced): some cell displays a PNG
