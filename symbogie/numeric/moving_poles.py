@@ -376,10 +376,10 @@ def amplitude_poles(track: Track, W, V: float, B, cell, shifts) -> PoleTable:
     PoleTable
     """
     d = float(track.spacing)
+    shifts = np.asarray(shifts)
     row, p, side, dZ, N, D = line_zeros(track, W, V, B, cell)
-    k = p[:, None] - TWO_PI * np.asarray(shifts)[None, :] / d
-    g = ghat_at(N, D, k)
-    g0 = ghat_at(N, D, p[:, None])
+    g = ghat_at(N, D, p[:, None] - TWO_PI * shifts[None, :] / d)
+    g0 = g[:, np.flatnonzero(shifts == 0)]  # the harmonics -H..H hold 0
     res = -g0 * g / (TWO_PI * d * dZ[:, None])
     return PoleTable(row, p, side, res, B, cell, -W / V)
 
